@@ -1,0 +1,815 @@
+//! Experiment files: one YAML file is one reproducible experiment.
+//!
+//! Loading is two-stage (ripgrep's "low"/"high" arguments, STYLE.md §4):
+//! 1. each file is deserialised on its own into [`RawExperiment`] (every field
+//!    optional, `deny_unknown_fields`), so malformed YAML, unknown keys and wrong
+//!    types are reported with the file, line, column and field path;
+//! 2. the base file named by `extends:` (one level) and the child are merged,
+//!    `--set key.path=value` overrides are applied, and the result is resolved
+//!    into [`Experiment`]: defaults filled in, ranges and cross-field rules
+//!    checked, errors located back in the file that wrote the offending key.
+//!
+//! YAML crate: `yaml_serde`, the YAML organisation's maintained continuation of
+//! `serde_yaml` (archived and deprecated by its author), same API and error
+//! locations; `serde_yml` is avoided for its RustSec advisory.
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::locate::{LineCol, locate};
+
+/// Where in which file something was written.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    pub file: PathBuf,
+    pub line_col: Option<LineCol>,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let name = self.file.display();
+        match self.line_col {
+            Some(lc) => write!(f, "{name}:{}:{}", lc.line, lc.column),
+            None => write!(f, "{name}"),
+        }
+    }
+}
+
+/// Everything that can be wrong with an experiment file.
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    #[error("cannot read experiment file {path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("malformed YAML at {at}: {message}")]
+    Syntax { at: Location, message: String },
+    #[error("unknown field '{field}' at {at} (in '{parent}'){hint}")]
+    UnknownField {
+        field: String,
+        parent: String,
+        at: Location,
+        /// `, did you mean 'x'?` or the list of valid keys.
+        hint: String,
+    },
+    #[error("wrong type for '{field}' at {at}: {message}")]
+    WrongType {
+        field: String,
+        at: Location,
+        message: String,
+    },
+    #[error("invalid value for '{field}' at {at}: {message}")]
+    Invalid {
+        field: String,
+        at: Location,
+        message: String,
+    },
+    #[error("missing field '{field}' in {file}: {fix}")]
+    Missing {
+        field: String,
+        file: PathBuf,
+        fix: String,
+    },
+    #[error("--set {arg}: {message}")]
+    Set { arg: String, message: String },
+    #[error(
+        "{file}: its base {base} has `extends:` too; only one level of extends is allowed (merge the two bases into one file)"
+    )]
+    NestedExtends { file: PathBuf, base: PathBuf },
+}
+
+// ---------------------------------------------------------------------------
+// Stage 1: the raw schema, as typed in the file.
+// ---------------------------------------------------------------------------
+
+/// What an experiment computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExperimentKind {
+    /// Extract action vectors from labelled videos (or read given vectors) and
+    /// run the Chapter 3 analyses: K-means ARI (Tables 3.6/3.7), class cosine
+    /// similarity (Table 3.8).
+    Analysis,
+}
+
+/// Where the videos or vectors come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DataSource {
+    /// The real thesis demonstrations (`thesis-demos/<class>/<video>/NNN.png`),
+    /// found through the data search path (`O2A_DATA`, `data/`, `../shared/data`).
+    ThesisDemos,
+    /// Any folder laid out as `<root>/<class>/<video>/<frames>` or
+    /// `<root>/<class>/<video file>`.
+    FrameFolders,
+    /// Precomputed vectors: a `.npy` matrix (one row per video) and a labels file.
+    Npy,
+}
+
+/// The extractor architecture.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Arch {
+    /// The 3D CNN of thesis Table 3.2.
+    C3d,
+}
+
+/// Width/input profile of the extractor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Profile {
+    /// Table 3.2 exactly (78,409,573 parameters for NC=101).
+    Paper,
+    /// Narrower CPU profile (see the o2a-model README).
+    Cpu,
+}
+
+/// An analysis the experiment reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// K-means (Table 3.5) then the adjusted Rand index (Eq 3.3).
+    Ari,
+    /// Mean intra/inter-class cosine similarity matrix (Eq 3.4, Table 3.8).
+    Cosine,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawExperiment {
+    /// A base file (relative to this one) whose fields this file overrides.
+    pub extends: Option<String>,
+    pub name: Option<String>,
+    pub description: Option<String>,
+    /// Thesis tables/figures this experiment reproduces, e.g. `Table 3.6`.
+    pub produces: Option<Vec<String>>,
+    pub kind: Option<ExperimentKind>,
+    pub seed: Option<u64>,
+    pub data: Option<RawData>,
+    pub extractor: Option<RawExtractor>,
+    pub analysis: Option<RawAnalysis>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawData {
+    pub source: Option<DataSource>,
+    /// Root folder (frame_folders) or override of the thesis-demos folder.
+    pub path: Option<String>,
+    /// Class sub-folders to use, in label order.
+    pub classes: Option<Vec<String>>,
+    /// `.npy` matrix of vectors (source: npy).
+    pub vectors: Option<String>,
+    /// Labels file, one label per line (source: npy).
+    pub labels: Option<String>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawExtractor {
+    pub arch: Option<Arch>,
+    pub profile: Option<Profile>,
+    /// `random` (Baseline-R: seeded random weights) or a weights file.
+    pub weights: Option<String>,
+    /// Seed of the random weights when `weights: random`.
+    pub weights_seed: Option<u64>,
+    /// NC, the number of classes of fc8.
+    pub num_classes: Option<usize>,
+    /// N_f, frames sampled uniformly over the clip (Fig 3.5).
+    pub frames: Option<usize>,
+    /// Frame side after the bilinear resize (Table 3.2: 112).
+    pub size: Option<usize>,
+    /// Taps to extract: pool5, fc6, fc7, fc8 or concatenations like `pool5+fc6`.
+    pub layers: Option<Vec<String>>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawAnalysis {
+    pub metrics: Option<Vec<Metric>>,
+    pub kmeans: Option<RawKMeans>,
+    /// Clustering seeds: the ARI is reported as mean ± std over them.
+    pub clustering_seeds: Option<u32>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawKMeans {
+    /// K; defaults to the number of classes (Table 3.5).
+    pub k: Option<usize>,
+    /// Runs with different centroid seeds; the lowest inertia wins (Table 3.5: 10).
+    pub n_init: Option<usize>,
+    /// Table 3.5: 300.
+    pub max_iter: Option<usize>,
+    /// Relative tolerance (Table 3.5: 1e-4), scaled by the mean feature variance as scikit-learn does.
+    pub tol: Option<f64>,
+}
+
+// ---------------------------------------------------------------------------
+// Stage 2: the resolved, validated experiment.
+// ---------------------------------------------------------------------------
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Experiment {
+    pub name: String,
+    pub description: String,
+    pub produces: Vec<String>,
+    pub kind: ExperimentKind,
+    pub seed: u64,
+    pub data: DataSpec,
+    pub extractor: Option<ExtractorSpec>,
+    pub analysis: AnalysisSpec,
+    /// The file it was loaded from (not part of the experiment's identity).
+    #[serde(skip)]
+    pub source_file: PathBuf,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DataSpec {
+    pub source: DataSource,
+    pub path: Option<PathBuf>,
+    pub classes: Vec<String>,
+    pub vectors: Option<PathBuf>,
+    pub labels: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExtractorSpec {
+    pub arch: Arch,
+    pub profile: Profile,
+    pub weights: WeightsSpec,
+    pub num_classes: usize,
+    pub frames: usize,
+    pub size: usize,
+    /// Each entry one action vector: a list of taps concatenated in order.
+    pub layers: Vec<Vec<Tap>>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WeightsSpec {
+    Random { seed: u64 },
+    File { path: PathBuf },
+}
+
+/// A layer whose output can be used as (part of) an action vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Tap {
+    Pool5,
+    Fc6,
+    Fc7,
+    Fc8,
+}
+
+impl Tap {
+    pub const ALL: [Tap; 4] = [Tap::Pool5, Tap::Fc6, Tap::Fc7, Tap::Fc8];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Tap::Pool5 => "pool5",
+            Tap::Fc6 => "fc6",
+            Tap::Fc7 => "fc7",
+            Tap::Fc8 => "fc8",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Tap> {
+        Tap::ALL.into_iter().find(|t| t.name() == s)
+    }
+}
+
+/// `pool5+fc6` style name of a concatenation.
+pub fn layer_name(taps: &[Tap]) -> String {
+    taps.iter().map(|t| t.name()).collect::<Vec<_>>().join("+")
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AnalysisSpec {
+    pub metrics: Vec<Metric>,
+    pub kmeans: KMeansSpec,
+    pub clustering_seeds: u32,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KMeansSpec {
+    /// `None`: the number of classes.
+    pub k: Option<usize>,
+    pub n_init: usize,
+    pub max_iter: usize,
+    pub tol: f64,
+}
+
+// ---------------------------------------------------------------------------
+// Loading.
+// ---------------------------------------------------------------------------
+
+/// One parsed file: its text (to locate keys) and its raw content.
+struct SourceFile {
+    path: PathBuf,
+    text: String,
+    value: yaml_serde::Value,
+    raw: RawExperiment,
+}
+
+fn read_source(path: &Path) -> Result<SourceFile, ConfigError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    // Syntax first, so a broken document is not reported as a type error.
+    let value = yaml_serde::from_str::<yaml_serde::Value>(&text).map_err(|e| ConfigError::Syntax {
+        at: Location {
+            file: path.to_path_buf(),
+            line_col: e.location().map(|l| LineCol {
+                line: l.line(),
+                column: l.column(),
+            }),
+        },
+        message: strip_location(&e.to_string()),
+    })?;
+    let raw = parse_raw(path, &text)?;
+    Ok(SourceFile {
+        path: path.to_path_buf(),
+        text,
+        value,
+        raw,
+    })
+}
+
+/// Stage 1 on one file: located errors for syntax, unknown keys and types.
+fn parse_raw(path: &Path, text: &str) -> Result<RawExperiment, ConfigError> {
+    if text.trim().is_empty() {
+        return Ok(RawExperiment::default());
+    }
+    let de = yaml_serde::Deserializer::from_str(text);
+    serde_path_to_error::deserialize::<_, RawExperiment>(de)
+        .map_err(|e| classify(path, text, e.path().to_string(), e.inner()))
+}
+
+fn classify(path: &Path, text: &str, field_path: String, e: &yaml_serde::Error) -> ConfigError {
+    let message = strip_location(&e.to_string());
+    let line_col = e.location().map(|l| LineCol {
+        line: l.line(),
+        column: l.column(),
+    });
+    let at = Location {
+        file: path.to_path_buf(),
+        line_col,
+    };
+    if let Some((field, expected)) = parse_unknown_field(&message) {
+        // serde_path_to_error's path ends at the unknown key itself.
+        let parent = match field_path.rsplit_once('.') {
+            Some((p, last)) if last == field => p.to_string(),
+            None if field_path == field || field_path == "." || field_path.is_empty() => {
+                "(top level)".to_string()
+            }
+            _ => field_path.clone(),
+        };
+        let at = if at.line_col.is_some() {
+            at
+        } else {
+            Location {
+                file: path.to_path_buf(),
+                line_col: locate(text, &field_path.split('.').collect::<Vec<_>>()),
+            }
+        };
+        return ConfigError::UnknownField {
+            hint: suggestion(&field, &expected),
+            field,
+            parent,
+            at,
+        };
+    }
+    if message.starts_with("invalid type")
+        || message.starts_with("invalid value")
+        || message.starts_with("unknown variant")
+        || message.starts_with("invalid length")
+    {
+        return ConfigError::WrongType {
+            field: field_path,
+            at,
+            message,
+        };
+    }
+    ConfigError::Syntax { at, message }
+}
+
+/// `a.b: foo at line 3 column 4` -> `foo` (yaml_serde prefixes nested errors
+/// with their path; we report the path separately).
+fn strip_location(msg: &str) -> String {
+    let msg = match msg.rfind(" at line ") {
+        Some(i) => &msg[..i],
+        None => msg,
+    };
+    match msg.split_once(": ") {
+        Some((prefix, rest))
+            if !prefix.is_empty()
+                && prefix
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "_.[]".contains(c)) =>
+        {
+            rest.to_string()
+        }
+        _ => msg.to_string(),
+    }
+}
+
+/// Parses serde's `unknown field `x`, expected one of `a`, `b`` message.
+fn parse_unknown_field(msg: &str) -> Option<(String, Vec<String>)> {
+    let rest = msg.strip_prefix("unknown field `")?;
+    let end = rest.find('`')?;
+    let field = rest[..end].to_string();
+    let expected = rest[end + 1..]
+        .split('`')
+        .enumerate()
+        .filter(|(i, _)| i % 2 == 1)
+        .map(|(_, s)| s.to_string())
+        .collect();
+    Some((field, expected))
+}
+
+/// The nearest valid key for a typo, or the list of valid keys.
+pub fn suggestion(field: &str, expected: &[String]) -> String {
+    let best = expected
+        .iter()
+        .map(|k| (strsim::damerau_levenshtein(field, k), k))
+        .min_by_key(|(d, _)| *d);
+    match best {
+        Some((d, k)) if d <= (field.len().max(3) / 3).max(2) => format!(", did you mean '{k}'?"),
+        _ if expected.is_empty() => String::new(),
+        _ => format!(
+            "; valid keys are {}",
+            expected
+                .iter()
+                .map(|k| format!("'{k}'"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// Loads, merges, overrides and resolves an experiment file.
+///
+/// `sets` are `key.path=value` overrides (the CLI's `--set`), applied after
+/// `extends:` merging; values are parsed as YAML scalars (`10`, `1e-4`, `[a, b]`).
+pub fn load_experiment(path: &Path, sets: &[String]) -> Result<Experiment, ConfigError> {
+    let child = read_source(path)?;
+    let mut files = vec![];
+    let mut merged = child.value.clone();
+    if let Some(base_rel) = &child.raw.extends {
+        let base_path = path.parent().unwrap_or(Path::new(".")).join(base_rel);
+        let base = read_source(&base_path)?;
+        if base.raw.extends.is_some() {
+            return Err(ConfigError::NestedExtends {
+                file: path.to_path_buf(),
+                base: base_path,
+            });
+        }
+        merged = deep_merge(base.value.clone(), merged);
+        files.push(base);
+    }
+    files.insert(0, child);
+    for arg in sets {
+        apply_set(&mut merged, arg)?;
+    }
+    if let yaml_serde::Value::Mapping(m) = &mut merged {
+        m.remove("extends");
+    }
+    let raw: RawExperiment = serde_path_to_error::deserialize(merged).map_err(|e| {
+        let field = e.path().to_string();
+        ConfigError::Set {
+            arg: sets.join(" "),
+            message: format!("field '{field}': {}", e.inner()),
+        }
+    })?;
+    resolve(raw, path, &files, sets)
+}
+
+fn deep_merge(base: yaml_serde::Value, over: yaml_serde::Value) -> yaml_serde::Value {
+    use yaml_serde::Value;
+    match (base, over) {
+        (Value::Mapping(mut b), Value::Mapping(o)) => {
+            for (k, v) in o {
+                let merged = match b.remove(&k) {
+                    Some(bv) => deep_merge(bv, v),
+                    None => v,
+                };
+                b.insert(k, merged);
+            }
+            Value::Mapping(b)
+        }
+        (_, o) => o,
+    }
+}
+
+fn apply_set(root: &mut yaml_serde::Value, arg: &str) -> Result<(), ConfigError> {
+    use yaml_serde::Value;
+    let err = |message: String| ConfigError::Set {
+        arg: arg.to_string(),
+        message,
+    };
+    let (key, val) = arg
+        .split_once('=')
+        .ok_or_else(|| err("expected key.path=value, e.g. --set analysis.kmeans.n_init=5".into()))?;
+    let keys: Vec<&str> = key.split('.').collect();
+    if keys.iter().any(|k| k.is_empty()) {
+        return Err(err(format!("empty segment in key path '{key}'")));
+    }
+    let value: Value = yaml_serde::from_str(val).map_err(|e| err(format!("value is not YAML: {e}")))?;
+    if matches!(root, Value::Null) {
+        *root = Value::Mapping(Default::default());
+    }
+    let mut cur = root;
+    for (i, k) in keys.iter().enumerate() {
+        let Value::Mapping(map) = cur else {
+            return Err(err(format!(
+                "'{}' is not a mapping, cannot set '{k}' inside it",
+                keys[..i].join(".")
+            )));
+        };
+        let kv = Value::String((*k).to_string());
+        if i + 1 == keys.len() {
+            map.insert(kv, value);
+            return Ok(());
+        }
+        cur = map
+            .entry(kv)
+            .or_insert_with(|| Value::Mapping(Default::default()));
+    }
+    Ok(())
+}
+
+/// Builds located validation errors: the key is looked up in the child file
+/// first, then its base; a key that came from `--set` says so.
+struct Resolver<'a> {
+    files: &'a [SourceFile],
+    main: &'a Path,
+    sets: &'a [String],
+}
+
+impl Resolver<'_> {
+    fn at(&self, field: &str) -> Location {
+        let segs: Vec<&str> = field.split('.').collect();
+        for f in self.files {
+            if let Some(lc) = locate(&f.text, &segs) {
+                return Location {
+                    file: f.path.clone(),
+                    line_col: Some(lc),
+                };
+            }
+        }
+        let from_set = self
+            .sets
+            .iter()
+            .any(|s| s.split_once('=').is_some_and(|(k, _)| k == field));
+        Location {
+            file: if from_set {
+                PathBuf::from(format!("--set {field}"))
+            } else {
+                self.main.to_path_buf()
+            },
+            line_col: None,
+        }
+    }
+
+    fn invalid(&self, field: &str, message: impl Into<String>) -> ConfigError {
+        ConfigError::Invalid {
+            field: field.to_string(),
+            at: self.at(field),
+            message: message.into(),
+        }
+    }
+
+    fn missing(&self, field: &str, fix: impl Into<String>) -> ConfigError {
+        ConfigError::Missing {
+            field: field.to_string(),
+            file: self.main.to_path_buf(),
+            fix: fix.into(),
+        }
+    }
+
+    fn range<T: PartialOrd + fmt::Display + Copy>(
+        &self,
+        field: &str,
+        v: T,
+        lo: T,
+        hi: T,
+    ) -> Result<T, ConfigError> {
+        if v < lo || v > hi {
+            return Err(self.invalid(field, format!("{v} is out of range; expected {lo} to {hi}")));
+        }
+        Ok(v)
+    }
+}
+
+fn resolve(
+    raw: RawExperiment,
+    main: &Path,
+    files: &[SourceFile],
+    sets: &[String],
+) -> Result<Experiment, ConfigError> {
+    let r = Resolver { files, main, sets };
+    let base_dir = main.parent().unwrap_or(Path::new("."));
+    let rel = |p: &str| -> PathBuf {
+        let p = PathBuf::from(p);
+        if p.is_absolute() { p } else { base_dir.join(p) }
+    };
+    let stem = main
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let name = raw.name.unwrap_or(stem);
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
+    {
+        return Err(r.invalid(
+            "name",
+            format!("'{name}' must be non-empty and use only letters, digits, '_', '-', '.' (it names the results folder)"),
+        ));
+    }
+    let kind = raw
+        .kind
+        .ok_or_else(|| r.missing("kind", "add `kind: analysis`"))?;
+    let seed = raw.seed.unwrap_or(0);
+
+    let data = raw
+        .data
+        .ok_or_else(|| r.missing("data", "add a `data:` section with `source:`"))?;
+    let source = data.source.ok_or_else(|| {
+        r.missing("data.source", "set `data.source` to thesis_demos, frame_folders or npy")
+    })?;
+    let classes = data.classes.unwrap_or_default();
+    let data_spec = match source {
+        DataSource::ThesisDemos | DataSource::FrameFolders => {
+            if source == DataSource::FrameFolders && data.path.is_none() {
+                return Err(r.missing("data.path", "give the root folder laid out as <root>/<class>/<video>"));
+            }
+            if classes.len() == 1 {
+                return Err(r.invalid("data.classes", "clustering needs at least two classes"));
+            }
+            DataSpec {
+                source,
+                path: data.path.as_deref().map(rel),
+                classes,
+                vectors: None,
+                labels: None,
+            }
+        }
+        DataSource::Npy => {
+            let vectors = data
+                .vectors
+                .ok_or_else(|| r.missing("data.vectors", "give the .npy file of vectors (one row per video)"))?;
+            let labels = data
+                .labels
+                .ok_or_else(|| r.missing("data.labels", "give the labels file (one label per line)"))?;
+            DataSpec {
+                source,
+                path: None,
+                classes,
+                vectors: Some(rel(&vectors)),
+                labels: Some(rel(&labels)),
+            }
+        }
+    };
+
+    let extractor = match (source, raw.extractor) {
+        (DataSource::Npy, Some(_)) => {
+            return Err(r.invalid(
+                "extractor",
+                "data.source npy reads ready vectors; remove the extractor section or use a video source",
+            ));
+        }
+        (DataSource::Npy, None) => None,
+        (_, None) => return Err(r.missing("extractor", "add an `extractor:` section (arch, weights, layers)")),
+        (_, Some(x)) => Some(resolve_extractor(&r, x, &rel)?),
+    };
+
+    let a = raw.analysis.unwrap_or_default();
+    let metrics = a.metrics.unwrap_or_else(|| vec![Metric::Ari]);
+    if metrics.is_empty() {
+        return Err(r.invalid("analysis.metrics", "list at least one of: ari, cosine"));
+    }
+    let km = a.kmeans.unwrap_or_default();
+    let kmeans = KMeansSpec {
+        k: km
+            .k
+            .map(|k| r.range("analysis.kmeans.k", k, 2, 1000))
+            .transpose()?,
+        n_init: r.range("analysis.kmeans.n_init", km.n_init.unwrap_or(10), 1, 1000)?,
+        max_iter: r.range("analysis.kmeans.max_iter", km.max_iter.unwrap_or(300), 1, 100_000)?,
+        tol: {
+            let t = km.tol.unwrap_or(1e-4);
+            if !t.is_finite() {
+                return Err(r.invalid("analysis.kmeans.tol", "must be a finite number such as 1e-4"));
+            }
+            r.range("analysis.kmeans.tol", t, 0.0, 1.0)?
+        },
+    };
+    let clustering_seeds = r.range("analysis.clustering_seeds", a.clustering_seeds.unwrap_or(5), 1, 1000)?;
+
+    Ok(Experiment {
+        name,
+        description: raw.description.unwrap_or_default(),
+        produces: raw.produces.unwrap_or_default(),
+        kind,
+        seed,
+        data: data_spec,
+        extractor,
+        analysis: AnalysisSpec {
+            metrics,
+            kmeans,
+            clustering_seeds,
+        },
+        source_file: main.to_path_buf(),
+    })
+}
+
+fn resolve_extractor(
+    r: &Resolver<'_>,
+    x: RawExtractor,
+    rel: &dyn Fn(&str) -> PathBuf,
+) -> Result<ExtractorSpec, ConfigError> {
+    let weights = match x.weights.as_deref() {
+        None => return Err(r.missing("extractor.weights", "set `weights: random` (Baseline-R) or a weights file")),
+        Some("random") => WeightsSpec::Random {
+            seed: x.weights_seed.unwrap_or(0),
+        },
+        Some(p) => {
+            if x.weights_seed.is_some() {
+                return Err(r.invalid("extractor.weights_seed", "only applies to `weights: random`; remove it"));
+            }
+            WeightsSpec::File { path: rel(p) }
+        }
+    };
+    let layer_strs = x.layers.unwrap_or_else(|| vec!["pool5".into()]);
+    if layer_strs.is_empty() {
+        return Err(r.invalid("extractor.layers", "list at least one tap such as pool5"));
+    }
+    let mut layers = Vec::new();
+    for (i, s) in layer_strs.iter().enumerate() {
+        let mut taps = Vec::new();
+        for part in s.split('+') {
+            let part = part.trim();
+            let tap = Tap::parse(part).ok_or_else(|| {
+                let names: Vec<String> = Tap::ALL.iter().map(|t| t.name().to_string()).collect();
+                r.invalid(
+                    &format!("extractor.layers.{i}"),
+                    format!("unknown tap '{part}'{}", suggestion(part, &names)),
+                )
+            })?;
+            if taps.contains(&tap) {
+                return Err(r.invalid(&format!("extractor.layers.{i}"), format!("'{part}' repeated in '{s}'")));
+            }
+            taps.push(tap);
+        }
+        layers.push(taps);
+    }
+    Ok(ExtractorSpec {
+        arch: x.arch.unwrap_or(Arch::C3d),
+        profile: x.profile.unwrap_or(Profile::Paper),
+        weights,
+        num_classes: r.range("extractor.num_classes", x.num_classes.unwrap_or(101), 1, 100_000)?,
+        frames: r.range("extractor.frames", x.frames.unwrap_or(16), 8, 64)?,
+        size: r.range("extractor.size", x.size.unwrap_or(112), 32, 256)?,
+        layers,
+    })
+}
+
+impl Experiment {
+    /// The resolved configuration as YAML, saved next to the results.
+    pub fn to_yaml(&self) -> String {
+        yaml_serde::to_string(self).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"))
+    }
+
+    /// Human-readable plan, for `--dry-run`.
+    pub fn plan(&self) -> BTreeMap<&'static str, String> {
+        let mut plan = BTreeMap::new();
+        plan.insert("kind", format!("{:?}", self.kind).to_lowercase());
+        plan.insert("seed", self.seed.to_string());
+        if let Some(x) = &self.extractor {
+            plan.insert(
+                "vectors",
+                x.layers.iter().map(|l| layer_name(l)).collect::<Vec<_>>().join(", "),
+            );
+        }
+        plan.insert(
+            "clustering",
+            format!(
+                "k-means n_init={} max_iter={} tol={} over {} clustering seeds",
+                self.analysis.kmeans.n_init,
+                self.analysis.kmeans.max_iter,
+                self.analysis.kmeans.tol,
+                self.analysis.clustering_seeds
+            ),
+        );
+        plan
+    }
+}

@@ -1,0 +1,309 @@
+//! Run directories and the long-format metrics table.
+//!
+//! Every run writes `results/<experiment>/<run-id>/` (STYLE.md §5):
+//! - `config.yaml`: the resolved configuration;
+//! - `run.json`: seed, git commit, dataset checksums, start/end time, status;
+//! - `metrics.csv`: `experiment, variant, seed, step, metric, value`;
+//! - `checkpoints/`: finished units of work, so a killed run resumes.
+//!
+//! All files are written atomically. A run directory whose `run.json` says
+//! `running` is an interrupted run: `open` resumes it when the resolved
+//! configuration is identical and refuses otherwise.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::atomic::{write_atomic, write_atomic_with};
+
+#[derive(Debug, thiserror::Error)]
+pub enum ResultsError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error(
+        "{dir} already holds a finished run of this experiment; pass --out to write elsewhere or delete the folder to rerun"
+    )]
+    AlreadyComplete { dir: PathBuf },
+    #[error(
+        "{dir} holds an interrupted run with a different configuration; delete the folder or pass --out to start afresh"
+    )]
+    ConfigChanged { dir: PathBuf },
+    #[error("{path} is corrupt ({message}); delete it to recompute that part")]
+    Corrupt { path: PathBuf, message: String },
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ResultsError + '_ {
+    move |source| ResultsError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// One row of the long-format metrics table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MetricRow {
+    pub experiment: String,
+    pub variant: String,
+    pub seed: u64,
+    pub step: u64,
+    pub metric: String,
+    pub value: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    Running,
+    Complete,
+}
+
+/// `run.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunMeta {
+    pub experiment: String,
+    pub run_id: String,
+    pub seed: u64,
+    pub git_commit: String,
+    pub status: RunStatus,
+    pub started: String,
+    pub finished: Option<String>,
+    pub resumed: u32,
+    /// Dataset item -> sha256 of its bytes.
+    pub dataset_checksums: BTreeMap<String, String>,
+    /// sha256 of the resolved configuration, to refuse resuming a changed run.
+    pub config_sha256: String,
+}
+
+/// An open run directory.
+#[derive(Debug)]
+pub struct RunDir {
+    pub dir: PathBuf,
+    pub meta: RunMeta,
+}
+
+/// How `open` found the directory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Opened {
+    Fresh,
+    Resumed,
+}
+
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    let d = sha2::Sha256::digest(bytes);
+    d.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The commit of the working tree (`+dirty` when it has changes), or `unknown`.
+pub fn git_commit() -> String {
+    let run = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    match run(&["rev-parse", "HEAD"]) {
+        Some(c) => {
+            let dirty = run(&["status", "--porcelain", "--untracked-files=no"])
+                .is_some_and(|s| !s.is_empty());
+            if dirty { format!("{c}+dirty") } else { c }
+        }
+        None => "unknown".to_string(),
+    }
+}
+
+pub fn now_rfc3339() -> String {
+    chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true)
+}
+
+impl RunDir {
+    /// Opens `dir` for a run of `experiment` with the given resolved config.
+    pub fn open(
+        dir: &Path,
+        experiment: &str,
+        run_id: &str,
+        seed: u64,
+        config_yaml: &str,
+    ) -> Result<(RunDir, Opened), ResultsError> {
+        let config_sha256 = sha256_hex(config_yaml.as_bytes());
+        let meta_path = dir.join("run.json");
+        if meta_path.exists() {
+            let text = fs::read_to_string(&meta_path).map_err(io_err(&meta_path))?;
+            let mut meta: RunMeta = serde_json::from_str(&text).map_err(|e| ResultsError::Corrupt {
+                path: meta_path.clone(),
+                message: e.to_string(),
+            })?;
+            if meta.status == RunStatus::Complete {
+                return Err(ResultsError::AlreadyComplete { dir: dir.to_path_buf() });
+            }
+            if meta.config_sha256 != config_sha256 {
+                return Err(ResultsError::ConfigChanged { dir: dir.to_path_buf() });
+            }
+            meta.resumed += 1;
+            let run = RunDir {
+                dir: dir.to_path_buf(),
+                meta,
+            };
+            run.write_meta()?;
+            tracing::info!(dir = %dir.display(), "resuming interrupted run");
+            return Ok((run, Opened::Resumed));
+        }
+        fs::create_dir_all(dir.join("checkpoints")).map_err(io_err(dir))?;
+        let cfg_path = dir.join("config.yaml");
+        write_atomic(&cfg_path, config_yaml.as_bytes()).map_err(io_err(&cfg_path))?;
+        let run = RunDir {
+            dir: dir.to_path_buf(),
+            meta: RunMeta {
+                experiment: experiment.to_string(),
+                run_id: run_id.to_string(),
+                seed,
+                git_commit: git_commit(),
+                status: RunStatus::Running,
+                started: now_rfc3339(),
+                finished: None,
+                resumed: 0,
+                dataset_checksums: BTreeMap::new(),
+                config_sha256,
+            },
+        };
+        run.write_meta()?;
+        Ok((run, Opened::Fresh))
+    }
+
+    pub fn write_meta(&self) -> Result<(), ResultsError> {
+        let path = self.dir.join("run.json");
+        let mut text = serde_json::to_string_pretty(&self.meta).map_err(|e| ResultsError::Corrupt {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+        text.push('\n');
+        write_atomic(&path, text.as_bytes()).map_err(io_err(&path))
+    }
+
+    pub fn checkpoint_path(&self, unit: &str) -> PathBuf {
+        self.dir.join("checkpoints").join(unit)
+    }
+
+    /// A finished unit's bytes, if it finished in an earlier attempt.
+    pub fn load_checkpoint(&self, unit: &str) -> Result<Option<Vec<u8>>, ResultsError> {
+        let p = self.checkpoint_path(unit);
+        match fs::read(&p) {
+            Ok(b) => Ok(Some(b)),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(e) => Err(io_err(&p)(e)),
+        }
+    }
+
+    pub fn save_checkpoint(&self, unit: &str, bytes: &[u8]) -> Result<(), ResultsError> {
+        let p = self.checkpoint_path(unit);
+        write_atomic(&p, bytes).map_err(io_err(&p))
+    }
+
+    /// Writes `metrics.csv` and marks the run complete.
+    pub fn finish(&mut self, rows: &[MetricRow]) -> Result<(), ResultsError> {
+        let path = self.dir.join("metrics.csv");
+        write_metrics_csv(&path, rows)?;
+        self.meta.status = RunStatus::Complete;
+        self.meta.finished = Some(now_rfc3339());
+        self.write_meta()
+    }
+
+    /// Writes an extra artefact (a table, a figure) atomically.
+    pub fn write_file(&self, name: &str, bytes: &[u8]) -> Result<PathBuf, ResultsError> {
+        let p = self.dir.join(name);
+        write_atomic(&p, bytes).map_err(io_err(&p))?;
+        Ok(p)
+    }
+}
+
+pub fn write_metrics_csv(path: &Path, rows: &[MetricRow]) -> Result<(), ResultsError> {
+    write_atomic_with(path, |f| {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        for r in rows {
+            w.serialize(r).map_err(std::io::Error::other)?;
+        }
+        let bytes = w.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
+        f.write_all(&bytes)
+    })
+    .map_err(io_err(path))
+}
+
+pub fn read_metrics_csv(path: &Path) -> Result<Vec<MetricRow>, ResultsError> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| ResultsError::Corrupt {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    r.deserialize()
+        .collect::<Result<Vec<MetricRow>, _>>()
+        .map_err(|e| ResultsError::Corrupt {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interrupted_run_resumes_and_finished_run_refuses() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("exp/seed0");
+        let (run, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+        assert_eq!(how, Opened::Fresh);
+        run.save_checkpoint("unit-1", b"done").unwrap();
+        drop(run); // killed here
+
+        let err = RunDir::open(&dir, "exp", "seed0", 0, "a: 2\n").unwrap_err();
+        assert!(matches!(err, ResultsError::ConfigChanged { .. }), "{err}");
+
+        let (mut run, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+        assert_eq!(how, Opened::Resumed);
+        assert_eq!(run.meta.resumed, 1);
+        assert_eq!(run.load_checkpoint("unit-1").unwrap().as_deref(), Some(&b"done"[..]));
+        assert_eq!(run.load_checkpoint("unit-2").unwrap(), None);
+        let rows = vec![MetricRow {
+            experiment: "exp".into(),
+            variant: "pool5".into(),
+            seed: 0,
+            step: 0,
+            metric: "eval/ari".into(),
+            value: 0.25,
+        }];
+        run.finish(&rows).unwrap();
+        assert_eq!(read_metrics_csv(&dir.join("metrics.csv")).unwrap(), rows);
+        let err = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap_err();
+        assert!(err.to_string().contains("already holds a finished run"), "{err}");
+    }
+
+    #[test]
+    fn metrics_csv_has_the_long_format_header() {
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("m.csv");
+        write_metrics_csv(
+            &p,
+            &[MetricRow {
+                experiment: "e".into(),
+                variant: "v".into(),
+                seed: 1,
+                step: 2,
+                metric: "m".into(),
+                value: 0.5,
+            }],
+        )
+        .unwrap();
+        assert_eq!(
+            fs::read_to_string(&p).unwrap(),
+            "experiment,variant,seed,step,metric,value\ne,v,1,2,m,0.5\n"
+        );
+    }
+}

@@ -1,0 +1,174 @@
+//! The experiment loader's error messages: each kind of mistake names the
+//! file, line and column, the field path, and what to do.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use o2a_core::config::{ConfigError, DataSource, Tap, WeightsSpec, load_experiment};
+
+const GOOD: &str = "\
+name: t36
+kind: analysis
+seed: 3
+data:
+  source: thesis_demos
+  classes: [reach, push]
+extractor:
+  weights: random
+  layers: [pool5, pool5+fc6]
+analysis:
+  metrics: [ari, cosine]
+  kmeans:
+    n_init: 10
+    tol: 1.0e-4
+";
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    fs::write(&p, text).unwrap();
+    p
+}
+
+fn err_of(text: &str) -> String {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = write(tmp.path(), "sim_reach_V.yaml", text);
+    load_experiment(&p, &[]).unwrap_err().to_string()
+}
+
+#[test]
+fn good_file_resolves_with_defaults() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = write(tmp.path(), "t.yaml", GOOD);
+    let e = load_experiment(&p, &[]).unwrap();
+    assert_eq!(e.name, "t36");
+    assert_eq!(e.seed, 3);
+    assert_eq!(e.data.source, DataSource::ThesisDemos);
+    let x = e.extractor.unwrap();
+    assert_eq!(x.weights, WeightsSpec::Random { seed: 0 });
+    assert_eq!(x.layers, vec![vec![Tap::Pool5], vec![Tap::Pool5, Tap::Fc6]]);
+    assert_eq!((x.frames, x.size, x.num_classes), (16, 112, 101));
+    assert_eq!(e.analysis.kmeans.max_iter, 300);
+    assert_eq!(e.analysis.clustering_seeds, 5);
+}
+
+#[test]
+fn unknown_key_names_line_column_and_nearest_key() {
+    let text = GOOD.replace("    n_init: 10", "    n_inti: 10");
+    let msg = err_of(&text);
+    assert!(msg.contains("unknown field 'n_inti'"), "{msg}");
+    assert!(msg.contains("sim_reach_V.yaml:13:5"), "{msg}");
+    assert!(msg.contains("in 'analysis.kmeans'"), "{msg}");
+    assert!(msg.contains("did you mean 'n_init'?"), "{msg}");
+}
+
+#[test]
+fn unknown_top_level_key_lists_the_nearest() {
+    let msg = err_of(&format!("{GOOD}sede: 4\n"));
+    assert!(msg.contains("unknown field 'sede'"), "{msg}");
+    assert!(msg.contains("sim_reach_V.yaml:15:1"), "{msg}");
+    assert!(msg.contains("did you mean 'seed'?"), "{msg}");
+}
+
+#[test]
+fn malformed_yaml_names_the_position() {
+    let msg = err_of("name: x\nkind: analysis\ndata: [unclosed\n");
+    assert!(msg.starts_with("malformed YAML at "), "{msg}");
+    assert!(msg.contains("sim_reach_V.yaml:"), "{msg}");
+}
+
+#[test]
+fn wrong_type_names_field_and_expectation() {
+    let text = GOOD.replace("n_init: 10", "n_init: ten");
+    let msg = err_of(&text);
+    assert!(msg.contains("wrong type for 'analysis.kmeans.n_init'"), "{msg}");
+    assert!(msg.contains("sim_reach_V.yaml:13:13"), "{msg}");
+    assert!(msg.contains("expected usize"), "{msg}");
+}
+
+#[test]
+fn bad_enum_value_lists_variants() {
+    let text = GOOD.replace("source: thesis_demos", "source: ucf");
+    let msg = err_of(&text);
+    assert!(msg.contains("wrong type for 'data.source'"), "{msg}");
+    assert!(msg.contains("thesis_demos"), "{msg}");
+}
+
+#[test]
+fn out_of_range_value_is_located_after_resolution() {
+    let text = GOOD.replace("n_init: 10", "n_init: 0");
+    let msg = err_of(&text);
+    assert_eq!(
+        msg.split(" at ").next().unwrap(),
+        "invalid value for 'analysis.kmeans.n_init'"
+    );
+    assert!(msg.contains("sim_reach_V.yaml:13:5"), "{msg}");
+    assert!(msg.contains("0 is out of range; expected 1 to 1000"), "{msg}");
+}
+
+#[test]
+fn nan_tolerance_is_refused() {
+    let text = GOOD.replace("tol: 1.0e-4", "tol: .nan");
+    let msg = err_of(&text);
+    assert!(msg.contains("'analysis.kmeans.tol'") && msg.contains("finite"), "{msg}");
+}
+
+#[test]
+fn unknown_tap_suggests_nearest() {
+    let text = GOOD.replace("pool5+fc6", "pool5+fc_6");
+    let msg = err_of(&text);
+    assert!(msg.contains("'extractor.layers.1'"), "{msg}");
+    assert!(msg.contains("unknown tap 'fc_6', did you mean 'fc6'?"), "{msg}");
+}
+
+#[test]
+fn missing_file_names_it() {
+    let msg = load_experiment(Path::new("/nonexistent/x.yaml"), &[])
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("cannot read experiment file /nonexistent/x.yaml"), "{msg}");
+}
+
+#[test]
+fn extends_merges_one_level_and_set_overrides() {
+    let tmp = tempfile::tempdir().unwrap();
+    write(tmp.path(), "base.yaml", GOOD);
+    let child = write(
+        tmp.path(),
+        "child.yaml",
+        "extends: base.yaml\nname: child\nanalysis:\n  kmeans:\n    n_init: 3\n",
+    );
+    let e = load_experiment(&child, &[]).unwrap();
+    assert_eq!(e.name, "child");
+    assert_eq!(e.analysis.kmeans.n_init, 3);
+    assert_eq!(e.analysis.kmeans.tol, 1e-4); // from the base
+    assert_eq!(e.seed, 3);
+
+    let e = load_experiment(
+        &child,
+        &["seed=9".into(), "analysis.kmeans.max_iter=50".into()],
+    )
+    .unwrap();
+    assert_eq!((e.seed, e.analysis.kmeans.max_iter), (9, 50));
+
+    let err = load_experiment(&child, &["analysis.kmeans.max_iter=0".into()]).unwrap_err();
+    assert!(
+        err.to_string().contains("--set analysis.kmeans.max_iter"),
+        "{err}"
+    );
+    let err = load_experiment(&child, &["analysis.kmeans.n_iter=5".into()]).unwrap_err();
+    assert!(matches!(err, ConfigError::Set { .. }), "{err}");
+    assert!(err.to_string().contains("n_iter"), "{err}");
+
+    write(tmp.path(), "grand.yaml", "extends: child.yaml\n");
+    let err = load_experiment(&tmp.path().join("grand.yaml"), &[]).unwrap_err();
+    assert!(matches!(err, ConfigError::NestedExtends { .. }), "{err}");
+}
+
+#[test]
+fn errors_in_the_base_are_located_in_the_base() {
+    let tmp = tempfile::tempdir().unwrap();
+    write(tmp.path(), "base.yaml", &GOOD.replace("tol: 1.0e-4", "tol: 2.0"));
+    let child = write(tmp.path(), "child.yaml", "extends: base.yaml\nseed: 1\n");
+    let msg = load_experiment(&child, &[]).unwrap_err().to_string();
+    assert!(msg.contains("base.yaml:14:5"), "{msg}");
+}
