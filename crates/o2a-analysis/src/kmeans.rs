@@ -139,7 +139,9 @@ impl KMeansValidParams {
             return Err(KMeansError::NonFinite { row });
         }
         // Centre the data as scikit-learn does (better conditioned distances).
-        let mean = x.mean_axis(Axis(0)).unwrap_or_else(|| Array1::zeros(x.ncols()));
+        let mean = x
+            .mean_axis(Axis(0))
+            .unwrap_or_else(|| Array1::zeros(x.ncols()));
         let xc = &x - &mean;
         let tol = xc.var_axis(Axis(0), 0.0).mean().unwrap_or(0.0) * p.tol;
         let mut rng = ChaCha8Rng::seed_from_u64(p.seed);
@@ -147,7 +149,12 @@ impl KMeansValidParams {
         for run in 0..p.n_init {
             let init = kmeans_plusplus(xc.view(), p.n_clusters, &mut rng);
             let mut fit = lloyd(xc.view(), init, p.max_iter, tol);
-            tracing::trace!(run, inertia = fit.inertia, n_iter = fit.n_iter, "k-means run");
+            tracing::trace!(
+                run,
+                inertia = fit.inertia,
+                n_iter = fit.n_iter,
+                "k-means run"
+            );
             if best.as_ref().is_none_or(|b| fit.inertia < b.inertia) {
                 fit.centroids += &mean;
                 best = Some(fit);
@@ -271,7 +278,11 @@ mod tests {
     /// Three well-separated 5-D blobs, 20 points each, deterministic.
     fn blobs() -> (Array2<f64>, Vec<usize>) {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let centres = [[0.0, 0.0, 0.0, 0.0, 0.0], [10.0, 10.0, 0.0, 0.0, 0.0], [0.0, 10.0, 10.0, 5.0, -5.0]];
+        let centres = [
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+            [10.0, 10.0, 0.0, 0.0, 0.0],
+            [0.0, 10.0, 10.0, 5.0, -5.0],
+        ];
         let mut x = Array2::zeros((60, 5));
         let mut y = vec![];
         for i in 0..60 {
@@ -288,7 +299,11 @@ mod tests {
     fn separable_blobs_give_ari_one_for_every_seed() {
         let (x, y) = blobs();
         for seed in 0..20 {
-            let fit = KMeans::params(3).n_init(1).seed(seed).fit(x.view()).unwrap();
+            let fit = KMeans::params(3)
+                .n_init(1)
+                .seed(seed)
+                .fit(x.view())
+                .unwrap();
             assert_eq!(adjusted_rand_index(&y, &fit.labels), 1.0, "seed {seed}");
         }
     }
@@ -329,11 +344,15 @@ mod tests {
         let tol = xc.var_axis(Axis(0), 0.0).mean().unwrap() * 1e-4;
         let fit = lloyd(xc.view(), &init - &mean, 300, tol);
         let want_labels = [
-            0, 1, 2, 3, 0, 1, 3, 2, 0, 0, 1, 2, 0, 0, 1, 3, 1, 1, 1, 1, 1, 3, 3, 1, 0, 1, 2, 1,
-            0, 1, 3, 3, 0, 0, 1, 2, 0, 0, 1, 3,
+            0, 1, 2, 3, 0, 1, 3, 2, 0, 0, 1, 2, 0, 0, 1, 3, 1, 1, 1, 1, 1, 3, 3, 1, 0, 1, 2, 1, 0,
+            1, 3, 3, 0, 0, 1, 2, 0, 0, 1, 3,
         ];
         assert_eq!(fit.labels, want_labels);
-        assert!((fit.inertia - 106.49989055708274).abs() < 1e-9, "{}", fit.inertia);
+        assert!(
+            (fit.inertia - 106.49989055708274).abs() < 1e-9,
+            "{}",
+            fit.inertia
+        );
     }
 
     /// With 100 runs scikit-learn reaches the same optimum from every
@@ -342,8 +361,16 @@ mod tests {
     #[test]
     fn many_runs_reach_scikit_learns_optimum() {
         for seed in 0..3 {
-            let fit = KMeans::params(4).n_init(100).seed(seed).fit(formula_points().view()).unwrap();
-            assert!((fit.inertia - 90.35839727568208).abs() < 1e-9, "seed {seed}: {}", fit.inertia);
+            let fit = KMeans::params(4)
+                .n_init(100)
+                .seed(seed)
+                .fit(formula_points().view())
+                .unwrap();
+            assert!(
+                (fit.inertia - 90.35839727568208).abs() < 1e-9,
+                "seed {seed}: {}",
+                fit.inertia
+            );
             let x = formula_points();
             // The inertia is the sum (not the mean) of squared distances.
             let direct: f64 = (0..40)
@@ -356,8 +383,14 @@ mod tests {
     #[test]
     fn bad_parameters_and_data_are_refused() {
         let x = formula_points();
-        assert_eq!(KMeans::params(0).fit(x.view()).unwrap_err(), KMeansError::ZeroClusters);
-        assert_eq!(KMeans::params(2).n_init(0).fit(x.view()).unwrap_err(), KMeansError::ZeroRuns);
+        assert_eq!(
+            KMeans::params(0).fit(x.view()).unwrap_err(),
+            KMeansError::ZeroClusters
+        );
+        assert_eq!(
+            KMeans::params(2).n_init(0).fit(x.view()).unwrap_err(),
+            KMeansError::ZeroRuns
+        );
         assert!(matches!(
             KMeans::params(2).tolerance(f64::NAN).fit(x.view()),
             Err(KMeansError::InvalidTolerance(_))
@@ -368,7 +401,10 @@ mod tests {
         ));
         let mut bad = x.clone();
         bad[[5, 1]] = f64::NAN;
-        assert_eq!(KMeans::params(2).fit(bad.view()).unwrap_err(), KMeansError::NonFinite { row: 5 });
+        assert_eq!(
+            KMeans::params(2).fit(bad.view()).unwrap_err(),
+            KMeansError::NonFinite { row: 5 }
+        );
     }
 
     #[test]

@@ -8,11 +8,12 @@ use ndarray::{Array2, ArrayView2, Axis};
 /// class `b`; within a class, a vector is not paired with itself.
 /// Classes are `0..n_classes`; a class with fewer than two members has NaN on
 /// its diagonal. Zero vectors have no direction: their pairs are skipped.
-pub fn class_cosine_similarity(x: ArrayView2<'_, f64>, labels: &[usize], n_classes: usize) -> Array2<f64> {
-    let norms: Vec<f64> = x
-        .axis_iter(Axis(0))
-        .map(|r| r.dot(&r).sqrt())
-        .collect();
+pub fn class_cosine_similarity(
+    x: ArrayView2<'_, f64>,
+    labels: &[usize],
+    n_classes: usize,
+) -> Array2<f64> {
+    let norms: Vec<f64> = x.axis_iter(Axis(0)).map(|r| r.dot(&r).sqrt()).collect();
     let mut sum = Array2::<f64>::zeros((n_classes, n_classes));
     let mut cnt = Array2::<f64>::zeros((n_classes, n_classes));
     for i in 0..x.nrows() {
@@ -52,7 +53,10 @@ mod tests {
         assert!((m[[0, 0]] - s).abs() < 1e-12);
         assert!((m[[0, 1]] - s / 2.0).abs() < 1e-12);
         assert_eq!(m[[0, 1]], m[[1, 0]]);
-        assert!(m[[1, 1]].is_nan(), "a singleton class has no intra-class pair");
+        assert!(
+            m[[1, 1]].is_nan(),
+            "a singleton class has no intra-class pair"
+        );
     }
 
     #[test]

@@ -323,16 +323,17 @@ fn read_source(path: &Path) -> Result<SourceFile, ConfigError> {
         source,
     })?;
     // Syntax first, so a broken document is not reported as a type error.
-    let value = yaml_serde::from_str::<yaml_serde::Value>(&text).map_err(|e| ConfigError::Syntax {
-        at: Location {
-            file: path.to_path_buf(),
-            line_col: e.location().map(|l| LineCol {
-                line: l.line(),
-                column: l.column(),
-            }),
-        },
-        message: strip_location(&e.to_string()),
-    })?;
+    let value =
+        yaml_serde::from_str::<yaml_serde::Value>(&text).map_err(|e| ConfigError::Syntax {
+            at: Location {
+                file: path.to_path_buf(),
+                line_col: e.location().map(|l| LineCol {
+                    line: l.line(),
+                    column: l.column(),
+                }),
+            },
+            message: strip_location(&e.to_string()),
+        })?;
     let raw = parse_raw(path, &text)?;
     Ok(SourceFile {
         path: path.to_path_buf(),
@@ -514,14 +515,15 @@ fn apply_set(root: &mut yaml_serde::Value, arg: &str) -> Result<(), ConfigError>
         arg: arg.to_string(),
         message,
     };
-    let (key, val) = arg
-        .split_once('=')
-        .ok_or_else(|| err("expected key.path=value, e.g. --set analysis.kmeans.n_init=5".into()))?;
+    let (key, val) = arg.split_once('=').ok_or_else(|| {
+        err("expected key.path=value, e.g. --set analysis.kmeans.n_init=5".into())
+    })?;
     let keys: Vec<&str> = key.split('.').collect();
     if keys.iter().any(|k| k.is_empty()) {
         return Err(err(format!("empty segment in key path '{key}'")));
     }
-    let value: Value = yaml_serde::from_str(val).map_err(|e| err(format!("value is not YAML: {e}")))?;
+    let value: Value =
+        yaml_serde::from_str(val).map_err(|e| err(format!("value is not YAML: {e}")))?;
     if matches!(root, Value::Null) {
         *root = Value::Mapping(Default::default());
     }
@@ -644,13 +646,19 @@ fn resolve(
         .data
         .ok_or_else(|| r.missing("data", "add a `data:` section with `source:`"))?;
     let source = data.source.ok_or_else(|| {
-        r.missing("data.source", "set `data.source` to thesis_demos, frame_folders or npy")
+        r.missing(
+            "data.source",
+            "set `data.source` to thesis_demos, frame_folders or npy",
+        )
     })?;
     let classes = data.classes.unwrap_or_default();
     let data_spec = match source {
         DataSource::ThesisDemos | DataSource::FrameFolders => {
             if source == DataSource::FrameFolders && data.path.is_none() {
-                return Err(r.missing("data.path", "give the root folder laid out as <root>/<class>/<video>"));
+                return Err(r.missing(
+                    "data.path",
+                    "give the root folder laid out as <root>/<class>/<video>",
+                ));
             }
             if classes.len() == 1 {
                 return Err(r.invalid("data.classes", "clustering needs at least two classes"));
@@ -664,12 +672,15 @@ fn resolve(
             }
         }
         DataSource::Npy => {
-            let vectors = data
-                .vectors
-                .ok_or_else(|| r.missing("data.vectors", "give the .npy file of vectors (one row per video)"))?;
-            let labels = data
-                .labels
-                .ok_or_else(|| r.missing("data.labels", "give the labels file (one label per line)"))?;
+            let vectors = data.vectors.ok_or_else(|| {
+                r.missing(
+                    "data.vectors",
+                    "give the .npy file of vectors (one row per video)",
+                )
+            })?;
+            let labels = data.labels.ok_or_else(|| {
+                r.missing("data.labels", "give the labels file (one label per line)")
+            })?;
             DataSpec {
                 source,
                 path: None,
@@ -688,7 +699,12 @@ fn resolve(
             ));
         }
         (DataSource::Npy, None) => None,
-        (_, None) => return Err(r.missing("extractor", "add an `extractor:` section (arch, weights, layers)")),
+        (_, None) => {
+            return Err(r.missing(
+                "extractor",
+                "add an `extractor:` section (arch, weights, layers)",
+            ));
+        }
         (_, Some(x)) => Some(resolve_extractor(&r, x, &rel)?),
     };
 
@@ -704,16 +720,29 @@ fn resolve(
             .map(|k| r.range("analysis.kmeans.k", k, 2, 1000))
             .transpose()?,
         n_init: r.range("analysis.kmeans.n_init", km.n_init.unwrap_or(10), 1, 1000)?,
-        max_iter: r.range("analysis.kmeans.max_iter", km.max_iter.unwrap_or(300), 1, 100_000)?,
+        max_iter: r.range(
+            "analysis.kmeans.max_iter",
+            km.max_iter.unwrap_or(300),
+            1,
+            100_000,
+        )?,
         tol: {
             let t = km.tol.unwrap_or(1e-4);
             if !t.is_finite() {
-                return Err(r.invalid("analysis.kmeans.tol", "must be a finite number such as 1e-4"));
+                return Err(r.invalid(
+                    "analysis.kmeans.tol",
+                    "must be a finite number such as 1e-4",
+                ));
             }
             r.range("analysis.kmeans.tol", t, 0.0, 1.0)?
         },
     };
-    let clustering_seeds = r.range("analysis.clustering_seeds", a.clustering_seeds.unwrap_or(5), 1, 1000)?;
+    let clustering_seeds = r.range(
+        "analysis.clustering_seeds",
+        a.clustering_seeds.unwrap_or(5),
+        1,
+        1000,
+    )?;
 
     Ok(Experiment {
         name,
@@ -738,13 +767,21 @@ fn resolve_extractor(
     rel: &dyn Fn(&str) -> PathBuf,
 ) -> Result<ExtractorSpec, ConfigError> {
     let weights = match x.weights.as_deref() {
-        None => return Err(r.missing("extractor.weights", "set `weights: random` (Baseline-R) or a weights file")),
+        None => {
+            return Err(r.missing(
+                "extractor.weights",
+                "set `weights: random` (Baseline-R) or a weights file",
+            ));
+        }
         Some("random") => WeightsSpec::Random {
             seed: x.weights_seed.unwrap_or(0),
         },
         Some(p) => {
             if x.weights_seed.is_some() {
-                return Err(r.invalid("extractor.weights_seed", "only applies to `weights: random`; remove it"));
+                return Err(r.invalid(
+                    "extractor.weights_seed",
+                    "only applies to `weights: random`; remove it",
+                ));
             }
             WeightsSpec::File { path: rel(p) }
         }
@@ -766,7 +803,10 @@ fn resolve_extractor(
                 )
             })?;
             if taps.contains(&tap) {
-                return Err(r.invalid(&format!("extractor.layers.{i}"), format!("'{part}' repeated in '{s}'")));
+                return Err(r.invalid(
+                    &format!("extractor.layers.{i}"),
+                    format!("'{part}' repeated in '{s}'"),
+                ));
             }
             taps.push(tap);
         }
@@ -776,7 +816,12 @@ fn resolve_extractor(
         arch: x.arch.unwrap_or(Arch::C3d),
         profile: x.profile.unwrap_or(Profile::Paper),
         weights,
-        num_classes: r.range("extractor.num_classes", x.num_classes.unwrap_or(101), 1, 100_000)?,
+        num_classes: r.range(
+            "extractor.num_classes",
+            x.num_classes.unwrap_or(101),
+            1,
+            100_000,
+        )?,
         frames: r.range("extractor.frames", x.frames.unwrap_or(16), 8, 64)?,
         size: r.range("extractor.size", x.size.unwrap_or(112), 32, 256)?,
         layers,
@@ -797,7 +842,11 @@ impl Experiment {
         if let Some(x) = &self.extractor {
             plan.insert(
                 "vectors",
-                x.layers.iter().map(|l| layer_name(l)).collect::<Vec<_>>().join(", "),
+                x.layers
+                    .iter()
+                    .map(|l| layer_name(l))
+                    .collect::<Vec<_>>()
+                    .join(", "),
             );
         }
         plan.insert(

@@ -101,7 +101,13 @@ mod tests {
             locate(DOC, &["analysis", "layers", "1"]),
             Some(LineCol { line: 9, column: 5 })
         );
-        assert_eq!(locate(DOC, &["seed"]), Some(LineCol { line: 10, column: 1 }));
+        assert_eq!(
+            locate(DOC, &["seed"]),
+            Some(LineCol {
+                line: 10,
+                column: 1
+            })
+        );
         assert_eq!(locate(DOC, &["analysis", "seed"]), None);
     }
 }

@@ -138,15 +138,20 @@ impl RunDir {
         let meta_path = dir.join("run.json");
         if meta_path.exists() {
             let text = fs::read_to_string(&meta_path).map_err(io_err(&meta_path))?;
-            let mut meta: RunMeta = serde_json::from_str(&text).map_err(|e| ResultsError::Corrupt {
-                path: meta_path.clone(),
-                message: e.to_string(),
-            })?;
+            let mut meta: RunMeta =
+                serde_json::from_str(&text).map_err(|e| ResultsError::Corrupt {
+                    path: meta_path.clone(),
+                    message: e.to_string(),
+                })?;
             if meta.status == RunStatus::Complete {
-                return Err(ResultsError::AlreadyComplete { dir: dir.to_path_buf() });
+                return Err(ResultsError::AlreadyComplete {
+                    dir: dir.to_path_buf(),
+                });
             }
             if meta.config_sha256 != config_sha256 {
-                return Err(ResultsError::ConfigChanged { dir: dir.to_path_buf() });
+                return Err(ResultsError::ConfigChanged {
+                    dir: dir.to_path_buf(),
+                });
             }
             meta.resumed += 1;
             let run = RunDir {
@@ -181,10 +186,11 @@ impl RunDir {
 
     pub fn write_meta(&self) -> Result<(), ResultsError> {
         let path = self.dir.join("run.json");
-        let mut text = serde_json::to_string_pretty(&self.meta).map_err(|e| ResultsError::Corrupt {
-            path: path.clone(),
-            message: e.to_string(),
-        })?;
+        let mut text =
+            serde_json::to_string_pretty(&self.meta).map_err(|e| ResultsError::Corrupt {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
         text.push('\n');
         write_atomic(&path, text.as_bytes()).map_err(io_err(&path))
     }
@@ -231,7 +237,9 @@ pub fn write_metrics_csv(path: &Path, rows: &[MetricRow]) -> Result<(), ResultsE
         for r in rows {
             w.serialize(r).map_err(std::io::Error::other)?;
         }
-        let bytes = w.into_inner().map_err(|e| std::io::Error::other(e.to_string()))?;
+        let bytes = w
+            .into_inner()
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
         f.write_all(&bytes)
     })
     .map_err(io_err(path))
@@ -269,7 +277,10 @@ mod tests {
         let (mut run, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
         assert_eq!(how, Opened::Resumed);
         assert_eq!(run.meta.resumed, 1);
-        assert_eq!(run.load_checkpoint("unit-1").unwrap().as_deref(), Some(&b"done"[..]));
+        assert_eq!(
+            run.load_checkpoint("unit-1").unwrap().as_deref(),
+            Some(&b"done"[..])
+        );
         assert_eq!(run.load_checkpoint("unit-2").unwrap(), None);
         let rows = vec![MetricRow {
             experiment: "exp".into(),
@@ -282,7 +293,10 @@ mod tests {
         run.finish(&rows).unwrap();
         assert_eq!(read_metrics_csv(&dir.join("metrics.csv")).unwrap(), rows);
         let err = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap_err();
-        assert!(err.to_string().contains("already holds a finished run"), "{err}");
+        assert!(
+            err.to_string().contains("already holds a finished run"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -80,7 +80,10 @@ fn malformed_yaml_names_the_position() {
 fn wrong_type_names_field_and_expectation() {
     let text = GOOD.replace("n_init: 10", "n_init: ten");
     let msg = err_of(&text);
-    assert!(msg.contains("wrong type for 'analysis.kmeans.n_init'"), "{msg}");
+    assert!(
+        msg.contains("wrong type for 'analysis.kmeans.n_init'"),
+        "{msg}"
+    );
     assert!(msg.contains("sim_reach_V.yaml:13:13"), "{msg}");
     assert!(msg.contains("expected usize"), "{msg}");
 }
@@ -102,14 +105,20 @@ fn out_of_range_value_is_located_after_resolution() {
         "invalid value for 'analysis.kmeans.n_init'"
     );
     assert!(msg.contains("sim_reach_V.yaml:13:5"), "{msg}");
-    assert!(msg.contains("0 is out of range; expected 1 to 1000"), "{msg}");
+    assert!(
+        msg.contains("0 is out of range; expected 1 to 1000"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn nan_tolerance_is_refused() {
     let text = GOOD.replace("tol: 1.0e-4", "tol: .nan");
     let msg = err_of(&text);
-    assert!(msg.contains("'analysis.kmeans.tol'") && msg.contains("finite"), "{msg}");
+    assert!(
+        msg.contains("'analysis.kmeans.tol'") && msg.contains("finite"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -117,7 +126,10 @@ fn unknown_tap_suggests_nearest() {
     let text = GOOD.replace("pool5+fc6", "pool5+fc_6");
     let msg = err_of(&text);
     assert!(msg.contains("'extractor.layers.1'"), "{msg}");
-    assert!(msg.contains("unknown tap 'fc_6', did you mean 'fc6'?"), "{msg}");
+    assert!(
+        msg.contains("unknown tap 'fc_6', did you mean 'fc6'?"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -125,7 +137,10 @@ fn missing_file_names_it() {
     let msg = load_experiment(Path::new("/nonexistent/x.yaml"), &[])
         .unwrap_err()
         .to_string();
-    assert!(msg.contains("cannot read experiment file /nonexistent/x.yaml"), "{msg}");
+    assert!(
+        msg.contains("cannot read experiment file /nonexistent/x.yaml"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -167,7 +182,11 @@ fn extends_merges_one_level_and_set_overrides() {
 #[test]
 fn errors_in_the_base_are_located_in_the_base() {
     let tmp = tempfile::tempdir().unwrap();
-    write(tmp.path(), "base.yaml", &GOOD.replace("tol: 1.0e-4", "tol: 2.0"));
+    write(
+        tmp.path(),
+        "base.yaml",
+        &GOOD.replace("tol: 1.0e-4", "tol: 2.0"),
+    );
     let child = write(tmp.path(), "child.yaml", "extends: base.yaml\nseed: 1\n");
     let msg = load_experiment(&child, &[]).unwrap_err().to_string();
     assert!(msg.contains("base.yaml:14:5"), "{msg}");

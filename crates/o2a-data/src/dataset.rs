@@ -1,0 +1,128 @@
+//! Labelled datasets laid out as `<root>/<class>/<video>/` (frame folders) or
+//! `<root>/<class>/<video file>`.
+
+use std::path::{Path, PathBuf};
+
+use crate::DataError;
+use crate::clip::frame_files;
+
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LabelledVideo {
+    pub class: String,
+    pub label: usize,
+    /// `<class>/<video>`, a stable id for tables and checksums.
+    pub id: String,
+    pub path: PathBuf,
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> DataError + '_ {
+    move |source| DataError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn sorted_entries(dir: &Path) -> Result<Vec<PathBuf>, DataError> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).map_err(io(dir))? {
+        let e = e.map_err(io(dir))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if !name.starts_with('.') {
+            v.push(e.path());
+        }
+    }
+    v.sort();
+    Ok(v)
+}
+
+/// Lists the videos of `classes` (label = position in the list); with no
+/// classes given, every sub-folder of `root` in name order.
+pub fn list_labelled(root: &Path, classes: &[String]) -> Result<Vec<LabelledVideo>, DataError> {
+    let present: Vec<String> = sorted_entries(root)?
+        .into_iter()
+        .filter(|p| p.is_dir())
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    let classes: Vec<String> = if classes.is_empty() {
+        present.clone()
+    } else {
+        classes.to_vec()
+    };
+    let mut out = Vec::new();
+    for (label, class) in classes.iter().enumerate() {
+        let dir = root.join(class);
+        if !dir.is_dir() {
+            return Err(DataError::MissingClass {
+                root: root.to_path_buf(),
+                class: class.clone(),
+                present: present.join(", "),
+            });
+        }
+        for v in sorted_entries(&dir)? {
+            if v.is_dir() || crate::search::is_video_file(&v) {
+                let name = v
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+                out.push(LabelledVideo {
+                    class: class.clone(),
+                    label,
+                    id: format!("{class}/{name}"),
+                    path: v,
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// sha256 of a video's bytes: of the file, or of its frame files in time order.
+pub fn video_sha256(path: &Path) -> Result<String, DataError> {
+    use sha2::Digest;
+    let mut h = sha2::Sha256::new();
+    let files = if path.is_dir() {
+        frame_files(path)?
+    } else {
+        vec![path.to_path_buf()]
+    };
+    for f in files {
+        h.update(std::fs::read(&f).map_err(io(&f))?);
+    }
+    Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thesis_demos_list_as_reach_and_push() {
+        let root = crate::find_data("thesis-demos").unwrap();
+        let v = list_labelled(&root, &["reach".into(), "push".into()]).unwrap();
+        // thesis-demos/README.md: 4 reach videos, 5 push videos.
+        assert_eq!(v.iter().filter(|x| x.label == 0).count(), 4);
+        assert_eq!(v.iter().filter(|x| x.label == 1).count(), 5);
+        assert_eq!(v[0].id, "reach/gripper_0deg");
+        let err = list_labelled(&root, &["reach_push".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("'reach_push' is missing") && err.contains("push, reach"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn checksum_changes_with_content() {
+        let d = tempfile::tempdir().unwrap();
+        image::RgbImage::new(2, 2)
+            .save(d.path().join("0.png"))
+            .unwrap();
+        let a = video_sha256(d.path()).unwrap();
+        image::RgbImage::from_pixel(2, 2, image::Rgb([1, 2, 3]))
+            .save(d.path().join("0.png"))
+            .unwrap();
+        assert_ne!(a, video_sha256(d.path()).unwrap());
+        assert_eq!(a.len(), 64);
+    }
+}

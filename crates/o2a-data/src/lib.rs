@@ -1,0 +1,52 @@
+//! Video input: where data live (the search path `O2A_DATA`, `data/`,
+//! `../shared/data`), clips read from folders of numbered frames, and labelled
+//! datasets laid out as `<root>/<class>/<video>/`.
+
+pub mod clip;
+pub mod dataset;
+pub mod search;
+
+pub use clip::{Clip, read_frame_folder};
+pub use dataset::{LabelledVideo, list_labelled};
+pub use search::find_data;
+
+#[derive(Debug, thiserror::Error)]
+pub enum DataError {
+    #[error("{path}: {source}")]
+    Io {
+        path: std::path::PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path}: no frames (expected image files such as 000.png, 001.png, ...)")]
+    NoFrames { path: std::path::PathBuf },
+    #[error("{path}: cannot decode image: {message}")]
+    BadImage {
+        path: std::path::PathBuf,
+        message: String,
+    },
+    #[error(
+        "{path}: frame is {got_w}x{got_h} but the first frame of the clip is {want_w}x{want_h}"
+    )]
+    FrameSize {
+        path: std::path::PathBuf,
+        got_w: u32,
+        got_h: u32,
+        want_w: u32,
+        want_h: u32,
+    },
+    #[error(
+        "{path}: video files are not decoded yet (FFmpeg input is tracked in the datasets issue); extract frames with `ffmpeg -i {path} DIR/%04d.png` and pass DIR"
+    )]
+    VideoFileUnsupported { path: std::path::PathBuf },
+    #[error(
+        "dataset '{name}' not found; looked in: {searched}. Set O2A_DATA to the folder that holds it"
+    )]
+    NotFound { name: String, searched: String },
+    #[error("{root}: class folder '{class}' is missing (classes present: {present})")]
+    MissingClass {
+        root: std::path::PathBuf,
+        class: String,
+        present: String,
+    },
+}

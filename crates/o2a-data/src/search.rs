@@ -1,0 +1,85 @@
+//! The data search path: `$O2A_DATA`, then `data/`, then `../shared/data`,
+//! each tried relative to the current directory and its ancestors, so the
+//! binary, the tests (run from a crate folder) and CI all find
+//! `../shared/data/thesis-demos` beside the checkout.
+
+use std::path::{Path, PathBuf};
+
+use crate::DataError;
+
+/// Candidate roots in search order.
+pub fn search_roots() -> Vec<PathBuf> {
+    let mut roots = Vec::new();
+    if let Some(v) = std::env::var_os("O2A_DATA") {
+        roots.extend(std::env::split_paths(&v));
+    }
+    if let Ok(cwd) = std::env::current_dir() {
+        for a in cwd.ancestors() {
+            roots.push(a.join("data"));
+            if let Some(p) = a.parent() {
+                roots.push(p.join("shared").join("data"));
+            }
+        }
+    }
+    roots
+}
+
+/// Finds the folder `name` (e.g. `thesis-demos`) on the search path.
+pub fn find_data(name: &str) -> Result<PathBuf, DataError> {
+    find_in(name, &search_roots())
+}
+
+pub fn find_in(name: &str, roots: &[PathBuf]) -> Result<PathBuf, DataError> {
+    roots
+        .iter()
+        .map(|r| r.join(name))
+        .find(|p| p.is_dir())
+        .ok_or_else(|| DataError::NotFound {
+            name: name.to_string(),
+            searched: roots
+                .iter()
+                .take(6)
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
+}
+
+/// `true` when `p` names a video file by its extension.
+pub fn is_video_file(p: &Path) -> bool {
+    matches!(
+        p.extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase())
+            .as_deref(),
+        Some("avi" | "mp4" | "mkv" | "mov" | "webm")
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_root_holding_the_name_wins() {
+        let a = tempfile::tempdir().unwrap();
+        let b = tempfile::tempdir().unwrap();
+        std::fs::create_dir(b.path().join("set")).unwrap();
+        let roots = vec![a.path().to_path_buf(), b.path().to_path_buf()];
+        assert_eq!(find_in("set", &roots).unwrap(), b.path().join("set"));
+        std::fs::create_dir(a.path().join("set")).unwrap();
+        assert_eq!(find_in("set", &roots).unwrap(), a.path().join("set"));
+        let err = find_in("nope", &roots).unwrap_err().to_string();
+        assert!(
+            err.contains("dataset 'nope' not found") && err.contains("O2A_DATA"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn thesis_demos_are_found_from_a_crate_folder() {
+        // cargo runs tests from crates/o2a-data; ../shared/data is beside the checkout.
+        let p = find_data("thesis-demos").expect("../shared/data/thesis-demos beside the checkout");
+        assert!(p.join("push").is_dir() && p.join("reach").is_dir());
+    }
+}

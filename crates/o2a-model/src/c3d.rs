@@ -1,0 +1,323 @@
+//! C3D, the action-vector extractor of thesis Table 3.2, with taps.
+//!
+//! ```text
+//! conv1 64   pool1 (1,2,2)  conv2 128  pool2 (2,2,2)  conv3a/b 256  pool3 (2,2,2)
+//! conv4a/b 512  pool4 (2,2,2)  conv5a/b 512  zeropad (0,1,1)  pool5 (2,2,2)
+//! flatten 8192  fc6 4096  fc7 4096  fc8 NC
+//! ```
+//! ReLU after every layer but fc8; dropout .5 after fc6 and fc7 in training.
+//! Parameter names follow c3d-pytorch (`conv1.weight`, ..., `fc8.bias`), so its
+//! public checkpoints load unchanged.
+//!
+//! Zero padding before pool5: Table 3.2 lists (2,7,7) -> (2,8,8). After the
+//! ReLU every value is >= 0, so padding one zero row/column on the leading side
+//! and pooling with floor is identical to c3d-pytorch's `MaxPool3d(padding=(0,1,1))`
+//! and to Keras's symmetric ZeroPadding3D followed by a floor pool: the
+//! trailing padded row is never reached by a window.
+
+use std::collections::BTreeMap;
+
+use candle_core::{Module, Tensor};
+use candle_nn::{Linear, VarBuilder};
+
+use crate::conv3d::{Conv3d, Conv3dConfig, conv3d};
+use crate::pool3d::{MaxPool3d, max_pool3d};
+
+pub use o2a_core::config::Tap;
+
+/// The eight conv layers' names, in order (c3d-pytorch naming).
+pub const CONV_NAMES: [&str; 8] = [
+    "conv1", "conv2", "conv3a", "conv3b", "conv4a", "conv4b", "conv5a", "conv5b",
+];
+
+/// Architecture hyper-parameters: the paper profile (Table 3.2) or a narrower
+/// CPU profile.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct C3dConfig {
+    /// NC, fc8's width.
+    pub num_classes: usize,
+    /// Output channels of conv1, conv2, conv3a, conv3b, conv4a, conv4b, conv5a, conv5b.
+    pub channels: [usize; 8],
+    /// Width of fc6 and fc7.
+    pub fc: usize,
+    /// N_f, frames per clip.
+    pub frames: usize,
+    /// Frame side in pixels.
+    pub size: usize,
+}
+
+impl C3dConfig {
+    /// Table 3.2 exactly: 78,409,573 parameters for NC=101 (Table 3.3).
+    pub fn paper(num_classes: usize) -> Self {
+        C3dConfig {
+            num_classes,
+            channels: [64, 128, 256, 256, 512, 512, 512, 512],
+            fc: 4096,
+            frames: 16,
+            size: 112,
+        }
+    }
+
+    /// The CPU profile: channels /8, fc 512, same 16x112x112 input, so the
+    /// layer structure, pooling and input are the paper's and only widths shrink.
+    pub fn cpu(num_classes: usize) -> Self {
+        C3dConfig {
+            num_classes,
+            channels: [8, 16, 32, 32, 64, 64, 64, 64],
+            fc: 512,
+            frames: 16,
+            size: 112,
+        }
+    }
+
+    pub fn validate(&self) -> crate::Result<()> {
+        if self.frames < 16 {
+            return Err(crate::ModelError::Config(format!(
+                "C3D needs at least 16 frames (pools halve time four times); got {}",
+                self.frames
+            )));
+        }
+        if self.size < 16 {
+            return Err(crate::ModelError::Config(format!(
+                "frame size {} is below 16 pixels",
+                self.size
+            )));
+        }
+        if self.num_classes == 0 || self.fc == 0 || self.channels.contains(&0) {
+            return Err(crate::ModelError::Config(
+                "layer widths must be positive".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// (t, h, w) after pool5: time halves at pool2..pool5, space at every pool,
+    /// with pool5 after a one-pixel zero pad (module doc).
+    pub fn pool5_dims(&self) -> (usize, usize, usize) {
+        let t = self.frames / 2 / 2 / 2 / 2;
+        let s = self.size / 2 / 2 / 2 / 2;
+        (t, (s + 1) / 2, (s + 1) / 2)
+    }
+
+    /// Width of the flattened pool5 output (8192 in the paper profile).
+    pub fn pool5_len(&self) -> usize {
+        let (t, h, w) = self.pool5_dims();
+        self.channels[7] * t * h * w
+    }
+
+    pub fn tap_len(&self, tap: Tap) -> usize {
+        match tap {
+            Tap::Pool5 => self.pool5_len(),
+            Tap::Fc6 | Tap::Fc7 => self.fc,
+            Tap::Fc8 => self.num_classes,
+        }
+    }
+
+    /// Expected parameter tensors: name -> shape, c3d-pytorch naming.
+    pub fn param_shapes(&self) -> BTreeMap<String, Vec<usize>> {
+        let mut m = BTreeMap::new();
+        let mut cin = 3;
+        for (name, &cout) in CONV_NAMES.iter().zip(&self.channels) {
+            m.insert(format!("{name}.weight"), vec![cout, cin, 3, 3, 3]);
+            m.insert(format!("{name}.bias"), vec![cout]);
+            cin = cout;
+        }
+        for (name, i, o) in [
+            ("fc6", self.pool5_len(), self.fc),
+            ("fc7", self.fc, self.fc),
+            ("fc8", self.fc, self.num_classes),
+        ] {
+            m.insert(format!("{name}.weight"), vec![o, i]);
+            m.insert(format!("{name}.bias"), vec![o]);
+        }
+        m
+    }
+
+    pub fn num_params(&self) -> usize {
+        self.param_shapes()
+            .values()
+            .map(|s| s.iter().product::<usize>())
+            .sum()
+    }
+
+    /// One row per layer: name, output shape (c, t, h, w or features), parameters.
+    pub fn summary(&self) -> Vec<(String, String, usize)> {
+        let shapes = self.param_shapes();
+        let params = |n: &str| -> usize {
+            ["weight", "bias"]
+                .iter()
+                .filter_map(|s| shapes.get(&format!("{n}.{s}")))
+                .map(|s| s.iter().product::<usize>())
+                .sum()
+        };
+        let (mut t, mut s) = (self.frames, self.size);
+        let mut rows = vec![("input".to_string(), format!("(3, {t}, {s}, {s})"), 0)];
+        let c = &self.channels;
+        let pools: [(&str, usize, bool); 8] = [
+            ("pool1", 0, false),
+            ("pool2", 1, true),
+            ("", 2, false),
+            ("pool3", 3, true),
+            ("", 4, false),
+            ("pool4", 5, true),
+            ("", 6, false),
+            ("pool5", 7, true),
+        ];
+        for (i, (pool, ci, halve_t)) in pools.iter().enumerate() {
+            rows.push((
+                CONV_NAMES[i].into(),
+                format!("({}, {t}, {s}, {s})", c[*ci]),
+                params(CONV_NAMES[i]),
+            ));
+            if !pool.is_empty() {
+                if *pool == "pool5" {
+                    s += 1;
+                    rows.push(("zeropad5".into(), format!("({}, {t}, {s}, {s})", c[*ci]), 0));
+                }
+                if *halve_t {
+                    t /= 2;
+                }
+                s /= 2;
+                rows.push(((*pool).into(), format!("({}, {t}, {s}, {s})", c[*ci]), 0));
+            }
+        }
+        rows.push(("flatten".into(), format!("({})", self.pool5_len()), 0));
+        for (n, w) in [
+            ("fc6", self.fc),
+            ("fc7", self.fc),
+            ("fc8", self.num_classes),
+        ] {
+            rows.push((n.into(), format!("({w})"), params(n)));
+        }
+        rows
+    }
+}
+
+/// The network.
+#[derive(Debug, Clone)]
+pub struct C3d {
+    pub config: C3dConfig,
+    convs: Vec<Conv3d>,
+    pools: Vec<MaxPool3d>,
+    fc6: Linear,
+    fc7: Linear,
+    fc8: Linear,
+}
+
+impl C3d {
+    /// Builds the network from `vb` (names as in [`C3dConfig::param_shapes`]).
+    pub fn new(config: C3dConfig, vb: VarBuilder) -> crate::Result<Self> {
+        config.validate()?;
+        let mut convs = Vec::new();
+        let mut cin = 3;
+        for (name, &cout) in CONV_NAMES.iter().zip(&config.channels) {
+            convs.push(conv3d(
+                cin,
+                cout,
+                (3, 3, 3),
+                Conv3dConfig::default(),
+                vb.pp(*name),
+            )?);
+            cin = cout;
+        }
+        let pools = vec![
+            max_pool3d((1, 2, 2)),
+            max_pool3d((2, 2, 2)),
+            max_pool3d((2, 2, 2)),
+            max_pool3d((2, 2, 2)),
+            max_pool3d((2, 2, 2)),
+        ];
+        let fc6 = candle_nn::linear(config.pool5_len(), config.fc, vb.pp("fc6"))?;
+        let fc7 = candle_nn::linear(config.fc, config.fc, vb.pp("fc7"))?;
+        let fc8 = candle_nn::linear(config.fc, config.num_classes, vb.pp("fc8"))?;
+        Ok(C3d {
+            config,
+            convs,
+            pools,
+            fc6,
+            fc7,
+            fc8,
+        })
+    }
+
+    /// `x`: `[b, 3, 16, 112, 112]` -> pool5 `[b, 8192]` (paper profile).
+    fn features(&self, x: &Tensor) -> candle_core::Result<Tensor> {
+        let relu = |t: Tensor| t.relu();
+        let c = &self.convs;
+        let p = &self.pools;
+        let x = p[0].forward(&relu(c[0].forward(x)?)?)?; // [b, 64, 16, 56, 56]
+        let x = p[1].forward(&relu(c[1].forward(&x)?)?)?; // [b, 128, 8, 28, 28]
+        let x = relu(c[2].forward(&x)?)?;
+        let x = p[2].forward(&relu(c[3].forward(&x)?)?)?; // [b, 256, 4, 14, 14]
+        let x = relu(c[4].forward(&x)?)?;
+        let x = p[3].forward(&relu(c[5].forward(&x)?)?)?; // [b, 512, 2, 7, 7]
+        let x = relu(c[6].forward(&x)?)?;
+        let x = relu(c[7].forward(&x)?)?;
+        let x = x.pad_with_zeros(3, 1, 0)?.pad_with_zeros(4, 1, 0)?; // [b, 512, 2, 8, 8]
+        let x = p[4].forward(&x)?; // [b, 512, 1, 4, 4]
+        x.flatten_from(1) // [b, 8192]
+    }
+
+    /// One forward returning the requested taps (inference: no dropout);
+    /// nothing past the deepest requested tap is computed.
+    pub fn forward_taps(
+        &self,
+        x: &Tensor,
+        taps: &[Tap],
+    ) -> candle_core::Result<BTreeMap<Tap, Tensor>> {
+        let mut out = BTreeMap::new();
+        let Some(deepest) = taps.iter().max().copied() else {
+            return Ok(out);
+        };
+        let pool5 = self.features(x)?;
+        if taps.contains(&Tap::Pool5) {
+            out.insert(Tap::Pool5, pool5.clone());
+        }
+        if deepest == Tap::Pool5 {
+            return Ok(out);
+        }
+        let fc6 = self.fc6.forward(&pool5)?.relu()?;
+        if taps.contains(&Tap::Fc6) {
+            out.insert(Tap::Fc6, fc6.clone());
+        }
+        if deepest == Tap::Fc6 {
+            return Ok(out);
+        }
+        let fc7 = self.fc7.forward(&fc6)?.relu()?;
+        if taps.contains(&Tap::Fc7) {
+            out.insert(Tap::Fc7, fc7.clone());
+        }
+        if deepest == Tap::Fc7 {
+            return Ok(out);
+        }
+        out.insert(Tap::Fc8, self.fc8.forward(&fc7)?);
+        Ok(out)
+    }
+
+    /// Concatenation of taps along the feature axis, in the order given (Table 3.7).
+    pub fn action_vector(&self, x: &Tensor, taps: &[Tap]) -> candle_core::Result<Tensor> {
+        let mut outs = self.forward_taps(x, taps)?;
+        let parts: Vec<Tensor> = taps.iter().filter_map(|t| outs.remove(t)).collect();
+        Tensor::cat(&parts, 1)
+    }
+
+    /// Class logits (fc8, before softmax) with dropout .5 after fc6 and fc7
+    /// when `train` (Table 3.2). `dropout_masks` come from the caller's seeded
+    /// RNG (candle's CPU RNG cannot be seeded).
+    pub fn logits(
+        &self,
+        x: &Tensor,
+        dropout_masks: Option<(&Tensor, &Tensor)>,
+    ) -> candle_core::Result<Tensor> {
+        let pool5 = self.features(x)?;
+        let mut fc6 = self.fc6.forward(&pool5)?.relu()?;
+        if let Some((m6, _)) = dropout_masks {
+            fc6 = (fc6 * m6)?;
+        }
+        let mut fc7 = self.fc7.forward(&fc6)?.relu()?;
+        if let Some((_, m7)) = dropout_masks {
+            fc7 = (fc7 * m7)?;
+        }
+        self.fc8.forward(&fc7)
+    }
+}

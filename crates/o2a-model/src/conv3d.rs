@@ -1,0 +1,500 @@
+//! 3D convolution for candle, as im2col + matrix product.
+//!
+//! The im2col step is a candle [`CustomOp1`] written here (with its adjoint,
+//! col2im, as the backward pass); the product is candle's own `matmul` (the
+//! `gemm` crate), so autograd covers weights and bias for free. Per
+//! DEVELOPERS.md's prototype figures this beats summing 2D convolutions over
+//! the temporal taps by about 2x.
+
+use candle_core::{CpuStorage, CustomOp1, DType, Layout, Module, Shape, Tensor};
+use candle_nn::VarBuilder;
+use rayon::prelude::*;
+
+/// Kernel, padding; stride is 1 (all C3D convolutions, Table 3.2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Conv3dConfig {
+    /// (t, h, w) zero padding on both sides.
+    pub padding: (usize, usize, usize),
+}
+
+impl Default for Conv3dConfig {
+    /// Table 3.2: 3x3x3 kernels, stride 1, padding 1 ("same").
+    fn default() -> Self {
+        Conv3dConfig { padding: (1, 1, 1) }
+    }
+}
+
+/// A 3D convolution layer: weight `[out, in, kt, kh, kw]` (PyTorch/c3d-pytorch layout), bias `[out]`.
+#[derive(Debug, Clone)]
+pub struct Conv3d {
+    weight: Tensor,
+    bias: Option<Tensor>,
+    config: Conv3dConfig,
+}
+
+impl Conv3d {
+    pub fn new(weight: Tensor, bias: Option<Tensor>, config: Conv3dConfig) -> Self {
+        Conv3d {
+            weight,
+            bias,
+            config,
+        }
+    }
+    pub fn weight(&self) -> &Tensor {
+        &self.weight
+    }
+    pub fn bias(&self) -> Option<&Tensor> {
+        self.bias.as_ref()
+    }
+}
+
+impl Module for Conv3d {
+    /// `x`: `[batch, in, t, h, w]` -> `[batch, out, t', h', w']`.
+    fn forward(&self, x: &Tensor) -> candle_core::Result<Tensor> {
+        let (b, _c, _t, _h, _w) = x.dims5()?;
+        let (o, ci, kt, kh, kw) = self.weight.dims5()?;
+        let op = Im2Col3d {
+            kernel: (kt, kh, kw),
+            padding: self.config.padding,
+        };
+        let col = x.contiguous()?.apply_op1(op)?; // [b, ci*kt*kh*kw, t'*h'*w']
+        let (to, ho, wo) = op.out_dims(x.dims5()?);
+        let wmat = self.weight.reshape((o, ci * kt * kh * kw))?;
+        let y = wmat.broadcast_matmul(&col)?; // [b, o, t'*h'*w']
+        let y = match &self.bias {
+            Some(bias) => y.broadcast_add(&bias.reshape((1, o, 1))?)?,
+            None => y,
+        };
+        y.reshape((b, o, to, ho, wo))
+    }
+}
+
+/// Builds a Conv3d from `vb` (`weight`, `bias`), candle-nn style.
+pub fn conv3d(
+    in_channels: usize,
+    out_channels: usize,
+    kernel: (usize, usize, usize),
+    config: Conv3dConfig,
+    vb: VarBuilder,
+) -> candle_core::Result<Conv3d> {
+    let fan_in = in_channels * kernel.0 * kernel.1 * kernel.2;
+    let bound = 1.0 / (fan_in as f64).sqrt();
+    let init = candle_nn::Init::Uniform {
+        lo: -bound,
+        up: bound,
+    };
+    let weight = vb.get_with_hints(
+        (out_channels, in_channels, kernel.0, kernel.1, kernel.2),
+        "weight",
+        init,
+    )?;
+    let bias = vb.get_with_hints(out_channels, "bias", init)?;
+    Ok(Conv3d::new(weight, Some(bias), config))
+}
+
+/// im2col for 3D, stride 1: `[b, c, t, h, w]` -> `[b, c*kt*kh*kw, t'*h'*w']`,
+/// rows ordered (c, kt, kh, kw) to match the weight layout.
+#[derive(Debug, Clone, Copy)]
+pub struct Im2Col3d {
+    pub kernel: (usize, usize, usize),
+    pub padding: (usize, usize, usize),
+}
+
+impl Im2Col3d {
+    fn out_dims(
+        &self,
+        (_, _, t, h, w): (usize, usize, usize, usize, usize),
+    ) -> (usize, usize, usize) {
+        let (kt, kh, kw) = self.kernel;
+        let (pt, ph, pw) = self.padding;
+        (
+            (t + 2 * pt + 1).saturating_sub(kt),
+            (h + 2 * ph + 1).saturating_sub(kh),
+            (w + 2 * pw + 1).saturating_sub(kw),
+        )
+    }
+}
+
+/// Source index for output index `o` at kernel tap `k` with padding `p`, if inside `n`.
+#[inline]
+fn src(o: usize, k: usize, p: usize, n: usize) -> Option<usize> {
+    (o + k).checked_sub(p).filter(|&i| i < n)
+}
+
+/// Range of output columns `ow` whose source `ow + kw - pw` lies in `0..w`.
+#[inline]
+fn valid_cols(wo: usize, w: usize, kw: usize, pw: usize) -> (usize, usize) {
+    let lo = pw.saturating_sub(kw);
+    let hi = (w + pw).saturating_sub(kw).min(wo);
+    (lo.min(hi), hi)
+}
+
+fn im2col_f32(
+    x: &[f32],
+    dims: (usize, usize, usize, usize, usize),
+    op: &Im2Col3d,
+    out: &mut [f32],
+) {
+    let (_b, _c, t, h, w) = dims;
+    let (kt, kh, kw) = op.kernel;
+    let (pt, ph, pw) = op.padding;
+    let (to, ho, wo) = op.out_dims(dims);
+    let n = to * ho * wo;
+    let vol = t * h * w;
+    out.par_chunks_mut(kt * kh * kw * n)
+        .enumerate()
+        .for_each(|(bc, chunk)| {
+            let s = &x[bc * vol..(bc + 1) * vol];
+            for a in 0..kt {
+                for bb in 0..kh {
+                    for cc in 0..kw {
+                        let row = &mut chunk[((a * kh + bb) * kw + cc) * n..][..n];
+                        let (lo, hi) = valid_cols(wo, w, cc, pw);
+                        for ot in 0..to {
+                            for oh in 0..ho {
+                                let dst = &mut row[(ot * ho + oh) * wo..][..wo];
+                                match (src(ot, a, pt, t), src(oh, bb, ph, h)) {
+                                    (Some(it), Some(ih)) => {
+                                        let srow = &s[(it * h + ih) * w..][..w];
+                                        dst[..lo].fill(0.0);
+                                        dst[hi..].fill(0.0);
+                                        if hi > lo {
+                                            dst[lo..hi]
+                                                .copy_from_slice(&srow[lo + cc - pw..hi + cc - pw]);
+                                        }
+                                    }
+                                    _ => dst.fill(0.0),
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        });
+}
+
+/// The adjoint of [`im2col_f32`]: scatter-adds columns back to the input.
+fn col2im_f32(
+    col: &[f32],
+    dims: (usize, usize, usize, usize, usize),
+    op: &Im2Col3d,
+    out: &mut [f32],
+) {
+    let (_b, _c, t, h, w) = dims;
+    let (kt, kh, kw) = op.kernel;
+    let (pt, ph, pw) = op.padding;
+    let (to, ho, wo) = op.out_dims(dims);
+    let n = to * ho * wo;
+    let vol = t * h * w;
+    out.par_chunks_mut(vol).enumerate().for_each(|(bc, g)| {
+        g.fill(0.0);
+        let chunk = &col[bc * kt * kh * kw * n..][..kt * kh * kw * n];
+        for a in 0..kt {
+            for bb in 0..kh {
+                for cc in 0..kw {
+                    let row = &chunk[((a * kh + bb) * kw + cc) * n..][..n];
+                    let (lo, hi) = valid_cols(wo, w, cc, pw);
+                    for ot in 0..to {
+                        for oh in 0..ho {
+                            if let (Some(it), Some(ih)) = (src(ot, a, pt, t), src(oh, bb, ph, h)) {
+                                let srcrow = &row[(ot * ho + oh) * wo..][..wo];
+                                let grow = &mut g[(it * h + ih) * w..][..w];
+                                for ow in lo..hi {
+                                    grow[ow + cc - pw] += srcrow[ow];
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    });
+}
+
+fn contiguous_f32<'a>(
+    storage: &'a CpuStorage,
+    layout: &Layout,
+    name: &str,
+) -> candle_core::Result<&'a [f32]> {
+    let data = match storage {
+        CpuStorage::F32(v) => v.as_slice(),
+        _ => candle_core::bail!("{name}: only f32 is supported"),
+    };
+    match layout.contiguous_offsets() {
+        Some((a, b)) => Ok(&data[a..b]),
+        None => candle_core::bail!("{name}: input must be contiguous"),
+    }
+}
+
+impl CustomOp1 for Im2Col3d {
+    fn name(&self) -> &'static str {
+        "im2col3d"
+    }
+
+    fn cpu_fwd(
+        &self,
+        storage: &CpuStorage,
+        layout: &Layout,
+    ) -> candle_core::Result<(CpuStorage, Shape)> {
+        let x = contiguous_f32(storage, layout, self.name())?;
+        let dims = layout.shape().dims5()?;
+        let (b, c, ..) = dims;
+        let (to, ho, wo) = self.out_dims(dims);
+        if to * ho * wo == 0 {
+            candle_core::bail!(
+                "im2col3d: input {dims:?} is smaller than the kernel {:?}",
+                self.kernel
+            );
+        }
+        let k = c * self.kernel.0 * self.kernel.1 * self.kernel.2;
+        let mut out = vec![0f32; b * k * to * ho * wo];
+        im2col_f32(x, dims, self, &mut out);
+        Ok((CpuStorage::F32(out), Shape::from((b, k, to * ho * wo))))
+    }
+
+    fn bwd(
+        &self,
+        arg: &Tensor,
+        _res: &Tensor,
+        grad_res: &Tensor,
+    ) -> candle_core::Result<Option<Tensor>> {
+        let op = Col2Im3d {
+            im2col: *self,
+            input_dims: arg.dims5()?,
+        };
+        Ok(Some(grad_res.contiguous()?.apply_op1_no_bwd(&op)?))
+    }
+}
+
+/// Backward of [`Im2Col3d`].
+#[derive(Debug, Clone, Copy)]
+struct Col2Im3d {
+    im2col: Im2Col3d,
+    input_dims: (usize, usize, usize, usize, usize),
+}
+
+impl CustomOp1 for Col2Im3d {
+    fn name(&self) -> &'static str {
+        "col2im3d"
+    }
+
+    fn cpu_fwd(
+        &self,
+        storage: &CpuStorage,
+        layout: &Layout,
+    ) -> candle_core::Result<(CpuStorage, Shape)> {
+        let col = contiguous_f32(storage, layout, self.name())?;
+        let (b, c, t, h, w) = self.input_dims;
+        let mut out = vec![0f32; b * c * t * h * w];
+        col2im_f32(col, self.input_dims, &self.im2col, &mut out);
+        Ok((CpuStorage::F32(out), Shape::from(self.input_dims)))
+    }
+}
+
+/// Checks a tensor is f32 (the only dtype the custom ops handle).
+pub fn ensure_f32(t: &Tensor) -> candle_core::Result<()> {
+    if t.dtype() != DType::F32 {
+        candle_core::bail!("expected f32, got {:?}", t.dtype());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use candle_core::{Device, Var};
+
+    fn seq(shape: &[usize], scale: f32) -> Tensor {
+        let n: usize = shape.iter().product();
+        let v: Vec<f32> = (0..n)
+            .map(|i| ((i * 37 % 17) as f32 - 8.0) * scale)
+            .collect();
+        Tensor::from_vec(v, shape, &Device::Cpu).unwrap()
+    }
+
+    /// Direct (naive) 3D convolution, the definition: an independent check.
+    fn naive(x: &Tensor, w: &Tensor, b: &Tensor, p: (usize, usize, usize)) -> Vec<f32> {
+        let (bn, c, t, h, ww) = x.dims5().unwrap();
+        let (o, _, kt, kh, kw) = w.dims5().unwrap();
+        let xv = x.flatten_all().unwrap().to_vec1::<f32>().unwrap();
+        let wv = w.flatten_all().unwrap().to_vec1::<f32>().unwrap();
+        let bv = b.to_vec1::<f32>().unwrap();
+        let (to, ho, wo) = (
+            t + 2 * p.0 + 1 - kt,
+            h + 2 * p.1 + 1 - kh,
+            ww + 2 * p.2 + 1 - kw,
+        );
+        let mut out = vec![];
+        for bi in 0..bn {
+            for oc in 0..o {
+                for ot in 0..to {
+                    for oh in 0..ho {
+                        for ow in 0..wo {
+                            let mut s = bv[oc] as f64;
+                            for ic in 0..c {
+                                for a in 0..kt {
+                                    for bb in 0..kh {
+                                        for cc in 0..kw {
+                                            let (it, ih, iw) = (ot + a, oh + bb, ow + cc);
+                                            if it < p.0 || ih < p.1 || iw < p.2 {
+                                                continue;
+                                            }
+                                            let (it, ih, iw) = (it - p.0, ih - p.1, iw - p.2);
+                                            if it >= t || ih >= h || iw >= ww {
+                                                continue;
+                                            }
+                                            let xi = (((bi * c + ic) * t + it) * h + ih) * ww + iw;
+                                            let wi = (((oc * c + ic) * kt + a) * kh + bb) * kw + cc;
+                                            s += xv[xi] as f64 * wv[wi] as f64;
+                                        }
+                                    }
+                                }
+                            }
+                            out.push(s as f32);
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn hand_worked_all_ones() {
+        // 1 channel, 3x3x3 input of ones, 3x3x3 kernel of ones, padding 1:
+        // the centre output sees all 27 inputs, a corner sees 2x2x2 = 8.
+        let x = Tensor::ones((1, 1, 3, 3, 3), DType::F32, &Device::Cpu).unwrap();
+        let w = Tensor::ones((1, 1, 3, 3, 3), DType::F32, &Device::Cpu).unwrap();
+        let conv = Conv3d::new(w, None, Conv3dConfig::default());
+        let y = conv.forward(&x).unwrap();
+        assert_eq!(y.dims(), &[1, 1, 3, 3, 3]);
+        let v = y.flatten_all().unwrap().to_vec1::<f32>().unwrap();
+        assert_eq!(v[13], 27.0);
+        assert_eq!(v[0], 8.0);
+        assert_eq!(v[1], 12.0); // an edge: 2x2x3
+        assert_eq!(v[4], 18.0); // a face centre: 2x3x3
+    }
+
+    #[test]
+    fn matches_the_naive_definition() {
+        for (p, shape) in [
+            ((1, 1, 1), [2, 3, 4, 5, 6]),
+            ((0, 1, 2), [1, 2, 3, 4, 4]),
+            ((0, 0, 0), [1, 1, 3, 3, 3]),
+        ] {
+            let x = seq(&shape, 0.1);
+            let w = seq(&[4, shape[1], 3, 3, 3], 0.05);
+            let b = seq(&[4], 0.3);
+            let conv = Conv3d::new(w.clone(), Some(b.clone()), Conv3dConfig { padding: p });
+            let got = conv
+                .forward(&x)
+                .unwrap()
+                .flatten_all()
+                .unwrap()
+                .to_vec1::<f32>()
+                .unwrap();
+            let want = naive(&x, &w, &b, p);
+            assert_eq!(got.len(), want.len());
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).abs() < 1e-4, "{g} vs {w} (padding {p:?})");
+            }
+        }
+    }
+
+    /// Expected values from PyTorch-equivalent numpy (scipy.signal.correlate
+    /// is a cross-correlation, as conv3d is):
+    ///
+    /// ```python
+    /// import numpy as np; from scipy.signal import correlate
+    /// x = np.arange(2*4*4*4).reshape(2,4,4,4).astype(np.float64) / 10
+    /// w = (np.arange(2*3*3*3).reshape(2,3,3,3) % 5 - 2).astype(np.float64)
+    /// y = sum(correlate(np.pad(x[c], 1), w[c], mode="valid") for c in range(2)) + 0.5
+    /// print(y[0,0,0], y[1,2,3], y[3,3,3], y.sum())
+    /// ```
+    #[test]
+    fn matches_scipy_correlate() {
+        let x: Vec<f32> = (0..128).map(|i| i as f32 / 10.0).collect();
+        let x = Tensor::from_vec(x, (1, 2, 4, 4, 4), &Device::Cpu).unwrap();
+        let w: Vec<f32> = (0..54).map(|i| (i % 5) as f32 - 2.0).collect();
+        let w = Tensor::from_vec(w, (1, 2, 3, 3, 3), &Device::Cpu).unwrap();
+        let b = Tensor::new(&[0.5f32], &Device::Cpu).unwrap();
+        let y = Conv3d::new(w, Some(b), Conv3dConfig::default())
+            .forward(&x)
+            .unwrap();
+        let y = y.reshape((4, 4, 4)).unwrap();
+        let at = |t: usize, h: usize, w: usize| {
+            y.get(t)
+                .unwrap()
+                .get(h)
+                .unwrap()
+                .get(w)
+                .unwrap()
+                .to_scalar::<f32>()
+                .unwrap()
+        };
+        let total = y.sum_all().unwrap().to_scalar::<f32>().unwrap();
+        let want = SCIPY;
+        for (g, w) in [at(0, 0, 0), at(1, 2, 3), at(3, 3, 3), total]
+            .iter()
+            .zip(want)
+        {
+            assert!((g - w).abs() < 1e-3 * w.abs().max(1.0), "{g} vs {w}");
+        }
+    }
+    const SCIPY: [f32; 4] = [5.5, 0.4, -26.9, 123.0];
+
+    /// Central finite differences of a scalar loss against autograd through
+    /// im2col/col2im, for the input, the weight and the bias.
+    #[test]
+    fn gradient_check() {
+        let x = Var::from_tensor(&seq(&[1, 2, 3, 4, 3], 0.1)).unwrap();
+        let w = Var::from_tensor(&seq(&[3, 2, 3, 3, 3], 0.07)).unwrap();
+        let b = Var::from_tensor(&seq(&[3], 0.2)).unwrap();
+        let probe = seq(&[1, 3, 3, 4, 3], 0.01);
+        let loss = |x: &Tensor, w: &Tensor, b: &Tensor| -> Tensor {
+            let y = Conv3d::new(w.clone(), Some(b.clone()), Conv3dConfig::default())
+                .forward(x)
+                .unwrap();
+            // a non-linear scalar so every gradient entry matters
+            (y.sqr().unwrap() * &probe).unwrap().sum_all().unwrap()
+        };
+        let grads = loss(x.as_tensor(), w.as_tensor(), b.as_tensor())
+            .backward()
+            .unwrap();
+        let eps = 1e-2f64;
+        for (var, which) in [(&x, 0), (&w, 1), (&b, 2)] {
+            let g = grads
+                .get(var.as_tensor())
+                .unwrap()
+                .flatten_all()
+                .unwrap()
+                .to_vec1::<f32>()
+                .unwrap();
+            let base = var
+                .as_tensor()
+                .flatten_all()
+                .unwrap()
+                .to_vec1::<f32>()
+                .unwrap();
+            for i in (0..base.len()).step_by(base.len().div_ceil(12)) {
+                let f = |d: f64| {
+                    let mut v = base.clone();
+                    v[i] += d as f32;
+                    let t = Tensor::from_vec(v, var.as_tensor().dims(), &Device::Cpu).unwrap();
+                    let l = match which {
+                        0 => loss(&t, w.as_tensor(), b.as_tensor()),
+                        1 => loss(x.as_tensor(), &t, b.as_tensor()),
+                        _ => loss(x.as_tensor(), w.as_tensor(), &t),
+                    };
+                    l.to_scalar::<f32>().unwrap() as f64
+                };
+                let num = (f(eps) - f(-eps)) / (2.0 * eps);
+                let ana = g[i] as f64;
+                assert!(
+                    (num - ana).abs() < 2e-3 * num.abs().max(1.0),
+                    "param {which} idx {i}: numeric {num} vs autograd {ana}"
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,82 @@
+//! Seeded weight initialisation. candle's CPU RNG cannot be seeded, so
+//! weights are drawn from our own ChaCha stream and handed to candle.
+//!
+//! The scheme is PyTorch's default for Conv3d and Linear (what c3d-pytorch
+//! starts from): weight and bias ~ U(-1/sqrt(fan_in), 1/sqrt(fan_in)).
+//! Baseline-R (thesis §3.4.2) is the network with these random weights.
+
+use std::collections::HashMap;
+
+use candle_core::{DType, Device, Tensor};
+use candle_nn::{VarBuilder, VarMap};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::c3d::C3dConfig;
+
+/// Fan-in of a parameter: the product of all dims but the first (weights), or
+/// that of its layer's weight (biases).
+fn fan_in(name: &str, shapes: &std::collections::BTreeMap<String, Vec<usize>>) -> usize {
+    let wname = name.replace(".bias", ".weight");
+    shapes
+        .get(&wname)
+        .map(|s| s[1..].iter().product())
+        .unwrap_or(1)
+}
+
+/// Seeded random parameters for `config`, by name. Each tensor gets its own
+/// stream (seed, name) so adding a layer does not shift the others.
+pub fn random_params(config: &C3dConfig, seed: u64) -> HashMap<String, Vec<f32>> {
+    let shapes = config.param_shapes();
+    let mut out = HashMap::new();
+    for (name, shape) in &shapes {
+        let bound = 1.0 / (fan_in(name, &shapes) as f32).sqrt();
+        let mut h: u64 = seed ^ 0x9E37_79B9_7F4A_7C15;
+        for b in name.bytes() {
+            h = h.rotate_left(5) ^ u64::from(b);
+            h = h.wrapping_mul(0x100_0000_01B3);
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(h);
+        let n: usize = shape.iter().product();
+        let v: Vec<f32> = (0..n).map(|_| rng.random_range(-bound..bound)).collect();
+        out.insert(name.clone(), v);
+    }
+    out
+}
+
+/// A `VarBuilder` over seeded random weights (inference).
+pub fn random_var_builder(
+    config: &C3dConfig,
+    seed: u64,
+    device: &Device,
+) -> candle_core::Result<VarBuilder<'static>> {
+    let shapes = config.param_shapes();
+    let mut tensors = HashMap::new();
+    for (name, v) in random_params(config, seed) {
+        let t = Tensor::from_vec(v, shapes[&name].as_slice(), device)?;
+        tensors.insert(name, t);
+    }
+    Ok(VarBuilder::from_tensors(tensors, DType::F32, device))
+}
+
+/// A trainable `VarMap` over seeded random weights, and a builder on it.
+pub fn random_var_map(
+    config: &C3dConfig,
+    seed: u64,
+    device: &Device,
+) -> candle_core::Result<(VarMap, VarBuilder<'static>)> {
+    let shapes = config.param_shapes();
+    let varmap = VarMap::new();
+    {
+        let mut data = varmap
+            .data()
+            .lock()
+            .map_err(|_| candle_core::Error::Msg("var map poisoned".into()))?;
+        for (name, v) in random_params(config, seed) {
+            let t = Tensor::from_vec(v, shapes[&name].as_slice(), device)?;
+            data.insert(name, candle_core::Var::from_tensor(&t)?);
+        }
+    }
+    let vb = VarBuilder::from_varmap(&varmap, DType::F32, device);
+    Ok((varmap, vb))
+}

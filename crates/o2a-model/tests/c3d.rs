@@ -1,0 +1,223 @@
+//! C3D as a whole: the thesis's parameter counts, tap shapes, that taps agree
+//! with each other, weights round-trips and bad weights files.
+
+use std::collections::HashMap;
+
+use candle_core::{DType, Device, Tensor};
+use o2a_model::c3d::{C3d, C3dConfig, Tap};
+use o2a_model::{init, weights};
+
+#[test]
+fn parameter_counts_equal_the_thesis() {
+    // Table 3.3 (NN:UCF101, NC=101) and Table 4.7 (NN:MIME, NC=20).
+    assert_eq!(C3dConfig::paper(101).num_params(), 78_409_573);
+    assert_eq!(C3dConfig::paper(20).num_params(), 78_077_716);
+    assert_eq!(C3dConfig::paper(101).pool5_len(), 8192);
+}
+
+#[test]
+fn built_network_holds_exactly_the_counted_parameters() {
+    let cfg = C3dConfig::paper(101);
+    let (varmap, vb) = init::random_var_map(&cfg, 0, &Device::Cpu).unwrap();
+    let _net = C3d::new(cfg.clone(), vb).unwrap();
+    let total: usize = varmap.all_vars().iter().map(|v| v.elem_count()).sum();
+    assert_eq!(total, 78_409_573);
+}
+
+#[test]
+fn summary_follows_table_3_2() {
+    let rows = C3dConfig::paper(101).summary();
+    let find = |n: &str| rows.iter().find(|r| r.0 == n).unwrap().1.clone();
+    assert_eq!(find("conv1"), "(64, 16, 112, 112)");
+    assert_eq!(find("pool1"), "(64, 16, 56, 56)");
+    assert_eq!(find("pool2"), "(128, 8, 28, 28)");
+    assert_eq!(find("pool4"), "(512, 2, 7, 7)");
+    assert_eq!(find("zeropad5"), "(512, 2, 8, 8)");
+    assert_eq!(find("pool5"), "(512, 1, 4, 4)");
+    assert_eq!(find("flatten"), "(8192)");
+    assert_eq!(find("fc8"), "(101)");
+    assert_eq!(rows.iter().map(|r| r.2).sum::<usize>(), 78_409_573);
+}
+
+fn small() -> C3dConfig {
+    // The CPU profile's structure on a smaller input, for fast tests.
+    C3dConfig {
+        num_classes: 5,
+        channels: [4, 4, 8, 8, 8, 8, 8, 8],
+        fc: 16,
+        frames: 16,
+        size: 32,
+    }
+}
+
+#[test]
+fn taps_have_their_widths_and_agree_with_each_other() {
+    let cfg = small();
+    let vb = init::random_var_builder(&cfg, 3, &Device::Cpu).unwrap();
+    let net = C3d::new(cfg.clone(), vb).unwrap();
+    let x = Tensor::rand(0f32, 1.0, (2, 3, 16, 32, 32), &Device::Cpu).unwrap();
+    let all = net.forward_taps(&x, &Tap::ALL).unwrap();
+    // pool5: 8 channels x 1 x ((32/16 + 1)/2 = 1) x 1
+    assert_eq!(cfg.pool5_len(), 8);
+    for t in Tap::ALL {
+        assert_eq!(all[&t].dims(), &[2, cfg.tap_len(t)], "{t:?}");
+    }
+    // Asking for pool5 only computes just that and gives the same numbers.
+    let p5 = net.forward_taps(&x, &[Tap::Pool5]).unwrap();
+    assert_eq!(p5.len(), 1);
+    let diff = (&p5[&Tap::Pool5] - &all[&Tap::Pool5])
+        .unwrap()
+        .abs()
+        .unwrap()
+        .max_all()
+        .unwrap();
+    assert_eq!(diff.to_scalar::<f32>().unwrap(), 0.0);
+    // Concatenation in the order given.
+    let cat = net.action_vector(&x, &[Tap::Fc6, Tap::Pool5]).unwrap();
+    assert_eq!(cat.dims(), &[2, 16 + 8]);
+    let head = cat.narrow(1, 0, 16).unwrap();
+    let d = (&head - &all[&Tap::Fc6])
+        .unwrap()
+        .abs()
+        .unwrap()
+        .max_all()
+        .unwrap();
+    assert_eq!(d.to_scalar::<f32>().unwrap(), 0.0);
+    // Logits without dropout equal fc8.
+    let logits = net.logits(&x, None).unwrap();
+    let d = (&logits - &all[&Tap::Fc8])
+        .unwrap()
+        .abs()
+        .unwrap()
+        .max_all()
+        .unwrap();
+    assert!(d.to_scalar::<f32>().unwrap() < 1e-6);
+}
+
+#[test]
+fn same_seed_same_weights_other_seed_other_weights() {
+    let cfg = small();
+    let a = init::random_params(&cfg, 1);
+    let b = init::random_params(&cfg, 1);
+    let c = init::random_params(&cfg, 2);
+    assert_eq!(a["conv1.weight"], b["conv1.weight"]);
+    assert_ne!(a["conv1.weight"], c["conv1.weight"]);
+    // PyTorch's default bound 1/sqrt(fan_in): conv1 fan_in = 3*27 = 81.
+    assert!(a["conv1.weight"].iter().all(|v| v.abs() <= 1.0 / 9.0));
+}
+
+fn to_tensors(cfg: &C3dConfig, seed: u64) -> HashMap<String, Tensor> {
+    let shapes = cfg.param_shapes();
+    init::random_params(cfg, seed)
+        .into_iter()
+        .map(|(k, v)| {
+            let t = Tensor::from_vec(v, shapes[&k].as_slice(), &Device::Cpu).unwrap();
+            (k, t)
+        })
+        .collect()
+}
+
+#[test]
+fn safetensors_round_trip_gives_the_same_network() {
+    let cfg = small();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("w.safetensors");
+    weights::save_safetensors(&path, &to_tensors(&cfg, 5)).unwrap();
+    let loaded = C3d::new(
+        cfg.clone(),
+        weights::load_var_builder(&path, &cfg, &Device::Cpu).unwrap(),
+    )
+    .unwrap();
+    let direct = C3d::new(
+        cfg.clone(),
+        init::random_var_builder(&cfg, 5, &Device::Cpu).unwrap(),
+    )
+    .unwrap();
+    let x = Tensor::rand(0f32, 1.0, (1, 3, 16, 32, 32), &Device::Cpu).unwrap();
+    let a = loaded.action_vector(&x, &[Tap::Fc7]).unwrap();
+    let b = direct.action_vector(&x, &[Tap::Fc7]).unwrap();
+    let d = (a - b)
+        .unwrap()
+        .abs()
+        .unwrap()
+        .max_all()
+        .unwrap()
+        .to_scalar::<f32>()
+        .unwrap();
+    assert_eq!(d, 0.0);
+}
+
+fn load_err(path: &std::path::Path, cfg: &C3dConfig) -> String {
+    match weights::load_var_builder(path, cfg, &Device::Cpu) {
+        Ok(_) => panic!("{} loaded but should not have", path.display()),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn mismatched_truncated_and_nan_weights_are_clear_errors() {
+    let cfg = small();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("w.safetensors");
+    let mut t = to_tensors(&cfg, 5);
+    t.remove("fc8.bias");
+    t.insert(
+        "fc9.weight".into(),
+        Tensor::zeros((2, 2), DType::F32, &Device::Cpu).unwrap(),
+    );
+    t.insert(
+        "conv2.weight".into(),
+        Tensor::zeros((4, 4, 3, 3, 1), DType::F32, &Device::Cpu).unwrap(),
+    );
+    weights::save_safetensors(&path, &t).unwrap();
+    let msg = load_err(&path, &cfg);
+    assert!(msg.contains("missing fc8.bias [5]"), "{msg}");
+    assert!(msg.contains("unexpected fc9.weight [2, 2]"), "{msg}");
+    assert!(
+        msg.contains("conv2.weight: expected [4, 4, 3, 3, 3], found [4, 4, 3, 3, 1]"),
+        "{msg}"
+    );
+
+    weights::save_safetensors(&path, &to_tensors(&cfg, 5)).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+    let msg = load_err(&path, &cfg);
+    assert!(
+        msg.contains("w.safetensors") && msg.contains("not a valid safetensors file"),
+        "{msg}"
+    );
+
+    let mut t = to_tensors(&cfg, 5);
+    t.insert(
+        "fc6.bias".into(),
+        Tensor::new(&[f32::NAN; 16], &Device::Cpu).unwrap(),
+    );
+    weights::save_safetensors(&path, &t).unwrap();
+    let msg = load_err(&path, &cfg);
+    assert!(msg.contains("fc6.bias contains NaN"), "{msg}");
+
+    let msg = load_err(&dir.path().join("none.pth"), &cfg);
+    assert!(msg.contains("none.pth: file not found"), "{msg}");
+}
+
+#[test]
+fn real_demo_through_the_paper_network() {
+    // One real thesis demonstration through Table 3.2 with random weights
+    // (Baseline-R): pool5 is 8192-d, finite, and non-negative (after ReLU).
+    let root = o2a_data::find_data("thesis-demos").unwrap();
+    let clip = o2a_data::read_frame_folder(&root.join("reach/human_0deg")).unwrap();
+    let x = o2a_model::clip_to_tensor(&clip, &Default::default(), &Device::Cpu).unwrap();
+    let cfg = C3dConfig::paper(101);
+    let net = C3d::new(
+        cfg.clone(),
+        init::random_var_builder(&cfg, 0, &Device::Cpu).unwrap(),
+    )
+    .unwrap();
+    let v = net
+        .action_vector(&x.unsqueeze(0).unwrap(), &[Tap::Pool5])
+        .unwrap();
+    assert_eq!(v.dims(), &[1, 8192]);
+    let v = v.flatten_all().unwrap().to_vec1::<f32>().unwrap();
+    assert!(v.iter().all(|x| x.is_finite() && *x >= 0.0));
+    assert!(v.iter().any(|x| *x > 0.0));
+}
