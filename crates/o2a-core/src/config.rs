@@ -251,7 +251,7 @@ pub struct ExtractorSpec {
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", tag = "kind")]
 pub enum WeightsSpec {
     Random { seed: u64 },
     File { path: PathBuf },

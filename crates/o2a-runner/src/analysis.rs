@@ -1,0 +1,460 @@
+//! `kind: analysis` experiments: action vectors from labelled videos (or a
+//! given `.npy`), then K-means ARI (Tables 3.6, 3.7) and class cosine
+//! similarity (Table 3.8).
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use candle_core::{Device, Tensor};
+use ndarray::{Array2, Axis};
+
+use o2a_analysis::{KMeans, adjusted_rand_index, class_cosine_similarity, mean_std};
+use o2a_core::config::{DataSource, Experiment, Metric, Profile, Tap, WeightsSpec, layer_name};
+use o2a_core::results::{MetricRow, Opened, RunDir};
+use o2a_model::c3d::{C3d, C3dConfig};
+use o2a_model::{Preprocess, clip_to_tensor, init, weights};
+
+use crate::{Progress, RunError, RunOutcome, npy, thesis};
+
+/// Vectors ready for analysis: one matrix per layer (or concatenation).
+pub struct Vectors {
+    pub layers: Vec<(String, Array2<f64>)>,
+    pub labels: Vec<usize>,
+    pub classes: Vec<String>,
+    /// Item ids in row order (`class/video`).
+    pub ids: Vec<String>,
+    /// Whether the extractor had random weights (Baseline-R).
+    pub random_weights: bool,
+    /// Human-readable description of the data, for the table.
+    pub data_note: String,
+}
+
+pub fn c3d_config(exp: &Experiment) -> Option<C3dConfig> {
+    let x = exp.extractor.as_ref()?;
+    let mut cfg = match x.profile {
+        Profile::Paper => C3dConfig::paper(x.num_classes),
+        Profile::Cpu => C3dConfig::cpu(x.num_classes),
+    };
+    cfg.frames = x.frames;
+    cfg.size = x.size;
+    Some(cfg)
+}
+
+/// Builds the extractor an experiment names.
+pub fn build_extractor(exp: &Experiment, device: &Device) -> Result<(C3d, bool), RunError> {
+    let (Some(x), Some(cfg)) = (exp.extractor.as_ref(), c3d_config(exp)) else {
+        return Err(RunError::Input {
+            path: exp.source_file.clone(),
+            message: "the experiment has no extractor section".into(),
+        });
+    };
+    let (vb, random) = match &x.weights {
+        WeightsSpec::Random { seed } => (init::random_var_builder(&cfg, *seed, device)?, true),
+        WeightsSpec::File { path } => (weights::load_var_builder(path, &cfg, device)?, false),
+    };
+    Ok((C3d::new(cfg, vb)?, random))
+}
+
+fn unit_name(id: &str) -> String {
+    format!("vec__{}.f32", id.replace(['/', '\\'], "__"))
+}
+
+fn extract(
+    exp: &Experiment,
+    run: &mut RunDir,
+    progress: &dyn Progress,
+) -> Result<Vectors, RunError> {
+    let root = match &exp.data.path {
+        Some(p) => p.clone(),
+        None => o2a_data::find_data("thesis-demos")?,
+    };
+    let videos = o2a_data::list_labelled(&root, &exp.data.classes)?;
+    let classes: Vec<String> = {
+        let mut c: Vec<(usize, String)> =
+            videos.iter().map(|v| (v.label, v.class.clone())).collect();
+        c.dedup();
+        c.into_iter().map(|(_, n)| n).collect()
+    };
+    for v in &videos {
+        let sha = o2a_data::dataset::video_sha256(&v.path)?;
+        run.meta.dataset_checksums.insert(v.id.clone(), sha);
+    }
+    run.write_meta()?;
+
+    let spec = exp.extractor.as_ref().ok_or_else(|| RunError::Input {
+        path: exp.source_file.clone(),
+        message: "missing extractor".into(),
+    })?;
+    let device = Device::Cpu;
+    let (net, random_weights) = build_extractor(exp, &device)?;
+    let mut taps: Vec<Tap> = spec.layers.iter().flatten().copied().collect();
+    taps.sort();
+    taps.dedup();
+    let widths: Vec<usize> = taps.iter().map(|t| net.config.tap_len(*t)).collect();
+    let total: usize = widths.iter().sum();
+    let pre = Preprocess {
+        frames: spec.frames,
+        size: spec.size,
+        ..Default::default()
+    };
+
+    progress.start("extracting action vectors", videos.len() as u64);
+    let mut rows: Vec<Vec<f32>> = Vec::with_capacity(videos.len());
+    for v in &videos {
+        let unit = unit_name(&v.id);
+        let row = match run.load_checkpoint(&unit)? {
+            Some(bytes) if bytes.len() == total * 4 => bytes
+                .chunks_exact(4)
+                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+                .collect(),
+            Some(_) => {
+                return Err(RunError::Results(
+                    o2a_core::results::ResultsError::Corrupt {
+                        path: run.checkpoint_path(&unit),
+                        message: format!("expected {total} floats"),
+                    },
+                ));
+            }
+            None => {
+                let clip = o2a_data::read_frame_folder(&v.path)?;
+                let x = clip_to_tensor(&clip, &pre, &device)?.unsqueeze(0)?;
+                let outs = net.forward_taps(&x, &taps)?;
+                let parts: Vec<Tensor> = taps.iter().filter_map(|t| outs.get(t).cloned()).collect();
+                let row = Tensor::cat(&parts, 1)?.flatten_all()?.to_vec1::<f32>()?;
+                if let Some(i) = row.iter().position(|x| !x.is_finite()) {
+                    return Err(RunError::Input {
+                        path: v.path.clone(),
+                        message: format!(
+                            "the extractor produced a non-finite value at feature {i}"
+                        ),
+                    });
+                }
+                let bytes: Vec<u8> = row.iter().flat_map(|f| f.to_le_bytes()).collect();
+                run.save_checkpoint(&unit, &bytes)?;
+                tracing::debug!(video = %v.id, frames = clip.len(), "extracted");
+                row
+            }
+        };
+        rows.push(row);
+        progress.inc();
+    }
+    progress.finish();
+
+    let offset = |tap: Tap| -> (usize, usize) {
+        let i = taps.iter().position(|t| *t == tap).unwrap_or(0);
+        (widths[..i].iter().sum(), widths[i])
+    };
+    let mut layers = Vec::new();
+    for spec_layer in &spec.layers {
+        let width: usize = spec_layer.iter().map(|t| offset(*t).1).sum();
+        let mut m = Array2::<f64>::zeros((rows.len(), width));
+        for (r, row) in rows.iter().enumerate() {
+            let mut c = 0;
+            for t in spec_layer {
+                let (o, w) = offset(*t);
+                for (k, v) in row[o..o + w].iter().enumerate() {
+                    m[[r, c + k]] = f64::from(*v);
+                }
+                c += w;
+            }
+        }
+        layers.push((layer_name(spec_layer), m));
+    }
+    let stand_in = exp.data.source != DataSource::ThesisDemos;
+    let data_note = format!(
+        "{} videos from {} ({}), classes {}",
+        videos.len(),
+        root.display(),
+        if stand_in {
+            "user-supplied frame folders"
+        } else {
+            "the real thesis demonstrations, leopauly/Observation-Learning-Simulations"
+        },
+        classes.join(", ")
+    );
+    Ok(Vectors {
+        layers,
+        labels: videos.iter().map(|v| v.label).collect(),
+        classes,
+        ids: videos.iter().map(|v| v.id.clone()).collect(),
+        random_weights,
+        data_note,
+    })
+}
+
+fn load_npy(exp: &Experiment, run: &mut RunDir) -> Result<Vectors, RunError> {
+    let (vp, lp) = match (&exp.data.vectors, &exp.data.labels) {
+        (Some(v), Some(l)) => (v.clone(), l.clone()),
+        _ => {
+            return Err(RunError::Input {
+                path: exp.source_file.clone(),
+                message: "data.vectors and data.labels are required for source npy".into(),
+            });
+        }
+    };
+    let m = npy::read_matrix(&vp)?;
+    let (labels, classes) = npy::read_labels(&lp, &exp.data.classes)?;
+    if labels.len() != m.nrows() {
+        return Err(RunError::Input {
+            path: lp.clone(),
+            message: format!(
+                "{} labels for {} rows of {}",
+                labels.len(),
+                m.nrows(),
+                vp.display()
+            ),
+        });
+    }
+    for p in [&vp, &lp] {
+        let bytes = std::fs::read(p).map_err(|e| RunError::Input {
+            path: p.clone(),
+            message: e.to_string(),
+        })?;
+        run.meta.dataset_checksums.insert(
+            p.display().to_string(),
+            o2a_core::results::sha256_hex(&bytes),
+        );
+    }
+    run.write_meta()?;
+    let name = vp
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or("vectors".into());
+    Ok(Vectors {
+        layers: vec![(name, m.clone())],
+        ids: (0..labels.len()).map(|i| format!("row{i}")).collect(),
+        labels,
+        classes,
+        random_weights: false,
+        data_note: format!("{} vectors from {}", m.nrows(), vp.display()),
+    })
+}
+
+/// Runs an analysis experiment into `dir`.
+pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
+    let (mut rd, opened) = RunDir::open(
+        dir,
+        &exp.name,
+        &crate::run_id(exp),
+        exp.seed,
+        &exp.to_yaml(),
+    )?;
+    let vectors = match exp.data.source {
+        DataSource::Npy => load_npy(exp, &mut rd)?,
+        DataSource::ThesisDemos | DataSource::FrameFolders => extract(exp, &mut rd, progress)?,
+    };
+    let rows = analyse(exp, &vectors)?;
+    // Vectors and labels next to the results, for `o2a analyze` and plots.
+    if exp.data.source != DataSource::Npy {
+        for (name, m) in &vectors.layers {
+            npy::write_matrix(
+                &dir.join(format!("vectors_{name}.npy")),
+                &m.mapv(|v| v as f32),
+            )?;
+        }
+        let labels: String = vectors
+            .ids
+            .iter()
+            .zip(&vectors.labels)
+            .map(|(id, l)| format!("{}\t{id}\n", vectors.classes[*l]))
+            .collect();
+        rd.write_file("labels.tsv", labels.as_bytes())?;
+    }
+    let table_md = table(exp, &vectors, &rows);
+    rd.write_file("table.md", table_md.as_bytes())?;
+    rd.finish(&rows)?;
+    Ok(RunOutcome {
+        dir: dir.to_path_buf(),
+        resumed: opened == Opened::Resumed,
+        table_md,
+    })
+}
+
+/// The metrics of every layer, long format.
+pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError> {
+    let a = &exp.analysis;
+    let k = a.kmeans.k.unwrap_or(v.classes.len());
+    let mut rows = Vec::new();
+    let row = |variant: &str, seed: u64, metric: String, value: f64| MetricRow {
+        experiment: exp.name.clone(),
+        variant: variant.to_string(),
+        seed,
+        step: 0,
+        metric,
+        value,
+    };
+    for (name, m) in &v.layers {
+        let variant = variant_name(name, v.random_weights);
+        rows.push(row(
+            &variant,
+            exp.seed,
+            "data/n_vectors".into(),
+            m.nrows() as f64,
+        ));
+        rows.push(row(&variant, exp.seed, "data/dim".into(), m.ncols() as f64));
+        if a.metrics.contains(&Metric::Ari) {
+            for s in 0..u64::from(a.clustering_seeds) {
+                let seed = exp.seed.wrapping_mul(1_000_003).wrapping_add(s);
+                let fit = KMeans::params(k)
+                    .n_init(a.kmeans.n_init)
+                    .max_iter(a.kmeans.max_iter)
+                    .tolerance(a.kmeans.tol)
+                    .seed(seed)
+                    .fit(m.view())?;
+                rows.push(row(
+                    &variant,
+                    s,
+                    "eval/ari".into(),
+                    adjusted_rand_index(&v.labels, &fit.labels),
+                ));
+                rows.push(row(&variant, s, "eval/kmeans_inertia".into(), fit.inertia));
+            }
+        }
+        if a.metrics.contains(&Metric::Cosine) {
+            let sim = class_cosine_similarity(m.view(), &v.labels, v.classes.len());
+            for (i, ca) in v.classes.iter().enumerate() {
+                for (j, cb) in v.classes.iter().enumerate() {
+                    rows.push(row(
+                        &variant,
+                        exp.seed,
+                        format!("eval/cosine/{ca}/{cb}"),
+                        sim[[i, j]],
+                    ));
+                }
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// `Baseline-R` for pool5 with random weights (thesis §3.4.2), else the layer.
+pub fn variant_name(layer: &str, random_weights: bool) -> String {
+    if random_weights {
+        if layer == "pool5" {
+            "Baseline-R".into()
+        } else {
+            format!("{layer} (random weights)")
+        }
+    } else {
+        layer.to_string()
+    }
+}
+
+fn fmt3(v: f64) -> String {
+    if v.is_nan() {
+        "n/a".into()
+    } else {
+        format!("{v:.2}")
+    }
+}
+
+/// The Markdown table: ours beside the thesis's.
+pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# {}\n", exp.name);
+    if !exp.description.is_empty() {
+        let _ = writeln!(s, "{}\n", exp.description.trim());
+    }
+    let _ = writeln!(s, "Data: {}.\n", v.data_note);
+    if exp.analysis.metrics.contains(&Metric::Ari) {
+        let k = exp.analysis.kmeans.k.unwrap_or(v.classes.len());
+        let _ = writeln!(
+            s,
+            "K-means (k={k}, k-means++, {} runs, max {} iterations, relative tolerance {:e}; Lloyd, not Elkan: same fixed point). \
+             ARI is mean ± std over {} clustering seeds.\n",
+            exp.analysis.kmeans.n_init,
+            exp.analysis.kmeans.max_iter,
+            exp.analysis.kmeans.tol,
+            exp.analysis.clustering_seeds
+        );
+        let _ = writeln!(
+            s,
+            "| Layer | Vector size | ARI (ours) | ARI (thesis, on LMD) |"
+        );
+        let _ = writeln!(s, "|---|---:|---:|---:|");
+        for (name, m) in &v.layers {
+            let variant = variant_name(name, v.random_weights);
+            let aris: Vec<f64> = rows
+                .iter()
+                .filter(|r| r.variant == variant && r.metric == "eval/ari")
+                .map(|r| r.value)
+                .collect();
+            let (mu, sd) = mean_std(&aris);
+            let reference = thesis::ari_reference(name, v.random_weights)
+                .map(|(t, x)| format!("{x:.2} ({t})"))
+                .unwrap_or_else(|| "—".into());
+            let _ = writeln!(
+                s,
+                "| {variant} | {} | {} ± {} | {reference} |",
+                m.ncols(),
+                fmt3(mu),
+                fmt3(sd)
+            );
+        }
+        s.push('\n');
+    }
+    if exp.analysis.metrics.contains(&Metric::Cosine) {
+        for (name, _) in &v.layers {
+            let variant = variant_name(name, v.random_weights);
+            let reference = thesis::cosine_reference(name, v.random_weights);
+            let _ = writeln!(
+                s,
+                "Class cosine similarity, {variant} (Eq 3.4; thesis Table 3.8 in brackets where the class is in LMD):\n"
+            );
+            let _ = writeln!(s, "| | {} |", v.classes.join(" | "));
+            let _ = writeln!(s, "|---|{}", "---:|".repeat(v.classes.len()));
+            for ca in &v.classes {
+                let mut line = format!("| {ca} |");
+                for cb in &v.classes {
+                    let key = format!("eval/cosine/{ca}/{cb}");
+                    let val = rows
+                        .iter()
+                        .find(|r| r.variant == variant && r.metric == key)
+                        .map(|r| r.value)
+                        .unwrap_or(f64::NAN);
+                    let th = match (
+                        reference,
+                        thesis::lmd_class_index(ca),
+                        thesis::lmd_class_index(cb),
+                    ) {
+                        (Some(m), Some(i), Some(j)) => format!(" ({:.4})", m[i][j]),
+                        _ => String::new(),
+                    };
+                    let cell = if val.is_nan() {
+                        "n/a".to_string()
+                    } else {
+                        format!("{val:.4}")
+                    };
+                    let _ = write!(line, " {cell}{th} |");
+                }
+                let _ = writeln!(s, "{line}");
+            }
+            s.push('\n');
+        }
+    }
+    let n_vec = v
+        .layers
+        .first()
+        .map(|(_, m)| m.len_of(Axis(0)))
+        .unwrap_or(0);
+    let _ = writeln!(
+        s,
+        "{n_vec} vectors; experiment seed {}. Generated by `o2a run {}` from results only.",
+        exp.seed,
+        exp.source_file.display()
+    );
+    s
+}
+
+/// Paths of the vectors a finished run wrote.
+pub fn vector_files(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|e| e == "npy"))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}

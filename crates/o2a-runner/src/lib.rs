@@ -1,0 +1,97 @@
+//! The experiment runner: turns a resolved [`o2a_core::Experiment`] into a
+//! finished run directory (`results/<experiment>/seed<N>/`) holding the
+//! resolved config, run metadata, checkpoints, the long-format metrics table
+//! and a Markdown table with the thesis's numbers beside ours.
+//!
+//! The runner reports progress through [`Progress`] so that only the binary
+//! draws progress bars.
+
+pub mod analysis;
+pub mod npy;
+pub mod thesis;
+
+use std::path::{Path, PathBuf};
+
+use o2a_core::Experiment;
+use o2a_core::config::ExperimentKind;
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Results(#[from] o2a_core::results::ResultsError),
+    #[error(transparent)]
+    Data(#[from] o2a_data::DataError),
+    #[error(transparent)]
+    Model(#[from] o2a_model::ModelError),
+    #[error("extractor: {0}")]
+    Candle(#[from] candle_core::Error),
+    #[error("clustering: {0}")]
+    KMeans(#[from] o2a_analysis::KMeansError),
+    #[error("{path}: {message}")]
+    Input { path: PathBuf, message: String },
+}
+
+/// Progress reporting hooks (the binary draws them with indicatif).
+pub trait Progress {
+    fn start(&self, _what: &str, _total: u64) {}
+    fn inc(&self) {}
+    fn finish(&self) {}
+}
+
+/// Reports nothing.
+pub struct NoProgress;
+impl Progress for NoProgress {}
+
+/// Where and how to run.
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// The results root; the run goes to `<root>/<experiment>/seed<N>/`.
+    pub results_root: PathBuf,
+}
+
+/// What a finished run produced.
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    pub dir: PathBuf,
+    pub resumed: bool,
+    /// The Markdown table written to `table.md`.
+    pub table_md: String,
+}
+
+/// The run directory of an experiment.
+pub fn run_dir(exp: &Experiment, opts: &RunOptions) -> PathBuf {
+    opts.results_root.join(&exp.name).join(run_id(exp))
+}
+
+pub fn run_id(exp: &Experiment) -> String {
+    format!("seed{}", exp.seed)
+}
+
+/// Runs an experiment to completion (resuming an interrupted run).
+pub fn run(
+    exp: &Experiment,
+    opts: &RunOptions,
+    progress: &dyn Progress,
+) -> Result<RunOutcome, RunError> {
+    match exp.kind {
+        ExperimentKind::Analysis => analysis::run(exp, &run_dir(exp, opts), progress),
+    }
+}
+
+/// Whether `dir` holds a finished run.
+pub fn is_complete(dir: &Path) -> bool {
+    std::fs::read_to_string(dir.join("run.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<o2a_core::results::RunMeta>(&t).ok())
+        .is_some_and(|m| m.status == o2a_core::results::RunStatus::Complete)
+}
+
+/// Finds experiment files in a folder (sorted).
+pub fn experiment_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml" || e == "yml"))
+        .collect();
+    v.sort();
+    Ok(v)
+}

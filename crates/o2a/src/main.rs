@@ -1,0 +1,445 @@
+//! `o2a`: one-shot observational learning with action vectors.
+//!
+//! The binary only parses arguments, prints, and draws progress bars; the
+//! library crates do the work (ripgrep style). Errors print with their chain
+//! and exit with status 2.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use o2a_core::config::{ExperimentKind, Tap, load_experiment};
+use o2a_runner::{Progress, RunOptions};
+
+/// One-shot observational learning with action vectors (O2A): reproduce the
+/// thesis's tables and figures from declarative experiment files.
+#[derive(Parser, Debug)]
+#[command(name = "o2a", version, about)]
+struct Cli {
+    /// More log output (-v info, -vv debug, -vvv trace); RUST_LOG overrides.
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    verbose: u8,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run an experiment file; results go to <out>/<experiment>/seed<N>/.
+    Run {
+        /// The experiment file (YAML).
+        file: PathBuf,
+        /// Override a field: --set analysis.kmeans.n_init=5 (repeatable).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        set: Vec<String>,
+        /// Results root.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Override the experiment's seed.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Print the resolved config and the plan, then exit.
+        #[arg(long)]
+        dry_run: bool,
+        /// Delete a finished run of this experiment and run it again.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Check experiment files without running them.
+    Validate {
+        /// Experiment files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// List the experiments and the thesis table or figure each produces.
+    List {
+        /// Folder of experiment files.
+        #[arg(long, default_value = "experiments")]
+        dir: PathBuf,
+    },
+    /// Run the Chapter 3 analyses (K-means ARI, class cosine similarity) on your own vectors.
+    Analyze {
+        /// A 2-D .npy matrix, one row per video (float32 or float64).
+        #[arg(long)]
+        vectors: PathBuf,
+        /// Labels file, one class name per line, in row order.
+        #[arg(long)]
+        labels: PathBuf,
+        /// Number of clusters (default: the number of classes).
+        #[arg(long)]
+        k: Option<usize>,
+        /// Clustering seeds to average over.
+        #[arg(long, default_value_t = 5)]
+        seeds: u32,
+        /// Results root.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+    },
+    /// Extract action vectors from videos (folders of frames) into a .npy file.
+    Extract {
+        /// Weights file (.safetensors, or .pth/.pickle in c3d-pytorch naming), or `random` for Baseline-R.
+        #[arg(long)]
+        weights: String,
+        /// Seed of the random weights.
+        #[arg(long, default_value_t = 0)]
+        weights_seed: u64,
+        /// Network profile: paper (Table 3.2) or cpu.
+        #[arg(long, default_value = "paper")]
+        profile: String,
+        /// NC, the number of classes of fc8 (101 for UCF101, 487 for Sports-1M).
+        #[arg(long, default_value_t = 101)]
+        classes: usize,
+        /// Video folders (one row each).
+        #[arg(long = "video", required = true)]
+        videos: Vec<PathBuf>,
+        /// Taps, comma-separated, concatenated in order: pool5,fc6,...
+        #[arg(long, default_value = "pool5")]
+        layer: String,
+        /// Output .npy.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Inspect the extractor architecture.
+    Model {
+        #[command(subcommand)]
+        command: ModelCommand,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+enum ModelCommand {
+    /// Layer table with output shapes and parameter counts.
+    Summary {
+        /// Architecture (c3d).
+        #[arg(long, default_value = "c3d")]
+        arch: String,
+        /// NC, the number of classes.
+        #[arg(long, default_value_t = 101)]
+        classes: usize,
+        /// paper (Table 3.2) or cpu.
+        #[arg(long, default_value = "paper")]
+        profile: String,
+    },
+}
+
+struct Bar(ProgressBar);
+
+impl Progress for Bar {
+    fn start(&self, what: &str, total: u64) {
+        self.0.set_length(total);
+        self.0.set_position(0);
+        self.0.set_message(what.to_string());
+        self.0.reset_eta();
+    }
+    fn inc(&self) {
+        self.0.inc(1);
+    }
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+fn bar() -> Bar {
+    let pb = ProgressBar::new(0);
+    if let Ok(style) =
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} ({elapsed}, eta {eta})")
+    {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    Bar(pb)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    init_tracing(cli.verbose);
+    match dispatch(cli.command) {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn init_tracing(verbose: u8) {
+    let default = match verbose {
+        0 => "warn",
+        1 => "info",
+        2 => "debug",
+        _ => "trace",
+    };
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new(default));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .try_init();
+}
+
+fn dispatch(cmd: Command) -> Result<ExitCode> {
+    match cmd {
+        Command::Run {
+            file,
+            set,
+            out,
+            seed,
+            dry_run,
+            force,
+        } => {
+            let mut set = set;
+            if let Some(s) = seed {
+                set.push(format!("seed={s}"));
+            }
+            let exp = load_experiment(&file, &set)?;
+            let opts = RunOptions { results_root: out };
+            if dry_run {
+                println!(
+                    "# resolved configuration of {}\n{}",
+                    file.display(),
+                    exp.to_yaml()
+                );
+                println!("# plan");
+                println!(
+                    "run directory: {}",
+                    o2a_runner::run_dir(&exp, &opts).display()
+                );
+                for (k, v) in exp.plan() {
+                    println!("{k}: {v}");
+                }
+                if let Some(clips) = planned_clips(&exp) {
+                    println!("clips to extract: {clips}");
+                }
+                return Ok(ExitCode::SUCCESS);
+            }
+            let dir = o2a_runner::run_dir(&exp, &opts);
+            if o2a_runner::is_complete(&dir) {
+                if !force {
+                    let table = std::fs::read_to_string(dir.join("table.md")).unwrap_or_default();
+                    println!("{table}");
+                    println!(
+                        "already complete: {} (pass --force to run it again, or --out to write elsewhere)",
+                        dir.display()
+                    );
+                    return Ok(ExitCode::SUCCESS);
+                }
+                std::fs::remove_dir_all(&dir)
+                    .with_context(|| format!("removing {}", dir.display()))?;
+            }
+            let outcome = o2a_runner::run(&exp, &opts, &bar())
+                .with_context(|| format!("running {}", file.display()))?;
+            println!("{}", outcome.table_md);
+            println!(
+                "{} {}",
+                if outcome.resumed {
+                    "resumed and finished:"
+                } else {
+                    "finished:"
+                },
+                outcome.dir.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Validate { files } => {
+            let mut bad = 0;
+            for f in &files {
+                match load_experiment(f, &[]) {
+                    Ok(e) => println!("ok      {} ({})", f.display(), e.name),
+                    Err(e) => {
+                        bad += 1;
+                        println!("invalid {e}");
+                    }
+                }
+            }
+            if bad > 0 {
+                eprintln!("{bad} of {} experiment files are invalid", files.len());
+                return Ok(ExitCode::from(1));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::List { dir } => {
+            let files = o2a_runner::experiment_files(&dir)
+                .with_context(|| format!("reading {}", dir.display()))?;
+            println!("{:<40} {:<28} description", "experiment", "produces");
+            for f in files {
+                match load_experiment(&f, &[]) {
+                    Ok(e) => {
+                        let first_line = e.description.lines().next().unwrap_or("").to_string();
+                        println!(
+                            "{:<40} {:<28} {}",
+                            f.display(),
+                            e.produces.join(", "),
+                            first_line
+                        );
+                    }
+                    Err(err) => println!("{:<40} {:<28} INVALID: {err}", f.display(), "-"),
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Analyze {
+            vectors,
+            labels,
+            k,
+            seeds,
+            out,
+        } => analyze(&vectors, &labels, k, seeds, out),
+        Command::Extract {
+            weights,
+            weights_seed,
+            profile,
+            classes,
+            videos,
+            layer,
+            out,
+        } => extract(
+            &weights,
+            weights_seed,
+            &profile,
+            classes,
+            &videos,
+            &layer,
+            &out,
+        ),
+        Command::Model {
+            command:
+                ModelCommand::Summary {
+                    arch,
+                    classes,
+                    profile,
+                },
+        } => {
+            if arch != "c3d" {
+                bail!("unknown --arch '{arch}'; the extractor architecture is c3d");
+            }
+            let cfg = profile_config(&profile, classes)?;
+            println!("C3D ({profile} profile), NC={classes}; shapes are (channels, t, h, w)");
+            println!("{:<10} {:<22} {:>12}", "layer", "output", "parameters");
+            for (name, shape, params) in cfg.summary() {
+                println!("{name:<10} {shape:<22} {params:>12}");
+            }
+            println!("{:<10} {:<22} {:>12}", "total", "", cfg.num_params());
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn planned_clips(exp: &o2a_core::Experiment) -> Option<String> {
+    if exp.kind != ExperimentKind::Analysis || exp.extractor.is_none() {
+        return None;
+    }
+    let root = match &exp.data.path {
+        Some(p) => p.clone(),
+        None => o2a_data::find_data("thesis-demos").ok()?,
+    };
+    let v = o2a_data::list_labelled(&root, &exp.data.classes).ok()?;
+    Some(format!("{} videos under {}", v.len(), root.display()))
+}
+
+fn profile_config(profile: &str, classes: usize) -> Result<o2a_model::C3dConfig> {
+    Ok(match profile {
+        "paper" => o2a_model::C3dConfig::paper(classes),
+        "cpu" => o2a_model::C3dConfig::cpu(classes),
+        other => bail!("unknown --profile '{other}'; use paper or cpu"),
+    })
+}
+
+fn analyze(
+    vectors: &Path,
+    labels: &Path,
+    k: Option<usize>,
+    seeds: u32,
+    out: PathBuf,
+) -> Result<ExitCode> {
+    use o2a_core::config::*;
+    let name = format!(
+        "analyze_{}",
+        vectors
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    );
+    let exp = Experiment {
+        name,
+        description: format!("`o2a analyze` on {}", vectors.display()),
+        produces: vec![],
+        kind: ExperimentKind::Analysis,
+        seed: 0,
+        data: DataSpec {
+            source: DataSource::Npy,
+            path: None,
+            classes: vec![],
+            vectors: Some(vectors.to_path_buf()),
+            labels: Some(labels.to_path_buf()),
+        },
+        extractor: None,
+        analysis: AnalysisSpec {
+            metrics: vec![Metric::Ari, Metric::Cosine],
+            kmeans: KMeansSpec {
+                k,
+                n_init: 10,
+                max_iter: 300,
+                tol: 1e-4,
+            },
+            clustering_seeds: seeds,
+        },
+        source_file: vectors.to_path_buf(),
+    };
+    let opts = RunOptions { results_root: out };
+    let dir = o2a_runner::run_dir(&exp, &opts);
+    // An analysis of given vectors is cheap: recompute rather than refuse.
+    if dir.join("run.json").exists() {
+        std::fs::remove_dir_all(&dir).with_context(|| format!("clearing {}", dir.display()))?;
+    }
+    let outcome = o2a_runner::analysis::run(&exp, &dir, &o2a_runner::NoProgress)?;
+    println!("{}", outcome.table_md);
+    println!("written: {}", outcome.dir.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn extract(
+    weights: &str,
+    weights_seed: u64,
+    profile: &str,
+    classes: usize,
+    videos: &[PathBuf],
+    layer: &str,
+    out: &Path,
+) -> Result<ExitCode> {
+    use candle_core::{Device, Tensor};
+    let cfg = profile_config(profile, classes)?;
+    let device = Device::Cpu;
+    let vb = if weights == "random" {
+        o2a_model::init::random_var_builder(&cfg, weights_seed, &device)?
+    } else {
+        o2a_model::weights::load_var_builder(Path::new(weights), &cfg, &device)?
+    };
+    let net = o2a_model::C3d::new(cfg.clone(), vb)?;
+    let taps: Vec<Tap> = layer
+        .split(',')
+        .map(|s| {
+            Tap::parse(s.trim())
+                .with_context(|| format!("unknown --layer '{s}'; use pool5, fc6, fc7 or fc8"))
+        })
+        .collect::<Result<_>>()?;
+    let pre = o2a_model::Preprocess::default();
+    let b = bar();
+    b.start("extracting", videos.len() as u64);
+    let mut rows = Vec::new();
+    for v in videos {
+        let clip = o2a_data::read_frame_folder(v)?;
+        let x = o2a_model::clip_to_tensor(&clip, &pre, &device)?.unsqueeze(0)?;
+        let row: Tensor = net.action_vector(&x, &taps)?;
+        rows.push(row.flatten_all()?.to_vec1::<f32>()?);
+        b.inc();
+    }
+    b.finish();
+    let width = rows.first().map(|r| r.len()).unwrap_or(0);
+    let flat: Vec<f32> = rows.into_iter().flatten().collect();
+    let m = ndarray::Array2::from_shape_vec((videos.len(), width), flat)?;
+    o2a_runner::npy::write_matrix(out, &m)?;
+    println!("wrote {} x {} to {}", videos.len(), width, out.display());
+    Ok(ExitCode::SUCCESS)
+}
