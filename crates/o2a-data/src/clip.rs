@@ -161,7 +161,9 @@ mod tests {
 
     #[test]
     fn real_thesis_demo_reads_with_its_documented_length() {
-        let Some(root) = crate::search::thesis_demos_for_tests() else { return };
+        let Some(root) = crate::search::thesis_demos_for_tests() else {
+            return;
+        };
         let clip = read_frame_folder(&root.join("push/human_0deg")).unwrap();
         assert_eq!(clip.len(), 142); // thesis-demos/README.md
         assert_eq!(clip.size(), (112, 112));

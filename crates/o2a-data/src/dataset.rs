@@ -97,7 +97,9 @@ mod tests {
 
     #[test]
     fn thesis_demos_list_as_reach_and_push() {
-        let Some(root) = crate::search::thesis_demos_for_tests() else { return };
+        let Some(root) = crate::search::thesis_demos_for_tests() else {
+            return;
+        };
         let v = list_labelled(&root, &["reach".into(), "push".into()]).unwrap();
         // thesis-demos/README.md: 4 reach videos, 5 push videos.
         assert_eq!(v.iter().filter(|x| x.label == 0).count(), 4);

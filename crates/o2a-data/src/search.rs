@@ -93,7 +93,9 @@ mod tests {
     #[test]
     fn thesis_demos_are_found_from_a_crate_folder() {
         // cargo runs tests from crates/o2a-data; ../shared/data is beside the checkout.
-        let Some(p) = thesis_demos_for_tests() else { return };
+        let Some(p) = thesis_demos_for_tests() else {
+            return;
+        };
         assert!(p.join("push").is_dir() && p.join("reach").is_dir());
     }
 }

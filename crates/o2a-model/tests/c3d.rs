@@ -204,7 +204,9 @@ fn mismatched_truncated_and_nan_weights_are_clear_errors() {
 fn real_demo_through_the_paper_network() {
     // One real thesis demonstration through Table 3.2 with random weights
     // (Baseline-R): pool5 is 8192-d, finite, and non-negative (after ReLU).
-    let Some(root) = o2a_data::search::thesis_demos_for_tests() else { return };
+    let Some(root) = o2a_data::search::thesis_demos_for_tests() else {
+        return;
+    };
     let clip = o2a_data::read_frame_folder(&root.join("reach/human_0deg")).unwrap();
     let x = o2a_model::clip_to_tensor(&clip, &Default::default(), &Device::Cpu).unwrap();
     let cfg = C3dConfig::paper(101);

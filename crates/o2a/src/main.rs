@@ -107,6 +107,76 @@ enum Command {
         #[command(subcommand)]
         command: ModelCommand,
     },
+    /// The simulated worlds: render a frame, record a scripted demonstration, print the MJCF.
+    Env {
+        #[command(subcommand)]
+        command: EnvCommand,
+    },
+}
+
+#[derive(clap::Args, Debug, Clone)]
+struct WorldArgs {
+    /// reach, push or reach_push.
+    #[arg(long, default_value = "reach")]
+    task: String,
+    /// Domain shift (Table 4.3): I, V, Obj, ObjV, BG, M, LL, LR.
+    #[arg(long, default_value = "I")]
+    shift: String,
+}
+
+impl WorldArgs {
+    fn spec(&self) -> Result<o2a_envs::WorldSpec> {
+        let task = o2a_envs::Task::parse(&self.task).with_context(|| {
+            format!(
+                "unknown --task '{}'; use reach, push or reach_push",
+                self.task
+            )
+        })?;
+        let shift = o2a_envs::Shift::parse(&self.shift).with_context(|| {
+            format!(
+                "unknown --shift '{}'; use I, V, Obj, ObjV, BG, M, LL or LR",
+                self.shift
+            )
+        })?;
+        Ok(o2a_envs::WorldSpec::new(task).with_shift(shift))
+    }
+}
+
+#[derive(Subcommand, Debug)]
+enum EnvCommand {
+    /// Render the start state to a PNG.
+    Render {
+        #[command(flatten)]
+        world: WorldArgs,
+        #[arg(long)]
+        out: PathBuf,
+        /// Image side in pixels (default 112, as the extractor's input).
+        #[arg(long, default_value_t = 112)]
+        size: usize,
+    },
+    /// Record a scripted demonstration as numbered PNG frames and print its completion.
+    Demo {
+        #[command(flatten)]
+        world: WorldArgs,
+        #[arg(long)]
+        out: PathBuf,
+        /// Fraction of the task attempted (1 = all; lower gives a partial demonstration).
+        #[arg(long, default_value_t = 1.0)]
+        extent: f64,
+        /// Torque noise (0 = clean).
+        #[arg(long, default_value_t = 0.0)]
+        noise: f64,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Frame side in pixels.
+        #[arg(long, default_value_t = 112)]
+        size: usize,
+    },
+    /// Print the generated MJCF model.
+    Xml {
+        #[command(flatten)]
+        world: WorldArgs,
+    },
 }
 
 #[derive(Subcommand, Debug)]
@@ -303,6 +373,7 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             &layer,
             &out,
         ),
+        Command::Env { command } => env_command(command),
         Command::Model {
             command:
                 ModelCommand::Summary {
@@ -324,6 +395,53 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+fn env_command(cmd: EnvCommand) -> Result<ExitCode> {
+    match cmd {
+        EnvCommand::Xml { world } => {
+            print!("{}", world.spec()?.to_mjcf());
+        }
+        EnvCommand::Render { world, out, size } => {
+            let mut env = o2a_envs::Env::new(world.spec()?)?;
+            let cam = env.spec.camera;
+            let img = env.render(&cam, size, size)?;
+            img.save(&out)
+                .with_context(|| format!("writing {}", out.display()))?;
+            println!("wrote {}", out.display());
+        }
+        EnvCommand::Demo {
+            world,
+            out,
+            extent,
+            noise,
+            seed,
+            size,
+        } => {
+            if !(0.0..=1.0).contains(&extent) || !noise.is_finite() || noise < 0.0 {
+                bail!("--extent must be in 0..=1 and --noise a non-negative number");
+            }
+            let spec = world.spec()?;
+            let len = spec.task.episode_len_steps();
+            let cam = spec.camera;
+            let mut env = o2a_envs::Env::new(spec)?;
+            let style = o2a_envs::demo::DemoStyle {
+                extent,
+                torque_noise: noise,
+                seed,
+                ..Default::default()
+            };
+            let (clip, completion) =
+                o2a_envs::record::record_demo(&mut env, style, len, &cam, size)?;
+            o2a_envs::record::write_png_frames(&clip, &out)?;
+            println!(
+                "{} frames in {}; completion {completion:.3}",
+                clip.len(),
+                out.display()
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn planned_clips(exp: &o2a_core::Experiment) -> Option<String> {

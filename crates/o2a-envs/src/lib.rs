@@ -1,0 +1,33 @@
+//! The simulated worlds of thesis Chapter 4 (appendix 6.6): a planar arm above
+//! a white table that reaches a blue target zone or pushes a red disc into it,
+//! the domain shifts of Table 4.3 as configuration, headless rendering through
+//! EGL, the task completion measures of Table 4.1 (the oracle reward), and
+//! scripted demonstrators.
+
+pub mod demo;
+pub mod env;
+pub mod record;
+pub mod world;
+
+pub use env::{Env, Info, Observation};
+pub use world::{Shift, Task, WorldSpec};
+
+#[derive(Debug, thiserror::Error)]
+pub enum EnvError {
+    #[error("MuJoCo rejected the generated model: {0}")]
+    Model(String),
+    #[error("rendering: {0}")]
+    Render(String),
+    #[error("action has {got} entries but the arm has {want} motors")]
+    ActionLen { got: usize, want: usize },
+    #[error("action entry {index} is {value}: actions must be finite")]
+    NonFinite { index: usize, value: f64 },
+    #[error("invalid world: {0}")]
+    Spec(String),
+    #[error("{path}: {source}")]
+    Io {
+        path: std::path::PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
