@@ -4,6 +4,7 @@
 
 pub mod clip;
 pub mod dataset;
+pub mod manifest;
 pub mod search;
 
 pub use clip::{Clip, read_frame_folder};
@@ -43,6 +44,11 @@ pub enum DataError {
         "dataset '{name}' not found; looked in: {searched}. Set O2A_DATA to the folder that holds it"
     )]
     NotFound { name: String, searched: String },
+    #[error("manifest {path}: {message}")]
+    Manifest {
+        path: std::path::PathBuf,
+        message: String,
+    },
     #[error("{root}: class folder '{class}' is missing (classes present: {present})")]
     MissingClass {
         root: std::path::PathBuf,

@@ -68,6 +68,16 @@ fn extract(
         Some(p) => p.clone(),
         None => o2a_data::find_data("thesis-demos")?,
     };
+    // Verify a manifested dataset before reading it.
+    if exp.data.source == DataSource::ThesisDemos
+        && let Ok((mpath, manifest)) = o2a_data::manifest::find("thesis-demos")
+    {
+        let r = manifest.verify_or_err(&root, &mpath)?;
+        tracing::info!(
+            files = r.checked,
+            "thesis-demos verified against its manifest"
+        );
+    }
     let videos = o2a_data::list_labelled(&root, &exp.data.classes)?;
     let classes: Vec<String> = {
         let mut c: Vec<(usize, String)> =

@@ -107,6 +107,11 @@ enum Command {
         #[command(subcommand)]
         command: ModelCommand,
     },
+    /// Datasets: list the manifests, verify a copy, fetch one.
+    Data {
+        #[command(subcommand)]
+        command: DataCommand,
+    },
     /// The simulated worlds: render a frame, record a scripted demonstration, print the MJCF.
     Env {
         #[command(subcommand)]
@@ -140,6 +145,21 @@ impl WorldArgs {
         })?;
         Ok(o2a_envs::WorldSpec::new(task).with_shift(shift))
     }
+}
+
+#[derive(Subcommand, Debug)]
+enum DataCommand {
+    /// The datasets in data_manifests/, whether each is real or a stand-in, and where a copy was found.
+    List,
+    /// Check a copy against its manifest's sizes and sha256 checksums.
+    Verify {
+        name: String,
+        /// Print the `files:` block of the copy found (to pin checksums in the manifest).
+        #[arg(long)]
+        record: bool,
+    },
+    /// Download a dataset where there is a network; otherwise say what to download and where to put it.
+    Fetch { name: String },
 }
 
 #[derive(Subcommand, Debug)]
@@ -374,6 +394,7 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             &out,
         ),
         Command::Env { command } => env_command(command),
+        Command::Data { command } => data_command(command),
         Command::Model {
             command:
                 ModelCommand::Summary {
@@ -392,6 +413,128 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
                 println!("{name:<10} {shape:<22} {params:>12}");
             }
             println!("{:<10} {:<22} {:>12}", "total", "", cfg.num_params());
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn data_command(cmd: DataCommand) -> Result<ExitCode> {
+    use o2a_data::manifest;
+    match cmd {
+        DataCommand::List => {
+            let dir = manifest::manifests_dir().context("no data_manifests/ here or above")?;
+            println!(
+                "{:<14} {:<9} {:<10} {:<40} used by",
+                "dataset", "kind", "files", "copy found"
+            );
+            for (_, m) in manifest::load_all(&dir)? {
+                let copy = o2a_data::find_data(&m.name)
+                    .map(|p| p.display().to_string())
+                    .unwrap_or_else(|_| "-".into());
+                let kind = if m.stand_in { "stand-in" } else { "real" };
+                println!(
+                    "{:<14} {:<9} {:<10} {:<40} {}",
+                    m.name,
+                    kind,
+                    m.files.len(),
+                    copy,
+                    m.used_by.join("; ")
+                );
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        DataCommand::Verify { name, record } => {
+            let (path, m) = manifest::find(&name)?;
+            let root = o2a_data::find_data(&m.name).with_context(|| {
+                format!("no copy of '{name}' found; {}", m.fetch.instructions.trim())
+            })?;
+            if record {
+                println!("files:");
+                for f in manifest::record_files(&root)? {
+                    println!(
+                        "  - {{path: {}, size: {}, sha256: {}}}",
+                        f.path,
+                        f.size.unwrap_or(0),
+                        f.sha256.unwrap_or_default()
+                    );
+                }
+                return Ok(ExitCode::SUCCESS);
+            }
+            let r = m.verify_or_err(&root, &path)?;
+            println!(
+                "{name}: {} files verified at {}{}",
+                r.checked,
+                root.display(),
+                if r.unpinned.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        " ({} without a recorded checksum: pin them with --record)",
+                        r.unpinned.len()
+                    )
+                }
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        DataCommand::Fetch { name } => {
+            let (path, m) = manifest::find(&name)?;
+            if let Ok(root) = o2a_data::find_data(&m.name)
+                && m.verify(&root).ok()
+                && !m.files.is_empty()
+            {
+                println!("{name}: a verified copy is already at {}", root.display());
+                return Ok(ExitCode::SUCCESS);
+            }
+            let dest = PathBuf::from("data").join(&m.name);
+            let reachable = m.fetch.url.as_deref().is_some_and(|url| {
+                std::process::Command::new("curl")
+                    .args(["-sSfI", "--max-time", "20", url])
+                    .output()
+                    .is_ok_and(|o| o.status.success())
+            });
+            if !reachable || m.fetch.kind == "manual" {
+                eprintln!(
+                    "{name}: cannot download from here ({}).\nWhat to download: {}\nWhere to put it: {}\n{}\nThen run `o2a data verify {name}` (manifest: {}).",
+                    if m.fetch.kind == "manual" {
+                        "manual download"
+                    } else {
+                        "no network route to the host"
+                    },
+                    if m.urls.is_empty() {
+                        "(not public)".to_string()
+                    } else {
+                        m.urls.join(", ")
+                    },
+                    dest.display(),
+                    m.fetch.instructions.trim(),
+                    path.display()
+                );
+                return Ok(ExitCode::from(1));
+            }
+            std::fs::create_dir_all(&dest)?;
+            let url = m.fetch.url.clone().unwrap_or_default();
+            let status = if m.fetch.kind == "git" {
+                let src = dest.with_extension("src");
+                std::process::Command::new("git")
+                    .args(["clone", "--filter=blob:none", &url])
+                    .arg(&src)
+                    .status()?
+            } else {
+                let file = url.rsplit('/').next().unwrap_or("download");
+                std::process::Command::new("curl")
+                    .args(["-fL", "-o"])
+                    .arg(dest.join(file))
+                    .arg(&url)
+                    .status()?
+            };
+            if !status.success() {
+                bail!("download of {url} failed; {}", m.fetch.instructions.trim());
+            }
+            println!(
+                "downloaded into {}; {}",
+                dest.display(),
+                m.fetch.instructions.trim()
+            );
             Ok(ExitCode::SUCCESS)
         }
     }
