@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.8 validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.8 data validate list bench clean
 
 setup:
 	scripts/setup
@@ -14,18 +14,25 @@ test:
 $(O2A): $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.lock
 	$(CARGO) build --release --locked -p o2a
 
-## The main job on the embedded default: Baseline-R action vectors of the real
-## thesis demonstrations, clustered and compared (Tables 3.6/3.8).
+## The main job on the embedded default: record a one-shot push demonstration
+## in the simulator, then turn the real thesis demonstrations into Baseline-R
+## action vectors, cluster and compare them (Tables 3.6/3.8). Learning from the
+## demonstration comes with the learners issue.
 demo: $(O2A)
+	$(O2A) env demo --task push --shift I --out results/demo/push_I_frames
 	$(O2A) run experiments/baseline_r_thesis_demos.yaml
 
-## Table 3.6: so far its Baseline-R row (pre-trained extractor: issue 6).
+## Table 3.6: so far its Baseline-R row, on SynthLMD (stand-in) and on the real demonstrations.
 table-3.6: $(O2A)
+	$(O2A) run experiments/table_3_6_synth_lmd_baseline_r.yaml
 	$(O2A) run experiments/baseline_r_thesis_demos.yaml
 
-## Table 3.8: so far its random-weights matrix.
-table-3.8: $(O2A)
-	$(O2A) run experiments/baseline_r_thesis_demos.yaml
+## Table 3.8: so far its random-weights matrix (same runs as table-3.6).
+table-3.8: table-3.6
+
+## Stand-in datasets.
+data: $(O2A)
+	$(O2A) data generate synth-lmd
 
 validate: $(O2A)
 	$(O2A) validate experiments/*.yaml

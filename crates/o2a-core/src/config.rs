@@ -109,6 +109,9 @@ pub enum DataSource {
     FrameFolders,
     /// Precomputed vectors: a `.npy` matrix (one row per video) and a labels file.
     Npy,
+    /// SynthLMD, the simulator-generated stand-in for LMD (reach, push,
+    /// reach-push; 17 videos each); generated into `data/synth-lmd` on first use.
+    SynthLmd,
 }
 
 /// The extractor architecture.
@@ -653,7 +656,7 @@ fn resolve(
     })?;
     let classes = data.classes.unwrap_or_default();
     let data_spec = match source {
-        DataSource::ThesisDemos | DataSource::FrameFolders => {
+        DataSource::ThesisDemos | DataSource::FrameFolders | DataSource::SynthLmd => {
             if source == DataSource::FrameFolders && data.path.is_none() {
                 return Err(r.missing(
                     "data.path",

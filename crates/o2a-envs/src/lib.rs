@@ -6,6 +6,7 @@
 
 pub mod demo;
 pub mod env;
+pub mod generate;
 pub mod record;
 pub mod world;
 

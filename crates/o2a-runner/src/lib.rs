@@ -7,6 +7,7 @@
 //! draws progress bars.
 
 pub mod analysis;
+pub mod datasets;
 pub mod npy;
 pub mod thesis;
 
@@ -27,6 +28,8 @@ pub enum RunError {
     Candle(#[from] candle_core::Error),
     #[error("clustering: {0}")]
     KMeans(#[from] o2a_analysis::KMeansError),
+    #[error(transparent)]
+    Env(#[from] o2a_envs::EnvError),
     #[error("{path}: {message}")]
     Input { path: PathBuf, message: String },
 }

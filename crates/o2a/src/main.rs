@@ -160,6 +160,15 @@ enum DataCommand {
     },
     /// Download a dataset where there is a network; otherwise say what to download and where to put it.
     Fetch { name: String },
+    /// Generate a stand-in dataset with the simulator (synth-lmd).
+    Generate {
+        name: String,
+        /// Output folder (default data/<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
 }
 
 #[derive(Subcommand, Debug)]
@@ -476,6 +485,24 @@ fn data_command(cmd: DataCommand) -> Result<ExitCode> {
             );
             Ok(ExitCode::SUCCESS)
         }
+        DataCommand::Generate { name, out, seed } => {
+            if name != "synth-lmd" {
+                bail!(
+                    "unknown generated dataset '{name}'; available: synth-lmd (the generic-action and narrow-manipulation sets are not built yet)"
+                );
+            }
+            let dest = out.unwrap_or_else(|| PathBuf::from("data").join(&name));
+            let start = std::time::Instant::now();
+            let metas = o2a_runner::datasets::generate_synth_lmd_into(&dest, seed, &bar())?;
+            let frames: usize = metas.iter().map(|m| m.frames).sum();
+            println!(
+                "{name}: {} videos, {frames} frames in {} ({:.1} s); variations in meta.tsv",
+                metas.len(),
+                dest.display(),
+                start.elapsed().as_secs_f64()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
         DataCommand::Fetch { name } => {
             let (path, m) = manifest::find(&name)?;
             if let Ok(root) = o2a_data::find_data(&m.name)
@@ -591,9 +618,17 @@ fn planned_clips(exp: &o2a_core::Experiment) -> Option<String> {
     if exp.kind != ExperimentKind::Analysis || exp.extractor.is_none() {
         return None;
     }
-    let root = match &exp.data.path {
-        Some(p) => p.clone(),
-        None => o2a_data::find_data("thesis-demos").ok()?,
+    let root = match (&exp.data.path, exp.data.source) {
+        (Some(p), _) => p.clone(),
+        (None, o2a_core::config::DataSource::SynthLmd) => match o2a_data::find_data("synth-lmd") {
+            Ok(p) => p,
+            Err(_) => {
+                return Some(
+                    "51 videos of SynthLMD, generated into data/synth-lmd on first use".into(),
+                );
+            }
+        },
+        (None, _) => o2a_data::find_data("thesis-demos").ok()?,
     };
     let v = o2a_data::list_labelled(&root, &exp.data.classes).ok()?;
     Some(format!("{} videos under {}", v.len(), root.display()))

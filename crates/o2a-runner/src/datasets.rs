@@ -1,0 +1,57 @@
+//! Generated stand-in datasets on demand: found on the data search path, or
+//! generated once into `data/<name>/` (built in a temporary folder and
+//! renamed, so an interrupted generation never looks complete).
+
+use std::path::{Path, PathBuf};
+
+use crate::{Progress, RunError};
+
+/// Seed of the canonical SynthLMD (the one experiments and reports use).
+pub const SYNTH_LMD_SEED: u64 = 0;
+
+/// SynthLMD's folder, generating it into `data/synth-lmd` if it is absent.
+pub fn ensure_synth_lmd(progress: &dyn Progress) -> Result<PathBuf, RunError> {
+    if let Ok(p) = o2a_data::find_data("synth-lmd") {
+        return Ok(p);
+    }
+    let dest = PathBuf::from("data").join("synth-lmd");
+    generate_synth_lmd_into(&dest, SYNTH_LMD_SEED, progress)?;
+    Ok(dest)
+}
+
+/// Generates SynthLMD into `dest` atomically (temporary sibling, then rename).
+pub fn generate_synth_lmd_into(
+    dest: &Path,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<Vec<o2a_envs::generate::VideoMeta>, RunError> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: std::io::Error| RunError::Input {
+            path,
+            message: e.to_string(),
+        }
+    };
+    if dest.exists() {
+        return Err(RunError::Input {
+            path: dest.to_path_buf(),
+            message: "already exists; delete it to regenerate".into(),
+        });
+    }
+    let parent = dest.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(parent).map_err(io(parent))?;
+    let tmp = parent.join(format!(
+        ".{}.tmp-{}",
+        dest.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&tmp);
+    progress.start("generating SynthLMD (stand-in for LMD)", 51);
+    let metas = o2a_envs::generate::generate_synth_lmd(&tmp, seed, 112, |_, _| progress.inc())?;
+    progress.finish();
+    std::fs::rename(&tmp, dest).map_err(io(dest))?;
+    tracing::info!(dest = %dest.display(), videos = metas.len(), "generated SynthLMD");
+    Ok(metas)
+}

@@ -1,0 +1,40 @@
+name: baseline_r_thesis_demos
+description: |
+  Baseline-R (pool5 of C3D with seeded random weights) on the real thesis
+  demonstrations, reach vs push: the Baseline-R row of Table 3.6 and the
+  random-weights matrix of Table 3.8, on real data (9 videos, 2 classes)
+  rather than LMD (51 videos, 3 classes).
+produces:
+- Table 3.6 (Baseline-R)
+- Table 3.8 (random)
+kind: analysis
+seed: 0
+data:
+  source: thesis_demos
+  path: null
+  classes:
+  - reach
+  - push
+  vectors: null
+  labels: null
+extractor:
+  arch: c3d
+  profile: paper
+  weights:
+    kind: random
+    seed: 0
+  num_classes: 101
+  frames: 16
+  size: 112
+  layers:
+  - - pool5
+analysis:
+  metrics:
+  - ari
+  - cosine
+  kmeans:
+    k: null
+    n_init: 10
+    max_iter: 300
+    tol: 0.0001
+  clustering_seeds: 10

@@ -1,0 +1,42 @@
+name: table_3_6_synth_lmd_baseline_r
+description: |
+  Baseline-R (pool5 of C3D, Table 3.2, with seeded random weights) on
+  SynthLMD, the simulator-generated stand-in for LMD (reach, push,
+  reach-push; 17 videos each): the Baseline-R row of Table 3.6 and the
+  random-weights matrix of Table 3.8. The pre-trained rows need the
+  pre-training issue.
+produces:
+- Table 3.6 (Baseline-R)
+- Table 3.8 (random)
+kind: analysis
+seed: 0
+data:
+  source: synth_lmd
+  path: null
+  classes:
+  - reach
+  - push
+  - reach_push
+  vectors: null
+  labels: null
+extractor:
+  arch: c3d
+  profile: paper
+  weights:
+    kind: random
+    seed: 0
+  num_classes: 101
+  frames: 16
+  size: 112
+  layers:
+  - - pool5
+analysis:
+  metrics:
+  - ari
+  - cosine
+  kmeans:
+    k: null
+    n_init: 10
+    max_iter: 300
+    tol: 0.0001
+  clustering_seeds: 10
