@@ -76,6 +76,13 @@ impl VerifyReport {
     }
 }
 
+fn sha256_hex(bytes: &[u8]) -> String {
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
 fn merr(path: &Path, message: impl Into<String>) -> DataError {
     DataError::Manifest {
         path: path.to_path_buf(),
@@ -137,10 +144,7 @@ impl Manifest {
             match &f.sha256 {
                 None => r.unpinned.push(f.path.clone()),
                 Some(want) => {
-                    let got: String = sha2::Sha256::digest(&bytes)
-                        .iter()
-                        .map(|b| format!("{b:02x}"))
-                        .collect();
+                    let got = sha256_hex(&bytes);
                     if &got != want {
                         r.mismatched.push((
                             f.path.clone(),
@@ -262,12 +266,7 @@ pub fn record_files(root: &Path) -> Result<Vec<FileEntry>, DataError> {
                 out.push(FileEntry {
                     path: rel,
                     size: Some(bytes.len() as u64),
-                    sha256: Some(
-                        sha2::Sha256::digest(&bytes)
-                            .iter()
-                            .map(|b| format!("{b:02x}"))
-                            .collect(),
-                    ),
+                    sha256: Some(sha256_hex(&bytes)),
                 });
             }
         }

@@ -106,14 +106,7 @@ pub fn synth_lmd_world(task: Task, i: usize, rng: &mut ChaCha8Rng) -> (WorldSpec
                 };
                 a
             };
-            if task == Task::ReachPush {
-                let t = w.arm.tip(&w.arm.init_q);
-                w.object.start = [
-                    t[0] + 0.4 * (w.goal[0] - t[0]),
-                    t[1] + 0.4 * (w.goal[1] - t[1]),
-                ];
-            }
-            w.place_arm_behind_object();
+            w.place_for_task();
         }
         _ => {}
     }

@@ -360,18 +360,23 @@ impl WorldSpec {
             camera: CameraSpec::default(),
             frame_skip: 5,
         };
-        if task == Task::ReachPush {
-            // The disc lies 40% of the way from the manipulator's start to the
-            // goal: the arm reaches it, then pushes it on (§4.3.7; appendix 6.6
-            // has no reach-push world).
-            let t = w.arm.tip(&w.arm.init_q);
-            w.object.start = [
-                t[0] + 0.4 * (w.goal[0] - t[0]),
-                t[1] + 0.4 * (w.goal[1] - t[1]),
+        w.place_for_task();
+        w
+    }
+
+    /// Lays out the task after the arm changed: for reach-push the disc lies
+    /// 40% of the way from the manipulator's start to the goal (the arm
+    /// reaches it, then pushes it on; §4.3.7, appendix 6.6 has no reach-push
+    /// world); for push the arm starts holding the disc.
+    pub fn place_for_task(&mut self) {
+        if self.task == Task::ReachPush {
+            let t = self.arm.tip(&self.arm.init_q);
+            self.object.start = [
+                t[0] + 0.4 * (self.goal[0] - t[0]),
+                t[1] + 0.4 * (self.goal[1] - t[1]),
             ];
         }
-        w.place_arm_behind_object();
-        w
+        self.place_arm_behind_object();
     }
 
     /// For push, sets the start configuration to [`Self::hold_configuration`].
@@ -445,7 +450,7 @@ impl WorldSpec {
             }
             Shift::M => {
                 self.arm = ArmSpec::four_joint();
-                self.place_arm_behind_object();
+                self.place_for_task();
             }
             Shift::LL => self.goal[0] -= 1.0,
             Shift::LR => self.goal[0] += 1.0,

@@ -6,6 +6,7 @@
 //! candle's layer style (config + struct + `impl Module` + constructor taking a
 //! `VarBuilder`), differentiable for training.
 
+pub mod bench;
 pub mod c3d;
 pub mod conv3d;
 pub mod init;

@@ -80,3 +80,13 @@ pub fn read_labels(path: &Path, classes: &[String]) -> Result<(Vec<usize>, Vec<S
     }
     Ok((ids, names))
 }
+
+/// Writes an f32 array of any shape (C order) atomically.
+pub fn write_array(path: &Path, shape: &[usize], data: &[f32]) -> Result<(), RunError> {
+    let a = ndarray::ArrayD::from_shape_vec(shape.to_vec(), data.to_vec())
+        .map_err(|e| input_err(path, e.to_string()))?;
+    let mut bytes = Vec::new();
+    a.write_npy(&mut bytes)
+        .map_err(|e| input_err(path, e.to_string()))?;
+    o2a_core::atomic::write_atomic(path, &bytes).map_err(|e| input_err(path, e.to_string()))
+}

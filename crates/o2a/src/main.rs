@@ -107,6 +107,11 @@ enum Command {
         #[command(subcommand)]
         command: ModelCommand,
     },
+    /// Benchmarks writing results/bench/*.csv.
+    Bench {
+        #[command(subcommand)]
+        command: BenchCommand,
+    },
     /// Datasets: list the manifests, verify a copy, fetch one.
     Data {
         #[command(subcommand)]
@@ -145,6 +150,34 @@ impl WorldArgs {
         })?;
         Ok(o2a_envs::WorldSpec::new(task).with_shift(shift))
     }
+}
+
+#[derive(Subcommand, Debug)]
+enum BenchCommand {
+    /// Time environment steps, and steps with a 112x112 render; the MuJoCo
+    /// Python peer is scripts/bench_mujoco_py.py on the same MJCF.
+    Env {
+        #[command(flatten)]
+        world: WorldArgs,
+        #[arg(long, default_value_t = 2000)]
+        steps: usize,
+        #[arg(long, default_value = "results/bench/env.csv")]
+        out: PathBuf,
+    },
+    /// Time each conv3d layer shape and a whole clip; export the weights and
+    /// input so scripts/bench_onnx.py times onnxruntime on the same ones.
+    C3d {
+        /// paper (Table 3.2) or cpu.
+        #[arg(long, default_value = "paper")]
+        profile: String,
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+        #[arg(long, default_value = "results/bench/c3d.csv")]
+        out: PathBuf,
+        /// Folder for the exported weights (safetensors), input and pool5 output (.npy).
+        #[arg(long, default_value = "target/bench-c3d")]
+        export: PathBuf,
+    },
 }
 
 #[derive(Subcommand, Debug)]
@@ -404,6 +437,18 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
         ),
         Command::Env { command } => env_command(command),
         Command::Data { command } => data_command(command),
+        Command::Bench {
+            command:
+                BenchCommand::C3d {
+                    profile,
+                    repeats,
+                    out,
+                    export,
+                },
+        } => bench_c3d(&profile, repeats, &out, &export),
+        Command::Bench {
+            command: BenchCommand::Env { world, steps, out },
+        } => bench_env(&world, steps, &out),
         Command::Model {
             command:
                 ModelCommand::Summary {
@@ -425,6 +470,108 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+fn bench_env(world: &WorldArgs, steps: usize, out: &Path) -> Result<ExitCode> {
+    let spec = world.spec()?;
+    let mut env = o2a_envs::Env::new(spec)?;
+    let n = env.n_actions();
+    let act = |t: usize| -> Vec<f64> {
+        (0..n)
+            .map(|i| 3.0 * (0.07 * t as f64 + 1.3 * i as f64).sin())
+            .collect()
+    };
+    let cam = env.spec.camera;
+    env.reset(0);
+    let start = std::time::Instant::now();
+    for t in 0..steps {
+        env.step(&act(t))?;
+    }
+    let step_us = start.elapsed().as_secs_f64() * 1e6 / steps as f64;
+    env.reset(0);
+    env.render(&cam, 112, 112)?; // create the GL context outside the timing
+    let start = std::time::Instant::now();
+    for t in 0..steps {
+        env.step(&act(t))?;
+        env.render(&cam, 112, 112)?;
+    }
+    let render_us = start.elapsed().as_secs_f64() * 1e6 / steps as f64;
+    let mut csv = String::from("impl,task,shift,case,us_per_env_step,steps\n");
+    for (case, us) in [("step", step_us), ("step+render112", render_us)] {
+        csv.push_str(&format!(
+            "o2a-mujoco-rs,{},{},{case},{us:.2},{steps}\n",
+            world.task, world.shift
+        ));
+        println!("{case:<16} {us:9.2} us per environment step (5 physics steps)");
+    }
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
+    println!(
+        "wrote {} (peer: o2a env xml --task {} --shift {} > w.xml; python3 scripts/bench_mujoco_py.py w.xml {})",
+        out.display(),
+        world.task,
+        world.shift,
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bench_c3d(profile: &str, repeats: usize, out: &Path, export: &Path) -> Result<ExitCode> {
+    use candle_core::{Device, Tensor};
+    let cfg = profile_config(profile, 101)?;
+    let dev = Device::Cpu;
+    let shapes = cfg.param_shapes();
+    let tensors: std::collections::HashMap<String, Tensor> =
+        o2a_model::init::random_params(&cfg, 0)
+            .into_iter()
+            .map(|(k, v)| Tensor::from_vec(v, shapes[&k].as_slice(), &dev).map(|t| (k, t)))
+            .collect::<candle_core::Result<_>>()?;
+    std::fs::create_dir_all(export)?;
+    o2a_model::weights::save_safetensors(&export.join("weights.safetensors"), &tensors)?;
+    let vb = candle_nn::VarBuilder::from_tensors(tensors, candle_core::DType::F32, &dev);
+    let net = o2a_model::C3d::new(cfg.clone(), vb)?;
+    // A fixed input: a real demonstration if one is on the search path, else noise.
+    let x = match o2a_data::find_data("thesis-demos") {
+        Ok(root) => {
+            let clip = o2a_data::read_frame_folder(&root.join("push/gripper_0deg"))?;
+            o2a_model::clip_to_tensor(&clip, &o2a_model::Preprocess::default(), &dev)?
+                .unsqueeze(0)?
+        }
+        Err(_) => Tensor::rand(0f32, 1.0, (1, 3, cfg.frames, cfg.size, cfg.size), &dev)?,
+    };
+    let flat = x.flatten_all()?.to_vec1::<f32>()?;
+    let dims = x.dims().to_vec();
+    o2a_runner::npy::write_array(&export.join("input.npy"), &dims, &flat)?;
+    let pool5 = net
+        .action_vector(&x, &[Tap::Pool5])?
+        .flatten_all()?
+        .to_vec1::<f32>()?;
+    o2a_runner::npy::write_array(&export.join("pool5.npy"), &[1, pool5.len()], &pool5)?;
+    let rows = o2a_model::bench::time_c3d(&net, &x, repeats)?;
+    let mut csv = String::from("impl,profile,case,shape,median_secs,repeats,threads\n");
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    for r in &rows {
+        csv.push_str(&format!(
+            "o2a-candle,{profile},{},{},{:.6},{},{threads}\n",
+            r.case, r.shape, r.median_secs, r.repeats
+        ));
+        println!("{:<12} {:<26} {:>9.4} s", r.case, r.shape, r.median_secs);
+    }
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
+    println!(
+        "wrote {} (peer: python3 scripts/bench_onnx.py {} {})",
+        out.display(),
+        export.display(),
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn data_command(cmd: DataCommand) -> Result<ExitCode> {

@@ -1,0 +1,93 @@
+//! Timings of the extractor (each conv3d layer shape and the whole clip),
+//! for `o2a bench c3d` (results/bench/c3d.csv); the onnxruntime peer is
+//! measured by scripts/bench_onnx.py on the same weights and input.
+
+use std::time::Instant;
+
+use candle_core::{Device, Module, Tensor};
+
+use crate::c3d::{C3d, C3dConfig, CONV_NAMES, Tap};
+use crate::conv3d::{Conv3d, Conv3dConfig};
+
+/// One measurement.
+#[derive(Debug, Clone)]
+pub struct Timing {
+    pub case: String,
+    pub shape: String,
+    pub median_secs: f64,
+    pub repeats: usize,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+fn time<F: FnMut() -> candle_core::Result<()>>(
+    repeats: usize,
+    mut f: F,
+) -> candle_core::Result<f64> {
+    f()?; // warm-up
+    let mut t = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        let s = Instant::now();
+        f()?;
+        t.push(s.elapsed().as_secs_f64());
+    }
+    Ok(median(t))
+}
+
+/// Input shape (c, t, h, w) of each conv layer.
+pub fn conv_input_shapes(cfg: &C3dConfig) -> Vec<(usize, usize, usize, usize)> {
+    let c = cfg.channels;
+    let (t, s) = (cfg.frames, cfg.size);
+    vec![
+        (3, t, s, s),
+        (c[0], t, s / 2, s / 2),
+        (c[1], t / 2, s / 4, s / 4),
+        (c[2], t / 2, s / 4, s / 4),
+        (c[3], t / 4, s / 8, s / 8),
+        (c[4], t / 4, s / 8, s / 8),
+        (c[5], t / 8, s / 16, s / 16),
+        (c[6], t / 8, s / 16, s / 16),
+    ]
+}
+
+/// Times every conv layer of `net` on its input shape, then the whole clip to pool5 and to fc6.
+pub fn time_c3d(net: &C3d, x: &Tensor, repeats: usize) -> candle_core::Result<Vec<Timing>> {
+    let cfg = &net.config;
+    let mut out = Vec::new();
+    let dev = Device::Cpu;
+    for (i, &(c, t, h, w)) in conv_input_shapes(cfg).iter().enumerate() {
+        let o = cfg.channels[i];
+        let input = Tensor::rand(0f32, 1.0, (1, c, t, h, w), &dev)?;
+        let weight = Tensor::rand(-0.05f32, 0.05, (o, c, 3, 3, 3), &dev)?;
+        let bias = Tensor::zeros(o, candle_core::DType::F32, &dev)?;
+        let conv = Conv3d::new(weight, Some(bias), Conv3dConfig::default());
+        let secs = time(repeats, || conv.forward(&input).map(|_| ()))?;
+        out.push(Timing {
+            case: CONV_NAMES[i].to_string(),
+            shape: format!("{c}x{t}x{h}x{w}->{o}"),
+            median_secs: secs,
+            repeats,
+        });
+    }
+    for (name, taps) in [
+        ("clip_pool5", vec![Tap::Pool5]),
+        ("clip_fc6", vec![Tap::Fc6]),
+    ] {
+        let secs = time(repeats, || net.forward_taps(x, &taps).map(|_| ()))?;
+        out.push(Timing {
+            case: name.to_string(),
+            shape: x
+                .dims()
+                .iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join("x"),
+            median_secs: secs,
+            repeats,
+        });
+    }
+    Ok(out)
+}
