@@ -40,8 +40,14 @@ validate: $(O2A)
 list: $(O2A)
 	$(O2A) list
 
+## Benchmarks with their peers measured in the same run (peers need
+## `pip install onnx onnxruntime safetensors mujoco==3.17.0`).
 bench: $(O2A)
-	$(CARGO) bench --locked -p o2a-model
+	$(O2A) bench c3d --profile paper --repeats 5
+	python3 scripts/bench_onnx.py target/bench-c3d results/bench/c3d.csv 5
+	$(O2A) bench env --task push --shift I
+	$(O2A) env xml --task push --shift I > target/bench-env.xml
+	python3 scripts/bench_mujoco_py.py target/bench-env.xml results/bench/env.csv 2000 push I
 
 clean:
 	$(CARGO) clean
