@@ -95,7 +95,7 @@ pub struct Env {
     pub spec: WorldSpec,
     model: Rc<MjModel>,
     data: MjData<Rc<MjModel>>,
-    renderer: Option<(MjRenderer, usize, usize)>,
+    renderer: RendererSlot,
     tip_site: usize,
     object_body: usize,
     nu: usize,
@@ -274,39 +274,14 @@ impl Env {
         width: usize,
         height: usize,
     ) -> Result<RgbImage, EnvError> {
-        let rerr = |e: &dyn std::fmt::Display| EnvError::Render(e.to_string());
-        if width == 0 || height == 0 || width > 512 || height > 512 {
-            return Err(EnvError::Render(format!(
-                "{width}x{height}: sizes must be 1..=512"
-            )));
-        }
-        let rebuild = !matches!(&self.renderer, Some((_, w, h)) if *w == width && *h == height);
-        if rebuild {
-            let r = MjRenderer::builder()
-                .width(width as u32)
-                .height(height as u32)
-                .build(&self.model)
-                .map_err(|e| rerr(&format!("{e:?} (is EGL/Mesa installed? run `make setup`)")))?;
-            self.renderer = Some((r, width, height));
-        }
-        let Some((r, _, _)) = self.renderer.as_mut() else {
-            return Err(EnvError::Render("renderer unavailable".into()));
-        };
-        let mut cam = MjvCamera::default();
-        cam.lookat = camera.lookat;
-        cam.distance = camera.distance;
-        cam.azimuth = camera.azimuth_deg;
-        cam.elevation = camera.elevation_deg;
-        r.set_camera(cam);
-        r.sync_data(&mut self.data)
-            .map_err(|e| rerr(&format!("{e:?}")))?;
-        r.render().map_err(|e| rerr(&format!("{e:?}")))?;
-        let flat = r
-            .rgb_flat()
-            .ok_or_else(|| EnvError::Render("no RGB buffer".into()))?;
-        // mujoco-rs has already flipped OpenGL's bottom-up rows.
-        RgbImage::from_raw(width as u32, height as u32, flat.to_vec())
-            .ok_or_else(|| EnvError::Render(format!("RGB buffer is not {width}x{height}")))
+        render_with(
+            &mut self.renderer,
+            &self.model,
+            &mut self.data,
+            camera,
+            width,
+            height,
+        )
     }
 
     /// Renders with the world's own camera at the default 112x112.
@@ -314,4 +289,51 @@ impl Env {
         let cam = self.spec.camera;
         self.render(&cam, 112, 112)
     }
+}
+
+/// A renderer kept per size (MjRenderer is not `Send`: one per thread).
+pub(crate) type RendererSlot = Option<(MjRenderer, usize, usize)>;
+
+/// Renders `data` of `model` from `camera`, creating the renderer on first
+/// use or when the size changes.
+pub(crate) fn render_with(
+    slot: &mut RendererSlot,
+    model: &MjModel,
+    data: &mut MjData<Rc<MjModel>>,
+    camera: &CameraSpec,
+    width: usize,
+    height: usize,
+) -> Result<RgbImage, EnvError> {
+    let rerr = |e: &dyn std::fmt::Display| EnvError::Render(e.to_string());
+    if width == 0 || height == 0 || width > 512 || height > 512 {
+        return Err(EnvError::Render(format!(
+            "{width}x{height}: sizes must be 1..=512"
+        )));
+    }
+    let rebuild = !matches!(slot, Some((_, w, h)) if *w == width && *h == height);
+    if rebuild {
+        let r = MjRenderer::builder()
+            .width(width as u32)
+            .height(height as u32)
+            .build(model)
+            .map_err(|e| rerr(&format!("{e:?} (is EGL/Mesa installed? run `make setup`)")))?;
+        *slot = Some((r, width, height));
+    }
+    let Some((r, _, _)) = slot.as_mut() else {
+        return Err(EnvError::Render("renderer unavailable".into()));
+    };
+    let mut cam = MjvCamera::default();
+    cam.lookat = camera.lookat;
+    cam.distance = camera.distance;
+    cam.azimuth = camera.azimuth_deg;
+    cam.elevation = camera.elevation_deg;
+    r.set_camera(cam);
+    r.sync_data(data).map_err(|e| rerr(&format!("{e:?}")))?;
+    r.render().map_err(|e| rerr(&format!("{e:?}")))?;
+    let flat = r
+        .rgb_flat()
+        .ok_or_else(|| EnvError::Render("no RGB buffer".into()))?;
+    // mujoco-rs has already flipped OpenGL's bottom-up rows.
+    RgbImage::from_raw(width as u32, height as u32, flat.to_vec())
+        .ok_or_else(|| EnvError::Render(format!("RGB buffer is not {width}x{height}")))
 }

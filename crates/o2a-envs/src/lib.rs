@@ -7,6 +7,7 @@
 pub mod demo;
 pub mod env;
 pub mod generate;
+pub mod generic;
 pub mod record;
 pub mod world;
 

@@ -55,3 +55,42 @@ pub fn generate_synth_lmd_into(
     tracing::info!(dest = %dest.display(), videos = metas.len(), "generated SynthLMD");
     Ok(metas)
 }
+
+/// Clips per class of the canonical generic action set (issue: at least 100).
+pub const GENERIC_PER_CLASS: usize = 100;
+
+/// Generates the generic action set (UCF101 stand-in) into `dest` atomically.
+pub fn generate_generic_into(
+    dest: &Path,
+    seed: u64,
+    per_class: usize,
+    progress: &dyn Progress,
+) -> Result<Vec<o2a_envs::generic::ClipMeta>, RunError> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: std::io::Error| RunError::Input {
+            path,
+            message: e.to_string(),
+        }
+    };
+    if dest.exists() {
+        return Err(RunError::Input {
+            path: dest.to_path_buf(),
+            message: "already exists; delete it to regenerate".into(),
+        });
+    }
+    let parent = dest.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(parent).map_err(io(parent))?;
+    let tmp = parent.join(format!(".generic-actions.tmp-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    let total = o2a_envs::generic::CLASSES.len() * per_class;
+    progress.start(
+        "generating the generic action set (stand-in for UCF101)",
+        total as u64,
+    );
+    let metas =
+        o2a_envs::generic::generate_generic(&tmp, seed, per_class, 112, |_, _| progress.inc())?;
+    progress.finish();
+    std::fs::rename(&tmp, dest).map_err(io(dest))?;
+    Ok(metas)
+}

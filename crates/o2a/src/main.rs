@@ -193,7 +193,7 @@ enum DataCommand {
     },
     /// Download a dataset where there is a network; otherwise say what to download and where to put it.
     Fetch { name: String },
-    /// Generate a stand-in dataset with the simulator (synth-lmd).
+    /// Generate a stand-in dataset with the simulator (synth-lmd, generic-actions).
     Generate {
         name: String,
         /// Output folder (default data/<name>).
@@ -633,13 +633,29 @@ fn data_command(cmd: DataCommand) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         DataCommand::Generate { name, out, seed } => {
-            if name != "synth-lmd" {
-                bail!(
-                    "unknown generated dataset '{name}'; available: synth-lmd (the generic-action and narrow-manipulation sets are not built yet)"
-                );
-            }
             let dest = out.unwrap_or_else(|| PathBuf::from("data").join(&name));
             let start = std::time::Instant::now();
+            if name == "generic-actions" {
+                let metas = o2a_runner::datasets::generate_generic_into(
+                    &dest,
+                    seed,
+                    o2a_runner::datasets::GENERIC_PER_CLASS,
+                    &bar(),
+                )?;
+                println!(
+                    "{name}: {} clips of {} frames in {} ({:.1} s); split and variation in meta.tsv",
+                    metas.len(),
+                    o2a_envs::generic::FRAMES,
+                    dest.display(),
+                    start.elapsed().as_secs_f64()
+                );
+                return Ok(ExitCode::SUCCESS);
+            }
+            if name != "synth-lmd" {
+                bail!(
+                    "unknown generated dataset '{name}'; available: synth-lmd, generic-actions (the narrow manipulation set is not built yet)"
+                );
+            }
             let metas = o2a_runner::datasets::generate_synth_lmd_into(&dest, seed, &bar())?;
             let frames: usize = metas.iter().map(|m| m.frames).sum();
             println!(
