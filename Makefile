@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.8 data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.8 pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -29,6 +29,11 @@ table-3.6: $(O2A)
 
 ## Table 3.8: so far its random-weights matrix (same runs as table-3.6).
 table-3.8: table-3.6
+
+## Pre-train the CPU-profile extractor on the generic action set (about 22 min
+## on 2 cores) and install its weights, config and checksum under weights/.
+pretrain: $(O2A)
+	$(O2A) pretrain experiments/pretrain_cpu_generic.yaml --install weights/c3d_cpu_generic20.safetensors
 
 ## Stand-in datasets.
 data: $(O2A)

@@ -9,7 +9,6 @@ extractor:
   arch: c3d
   profile: paper        # Table 3.2
   frames: 16            # N_f, Fig 3.5
-  size: 112             # Table 3.2 input
 analysis:
   metrics: [ari, cosine]
   kmeans:               # Table 3.5

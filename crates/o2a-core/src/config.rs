@@ -95,6 +95,9 @@ pub enum ExperimentKind {
     /// run the Chapter 3 analyses: K-means ARI (Tables 3.6/3.7), class cosine
     /// similarity (Table 3.8).
     Analysis,
+    /// Pre-train the extractor for action recognition (Table 3.3): cross
+    /// entropy, Adagrad, a checkpoint with test accuracy each epoch.
+    Pretrain,
 }
 
 /// Where the videos or vectors come from.
@@ -112,6 +115,10 @@ pub enum DataSource {
     /// SynthLMD, the simulator-generated stand-in for LMD (reach, push,
     /// reach-push; 17 videos each); generated into `data/synth-lmd` on first use.
     SynthLmd,
+    /// The generic action set, the simulator-generated stand-in for UCF101
+    /// (20 classes x 100 clips, with its train/test split); generated into
+    /// `data/generic-actions` on first use.
+    GenericActions,
 }
 
 /// The extractor architecture.
@@ -156,6 +163,28 @@ pub struct RawExperiment {
     pub data: Option<RawData>,
     pub extractor: Option<RawExtractor>,
     pub analysis: Option<RawAnalysis>,
+    pub pretrain: Option<RawPretrain>,
+}
+
+/// Pre-training hyper-parameters (Table 3.3).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPretrain {
+    pub epochs: Option<usize>,
+    /// Table 3.3: 16.
+    pub batch_size: Option<usize>,
+    /// Adagrad learning rate (Table 3.3: 0.001).
+    pub lr: Option<f64>,
+    /// Dropout after fc6 and fc7 (Table 3.2: 0.5).
+    pub dropout: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PretrainSpec {
+    pub epochs: usize,
+    pub batch_size: usize,
+    pub lr: f64,
+    pub dropout: f64,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -227,6 +256,7 @@ pub struct Experiment {
     pub data: DataSpec,
     pub extractor: Option<ExtractorSpec>,
     pub analysis: AnalysisSpec,
+    pub pretrain: Option<PretrainSpec>,
     /// The file it was loaded from (not part of the experiment's identity).
     #[serde(skip)]
     pub source_file: PathBuf,
@@ -248,7 +278,8 @@ pub struct ExtractorSpec {
     pub weights: WeightsSpec,
     pub num_classes: usize,
     pub frames: usize,
-    pub size: usize,
+    /// Frame side; `None`: the profile's (paper 112, cpu 56).
+    pub size: Option<usize>,
     /// Each entry one action vector: a list of taps concatenated in order.
     pub layers: Vec<Vec<Tap>>,
 }
@@ -656,7 +687,10 @@ fn resolve(
     })?;
     let classes = data.classes.unwrap_or_default();
     let data_spec = match source {
-        DataSource::ThesisDemos | DataSource::FrameFolders | DataSource::SynthLmd => {
+        DataSource::ThesisDemos
+        | DataSource::FrameFolders
+        | DataSource::SynthLmd
+        | DataSource::GenericActions => {
             if source == DataSource::FrameFolders && data.path.is_none() {
                 return Err(r.missing(
                     "data.path",
@@ -711,6 +745,50 @@ fn resolve(
         (_, Some(x)) => Some(resolve_extractor(&r, x, &rel)?),
     };
 
+    let pretrain = match (kind, raw.pretrain) {
+        (ExperimentKind::Pretrain, p) => {
+            if source != DataSource::GenericActions && source != DataSource::FrameFolders {
+                return Err(r.invalid(
+                    "data.source",
+                    "pre-training reads a labelled training set: generic_actions (or frame_folders with a split)",
+                ));
+            }
+            if let Some(x) = &extractor
+                && !matches!(x.weights, WeightsSpec::Random { .. })
+            {
+                return Err(r.invalid(
+                    "extractor.weights",
+                    "pre-training starts from `weights: random` (set weights_seed)",
+                ));
+            }
+            let p = p.unwrap_or_default();
+            let dropout = p.dropout.unwrap_or(0.5);
+            if !(0.0..1.0).contains(&dropout) {
+                return Err(r.invalid("pretrain.dropout", format!("{dropout} must be in [0, 1)")));
+            }
+            let lr = p.lr.unwrap_or(0.001);
+            if !(lr.is_finite() && lr > 0.0 && lr <= 10.0) {
+                return Err(r.invalid(
+                    "pretrain.lr",
+                    format!("{lr} must be a positive number up to 10"),
+                ));
+            }
+            Some(PretrainSpec {
+                epochs: r.range("pretrain.epochs", p.epochs.unwrap_or(10), 1, 10_000)?,
+                batch_size: r.range("pretrain.batch_size", p.batch_size.unwrap_or(16), 1, 1024)?,
+                lr,
+                dropout,
+            })
+        }
+        (_, Some(_)) => {
+            return Err(r.invalid(
+                "pretrain",
+                "only `kind: pretrain` experiments take a pretrain section",
+            ));
+        }
+        (_, None) => None,
+    };
+
     let a = raw.analysis.unwrap_or_default();
     let metrics = a.metrics.unwrap_or_else(|| vec![Metric::Ari]);
     if metrics.is_empty() {
@@ -760,6 +838,7 @@ fn resolve(
             kmeans,
             clustering_seeds,
         },
+        pretrain,
         source_file: main.to_path_buf(),
     })
 }
@@ -826,7 +905,10 @@ fn resolve_extractor(
             100_000,
         )?,
         frames: r.range("extractor.frames", x.frames.unwrap_or(16), 8, 64)?,
-        size: r.range("extractor.size", x.size.unwrap_or(112), 32, 256)?,
+        size: x
+            .size
+            .map(|s| r.range("extractor.size", s, 32, 256))
+            .transpose()?,
         layers,
     })
 }

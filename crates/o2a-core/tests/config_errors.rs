@@ -46,7 +46,7 @@ fn good_file_resolves_with_defaults() {
     let x = e.extractor.unwrap();
     assert_eq!(x.weights, WeightsSpec::Random { seed: 0 });
     assert_eq!(x.layers, vec![vec![Tap::Pool5], vec![Tap::Pool5, Tap::Fc6]]);
-    assert_eq!((x.frames, x.size, x.num_classes), (16, 112, 101));
+    assert_eq!((x.frames, x.size, x.num_classes), (16, None, 101));
     assert_eq!(e.analysis.kmeans.max_iter, 300);
     assert_eq!(e.analysis.clustering_seeds, 5);
 }

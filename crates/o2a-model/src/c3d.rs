@@ -58,15 +58,18 @@ impl C3dConfig {
         }
     }
 
-    /// The CPU profile: channels /8, fc 512, same 16x112x112 input, so the
-    /// layer structure, pooling and input are the paper's and only widths shrink.
+    /// The CPU profile: channels /8, fc 512 and input 16x56x56 (frames
+    /// resized to 56 instead of 112); the layer structure and pooling are the
+    /// paper's. Measured on 2 cores: a training step on a batch of 16 takes
+    /// 2.0 s at 56x56 against 9.6 s at 112x112, which is what lets
+    /// pre-training fit 30 minutes.
     pub fn cpu(num_classes: usize) -> Self {
         C3dConfig {
             num_classes,
             channels: [8, 16, 32, 32, 64, 64, 64, 64],
             fc: 512,
             frames: 16,
-            size: 112,
+            size: 56,
         }
     }
 

@@ -1,9 +1,12 @@
 //! Seeded weight initialisation. candle's CPU RNG cannot be seeded, so
 //! weights are drawn from our own ChaCha stream and handed to candle.
 //!
-//! The scheme is PyTorch's default for Conv3d and Linear (what c3d-pytorch
-//! starts from): weight and bias ~ U(-1/sqrt(fan_in), 1/sqrt(fan_in)).
+//! The scheme is Keras's default, which the thesis's Keras code used:
+//! Glorot-uniform weights, U(-sqrt(6/(fan_in+fan_out)), +sqrt(6/(fan_in+fan_out)))
+//! with fan = channels x kernel volume for convolutions, and zero biases.
 //! Baseline-R (thesis §3.4.2) is the network with these random weights.
+//! (PyTorch's default, U(+-1/sqrt(fan_in)), shrinks activations by about 6x
+//! a layer.)
 
 use std::collections::HashMap;
 
@@ -14,14 +17,10 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::c3d::C3dConfig;
 
-/// Fan-in of a parameter: the product of all dims but the first (weights), or
-/// that of its layer's weight (biases).
-fn fan_in(name: &str, shapes: &std::collections::BTreeMap<String, Vec<usize>>) -> usize {
-    let wname = name.replace(".bias", ".weight");
-    shapes
-        .get(&wname)
-        .map(|s| s[1..].iter().product())
-        .unwrap_or(1)
+/// (fan_in, fan_out) of a weight `[out, in, kernel...]`.
+fn fans(shape: &[usize]) -> (usize, usize) {
+    let receptive: usize = shape[2..].iter().product::<usize>().max(1);
+    (shape[1] * receptive, shape[0] * receptive)
 }
 
 /// Seeded random parameters for `config`, by name. Each tensor gets its own
@@ -30,14 +29,19 @@ pub fn random_params(config: &C3dConfig, seed: u64) -> HashMap<String, Vec<f32>>
     let shapes = config.param_shapes();
     let mut out = HashMap::new();
     for (name, shape) in &shapes {
-        let bound = 1.0 / (fan_in(name, &shapes) as f32).sqrt();
+        let n: usize = shape.iter().product();
+        if name.ends_with(".bias") {
+            out.insert(name.clone(), vec![0.0; n]);
+            continue;
+        }
+        let (fi, fo) = fans(shape);
+        let bound = (6.0 / (fi + fo) as f32).sqrt();
         let mut h: u64 = seed ^ 0x9E37_79B9_7F4A_7C15;
         for b in name.bytes() {
             h = h.rotate_left(5) ^ u64::from(b);
             h = h.wrapping_mul(0x100_0000_01B3);
         }
         let mut rng = ChaCha8Rng::seed_from_u64(h);
-        let n: usize = shape.iter().product();
         let v: Vec<f32> = (0..n).map(|_| rng.random_range(-bound..bound)).collect();
         out.insert(name.clone(), v);
     }

@@ -10,6 +10,7 @@ pub mod bench;
 pub mod c3d;
 pub mod conv3d;
 pub mod init;
+pub mod optim;
 pub mod pool3d;
 pub mod preprocess;
 pub mod weights;

@@ -102,8 +102,11 @@ fn same_seed_same_weights_other_seed_other_weights() {
     let c = init::random_params(&cfg, 2);
     assert_eq!(a["conv1.weight"], b["conv1.weight"]);
     assert_ne!(a["conv1.weight"], c["conv1.weight"]);
-    // PyTorch's default bound 1/sqrt(fan_in): conv1 fan_in = 3*27 = 81.
-    assert!(a["conv1.weight"].iter().all(|v| v.abs() <= 1.0 / 9.0));
+    // Glorot bound sqrt(6/(fan_in+fan_out)): conv1 (4 out, 3 in, 27 taps) = sqrt(6/189).
+    let bound = (6.0f32 / 189.0).sqrt();
+    assert!(a["conv1.weight"].iter().all(|v| v.abs() <= bound));
+    assert!(a["conv1.weight"].iter().any(|v| v.abs() > 0.9 * bound));
+    assert!(a["conv1.bias"].iter().all(|v| *v == 0.0));
 }
 
 fn to_tensors(cfg: &C3dConfig, seed: u64) -> HashMap<String, Tensor> {

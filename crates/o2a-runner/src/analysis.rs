@@ -36,7 +36,9 @@ pub fn c3d_config(exp: &Experiment) -> Option<C3dConfig> {
         Profile::Cpu => C3dConfig::cpu(x.num_classes),
     };
     cfg.frames = x.frames;
-    cfg.size = x.size;
+    if let Some(size) = x.size {
+        cfg.size = size;
+    }
     Some(cfg)
 }
 
@@ -67,6 +69,7 @@ fn extract(
     let root = match (&exp.data.path, exp.data.source) {
         (Some(p), _) => p.clone(),
         (None, DataSource::SynthLmd) => crate::datasets::ensure_synth_lmd(progress)?,
+        (None, DataSource::GenericActions) => crate::datasets::ensure_generic_actions(progress)?,
         (None, _) => o2a_data::find_data("thesis-demos")?,
     };
     // Verify a manifested dataset before reading it.
@@ -104,8 +107,8 @@ fn extract(
     let widths: Vec<usize> = taps.iter().map(|t| net.config.tap_len(*t)).collect();
     let total: usize = widths.iter().sum();
     let pre = Preprocess {
-        frames: spec.frames,
-        size: spec.size,
+        frames: net.config.frames,
+        size: net.config.size,
         ..Default::default()
     };
 
@@ -255,9 +258,10 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     )?;
     let vectors = match exp.data.source {
         DataSource::Npy => load_npy(exp, &mut rd)?,
-        DataSource::ThesisDemos | DataSource::FrameFolders | DataSource::SynthLmd => {
-            extract(exp, &mut rd, progress)?
-        }
+        DataSource::ThesisDemos
+        | DataSource::FrameFolders
+        | DataSource::SynthLmd
+        | DataSource::GenericActions => extract(exp, &mut rd, progress)?,
     };
     let rows = analyse(exp, &vectors)?;
     // Vectors and labels next to the results, for `o2a analyze` and plots.

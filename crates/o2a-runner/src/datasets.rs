@@ -94,3 +94,13 @@ pub fn generate_generic_into(
     std::fs::rename(&tmp, dest).map_err(io(dest))?;
     Ok(metas)
 }
+
+/// The generic action set's folder, generating it into `data/generic-actions` if absent.
+pub fn ensure_generic_actions(progress: &dyn Progress) -> Result<PathBuf, RunError> {
+    if let Ok(p) = o2a_data::find_data("generic-actions") {
+        return Ok(p);
+    }
+    let dest = PathBuf::from("data").join("generic-actions");
+    generate_generic_into(&dest, 0, GENERIC_PER_CLASS, progress)?;
+    Ok(dest)
+}

@@ -9,6 +9,7 @@
 pub mod analysis;
 pub mod datasets;
 pub mod npy;
+pub mod pretrain;
 pub mod thesis;
 
 use std::path::{Path, PathBuf};
@@ -78,6 +79,7 @@ pub fn run(
 ) -> Result<RunOutcome, RunError> {
     match exp.kind {
         ExperimentKind::Analysis => analysis::run(exp, &run_dir(exp, opts), progress),
+        ExperimentKind::Pretrain => pretrain::run(exp, &run_dir(exp, opts), progress),
     }
 }
 

@@ -48,6 +48,19 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Pre-train an extractor (a `kind: pretrain` experiment) and optionally
+    /// install its weights with their training config and sha256.
+    Pretrain {
+        file: PathBuf,
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        set: Vec<String>,
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Copy the trained weights here (e.g. weights/c3d_cpu_generic20.safetensors),
+        /// with a .yaml beside them recording the config, the sha256 and the accuracy.
+        #[arg(long)]
+        install: Option<PathBuf>,
+    },
     /// Check experiment files without running them.
     Validate {
         /// Experiment files.
@@ -372,6 +385,75 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
                 },
                 outcome.dir.display()
             );
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Pretrain {
+            file,
+            set,
+            out,
+            install,
+        } => {
+            let exp = load_experiment(&file, &set)?;
+            if exp.kind != ExperimentKind::Pretrain {
+                bail!(
+                    "{} is not a `kind: pretrain` experiment; use `o2a run`",
+                    file.display()
+                );
+            }
+            let opts = RunOptions { results_root: out };
+            let dir = o2a_runner::run_dir(&exp, &opts);
+            let outcome = if o2a_runner::is_complete(&dir) {
+                println!("already complete: {}", dir.display());
+                None
+            } else {
+                Some(
+                    o2a_runner::run(&exp, &opts, &bar())
+                        .with_context(|| format!("pre-training {}", file.display()))?,
+                )
+            };
+            if let Some(o) = &outcome {
+                println!("{}", o.table_md);
+            }
+            if let Some(dest) = install {
+                let src = dir.join("weights.safetensors");
+                let bytes =
+                    std::fs::read(&src).with_context(|| format!("reading {}", src.display()))?;
+                if let Some(parent) = dest.parent() {
+                    std::fs::create_dir_all(parent)?;
+                }
+                o2a_core::atomic::write_atomic(&dest, &bytes)?;
+                let metrics = o2a_core::results::read_metrics_csv(&dir.join("metrics.csv"))?;
+                let last_acc = metrics
+                    .iter()
+                    .filter(|r| r.metric == "eval/test_accuracy")
+                    .max_by_key(|r| r.step)
+                    .map(|r| r.value)
+                    .unwrap_or(f64::NAN);
+                let run_meta = std::fs::read_to_string(dir.join("run.json")).unwrap_or_default();
+                let sidecar = format!(
+                    "# Trained by `o2a pretrain {} --install {}`; regenerate with `make pretrain`.\nsha256: {}\nbytes: {}\nfinal_test_accuracy: {last_acc:.4}\nrun: |\n{}\nconfig: |\n{}",
+                    file.display(),
+                    dest.display(),
+                    o2a_core::results::sha256_hex(&bytes),
+                    bytes.len(),
+                    run_meta
+                        .lines()
+                        .map(|l| format!("  {l}"))
+                        .collect::<Vec<_>>()
+                        .join("\n"),
+                    exp.to_yaml()
+                        .lines()
+                        .map(|l| format!("  {l}"))
+                        .collect::<Vec<_>>()
+                        .join("\n")
+                );
+                o2a_core::atomic::write_atomic(&dest.with_extension("yaml"), sidecar.as_bytes())?;
+                println!(
+                    "installed {} (sha256 {})",
+                    dest.display(),
+                    o2a_core::results::sha256_hex(&bytes)
+                );
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Validate { files } => {
@@ -844,6 +926,7 @@ fn analyze(
             },
             clustering_seeds: seeds,
         },
+        pretrain: None,
         source_file: vectors.to_path_buf(),
     };
     let opts = RunOptions { results_root: out };
@@ -883,7 +966,11 @@ fn extract(
                 .with_context(|| format!("unknown --layer '{s}'; use pool5, fc6, fc7 or fc8"))
         })
         .collect::<Result<_>>()?;
-    let pre = o2a_model::Preprocess::default();
+    let pre = o2a_model::Preprocess {
+        frames: cfg.frames,
+        size: cfg.size,
+        ..Default::default()
+    };
     let b = bar();
     b.start("extracting", videos.len() as u64);
     let mut rows = Vec::new();

@@ -27,7 +27,7 @@ extractor:
     seed: 0
   num_classes: 101
   frames: 16
-  size: 112
+  size: null
   layers:
   - - pool5
 analysis:
@@ -40,3 +40,4 @@ analysis:
     max_iter: 300
     tol: 0.0001
   clustering_seeds: 10
+pretrain: null

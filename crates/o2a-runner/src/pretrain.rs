@@ -1,0 +1,395 @@
+//! `kind: pretrain`: action-recognition pre-training of the extractor (thesis
+//! §3.3.4, Table 3.3): cross-entropy on fc8, Adagrad, dropout after fc6 and
+//! fc7, a seeded shuffle each epoch, and after every epoch a checkpoint with
+//! its test accuracy (the Fig 3.6 curve, kept for Table 3.9). A killed run
+//! resumes from its last checkpoint and gives the same result.
+
+use std::collections::HashMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use candle_core::{DType, Device, Tensor};
+use candle_nn::{Optimizer, VarMap};
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use o2a_core::config::{DataSource, Experiment, WeightsSpec};
+use o2a_core::results::{MetricRow, Opened, RunDir};
+use o2a_model::c3d::C3d;
+use o2a_model::optim::{Adagrad, ParamsAdagrad};
+use o2a_model::{Preprocess, clip_to_tensor};
+
+use crate::analysis::c3d_config;
+use crate::{Progress, RunError, RunOutcome};
+
+/// A labelled clip set held in memory as u8 pixels `[3, N_f, s, s]`.
+struct ClipSet {
+    pixels: Vec<Vec<u8>>,
+    labels: Vec<u32>,
+}
+
+fn input_err(path: &Path, message: impl Into<String>) -> RunError {
+    RunError::Input {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+/// Reads `meta.tsv` (class, clip, split, ...) of a generated set.
+fn read_split(root: &Path) -> Result<(Vec<(String, String, String)>, Vec<String>), RunError> {
+    let p = root.join("meta.tsv");
+    let text = std::fs::read_to_string(&p).map_err(|e| input_err(&p, e.to_string()))?;
+    let mut rows = Vec::new();
+    let mut classes: Vec<String> = Vec::new();
+    for (i, line) in text.lines().enumerate().skip(1) {
+        let f: Vec<&str> = line.split('\t').collect();
+        if f.len() < 3 || !(f[2] == "train" || f[2] == "test") {
+            return Err(input_err(
+                &p,
+                format!("line {}: expected class, clip, split (train|test)", i + 1),
+            ));
+        }
+        if !classes.iter().any(|c| c == f[0]) {
+            classes.push(f[0].to_string());
+        }
+        rows.push((f[0].to_string(), f[1].to_string(), f[2].to_string()));
+    }
+    Ok((rows, classes))
+}
+
+fn load_set(
+    root: &Path,
+    rows: &[&(String, String, String)],
+    classes: &[String],
+    pre: &Preprocess,
+    progress: &dyn Progress,
+    what: &str,
+) -> Result<ClipSet, RunError> {
+    progress.start(what, rows.len() as u64);
+    let mut set = ClipSet {
+        pixels: Vec::with_capacity(rows.len()),
+        labels: Vec::with_capacity(rows.len()),
+    };
+    for (class, clip, _) in rows {
+        let c = o2a_data::read_frame_folder(&root.join(class).join(clip))?;
+        let t = clip_to_tensor(&c, pre, &Device::Cpu)?;
+        let v = t.flatten_all()?.to_vec1::<f32>()?;
+        set.pixels.push(
+            v.iter()
+                .map(|x| (x * 255.0).round().clamp(0.0, 255.0) as u8)
+                .collect(),
+        );
+        set.labels
+            .push(classes.iter().position(|c| c == class).unwrap_or(0) as u32);
+        progress.inc();
+    }
+    progress.finish();
+    Ok(set)
+}
+
+fn batch(
+    set: &ClipSet,
+    idx: &[usize],
+    dims: (usize, usize, usize),
+    dev: &Device,
+) -> candle_core::Result<(Tensor, Tensor)> {
+    let (t, s, _) = dims;
+    let mut px = Vec::with_capacity(idx.len() * 3 * t * s * s);
+    for &i in idx {
+        px.extend_from_slice(&set.pixels[i]);
+    }
+    let x = (Tensor::from_vec(px, (idx.len(), 3, t, s, s), dev)?.to_dtype(DType::F32)? / 255.0)?;
+    let y = Tensor::from_vec(
+        idx.iter().map(|&i| set.labels[i]).collect::<Vec<u32>>(),
+        idx.len(),
+        dev,
+    )?;
+    Ok((x, y))
+}
+
+/// Inverted-dropout masks for fc6 and fc7 from our seeded RNG.
+fn dropout_mask(
+    rng: &mut ChaCha8Rng,
+    b: usize,
+    n: usize,
+    p: f64,
+    dev: &Device,
+) -> candle_core::Result<Tensor> {
+    let keep = 1.0 - p;
+    let v: Vec<f32> = (0..b * n)
+        .map(|_| {
+            if rng.random::<f64>() < keep {
+                (1.0 / keep) as f32
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    Tensor::from_vec(v, (b, n), dev)
+}
+
+fn accuracy(
+    net: &C3d,
+    set: &ClipSet,
+    bs: usize,
+    dims: (usize, usize, usize),
+    dev: &Device,
+) -> candle_core::Result<f64> {
+    let idx: Vec<usize> = (0..set.labels.len()).collect();
+    let mut correct = 0usize;
+    for chunk in idx.chunks(bs) {
+        let (x, y) = batch(set, chunk, dims, dev)?;
+        let pred = net.logits(&x, None)?.argmax(1)?;
+        correct += pred
+            .eq(&y)?
+            .to_dtype(DType::U32)?
+            .sum_all()?
+            .to_scalar::<u32>()? as usize;
+    }
+    Ok(correct as f64 / set.labels.len().max(1) as f64)
+}
+
+fn ckpt_name(epoch: usize, what: &str) -> String {
+    format!("epoch_{epoch:03}_{what}.safetensors")
+}
+
+/// Runs a pre-training experiment into `dir`.
+pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
+    let spec = exp
+        .pretrain
+        .clone()
+        .ok_or_else(|| input_err(&exp.source_file, "missing pretrain section"))?;
+    let x = exp
+        .extractor
+        .clone()
+        .ok_or_else(|| input_err(&exp.source_file, "missing extractor section"))?;
+    let cfg =
+        c3d_config(exp).ok_or_else(|| input_err(&exp.source_file, "missing extractor section"))?;
+    let init_seed = match x.weights {
+        WeightsSpec::Random { seed } => seed,
+        WeightsSpec::File { .. } => {
+            return Err(input_err(
+                &exp.source_file,
+                "pre-training starts from random weights",
+            ));
+        }
+    };
+    let (mut rd, opened) = RunDir::open(
+        dir,
+        &exp.name,
+        &crate::run_id(exp),
+        exp.seed,
+        &exp.to_yaml(),
+    )?;
+    let root: PathBuf = match (&exp.data.path, exp.data.source) {
+        (Some(p), _) => p.clone(),
+        (None, DataSource::GenericActions) => crate::datasets::ensure_generic_actions(progress)?,
+        (None, other) => {
+            return Err(input_err(
+                &exp.source_file,
+                format!("pre-training cannot read {other:?}"),
+            ));
+        }
+    };
+    let (rows, classes) = read_split(&root)?;
+    if classes.len() != cfg.num_classes {
+        return Err(input_err(
+            &exp.source_file,
+            format!(
+                "extractor.num_classes is {} but the data have {} classes",
+                cfg.num_classes,
+                classes.len()
+            ),
+        ));
+    }
+    let meta = std::fs::read(root.join("meta.tsv")).map_err(|e| input_err(&root, e.to_string()))?;
+    rd.meta
+        .dataset_checksums
+        .insert("meta.tsv".into(), o2a_core::results::sha256_hex(&meta));
+    rd.write_meta()?;
+    let pre = Preprocess {
+        frames: cfg.frames,
+        size: cfg.size,
+        ..Default::default()
+    };
+    let dims = (cfg.frames, cfg.size, cfg.size);
+    let train_rows: Vec<_> = rows.iter().filter(|r| r.2 == "train").collect();
+    let test_rows: Vec<_> = rows.iter().filter(|r| r.2 == "test").collect();
+    let train = load_set(
+        &root,
+        &train_rows,
+        &classes,
+        &pre,
+        progress,
+        "loading training clips",
+    )?;
+    let test = load_set(
+        &root,
+        &test_rows,
+        &classes,
+        &pre,
+        progress,
+        "loading test clips",
+    )?;
+
+    let dev = Device::Cpu;
+    let (mut varmap, vb): (VarMap, _) = o2a_model::init::random_var_map(&cfg, init_seed, &dev)?;
+    let net = C3d::new(cfg.clone(), vb)?;
+    // Sorted names give the optimiser's accumulators a stable order.
+    let mut names: Vec<String> = varmap
+        .data()
+        .lock()
+        .map(|d| d.keys().cloned().collect())
+        .unwrap_or_default();
+    names.sort();
+    let vars: Vec<candle_core::Var> = {
+        let d = varmap
+            .data()
+            .lock()
+            .map_err(|_| input_err(dir, "var map poisoned"))?;
+        names.iter().filter_map(|n| d.get(n).cloned()).collect()
+    };
+    let mut opt = Adagrad::new(
+        vars,
+        ParamsAdagrad {
+            lr: spec.lr,
+            ..Default::default()
+        },
+    )?;
+
+    // Resume: the last epoch whose weights and optimiser state both exist.
+    let mut metrics: Vec<MetricRow> = Vec::new();
+    let mut start_epoch = 1;
+    if opened == Opened::Resumed {
+        for e in (1..=spec.epochs).rev() {
+            let w = rd.checkpoint_path(&ckpt_name(e, "weights"));
+            let a = rd.checkpoint_path(&ckpt_name(e, "adagrad"));
+            let m = rd.checkpoint_path(&format!("epoch_{e:03}_metrics.csv"));
+            if w.is_file() && a.is_file() && m.is_file() {
+                varmap.load(&w)?;
+                let acc = candle_core::safetensors::load(&a, &dev)?;
+                let accs: Vec<Tensor> = names.iter().filter_map(|n| acc.get(n).cloned()).collect();
+                opt.set_accumulators(&accs)?;
+                for k in 1..=e {
+                    let mp = rd.checkpoint_path(&format!("epoch_{k:03}_metrics.csv"));
+                    metrics.extend(o2a_core::results::read_metrics_csv(&mp)?);
+                }
+                start_epoch = e + 1;
+                tracing::info!(epoch = e, "resuming pre-training");
+                break;
+            }
+        }
+    }
+
+    let row = |metric: &str, step: u64, value: f64| MetricRow {
+        experiment: exp.name.clone(),
+        variant: format!("c3d-{:?}", x.profile).to_lowercase(),
+        seed: exp.seed,
+        step,
+        metric: metric.to_string(),
+        value,
+    };
+    for epoch in start_epoch..=spec.epochs {
+        let mut rng =
+            ChaCha8Rng::seed_from_u64(exp.seed.wrapping_mul(1_000_003).wrapping_add(epoch as u64));
+        let mut order: Vec<usize> = (0..train.labels.len()).collect();
+        order.shuffle(&mut rng);
+        progress.start(
+            &format!("pre-training epoch {epoch}/{}", spec.epochs),
+            order.len().div_ceil(spec.batch_size) as u64,
+        );
+        let (mut loss_sum, mut n_batches) = (0.0, 0usize);
+        for chunk in order.chunks(spec.batch_size) {
+            let (xb, yb) = batch(&train, chunk, dims, &dev)?;
+            let m6 = dropout_mask(&mut rng, chunk.len(), cfg.fc, spec.dropout, &dev)?;
+            let m7 = dropout_mask(&mut rng, chunk.len(), cfg.fc, spec.dropout, &dev)?;
+            let logits = net.logits(&xb, Some((&m6, &m7)))?;
+            let loss = candle_nn::loss::cross_entropy(&logits, &yb)?;
+            let l = loss.to_scalar::<f32>()? as f64;
+            if !l.is_finite() {
+                return Err(input_err(
+                    dir,
+                    format!("training loss became {l} at epoch {epoch}; lower pretrain.lr"),
+                ));
+            }
+            opt.backward_step(&loss)?;
+            loss_sum += l;
+            n_batches += 1;
+            progress.inc();
+        }
+        progress.finish();
+        let test_acc = accuracy(&net, &test, spec.batch_size, dims, &dev)?;
+        let train_loss = loss_sum / n_batches.max(1) as f64;
+        tracing::info!(epoch, train_loss, test_acc, "epoch done");
+        let rows = vec![
+            row("train/loss", epoch as u64, train_loss),
+            row("eval/test_accuracy", epoch as u64, test_acc),
+        ];
+        // Checkpoint: weights, optimiser state, then the metrics that mark it complete.
+        varmap.save(rd.checkpoint_path(&ckpt_name(epoch, "weights")))?;
+        let accs: HashMap<String, Tensor> = names
+            .iter()
+            .cloned()
+            .zip(opt.accumulators().into_iter().cloned())
+            .collect();
+        candle_core::safetensors::save(&accs, rd.checkpoint_path(&ckpt_name(epoch, "adagrad")))?;
+        o2a_core::results::write_metrics_csv(
+            &rd.checkpoint_path(&format!("epoch_{epoch:03}_metrics.csv")),
+            &rows,
+        )?;
+        metrics.extend(rows);
+    }
+    let weights = dir.join("weights.safetensors");
+    varmap.save(&weights)?;
+    let bytes = std::fs::read(&weights).map_err(|e| input_err(&weights, e.to_string()))?;
+    let sha = o2a_core::results::sha256_hex(&bytes);
+
+    let mut md = String::new();
+    let _ = writeln!(md, "# {}\n\n{}\n", exp.name, exp.description.trim());
+    let _ = writeln!(
+        md,
+        "Data: {} training and {} test clips of {} classes from {} (STAND-IN for UCF101: the generated generic action set).\n",
+        train.labels.len(),
+        test.labels.len(),
+        classes.len(),
+        root.display()
+    );
+    let _ = writeln!(
+        md,
+        "C3D {:?} profile, {} parameters; Adagrad lr {}, batch {}, dropout {}; seed {}. Thesis (Table 3.3, UCF101, paper profile): best test accuracy 60.72% after 119 epochs.\n",
+        x.profile,
+        cfg.num_params(),
+        spec.lr,
+        spec.batch_size,
+        spec.dropout,
+        exp.seed
+    );
+    let _ = writeln!(
+        md,
+        "| Epoch | Train loss | Test accuracy |\n|---:|---:|---:|"
+    );
+    for e in 1..=spec.epochs as u64 {
+        let get = |m: &str| {
+            metrics
+                .iter()
+                .find(|r| r.step == e && r.metric == m)
+                .map(|r| r.value)
+                .unwrap_or(f64::NAN)
+        };
+        let _ = writeln!(
+            md,
+            "| {e} | {:.4} | {:.2}% |",
+            get("train/loss"),
+            100.0 * get("eval/test_accuracy")
+        );
+    }
+    let _ = writeln!(md, "\nWeights: `weights.safetensors`, sha256 {sha}.");
+    rd.write_file("table.md", md.as_bytes())?;
+    rd.finish(&metrics)?;
+    Ok(RunOutcome {
+        dir: dir.to_path_buf(),
+        resumed: opened == Opened::Resumed,
+        table_md: md,
+    })
+}

@@ -1,0 +1,121 @@
+//! Pre-training end to end on a tiny generated set: it learns (loss falls),
+//! writes a checkpoint per epoch, and a run killed after an epoch resumes to
+//! the same weights and metrics as an uninterrupted one.
+
+use std::path::Path;
+
+use o2a_core::load_experiment;
+use o2a_runner::{NoProgress, RunOptions};
+
+fn experiment(dir: &Path, data: &Path, epochs: usize) -> o2a_core::Experiment {
+    let f = dir.join("pt.yaml");
+    std::fs::write(
+        &f,
+        format!(
+            "name: pt\nkind: pretrain\nseed: 2\ndata:\n  source: frame_folders\n  path: {}\n\
+             extractor:\n  profile: cpu\n  weights: random\n  num_classes: 20\n  size: 32\n\
+             pretrain:\n  epochs: {epochs}\n  batch_size: 8\n  lr: 0.01\n",
+            data.display()
+        ),
+    )
+    .unwrap();
+    load_experiment(&f, &[]).unwrap()
+}
+
+#[test]
+fn pretraining_checkpoints_and_resumes_identically() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = tmp.path().join("generic");
+    o2a_envs::generic::generate_generic(&data, 1, 3, 32, |_, _| {}).unwrap();
+    let exp = experiment(tmp.path(), &data, 3);
+
+    let full = o2a_runner::run(
+        &exp,
+        &RunOptions {
+            results_root: tmp.path().join("a"),
+        },
+        &NoProgress,
+    )
+    .unwrap();
+    let metrics = std::fs::read_to_string(full.dir.join("metrics.csv")).unwrap();
+    let weights = std::fs::read(full.dir.join("weights.safetensors")).unwrap();
+    let losses: Vec<f64> = metrics
+        .lines()
+        .filter(|l| l.contains(",train/loss,"))
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(losses.len(), 3);
+    assert!(losses[2] < losses[0], "loss did not fall: {losses:?}");
+    for e in 1..=3 {
+        assert!(
+            full.dir
+                .join(format!("checkpoints/epoch_{e:03}_weights.safetensors"))
+                .is_file()
+        );
+    }
+    assert!(full.table_md.contains("| 3 |"), "{}", full.table_md);
+
+    // Kill after epoch 1: later checkpoints and final files gone, status running.
+    let b = tmp.path().join("b");
+    let r = o2a_runner::run(
+        &exp,
+        &RunOptions {
+            results_root: b.clone(),
+        },
+        &NoProgress,
+    )
+    .unwrap();
+    for e in 2..=3 {
+        for what in ["weights.safetensors", "adagrad.safetensors", "metrics.csv"] {
+            std::fs::remove_file(r.dir.join(format!("checkpoints/epoch_{e:03}_{what}"))).unwrap();
+        }
+    }
+    std::fs::remove_file(r.dir.join("metrics.csv")).unwrap();
+    std::fs::remove_file(r.dir.join("weights.safetensors")).unwrap();
+    let meta = std::fs::read_to_string(r.dir.join("run.json")).unwrap();
+    std::fs::write(
+        r.dir.join("run.json"),
+        meta.replace("\"complete\"", "\"running\""),
+    )
+    .unwrap();
+    let resumed = o2a_runner::run(&exp, &RunOptions { results_root: b }, &NoProgress).unwrap();
+    assert!(resumed.resumed);
+    assert_eq!(
+        std::fs::read_to_string(resumed.dir.join("metrics.csv")).unwrap(),
+        metrics
+    );
+    assert_eq!(
+        std::fs::read(resumed.dir.join("weights.safetensors")).unwrap(),
+        weights
+    );
+}
+
+#[test]
+fn class_count_mismatch_is_a_clear_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = tmp.path().join("generic");
+    o2a_envs::generic::generate_generic(&data, 1, 1, 32, |_, _| {}).unwrap();
+    let f = tmp.path().join("bad.yaml");
+    std::fs::write(
+        &f,
+        format!(
+            "name: bad\nkind: pretrain\ndata:\n  source: frame_folders\n  path: {}\nextractor:\n  profile: cpu\n  weights: random\n  num_classes: 7\n  size: 32\n",
+            data.display()
+        ),
+    )
+    .unwrap();
+    let exp = load_experiment(&f, &[]).unwrap();
+    let err = o2a_runner::run(
+        &exp,
+        &RunOptions {
+            results_root: tmp.path().join("r"),
+        },
+        &NoProgress,
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("num_classes is 7 but the data have 20 classes"),
+        "{err}"
+    );
+}
