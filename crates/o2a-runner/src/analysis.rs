@@ -249,13 +249,7 @@ fn load_npy(exp: &Experiment, run: &mut RunDir) -> Result<Vectors, RunError> {
 
 /// Runs an analysis experiment into `dir`.
 pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
-    let (mut rd, opened) = RunDir::open(
-        dir,
-        &exp.name,
-        &crate::run_id(exp),
-        exp.seed,
-        &exp.to_yaml(),
-    )?;
+    let (mut rd, opened) = crate::open_run(exp, dir)?;
     let vectors = match exp.data.source {
         DataSource::Npy => load_npy(exp, &mut rd)?,
         DataSource::ThesisDemos

@@ -19,12 +19,12 @@ pub fn ensure_synth_lmd(progress: &dyn Progress) -> Result<PathBuf, RunError> {
     Ok(dest)
 }
 
-/// Generates SynthLMD into `dest` atomically (temporary sibling, then rename).
-pub fn generate_synth_lmd_into(
+/// Runs `fill` on a temporary sibling of `dest`, then renames it to `dest`,
+/// so an interrupted generation never looks complete.
+fn generate_atomically<T>(
     dest: &Path,
-    seed: u64,
-    progress: &dyn Progress,
-) -> Result<Vec<o2a_envs::generate::VideoMeta>, RunError> {
+    fill: impl FnOnce(&Path) -> Result<T, RunError>,
+) -> Result<T, RunError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |e: std::io::Error| RunError::Input {
@@ -40,18 +40,29 @@ pub fn generate_synth_lmd_into(
     }
     let parent = dest.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent).map_err(io(parent))?;
-    let tmp = parent.join(format!(
-        ".{}.tmp-{}",
-        dest.file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        std::process::id()
-    ));
+    let name = dest
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
-    progress.start("generating SynthLMD (stand-in for LMD)", 51);
-    let metas = o2a_envs::generate::generate_synth_lmd(&tmp, seed, 112, |_, _| progress.inc())?;
-    progress.finish();
+    let out = fill(&tmp)?;
     std::fs::rename(&tmp, dest).map_err(io(dest))?;
+    Ok(out)
+}
+
+/// Generates SynthLMD into `dest` atomically (temporary sibling, then rename).
+pub fn generate_synth_lmd_into(
+    dest: &Path,
+    seed: u64,
+    progress: &dyn Progress,
+) -> Result<Vec<o2a_envs::generate::VideoMeta>, RunError> {
+    let metas = generate_atomically(dest, |tmp| {
+        progress.start("generating SynthLMD (stand-in for LMD)", 51);
+        let m = o2a_envs::generate::generate_synth_lmd(tmp, seed, 112, |_, _| progress.inc())?;
+        progress.finish();
+        Ok(m)
+    })?;
     tracing::info!(dest = %dest.display(), videos = metas.len(), "generated SynthLMD");
     Ok(metas)
 }
@@ -66,33 +77,17 @@ pub fn generate_generic_into(
     per_class: usize,
     progress: &dyn Progress,
 ) -> Result<Vec<o2a_envs::generic::ClipMeta>, RunError> {
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |e: std::io::Error| RunError::Input {
-            path,
-            message: e.to_string(),
-        }
-    };
-    if dest.exists() {
-        return Err(RunError::Input {
-            path: dest.to_path_buf(),
-            message: "already exists; delete it to regenerate".into(),
-        });
-    }
-    let parent = dest.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(parent).map_err(io(parent))?;
-    let tmp = parent.join(format!(".generic-actions.tmp-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&tmp);
-    let total = o2a_envs::generic::CLASSES.len() * per_class;
-    progress.start(
-        "generating the generic action set (stand-in for UCF101)",
-        total as u64,
-    );
-    let metas =
-        o2a_envs::generic::generate_generic(&tmp, seed, per_class, 112, |_, _| progress.inc())?;
-    progress.finish();
-    std::fs::rename(&tmp, dest).map_err(io(dest))?;
-    Ok(metas)
+    generate_atomically(dest, |tmp| {
+        let total = o2a_envs::generic::CLASSES.len() * per_class;
+        progress.start(
+            "generating the generic action set (stand-in for UCF101)",
+            total as u64,
+        );
+        let m =
+            o2a_envs::generic::generate_generic(tmp, seed, per_class, 112, |_, _| progress.inc())?;
+        progress.finish();
+        Ok(m)
+    })
 }
 
 /// The generic action set's folder, generating it into `data/generic-actions` if absent.

@@ -83,6 +83,20 @@ pub fn run(
     }
 }
 
+/// Opens (or resumes) the run directory of `exp` at `dir`.
+pub fn open_run(
+    exp: &Experiment,
+    dir: &Path,
+) -> Result<(o2a_core::results::RunDir, o2a_core::results::Opened), RunError> {
+    Ok(o2a_core::results::RunDir::open(
+        dir,
+        &exp.name,
+        &run_id(exp),
+        exp.seed,
+        &exp.to_yaml(),
+    )?)
+}
+
 /// Whether `dir` holds a finished run.
 pub fn is_complete(dir: &Path) -> bool {
     std::fs::read_to_string(dir.join("run.json"))

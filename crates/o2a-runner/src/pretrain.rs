@@ -15,7 +15,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use o2a_core::config::{DataSource, Experiment, WeightsSpec};
-use o2a_core::results::{MetricRow, Opened, RunDir};
+use o2a_core::results::{MetricRow, Opened};
 use o2a_model::c3d::C3d;
 use o2a_model::optim::{Adagrad, ParamsAdagrad};
 use o2a_model::{Preprocess, clip_to_tensor};
@@ -175,13 +175,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             ));
         }
     };
-    let (mut rd, opened) = RunDir::open(
-        dir,
-        &exp.name,
-        &crate::run_id(exp),
-        exp.seed,
-        &exp.to_yaml(),
-    )?;
+    let (mut rd, opened) = crate::open_run(exp, dir)?;
     let root: PathBuf = match (&exp.data.path, exp.data.source) {
         (Some(p), _) => p.clone(),
         (None, DataSource::GenericActions) => crate::datasets::ensure_generic_actions(progress)?,
