@@ -336,6 +336,12 @@ pub mod ranges {
     pub const LAYOUT_DX: (f64, f64) = (0.0, 1.5);
     /// M: link radius.
     pub const LINK_RADIUS: (f64, f64) = (0.02, 0.1);
+    /// BG: number of clutter bodies.
+    pub const CLUTTER: (usize, usize) = (0, 6);
+}
+
+fn lerp1(r: (f64, f64), d: f64) -> f64 {
+    r.0 + (r.1 - r.0) * d
 }
 
 impl WorldSpec {
@@ -456,6 +462,67 @@ impl WorldSpec {
             Shift::LR => self.goal[0] += 1.0,
         }
         self
+    }
+
+    /// This world under `shift` at `degree` in [0, 1] (0 = the demonstration
+    /// domain, 1 = the far end of the shift's range in `ranges`), for sweeps
+    /// such as camera azimuth over 0-360 degrees (§5.2):
+    /// - V: elevation from -90 towards -10 and azimuth from -90 by up to 360;
+    /// - Obj / ObjV: the object's colour blends from red to yellow (ObjV also tilts the camera);
+    /// - BG: up to 6 clutter bodies and a floor blending from white to sand;
+    /// - M: link radius across its range (degree >= 0.5 also swaps in the 4-joint arm);
+    /// - LL / LR: the goal moves sideways by up to 1.5.
+    pub fn with_shift_degree(self, shift: Shift, degree: f64) -> Self {
+        let d = degree.clamp(0.0, 1.0);
+        let mut w = self;
+        match shift {
+            Shift::I => {}
+            Shift::V => {
+                w.camera.elevation_deg = lerp1(ranges::ELEVATION_DEG, d);
+                w.camera.azimuth_deg = -90.0 + lerp1(ranges::AZIMUTH_DEG, d);
+            }
+            Shift::Obj | Shift::ObjV => {
+                let from = if w.task.has_object() {
+                    w.object.colour
+                } else {
+                    w.goal_colour
+                };
+                let to = [0.95, 0.8, 0.05];
+                let c = [0, 1, 2].map(|i| from[i] + (to[i] - from[i]) * d);
+                w.shift_object_colour(c);
+                if shift == Shift::ObjV {
+                    w.camera.elevation_deg = lerp1(ranges::ELEVATION_DEG, d);
+                }
+            }
+            Shift::BG => {
+                let n = (ranges::CLUTTER.1 as f64 * d).round() as usize;
+                let full = w.clone().with_shift(Shift::BG);
+                w.clutter = (0..n)
+                    .map(|k| {
+                        let base = full.clutter[k % full.clutter.len()];
+                        ClutterSpec {
+                            pos: [
+                                base.pos[0] - 0.7 * (k / 2) as f64,
+                                base.pos[1] + 0.35 * (k / 2) as f64,
+                            ],
+                            ..base
+                        }
+                    })
+                    .collect();
+                w.floor_colour = [0, 1, 2]
+                    .map(|i| w.floor_colour[i] + (full.floor_colour[i] - w.floor_colour[i]) * d);
+            }
+            Shift::M => {
+                if d >= 0.5 {
+                    w.arm = ArmSpec::four_joint();
+                }
+                w.arm.radius = lerp1(ranges::LINK_RADIUS, d);
+                w.place_for_task();
+            }
+            Shift::LL => w.goal[0] -= lerp1(ranges::LAYOUT_DX, d),
+            Shift::LR => w.goal[0] += lerp1(ranges::LAYOUT_DX, d),
+        }
+        w
     }
 
     /// Obj: the task's object changes colour (the disc for push, the target

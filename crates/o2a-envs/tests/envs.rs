@@ -380,3 +380,43 @@ fn bad_actions_are_refused() {
     assert!(e.contains("entry 1 is NaN"), "{e}");
     assert!(env.render(&env.spec.camera.clone(), 0, 10).is_err());
 }
+
+#[test]
+fn shift_degree_sweeps_from_the_demo_domain() {
+    for task in [Task::Reach, Task::Push] {
+        let base = WorldSpec::new(task);
+        for shift in Shift::ALL {
+            // degree 0 is the demonstration domain for the appearance shifts.
+            if !matches!(shift, Shift::M) {
+                assert_eq!(
+                    base.clone().with_shift_degree(shift, 0.0),
+                    base,
+                    "{task:?} {shift:?} at 0"
+                );
+            }
+        }
+        // Azimuth over a full turn, elevation towards grazing.
+        let a = base.clone().with_shift_degree(Shift::V, 0.5).camera;
+        let b = base.clone().with_shift_degree(Shift::V, 1.0).camera;
+        assert!((a.azimuth_deg - 90.0).abs() < 1e-9 && (b.azimuth_deg - 270.0).abs() < 1e-9);
+        assert!(b.elevation_deg > a.elevation_deg && a.elevation_deg > -90.0);
+        // Layout moves monotonically; clutter grows.
+        let g: Vec<f64> = [0.0, 0.5, 1.0]
+            .iter()
+            .map(|&d| base.clone().with_shift_degree(Shift::LL, d).goal[0])
+            .collect();
+        assert!(g[0] > g[1] && g[1] > g[2]);
+        assert_eq!(
+            base.clone().with_shift_degree(Shift::BG, 1.0).clutter.len(),
+            6
+        );
+        assert_eq!(
+            base.clone().with_shift_degree(Shift::M, 1.0).arm.n_joints(),
+            4
+        );
+        // Every degree still builds a simulatable world.
+        for shift in Shift::ALL {
+            Env::new(base.clone().with_shift_degree(shift, 0.7)).unwrap();
+        }
+    }
+}

@@ -145,6 +145,10 @@ struct WorldArgs {
     /// Domain shift (Table 4.3): I, V, Obj, ObjV, BG, M, LL, LR.
     #[arg(long, default_value = "I")]
     shift: String,
+    /// Degree of the shift in [0, 1] (0 = demonstration domain), for sweeps;
+    /// without it the shift's default of Table 4.3 is used.
+    #[arg(long)]
+    degree: Option<f64>,
 }
 
 impl WorldArgs {
@@ -161,7 +165,12 @@ impl WorldArgs {
                 self.shift
             )
         })?;
-        Ok(o2a_envs::WorldSpec::new(task).with_shift(shift))
+        let base = o2a_envs::WorldSpec::new(task);
+        Ok(match self.degree {
+            Some(d) if (0.0..=1.0).contains(&d) => base.with_shift_degree(shift, d),
+            Some(d) => bail!("--degree {d} must be in 0..=1"),
+            None => base.with_shift(shift),
+        })
     }
 }
 
