@@ -43,21 +43,10 @@ fn is_frame(p: &Path) -> bool {
 /// The frame files of a folder in time order: numerically by the digits of
 /// the file stem (`00.png` and `000.png`, `2.png` before `10.png`), then by name.
 pub fn frame_files(dir: &Path) -> Result<Vec<PathBuf>, DataError> {
-    let rd = std::fs::read_dir(dir).map_err(|source| DataError::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
-    let mut files = Vec::new();
-    for e in rd {
-        let e = e.map_err(|source| DataError::Io {
-            path: dir.to_path_buf(),
-            source,
-        })?;
-        let p = e.path();
-        if p.is_file() && is_frame(&p) {
-            files.push(p);
-        }
-    }
+    let mut files: Vec<PathBuf> = crate::read_dir_paths(dir)?
+        .into_iter()
+        .filter(|p| p.is_file() && is_frame(p))
+        .collect();
     files.sort_by_key(|p| {
         let stem = p
             .file_stem()

@@ -23,14 +23,13 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> DataError + '_ {
 }
 
 fn sorted_entries(dir: &Path) -> Result<Vec<PathBuf>, DataError> {
-    let mut v = Vec::new();
-    for e in std::fs::read_dir(dir).map_err(io(dir))? {
-        let e = e.map_err(io(dir))?;
-        let name = e.file_name().to_string_lossy().into_owned();
-        if !name.starts_with('.') {
-            v.push(e.path());
-        }
-    }
+    let mut v: Vec<PathBuf> = crate::read_dir_paths(dir)?
+        .into_iter()
+        .filter(|p| {
+            !p.file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with('.'))
+        })
+        .collect();
     v.sort();
     Ok(v)
 }

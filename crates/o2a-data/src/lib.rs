@@ -56,3 +56,15 @@ pub enum DataError {
         present: String,
     },
 }
+
+/// The entries of `dir` (unsorted), with errors naming the folder.
+pub(crate) fn read_dir_paths(dir: &std::path::Path) -> Result<Vec<std::path::PathBuf>, DataError> {
+    let io = |source| DataError::Io {
+        path: dir.to_path_buf(),
+        source,
+    };
+    std::fs::read_dir(dir)
+        .map_err(io)?
+        .map(|e| e.map(|e| e.path()).map_err(io))
+        .collect()
+}

@@ -206,12 +206,7 @@ pub fn manifests_dir() -> Option<PathBuf> {
 /// All manifests in `dir`, sorted by name.
 pub fn load_all(dir: &Path) -> Result<Vec<(PathBuf, Manifest)>, DataError> {
     let mut v = Vec::new();
-    let rd = std::fs::read_dir(dir).map_err(|source| DataError::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
-    for e in rd.flatten() {
-        let p = e.path();
+    for p in crate::read_dir_paths(dir)? {
         if p.extension().is_some_and(|x| x == "yaml") {
             let m = Manifest::load(&p)?;
             v.push((p, m));
@@ -242,12 +237,7 @@ pub fn find(name: &str) -> Result<(PathBuf, Manifest), DataError> {
 /// The `files:` block for the files under `root` (for `verify --record`).
 pub fn record_files(root: &Path) -> Result<Vec<FileEntry>, DataError> {
     fn walk(dir: &Path, root: &Path, out: &mut Vec<FileEntry>) -> Result<(), DataError> {
-        let rd = std::fs::read_dir(dir).map_err(|source| DataError::Io {
-            path: dir.to_path_buf(),
-            source,
-        })?;
-        for e in rd.flatten() {
-            let p = e.path();
+        for p in crate::read_dir_paths(dir)? {
             if p.is_dir() {
                 walk(&p, root, out)?;
             } else {

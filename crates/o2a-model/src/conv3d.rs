@@ -129,6 +129,45 @@ fn valid_cols(wo: usize, w: usize, kw: usize, pw: usize) -> (usize, usize) {
     (lo.min(hi), hi)
 }
 
+/// Visits the valid spans of one (batch, channel) slice's im2col block
+/// `[kt*kh*kw, t'*h'*w']`: `f(col, src, len)` says columns `col..col+len` of
+/// the block read input elements `src..src+len` of the slice. Columns not
+/// visited read zero padding. im2col and its adjoint col2im share this walk.
+fn for_each_span(
+    dims: (usize, usize, usize, usize, usize),
+    op: &Im2Col3d,
+    mut f: impl FnMut(usize, usize, usize),
+) {
+    let (_b, _c, t, h, w) = dims;
+    let (kt, kh, kw) = op.kernel;
+    let (pt, ph, pw) = op.padding;
+    let (to, ho, wo) = op.out_dims(dims);
+    let n = to * ho * wo;
+    for a in 0..kt {
+        for bb in 0..kh {
+            for cc in 0..kw {
+                let row = ((a * kh + bb) * kw + cc) * n;
+                let (lo, hi) = valid_cols(wo, w, cc, pw);
+                if hi <= lo {
+                    continue;
+                }
+                for ot in 0..to {
+                    for oh in 0..ho {
+                        if let (Some(it), Some(ih)) = (src(ot, a, pt, t), src(oh, bb, ph, h)) {
+                            f(
+                                row + (ot * ho + oh) * wo + lo,
+                                (it * h + ih) * w + lo + cc - pw,
+                                hi - lo,
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// `out` must be zeroed: padding columns are left untouched.
 fn im2col_f32(
     x: &[f32],
     dims: (usize, usize, usize, usize, usize),
@@ -137,43 +176,21 @@ fn im2col_f32(
 ) {
     let (_b, _c, t, h, w) = dims;
     let (kt, kh, kw) = op.kernel;
-    let (pt, ph, pw) = op.padding;
     let (to, ho, wo) = op.out_dims(dims);
-    let n = to * ho * wo;
+    let block = kt * kh * kw * to * ho * wo;
     let vol = t * h * w;
-    out.par_chunks_mut(kt * kh * kw * n)
+    out.par_chunks_mut(block)
         .enumerate()
         .for_each(|(bc, chunk)| {
             let s = &x[bc * vol..(bc + 1) * vol];
-            for a in 0..kt {
-                for bb in 0..kh {
-                    for cc in 0..kw {
-                        let row = &mut chunk[((a * kh + bb) * kw + cc) * n..][..n];
-                        let (lo, hi) = valid_cols(wo, w, cc, pw);
-                        for ot in 0..to {
-                            for oh in 0..ho {
-                                let dst = &mut row[(ot * ho + oh) * wo..][..wo];
-                                match (src(ot, a, pt, t), src(oh, bb, ph, h)) {
-                                    (Some(it), Some(ih)) => {
-                                        let srow = &s[(it * h + ih) * w..][..w];
-                                        dst[..lo].fill(0.0);
-                                        dst[hi..].fill(0.0);
-                                        if hi > lo {
-                                            dst[lo..hi]
-                                                .copy_from_slice(&srow[lo + cc - pw..hi + cc - pw]);
-                                        }
-                                    }
-                                    _ => dst.fill(0.0),
-                                }
-                            }
-                        }
-                    }
-                }
-            }
+            for_each_span(dims, op, |col, src, len| {
+                chunk[col..col + len].copy_from_slice(&s[src..src + len])
+            });
         });
 }
 
-/// The adjoint of [`im2col_f32`]: scatter-adds columns back to the input.
+/// The adjoint of [`im2col_f32`]: scatter-adds columns back to the input
+/// (`out` must be zeroed).
 fn col2im_f32(
     col: &[f32],
     dims: (usize, usize, usize, usize, usize),
@@ -182,32 +199,16 @@ fn col2im_f32(
 ) {
     let (_b, _c, t, h, w) = dims;
     let (kt, kh, kw) = op.kernel;
-    let (pt, ph, pw) = op.padding;
     let (to, ho, wo) = op.out_dims(dims);
-    let n = to * ho * wo;
+    let block = kt * kh * kw * to * ho * wo;
     let vol = t * h * w;
     out.par_chunks_mut(vol).enumerate().for_each(|(bc, g)| {
-        g.fill(0.0);
-        let chunk = &col[bc * kt * kh * kw * n..][..kt * kh * kw * n];
-        for a in 0..kt {
-            for bb in 0..kh {
-                for cc in 0..kw {
-                    let row = &chunk[((a * kh + bb) * kw + cc) * n..][..n];
-                    let (lo, hi) = valid_cols(wo, w, cc, pw);
-                    for ot in 0..to {
-                        for oh in 0..ho {
-                            if let (Some(it), Some(ih)) = (src(ot, a, pt, t), src(oh, bb, ph, h)) {
-                                let srcrow = &row[(ot * ho + oh) * wo..][..wo];
-                                let grow = &mut g[(it * h + ih) * w..][..w];
-                                for ow in lo..hi {
-                                    grow[ow + cc - pw] += srcrow[ow];
-                                }
-                            }
-                        }
-                    }
-                }
+        let chunk = &col[bc * block..(bc + 1) * block];
+        for_each_span(dims, op, |c, src, len| {
+            for (gi, ci) in g[src..src + len].iter_mut().zip(&chunk[c..c + len]) {
+                *gi += ci;
             }
-        }
+        });
     });
 }
 

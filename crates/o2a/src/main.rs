@@ -30,14 +30,8 @@ struct Cli {
 enum Command {
     /// Run an experiment file; results go to <out>/<experiment>/seed<N>/.
     Run {
-        /// The experiment file (YAML).
-        file: PathBuf,
-        /// Override a field: --set analysis.kmeans.n_init=5 (repeatable).
-        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
-        set: Vec<String>,
-        /// Results root.
-        #[arg(long, default_value = "results")]
-        out: PathBuf,
+        #[command(flatten)]
+        exp: ExperimentArgs,
         /// Override the experiment's seed.
         #[arg(long)]
         seed: Option<u64>,
@@ -51,11 +45,8 @@ enum Command {
     /// Pre-train an extractor (a `kind: pretrain` experiment) and optionally
     /// install its weights with their training config and sha256.
     Pretrain {
-        file: PathBuf,
-        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
-        set: Vec<String>,
-        #[arg(long, default_value = "results")]
-        out: PathBuf,
+        #[command(flatten)]
+        exp: ExperimentArgs,
         /// Copy the trained weights here (e.g. weights/c3d_cpu_generic20.safetensors),
         /// with a .yaml beside them recording the config, the sha256 and the accuracy.
         #[arg(long)]
@@ -135,6 +126,19 @@ enum Command {
         #[command(subcommand)]
         command: EnvCommand,
     },
+}
+
+/// The experiment file and where its results go (shared by `run` and `pretrain`).
+#[derive(clap::Args, Debug, Clone)]
+struct ExperimentArgs {
+    /// The experiment file (YAML).
+    file: PathBuf,
+    /// Override a field: --set analysis.kmeans.n_init=5 (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    set: Vec<String>,
+    /// Results root.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
 }
 
 #[derive(clap::Args, Debug, Clone)]
@@ -336,9 +340,7 @@ fn init_tracing(verbose: u8) {
 fn dispatch(cmd: Command) -> Result<ExitCode> {
     match cmd {
         Command::Run {
-            file,
-            set,
-            out,
+            exp: ExperimentArgs { file, set, out },
             seed,
             dry_run,
             force,
@@ -397,9 +399,7 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Pretrain {
-            file,
-            set,
-            out,
+            exp: ExperimentArgs { file, set, out },
             install,
         } => {
             let exp = load_experiment(&file, &set)?;
