@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.8 pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.8 table-4.5 fig-4.7 sim-reach sim-push sim-layout reports nightly nightly-baseline pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -15,12 +15,13 @@ $(O2A): $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.lock
 	$(CARGO) build --release --locked -p o2a
 
 ## The main job on the embedded default: record a one-shot push demonstration
-## in the simulator, then turn the real thesis demonstrations into Baseline-R
-## action vectors, cluster and compare them (Tables 3.6/3.8). Learning from the
-## demonstration comes with the learners issue.
+## in the simulator, turn the real thesis demonstrations into Baseline-R
+## action vectors and cluster them (Tables 3.6/3.8), and learn reaching from
+## one demonstration under a viewpoint shift (a reduced protocol: 2 runs).
 demo: $(O2A)
 	$(O2A) env demo --task push --shift I --out results/demo/push_I_frames
 	$(O2A) run experiments/baseline_r_thesis_demos.yaml
+	$(O2A) run experiments/sim_reach_V.yaml --set sim.runs=2 --out results/demo
 
 ## Table 3.6: so far its Baseline-R row, on SynthLMD (stand-in) and on the real demonstrations.
 table-3.6: $(O2A)
@@ -29,6 +30,33 @@ table-3.6: $(O2A)
 
 ## Table 3.8: so far its random-weights matrix (same runs as table-3.6).
 table-3.8: table-3.6
+
+## Chapter 4 (§4.3): every task x domain shift at the full protocol
+## (10 runs x 20 episodes x 5 methods each; about 8 min per reach file and
+## 25 min per push file on 2 cores), then Table 4.5 and Fig 4.7 in reports/.
+SIM_REACH := $(foreach s,I V Obj ObjV BG M,experiments/sim_reach_$(s).yaml)
+SIM_PUSH := $(foreach s,I V Obj ObjV BG M,experiments/sim_push_$(s).yaml)
+SIM_LAYOUT := $(foreach t,reach push,$(foreach s,LL LR,experiments/sim_$(t)_$(s).yaml))
+sim-reach: $(O2A)
+	for f in $(SIM_REACH); do $(O2A) run $$f || exit 1; done
+sim-push: $(O2A)
+	for f in $(SIM_PUSH); do $(O2A) run $$f || exit 1; done
+sim-layout: $(O2A)
+	for f in $(SIM_LAYOUT); do $(O2A) run $$f || exit 1; done
+table-4.5: sim-reach sim-push reports
+fig-4.7: table-4.5
+
+## Every table and figure in reports/, regenerated from results/ only.
+reports: $(O2A)
+	$(O2A) report --results results --out reports
+
+## The fast regression suite (experiments/nightly/, under 30 min on 2 cores)
+## against results/baselines/nightly.json; exits non-zero on a regression.
+nightly: $(O2A)
+	$(O2A) nightly
+## Write a new baseline on purpose (never implicit).
+nightly-baseline: $(O2A)
+	$(O2A) nightly --update-baseline
 
 ## Pre-train the CPU-profile extractor on the generic action set (about 22 min
 ## on 2 cores) and install its weights, config and checksum under weights/.
@@ -53,6 +81,7 @@ bench: $(O2A)
 	$(O2A) bench env --task push --shift I
 	$(O2A) env xml --task push --shift I > target/bench-env.xml
 	python3 scripts/bench_mujoco_py.py target/bench-env.xml results/bench/env.csv 2000 push I
+	$(O2A) bench ddpg
 
 clean:
 	$(CARGO) clean

@@ -30,8 +30,9 @@ fn run_ok(cmd: &mut Command) -> String {
 #[test]
 fn every_experiment_file_validates() {
     let dir = workspace().join("experiments");
-    let files = o2a_runner::experiment_files(&dir).unwrap();
+    let mut files = o2a_runner::experiment_files(&dir).unwrap();
     assert!(!files.is_empty());
+    files.extend(o2a_runner::experiment_files(&dir.join("nightly")).unwrap());
     let mut cmd = o2a();
     cmd.arg("validate").args(&files).current_dir(workspace());
     let text = run_ok(&mut cmd);

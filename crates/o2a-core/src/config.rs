@@ -98,6 +98,9 @@ pub enum ExperimentKind {
     /// Pre-train the extractor for action recognition (Table 3.3): cross
     /// entropy, Adagrad, a checkpoint with test accuracy each epoch.
     Pretrain,
+    /// Observational learning in simulation (§4.3): per domain shift, one
+    /// demonstration, DDPG runs per reward method (O2A, baselines, oracle).
+    Sim,
 }
 
 /// Where the videos or vectors come from.
@@ -119,6 +122,8 @@ pub enum DataSource {
     /// (20 classes x 100 clips, with its train/test split); generated into
     /// `data/generic-actions` on first use.
     GenericActions,
+    /// The simulator itself (`kind: sim`; the default there).
+    Simulator,
 }
 
 /// The extractor architecture.
@@ -164,7 +169,195 @@ pub struct RawExperiment {
     pub extractor: Option<RawExtractor>,
     pub analysis: Option<RawAnalysis>,
     pub pretrain: Option<RawPretrain>,
+    pub sim: Option<RawSim>,
+    pub ddpg: Option<RawDdpg>,
 }
+
+/// `sim:` — the simulation protocol of §4.3.2.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSim {
+    pub task: Option<String>,
+    pub shift: Option<String>,
+    /// Degree of the shift in [0, 1] (sweeps); absent = the shift's default.
+    pub degree: Option<f64>,
+    /// `simulator` (the scripted demonstrator in the demonstration domain)
+    /// or a frame folder / video of a real demonstration.
+    pub demo: Option<String>,
+    pub runs: Option<usize>,
+    pub episodes: Option<usize>,
+    pub steps: Option<usize>,
+    pub top_k: Option<usize>,
+    pub reward: Option<RewardMode>,
+    pub dense_frames: Option<usize>,
+    pub state: Option<StateMode>,
+    pub render_size: Option<usize>,
+    pub threads: Option<usize>,
+    pub methods: Option<Vec<String>>,
+    pub frame_cnn: Option<RawFrameCnn>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RewardMode {
+    /// One reward at the end of the episode from the whole clip (the thesis).
+    Sparse,
+    /// A reward at every step from the last `dense_frames` frames (§5.2).
+    Dense,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StateMode {
+    /// Joint angles, velocities, object position, t/T.
+    Proprio,
+    /// Frame-CNN features of the current frame (the thesis's VGG16 state).
+    Image,
+}
+
+/// `sim.frame_cnn:` — Baseline-1's frame CNN (and the image state).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFrameCnn {
+    /// `random` or a safetensors file of VGG16 in torchvision naming.
+    pub weights: Option<String>,
+    pub weights_seed: Option<u64>,
+    pub width_div: Option<usize>,
+    pub size: Option<usize>,
+}
+
+/// `ddpg:` — Table 4.4 and the exploration noise.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDdpg {
+    pub actor_lr: Option<f64>,
+    pub critic_lr: Option<f64>,
+    pub gamma: Option<f64>,
+    pub tau: Option<f64>,
+    pub batch_size: Option<usize>,
+    pub buffer_size: Option<usize>,
+    pub hidden: Option<[usize; 2]>,
+    pub ou_theta: Option<f64>,
+    pub ou_sigma: Option<f64>,
+    pub noise_decay_episodes: Option<f64>,
+    pub noise_final: Option<f64>,
+    pub updates_per_step: Option<usize>,
+}
+
+/// A reward method of a simulation experiment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum SimMethod {
+    /// O2A with the experiment's extractor at these taps (`o2a_pool5`, `o2a_fc6`, `o2a_pool5+fc6`).
+    O2a(Vec<Tap>),
+    /// The extractor's architecture with seeded random weights (`baseline_r`, pool5).
+    BaselineR(Vec<Tap>),
+    /// Frame CNN features averaged over frames (`baseline_1`).
+    Baseline1,
+    /// HOG averaged over frames (`baseline_2`).
+    Baseline2,
+    /// Task completion (`oracle`).
+    Oracle,
+}
+
+impl SimMethod {
+    pub const NAMES: [&'static str; 7] = [
+        "o2a_pool5",
+        "o2a_fc6",
+        "o2a_pool5+fc6",
+        "baseline_r",
+        "baseline_1",
+        "baseline_2",
+        "oracle",
+    ];
+
+    pub fn parse(s: &str) -> Option<SimMethod> {
+        match s {
+            "baseline_1" => Some(SimMethod::Baseline1),
+            "baseline_2" => Some(SimMethod::Baseline2),
+            "oracle" => Some(SimMethod::Oracle),
+            "baseline_r" => Some(SimMethod::BaselineR(vec![Tap::Pool5])),
+            _ => {
+                let (random, taps) = if let Some(t) = s.strip_prefix("o2a_") {
+                    (false, t)
+                } else {
+                    (true, s.strip_prefix("baseline_r_")?)
+                };
+                let taps = taps.split('+').map(Tap::parse).collect::<Option<Vec<_>>>()?;
+                Some(if random { SimMethod::BaselineR(taps) } else { SimMethod::O2a(taps) })
+            }
+        }
+    }
+
+    /// The name used in results (`o2a_pool5`, `baseline_1`, ...).
+    pub fn name(&self) -> String {
+        match self {
+            SimMethod::O2a(t) => format!("o2a_{}", layer_name(t)),
+            SimMethod::BaselineR(t) if t == &[Tap::Pool5] => "baseline_r".into(),
+            SimMethod::BaselineR(t) => format!("baseline_r_{}", layer_name(t)),
+            SimMethod::Baseline1 => "baseline_1".into(),
+            SimMethod::Baseline2 => "baseline_2".into(),
+            SimMethod::Oracle => "oracle".into(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum DemoSource {
+    /// The scripted demonstrator in the demonstration domain.
+    Simulator,
+    /// A recorded demonstration (frame folder or video file).
+    Path(PathBuf),
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrameCnnSpec {
+    pub weights: WeightsSpec,
+    pub width_div: usize,
+    pub size: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DdpgSpec {
+    pub actor_lr: f64,
+    pub critic_lr: f64,
+    pub gamma: f64,
+    pub tau: f64,
+    pub batch_size: usize,
+    pub buffer_size: usize,
+    pub hidden: [usize; 2],
+    pub ou_theta: f64,
+    pub ou_sigma: f64,
+    pub noise_decay_episodes: f64,
+    pub noise_final: f64,
+    pub updates_per_step: usize,
+}
+
+/// The resolved `sim:` and `ddpg:` sections.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimSpec {
+    pub task: String,
+    pub shift: String,
+    pub degree: Option<f64>,
+    pub demo: DemoSource,
+    pub runs: usize,
+    pub episodes: usize,
+    /// Steps per episode; `None` = the task's (60 reach, 160 push).
+    pub steps: Option<usize>,
+    pub top_k: usize,
+    pub reward: RewardMode,
+    pub dense_frames: usize,
+    pub state: StateMode,
+    pub render_size: usize,
+    pub threads: usize,
+    pub methods: Vec<SimMethod>,
+    pub frame_cnn: FrameCnnSpec,
+    pub ddpg: DdpgSpec,
+}
+
+/// Task names `sim.task` accepts.
+pub const SIM_TASKS: [&str; 3] = ["reach", "push", "reach_push"];
+/// Shift names `sim.shift` accepts (Table 4.3 and the layout shifts).
+pub const SIM_SHIFTS: [&str; 8] = ["I", "V", "Obj", "ObjV", "BG", "M", "LL", "LR"];
 
 /// Pre-training hyper-parameters (Table 3.3).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -257,6 +450,7 @@ pub struct Experiment {
     pub extractor: Option<ExtractorSpec>,
     pub analysis: AnalysisSpec,
     pub pretrain: Option<PretrainSpec>,
+    pub sim: Option<SimSpec>,
     /// The file it was loaded from (not part of the experiment's identity).
     #[serde(skip)]
     pub source_file: PathBuf,
@@ -676,17 +870,39 @@ fn resolve(
         .ok_or_else(|| r.missing("kind", "add `kind: analysis`"))?;
     let seed = raw.seed.unwrap_or(0);
 
-    let data = raw
-        .data
-        .ok_or_else(|| r.missing("data", "add a `data:` section with `source:`"))?;
+    let data = match (kind, raw.data) {
+        (ExperimentKind::Sim, None) => RawData {
+            source: Some(DataSource::Simulator),
+            ..Default::default()
+        },
+        (_, Some(d)) => d,
+        (_, None) => return Err(r.missing("data", "add a `data:` section with `source:`")),
+    };
     let source = data.source.ok_or_else(|| {
         r.missing(
             "data.source",
             "set `data.source` to thesis_demos, frame_folders or npy",
         )
     })?;
+    if (kind == ExperimentKind::Sim) != (source == DataSource::Simulator) {
+        return Err(r.invalid(
+            "data.source",
+            if kind == ExperimentKind::Sim {
+                "a `kind: sim` experiment takes its data from the simulator: remove `data:` or set `source: simulator` (the demonstration is `sim.demo`)"
+            } else {
+                "`source: simulator` is only for `kind: sim` experiments"
+            },
+        ));
+    }
     let classes = data.classes.unwrap_or_default();
     let data_spec = match source {
+        DataSource::Simulator => DataSpec {
+            source,
+            path: None,
+            classes,
+            vectors: None,
+            labels: None,
+        },
         DataSource::ThesisDemos
         | DataSource::FrameFolders
         | DataSource::SynthLmd
@@ -736,6 +952,7 @@ fn resolve(
             ));
         }
         (DataSource::Npy, None) => None,
+        (DataSource::Simulator, x) => x.map(|x| resolve_extractor(&r, x, &rel)).transpose()?,
         (_, None) => {
             return Err(r.missing(
                 "extractor",
@@ -789,6 +1006,17 @@ fn resolve(
         (_, None) => None,
     };
 
+    let sim = match (kind, raw.sim) {
+        (ExperimentKind::Sim, sim) => Some(resolve_sim(&r, sim.unwrap_or_default(), raw.ddpg.unwrap_or_default(), extractor.is_some(), &rel)?),
+        (_, Some(_)) => return Err(r.invalid("sim", "only `kind: sim` experiments take a sim section")),
+        (_, None) => {
+            if raw.ddpg.is_some() {
+                return Err(r.invalid("ddpg", "only `kind: sim` experiments take a ddpg section"));
+            }
+            None
+        }
+    };
+
     let a = raw.analysis.unwrap_or_default();
     let metrics = a.metrics.unwrap_or_else(|| vec![Metric::Ari]);
     if metrics.is_empty() {
@@ -839,7 +1067,124 @@ fn resolve(
             clustering_seeds,
         },
         pretrain,
+        sim,
         source_file: main.to_path_buf(),
+    })
+}
+
+fn resolve_sim(
+    r: &Resolver<'_>,
+    x: RawSim,
+    d: RawDdpg,
+    has_extractor: bool,
+    rel: &dyn Fn(&str) -> PathBuf,
+) -> Result<SimSpec, ConfigError> {
+    let task = x.task.ok_or_else(|| r.missing("sim.task", "set `sim.task` to reach, push or reach_push"))?;
+    if !SIM_TASKS.contains(&task.as_str()) {
+        let names: Vec<String> = SIM_TASKS.iter().map(|s| s.to_string()).collect();
+        return Err(r.invalid("sim.task", format!("unknown task '{task}'{}", suggestion(&task, &names))));
+    }
+    let shift = x.shift.unwrap_or_else(|| "I".into());
+    let shift = if shift == "Obj+V" { "ObjV".to_string() } else { shift };
+    if !SIM_SHIFTS.contains(&shift.as_str()) {
+        let names: Vec<String> = SIM_SHIFTS.iter().map(|s| s.to_string()).collect();
+        return Err(r.invalid("sim.shift", format!("unknown shift '{shift}'{}", suggestion(&shift, &names))));
+    }
+    let degree = match x.degree {
+        Some(v) if !(v.is_finite() && (0.0..=1.0).contains(&v)) => {
+            return Err(r.invalid("sim.degree", format!("{v} must be in [0, 1]")));
+        }
+        v => v,
+    };
+    let demo = match x.demo.as_deref() {
+        None | Some("simulator") => DemoSource::Simulator,
+        Some(p) => DemoSource::Path(rel(p)),
+    };
+    let names: Vec<String> = SimMethod::NAMES.iter().map(|s| s.to_string()).collect();
+    let method_strs = x.methods.unwrap_or_else(|| {
+        ["o2a_pool5", "o2a_fc6", "baseline_1", "baseline_2", "oracle"].iter().map(|s| s.to_string()).collect()
+    });
+    if method_strs.is_empty() {
+        return Err(r.invalid("sim.methods", "list at least one method such as o2a_pool5 or oracle"));
+    }
+    let mut methods = Vec::new();
+    for (i, m) in method_strs.iter().enumerate() {
+        let method = SimMethod::parse(m).ok_or_else(|| {
+            r.invalid(&format!("sim.methods.{i}"), format!("unknown method '{m}'{}", suggestion(m, &names)))
+        })?;
+        if matches!(method, SimMethod::O2a(_) | SimMethod::BaselineR(_)) && !has_extractor {
+            return Err(r.missing("extractor", format!("method '{m}' needs an `extractor:` section (arch, profile, weights)")));
+        }
+        if methods.contains(&method) {
+            return Err(r.invalid(&format!("sim.methods.{i}"), format!("'{m}' is listed twice")));
+        }
+        methods.push(method);
+    }
+    let reward = x.reward.unwrap_or(RewardMode::Sparse);
+    let fc = x.frame_cnn.unwrap_or_default();
+    let fc_weights = match fc.weights.as_deref() {
+        None | Some("random") => WeightsSpec::Random {
+            seed: fc.weights_seed.unwrap_or(0),
+        },
+        Some(p) => WeightsSpec::File { path: rel(p) },
+    };
+    let positive = |field: &str, v: Option<f64>, default: f64, hi: f64| -> Result<f64, ConfigError> {
+        let v = v.unwrap_or(default);
+        if !(v.is_finite() && v > 0.0 && v <= hi) {
+            return Err(r.invalid(field, format!("{v} must be a number in (0, {hi}]")));
+        }
+        Ok(v)
+    };
+    let unit = |field: &str, v: Option<f64>, default: f64| -> Result<f64, ConfigError> {
+        let v = v.unwrap_or(default);
+        if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+            return Err(r.invalid(field, format!("{v} must be in [0, 1]")));
+        }
+        Ok(v)
+    };
+    let episodes = r.range("sim.episodes", x.episodes.unwrap_or(20), 1, 100_000)?;
+    let buffer_size = r.range("ddpg.buffer_size", d.buffer_size.unwrap_or(10_000), 1, 10_000_000)?;
+    let hidden = d.hidden.unwrap_or([400, 300]);
+    if hidden.contains(&0) || hidden.iter().any(|&h| h > 100_000) {
+        return Err(r.invalid("ddpg.hidden", format!("{hidden:?}: each layer needs 1 to 100000 units")));
+    }
+    let runs = r.range("sim.runs", x.runs.unwrap_or(10), 1, 10_000)?;
+    let ddpg = DdpgSpec {
+        // Table 4.4
+        actor_lr: positive("ddpg.actor_lr", d.actor_lr, 1e-4, 1.0)?,
+        critic_lr: positive("ddpg.critic_lr", d.critic_lr, 1e-3, 1.0)?,
+        gamma: unit("ddpg.gamma", d.gamma, 0.99)?,
+        tau: positive("ddpg.tau", d.tau, 0.001, 1.0)?,
+        batch_size: r.range("ddpg.batch_size", d.batch_size.unwrap_or(64), 1, buffer_size)?,
+        buffer_size,
+        hidden,
+        ou_theta: unit("ddpg.ou_theta", d.ou_theta, 0.15)?,
+        ou_sigma: positive("ddpg.ou_sigma", d.ou_sigma, 0.2, 10.0)?,
+        noise_decay_episodes: positive("ddpg.noise_decay_episodes", d.noise_decay_episodes, episodes as f64, 1e9)?,
+        noise_final: unit("ddpg.noise_final", d.noise_final, 0.1)?,
+        updates_per_step: r.range("ddpg.updates_per_step", d.updates_per_step.unwrap_or(1), 1, 100)?,
+    };
+    Ok(SimSpec {
+        task,
+        shift,
+        degree,
+        demo,
+        runs,
+        episodes,
+        steps: x.steps.map(|s| r.range("sim.steps", s, 2, 100_000)).transpose()?,
+        top_k: r.range("sim.top_k", x.top_k.unwrap_or(2), 1, runs)?,
+        reward,
+        dense_frames: r.range("sim.dense_frames", x.dense_frames.unwrap_or(16), 1, 256)?,
+        state: x.state.unwrap_or(StateMode::Proprio),
+        render_size: r.range("sim.render_size", x.render_size.unwrap_or(112), 16, 512)?,
+        threads: r.range("sim.threads", x.threads.unwrap_or(2), 1, 256)?,
+        methods,
+        frame_cnn: FrameCnnSpec {
+            weights: fc_weights,
+            width_div: r.range("sim.frame_cnn.width_div", fc.width_div.unwrap_or(8), 1, 64)?,
+            size: r.range("sim.frame_cnn.size", fc.size.unwrap_or(112), 32, 512)?,
+        },
+        ddpg,
     })
 }
 

@@ -26,9 +26,17 @@ fn fans(shape: &[usize]) -> (usize, usize) {
 /// Seeded random parameters for `config`, by name. Each tensor gets its own
 /// stream (seed, name) so adding a layer does not shift the others.
 pub fn random_params(config: &C3dConfig, seed: u64) -> HashMap<String, Vec<f32>> {
-    let shapes = config.param_shapes();
+    random_params_for(&config.param_shapes(), seed)
+}
+
+/// [`random_params`] for any set of named shapes (`[out, in, kernel...]`
+/// weights, `.bias` vectors): Glorot-uniform weights, zero biases.
+pub fn random_params_for(
+    shapes: &std::collections::BTreeMap<String, Vec<usize>>,
+    seed: u64,
+) -> HashMap<String, Vec<f32>> {
     let mut out = HashMap::new();
-    for (name, shape) in &shapes {
+    for (name, shape) in shapes {
         let n: usize = shape.iter().product();
         if name.ends_with(".bias") {
             out.insert(name.clone(), vec![0.0; n]);

@@ -9,6 +9,7 @@
 pub mod bench;
 pub mod c3d;
 pub mod conv3d;
+pub mod frames;
 pub mod init;
 pub mod optim;
 pub mod pool3d;

@@ -65,9 +65,27 @@ pub fn check_tensors(
     config: &C3dConfig,
     tensors: &HashMap<String, Tensor>,
 ) -> Result<()> {
-    let want = config.param_shapes();
+    check_shapes(
+        path,
+        &config.param_shapes(),
+        tensors,
+        &format!(
+            "C3D with NC={} (fc {}, channels {:?})",
+            config.num_classes, config.fc, config.channels
+        ),
+    )
+}
+
+/// Checks `tensors` against the named shapes `want`; the error lists every
+/// missing, mis-shaped and unexpected tensor.
+pub fn check_shapes(
+    path: &Path,
+    want: &std::collections::BTreeMap<String, Vec<usize>>,
+    tensors: &HashMap<String, Tensor>,
+    what: &str,
+) -> Result<()> {
     let mut problems = Vec::new();
-    for (name, shape) in &want {
+    for (name, shape) in want {
         match tensors.get(name) {
             None => problems.push(format!("missing {name} {shape:?}")),
             Some(t) if t.dims() != shape.as_slice() => {
@@ -90,13 +108,7 @@ pub fn check_tensors(
     } else {
         Err(werr(
             path,
-            format!(
-                "does not match C3D with NC={} (fc {}, channels {:?}):\n  {}",
-                config.num_classes,
-                config.fc,
-                config.channels,
-                problems.join("\n  ")
-            ),
+            format!("does not match {what}:\n  {}", problems.join("\n  ")),
         ))
     }
 }
@@ -109,7 +121,13 @@ pub fn load_var_builder(
 ) -> Result<VarBuilder<'static>> {
     let tensors = read_tensors(path, device)?;
     check_tensors(path, config, &tensors)?;
-    for (name, t) in &tensors {
+    check_finite(path, &tensors)?;
+    Ok(VarBuilder::from_tensors(tensors, DType::F32, device))
+}
+
+/// Fails on a tensor holding NaN or infinite values.
+pub fn check_finite(path: &Path, tensors: &HashMap<String, Tensor>) -> Result<()> {
+    for (name, t) in tensors {
         let bad = t
             .flatten_all()?
             .to_vec1::<f32>()?
@@ -122,7 +140,7 @@ pub fn load_var_builder(
             ));
         }
     }
-    Ok(VarBuilder::from_tensors(tensors, DType::F32, device))
+    Ok(())
 }
 
 /// Saves tensors as safetensors, atomically.

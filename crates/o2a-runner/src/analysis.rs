@@ -256,6 +256,12 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         | DataSource::FrameFolders
         | DataSource::SynthLmd
         | DataSource::GenericActions => extract(exp, &mut rd, progress)?,
+        DataSource::Simulator => {
+            return Err(RunError::Input {
+                path: exp.source_file.clone(),
+                message: "an analysis experiment reads videos or vectors, not `source: simulator`".into(),
+            });
+        }
     };
     let rows = analyse(exp, &vectors)?;
     // Vectors and labels next to the results, for `o2a analyze` and plots.

@@ -10,6 +10,7 @@ pub mod analysis;
 pub mod datasets;
 pub mod npy;
 pub mod pretrain;
+pub mod sim;
 pub mod thesis;
 
 use std::path::{Path, PathBuf};
@@ -31,6 +32,8 @@ pub enum RunError {
     KMeans(#[from] o2a_analysis::KMeansError),
     #[error(transparent)]
     Env(#[from] o2a_envs::EnvError),
+    #[error(transparent)]
+    Learn(#[from] o2a_learners::LearnError),
     #[error("{path}: {message}")]
     Input { path: PathBuf, message: String },
 }
@@ -80,6 +83,7 @@ pub fn run(
     match exp.kind {
         ExperimentKind::Analysis => analysis::run(exp, &run_dir(exp, opts), progress),
         ExperimentKind::Pretrain => pretrain::run(exp, &run_dir(exp, opts), progress),
+        ExperimentKind::Sim => sim::run(exp, &run_dir(exp, opts), progress),
     }
 }
 

@@ -126,6 +126,37 @@ enum Command {
         #[command(subcommand)]
         command: EnvCommand,
     },
+    /// Regenerate every table and figure in reports/ from results/ only.
+    Report {
+        #[arg(long, default_value = "results")]
+        results: PathBuf,
+        #[arg(long, default_value = "reports")]
+        out: PathBuf,
+    },
+    /// Compare the metrics of a results root with a baseline file; exit 1 on a regression.
+    Compare {
+        /// Results root (e.g. results/nightly).
+        results: PathBuf,
+        /// Baseline JSON (e.g. results/baselines/nightly.json).
+        baseline: PathBuf,
+    },
+    /// Run the fast suite (experiments/nightly/*.yaml) and compare it with the committed baseline.
+    Nightly {
+        #[arg(long, default_value = "experiments/nightly")]
+        dir: PathBuf,
+        #[arg(long, default_value = "results/nightly")]
+        out: PathBuf,
+        #[arg(long, default_value = "results/baselines/nightly.json")]
+        baseline: PathBuf,
+        /// Write a new baseline from this run (on purpose; never implicit).
+        #[arg(long)]
+        update_baseline: bool,
+        /// Absolute tolerance written into a new baseline (plus --rel-tolerance x |value|).
+        #[arg(long, default_value_t = 0.02)]
+        abs_tolerance: f64,
+        #[arg(long, default_value_t = 0.05)]
+        rel_tolerance: f64,
+    },
 }
 
 /// The experiment file and where its results go (shared by `run` and `pretrain`).
@@ -180,6 +211,14 @@ impl WorldArgs {
 
 #[derive(Subcommand, Debug)]
 enum BenchCommand {
+    /// Time one DDPG update (Table 4.4 sizes) and the per-episode costs of
+    /// each reward (render the sampled frames, encode the clip).
+    Ddpg {
+        #[arg(long, default_value_t = 50)]
+        repeats: usize,
+        #[arg(long, default_value = "results/bench/ddpg.csv")]
+        out: PathBuf,
+    },
     /// Time environment steps, and steps with a 112x112 render; the MuJoCo
     /// Python peer is scripts/bench_mujoco_py.py on the same MJCF.
     Env {
@@ -337,8 +376,96 @@ fn init_tracing(verbose: u8) {
         .try_init();
 }
 
+fn compare_and_print(results: &Path, baseline: &Path) -> Result<ExitCode> {
+    let base = o2a_report::compare::read_baseline(baseline)?;
+    let now = o2a_report::compare::collect_metrics(results)?;
+    let rows = o2a_report::compare::compare(&now, &base);
+    println!(
+        "baseline {} (machine {}, date {}, commit {})\n",
+        baseline.display(),
+        base.machine,
+        base.date,
+        base.commit
+    );
+    print!("{}", o2a_report::compare::render(&rows));
+    let bad = rows
+        .iter()
+        .filter(|r| r.verdict != o2a_report::compare::Verdict::Pass)
+        .count();
+    if bad > 0 {
+        println!("\n{bad} of {} metrics regressed or are missing", rows.len());
+        Ok(ExitCode::from(1))
+    } else {
+        println!("\nall {} metrics within tolerance", rows.len());
+        Ok(ExitCode::SUCCESS)
+    }
+}
+
+fn nightly(
+    dir: &Path,
+    out: &Path,
+    baseline: &Path,
+    update: bool,
+    abs_tol: f64,
+    rel_tol: f64,
+) -> Result<ExitCode> {
+    let files = o2a_runner::experiment_files(dir)
+        .with_context(|| format!("reading {}", dir.display()))?;
+    if files.is_empty() {
+        bail!("{}: no experiment files", dir.display());
+    }
+    if out.exists() {
+        std::fs::remove_dir_all(out).with_context(|| format!("clearing {}", out.display()))?;
+    }
+    let opts = RunOptions {
+        results_root: out.to_path_buf(),
+    };
+    for f in &files {
+        let exp = load_experiment(f, &[])?;
+        println!("== {}", f.display());
+        o2a_runner::run(&exp, &opts, &bar()).with_context(|| format!("running {}", f.display()))?;
+    }
+    if update {
+        let now = o2a_report::compare::collect_metrics(out)?;
+        let machine = format!(
+            "{} ({} cores)",
+            std::env::consts::ARCH,
+            std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+        );
+        let b = o2a_report::compare::make_baseline(
+            &now,
+            &machine,
+            &o2a_core::results::now_rfc3339(),
+            &o2a_core::results::git_commit(),
+            abs_tol,
+            rel_tol,
+        );
+        if let Some(p) = baseline.parent() {
+            std::fs::create_dir_all(p)?;
+        }
+        o2a_report::compare::write_baseline(baseline, &b)?;
+        println!("wrote baseline {} ({} metrics)", baseline.display(), b.metrics.len());
+        return Ok(ExitCode::SUCCESS);
+    }
+    compare_and_print(out, baseline)
+}
+
 fn dispatch(cmd: Command) -> Result<ExitCode> {
     match cmd {
+        Command::Report { results, out } => {
+            let w = o2a_report::generate(&results, &out, &o2a_runner::thesis::pearson_reference)?;
+            println!("wrote {} files under {}", w.files.len(), out.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Compare { results, baseline } => compare_and_print(&results, &baseline),
+        Command::Nightly {
+            dir,
+            out,
+            baseline,
+            update_baseline,
+            abs_tolerance,
+            rel_tolerance,
+        } => nightly(&dir, &out, &baseline, update_baseline, abs_tolerance, rel_tolerance),
         Command::Run {
             exp: ExperimentArgs { file, set, out },
             seed,
@@ -540,6 +667,9 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
         Command::Bench {
             command: BenchCommand::Env { world, steps, out },
         } => bench_env(&world, steps, &out),
+        Command::Bench {
+            command: BenchCommand::Ddpg { repeats, out },
+        } => bench_ddpg(repeats, &out),
         Command::Model {
             command:
                 ModelCommand::Summary {
@@ -561,6 +691,56 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
     }
+}
+
+fn bench_ddpg(repeats: usize, out: &Path) -> Result<ExitCode> {
+    use o2a_learners::bench::{ddpg_update_ms, time_ms};
+    use o2a_learners::reward::ClipEncoder;
+    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let mut csv = String::from("case,ms,repeats,threads\n");
+    let add = |case: &str, ms: f64, csv: &mut String| {
+        println!("{case:<40} {ms:9.3} ms");
+        csv.push_str(&format!("{case},{ms:.4},{repeats},{threads}\n"));
+    };
+    let cfg = o2a_learners::ddpg::DdpgConfig::default();
+    add("ddpg_update_400_300_batch64", ddpg_update_ms(&cfg, 9, 3, repeats)?, &mut csv);
+    let mut env = o2a_envs::Env::new(o2a_envs::WorldSpec::new(o2a_envs::Task::Reach))?;
+    let cam = env.spec.camera;
+    env.reset(0);
+    let mut frames = vec![];
+    let ms = time_ms(repeats, || {
+        frames.clear();
+        for _ in 0..16 {
+            env.step(&[1.0, -1.0, 0.5])?;
+            frames.push(env.render(&cam, 112, 112)?);
+        }
+        Ok(())
+    })?;
+    add("render_16_frames_112", ms, &mut csv);
+    let device = candle_core::Device::Cpu;
+    let c3d_cfg = o2a_model::C3dConfig::cpu(20);
+    let vb = o2a_model::init::random_var_builder(&c3d_cfg, 0, &device)?;
+    let enc = o2a_learners::reward::C3dEncoder {
+        preprocess: o2a_model::Preprocess { frames: 16, size: c3d_cfg.size, ..Default::default() },
+        model: o2a_model::C3d::new(c3d_cfg, vb)?,
+        taps: vec![o2a_model::Tap::Pool5],
+        device: device.clone(),
+    };
+    add("encode_c3d_cpu_pool5", time_ms(repeats, || enc.encode(&frames).map(|_| ()))?, &mut csv);
+    let vgg = o2a_model::frames::FrameCnn::random(
+        o2a_model::frames::VggConfig { width_div: 8, size: 112, frames: 16 },
+        0,
+        &device,
+    )?;
+    add("encode_frame_cnn_vgg16_div8", time_ms(repeats, || vgg.encode(&frames).map(|_| ()))?, &mut csv);
+    let hog = o2a_model::frames::HogConfig::default();
+    add("encode_hog", time_ms(repeats, || hog.encode(&frames).map(|_| ()))?, &mut csv);
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
+    println!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
 }
 
 fn bench_env(world: &WorldArgs, steps: usize, out: &Path) -> Result<ExitCode> {
@@ -936,6 +1116,7 @@ fn analyze(
             clustering_seeds: seeds,
         },
         pretrain: None,
+        sim: None,
         source_file: vectors.to_path_buf(),
     };
     let opts = RunOptions { results_root: out };

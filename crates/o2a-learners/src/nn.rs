@@ -1,0 +1,485 @@
+//! Small fully connected networks with hand-written backward passes and Adam,
+//! for DDPG's actor and critic (thesis Figs 4.4–4.5).
+//!
+//! Why not candle: at DDPG's sizes (batch 64, 400 and 300 units) candle's
+//! per-op dispatch and allocation dominate; a prototype on this machine
+//! measured about 15 ms per DDPG update, and the Chapter 4 protocol runs tens
+//! of thousands of updates per experiment. These layers are plain `ndarray`
+//! matrix products (the `matrixmultiply` kernels) with the backward written
+//! out; `o2a bench ddpg` measures one update, and the tests check the
+//! gradients by finite differences.
+
+use ndarray::{Array1, Array2, ArrayView2, Axis, s};
+
+/// `a · b` through the `gemm` crate (the kernels candle uses, with the
+/// `x86-v4` feature), single-threaded: the learner parallelises over runs.
+/// Strides are passed through, so transposed views cost nothing.
+pub fn mm(a: ArrayView2<f32>, b: ArrayView2<f32>) -> Array2<f32> {
+    let (m, k) = a.dim();
+    let (k2, n) = b.dim();
+    assert_eq!(k, k2, "matmul shapes {:?} x {:?}", a.dim(), b.dim());
+    let mut out = Array2::<f32>::zeros((m, n));
+    if m == 0 || n == 0 {
+        return out;
+    }
+    let (a_rs, a_cs) = (a.strides()[0], a.strides()[1]);
+    let (b_rs, b_cs) = (b.strides()[0], b.strides()[1]);
+    // SAFETY: the pointers and strides describe the live views `a`, `b` and
+    // the freshly allocated row-major `out` of the asserted shapes.
+    unsafe {
+        gemm::gemm(
+            m,
+            n,
+            k,
+            out.as_mut_ptr(),
+            1,
+            n as isize,
+            false,
+            a.as_ptr(),
+            a_cs,
+            a_rs,
+            b.as_ptr(),
+            b_cs,
+            b_rs,
+            0.0,
+            1.0,
+            false,
+            false,
+            false,
+            gemm::Parallelism::None,
+        );
+    }
+    out
+}
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+/// `y = x W + b`, `W` is `[in, out]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Dense {
+    pub w: Array2<f32>,
+    pub b: Array1<f32>,
+}
+
+/// Gradients of a [`Dense`] layer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DenseGrad {
+    pub w: Array2<f32>,
+    pub b: Array1<f32>,
+}
+
+impl Dense {
+    /// Uniform ±`bound` weights and biases (DDPG's fan-in initialisation
+    /// uses `bound = 1/sqrt(fan_in)`; its output layers ±3e-3).
+    pub fn uniform(n_in: usize, n_out: usize, bound: f32, rng: &mut impl Rng) -> Self {
+        let w = Array2::from_shape_fn((n_in, n_out), |_| rng.random_range(-bound..=bound));
+        let b = Array1::from_shape_fn(n_out, |_| rng.random_range(-bound..=bound));
+        Dense { w, b }
+    }
+
+    /// Fan-in initialisation, ±1/sqrt(n_in).
+    pub fn fan_in(n_in: usize, n_out: usize, rng: &mut impl Rng) -> Self {
+        Self::uniform(n_in, n_out, 1.0 / (n_in as f32).sqrt(), rng)
+    }
+
+    pub fn forward(&self, x: ArrayView2<f32>) -> Array2<f32> {
+        let mut y = mm(x, self.w.view());
+        y += &self.b;
+        y
+    }
+
+    /// Backward of `forward(x)` given `dy`: parameter gradients and `dx`.
+    pub fn backward(&self, x: ArrayView2<f32>, dy: ArrayView2<f32>) -> (DenseGrad, Array2<f32>) {
+        let gw = mm(x.t(), dy);
+        let gb = dy.sum_axis(Axis(0));
+        let dx = mm(dy, self.w.t());
+        (DenseGrad { w: gw, b: gb }, dx)
+    }
+
+    /// `dx` only (when the layer's parameters are not being trained).
+    pub fn backward_input(&self, dy: ArrayView2<f32>) -> Array2<f32> {
+        mm(dy, self.w.t())
+    }
+
+    /// Soft update towards `src`: `θ' ← τ θ + (1 − τ) θ'` (Eqs 4.5–4.6).
+    pub fn soft_update(&mut self, src: &Dense, tau: f32) {
+        self.w.zip_mut_with(&src.w, |t, &s| *t = tau * s + (1.0 - tau) * *t);
+        self.b.zip_mut_with(&src.b, |t, &s| *t = tau * s + (1.0 - tau) * *t);
+    }
+
+    pub fn num_params(&self) -> usize {
+        self.w.len() + self.b.len()
+    }
+}
+
+/// Softplus, `ln(1 + e^x) = max(x, 0) + ln(1 + e^-|x|)`, computed stably.
+/// (`ln(1 + e)` rather than `ln_1p(e)`: glibc's `log1pf` took half of a DDPG
+/// update; the absolute error of the plain form is below 1e-7.)
+pub fn softplus(x: f32) -> f32 {
+    x.max(0.0) + (1.0 + (-x.abs()).exp()).ln()
+}
+
+/// Softplus of every element and its derivative (the sigmoid), sharing one
+/// exponential per element.
+pub fn softplus_with_grad(z: &Array2<f32>) -> (Array2<f32>, Array2<f32>) {
+    let mut h = z.clone();
+    let mut d = z.clone();
+    ndarray::Zip::from(&mut h).and(&mut d).for_each(|h, d| {
+        let x = *h;
+        let e = (-x.abs()).exp();
+        *h = x.max(0.0) + (1.0 + e).ln();
+        *d = if x >= 0.0 { 1.0 / (1.0 + e) } else { e / (1.0 + e) };
+    });
+    (h, d)
+}
+
+/// d softplus / dx = sigmoid(x).
+pub fn sigmoid(x: f32) -> f32 {
+    1.0 / (1.0 + (-x).exp())
+}
+
+/// Adam (Kingma & Ba) for one [`Dense`] layer; β1 0.9, β2 0.999, ε 1e-8.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Adam {
+    pub lr: f32,
+    m_w: Array2<f32>,
+    v_w: Array2<f32>,
+    m_b: Array1<f32>,
+    v_b: Array1<f32>,
+    t: i32,
+}
+
+impl Adam {
+    pub const BETA1: f32 = 0.9;
+    pub const BETA2: f32 = 0.999;
+    pub const EPS: f32 = 1e-8;
+
+    pub fn new(layer: &Dense, lr: f32) -> Self {
+        Adam {
+            lr,
+            m_w: Array2::zeros(layer.w.raw_dim()),
+            v_w: Array2::zeros(layer.w.raw_dim()),
+            m_b: Array1::zeros(layer.b.raw_dim()),
+            v_b: Array1::zeros(layer.b.raw_dim()),
+            t: 0,
+        }
+    }
+
+    /// One descent step on `layer` with gradient `g` (of the loss to minimise).
+    pub fn step(&mut self, layer: &mut Dense, g: &DenseGrad) {
+        self.t += 1;
+        let c1 = 1.0 - Self::BETA1.powi(self.t);
+        let c2 = 1.0 - Self::BETA2.powi(self.t);
+        let lr = self.lr;
+        adam_update(&mut layer.w, &mut self.m_w, &mut self.v_w, &g.w, lr, c1, c2);
+        adam_update(&mut layer.b, &mut self.m_b, &mut self.v_b, &g.b, lr, c1, c2);
+    }
+}
+
+/// The Adam update, element-wise over arrays of any layout.
+fn adam_update<D: ndarray::Dimension>(
+    p: &mut ndarray::Array<f32, D>,
+    m: &mut ndarray::Array<f32, D>,
+    v: &mut ndarray::Array<f32, D>,
+    g: &ndarray::Array<f32, D>,
+    lr: f32,
+    c1: f32,
+    c2: f32,
+) {
+    let (b1, b2) = (Adam::BETA1, Adam::BETA2);
+    ndarray::Zip::from(p).and(m).and(v).and(g).for_each(|p, m, v, &g| {
+        *m = b1 * *m + (1.0 - b1) * g;
+        *v = b2 * *v + (1.0 - b2) * g * g;
+        *p -= lr * (*m / c1) / ((*v / c2).sqrt() + Adam::EPS);
+    });
+}
+
+/// The actor of Fig 4.5: state → hidden1 (softplus) → hidden2 (softplus) →
+/// action (tanh).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Actor {
+    pub l1: Dense,
+    pub l2: Dense,
+    pub l3: Dense,
+}
+
+/// What the actor's backward needs from its forward.
+pub struct ActorCache {
+    x: Array2<f32>,
+    /// softplus'(z1), softplus'(z2)
+    d1: Array2<f32>,
+    h1: Array2<f32>,
+    d2: Array2<f32>,
+    h2: Array2<f32>,
+    a: Array2<f32>,
+}
+
+impl ActorCache {
+    /// The actions the cached forward produced.
+    pub fn action(&self) -> &Array2<f32> {
+        &self.a
+    }
+}
+
+impl Actor {
+    pub fn new(n_state: usize, n_action: usize, hidden: [usize; 2], rng: &mut impl Rng) -> Self {
+        Actor {
+            l1: Dense::fan_in(n_state, hidden[0], rng),
+            l2: Dense::fan_in(hidden[0], hidden[1], rng),
+            l3: Dense::uniform(hidden[1], n_action, 3e-3, rng),
+        }
+    }
+
+    pub fn forward(&self, x: ArrayView2<f32>) -> Array2<f32> {
+        let h1 = self.l1.forward(x).mapv(softplus);
+        let h2 = self.l2.forward(h1.view()).mapv(softplus);
+        self.l3.forward(h2.view()).mapv(f32::tanh)
+    }
+
+    pub fn forward_cached(&self, x: ArrayView2<f32>) -> ActorCache {
+        let (h1, d1) = softplus_with_grad(&self.l1.forward(x));
+        let (h2, d2) = softplus_with_grad(&self.l2.forward(h1.view()));
+        let a = self.l3.forward(h2.view()).mapv(f32::tanh);
+        ActorCache {
+            x: x.to_owned(),
+            d1,
+            h1,
+            d2,
+            h2,
+            a,
+        }
+    }
+
+    /// Parameter gradients given d(loss)/d(action).
+    pub fn backward(&self, c: &ActorCache, da: ArrayView2<f32>) -> [DenseGrad; 3] {
+        let dz3 = &da * &c.a.mapv(|a| 1.0 - a * a);
+        let (g3, dh2) = self.l3.backward(c.h2.view(), dz3.view());
+        let dz2 = dh2 * &c.d2;
+        let (g2, dh1) = self.l2.backward(c.h1.view(), dz2.view());
+        let dz1 = dh1 * &c.d1;
+        let (g1, _) = self.l1.backward(c.x.view(), dz1.view());
+        [g1, g2, g3]
+    }
+
+    pub fn layers_mut(&mut self) -> [&mut Dense; 3] {
+        [&mut self.l1, &mut self.l2, &mut self.l3]
+    }
+
+    pub fn layers(&self) -> [&Dense; 3] {
+        [&self.l1, &self.l2, &self.l3]
+    }
+}
+
+/// The critic of Fig 4.4: a two-stream network, state → hidden1 (softplus);
+/// [hidden1, action] → hidden2 (softplus) → Q (linear). The action enters at
+/// the second layer, as the thesis describes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Critic {
+    pub l1: Dense,
+    pub l2: Dense,
+    pub l3: Dense,
+}
+
+pub struct CriticCache {
+    x: Array2<f32>,
+    d1: Array2<f32>,
+    cat: Array2<f32>,
+    d2: Array2<f32>,
+    h2: Array2<f32>,
+}
+
+impl Critic {
+    pub fn new(n_state: usize, n_action: usize, hidden: [usize; 2], rng: &mut impl Rng) -> Self {
+        Critic {
+            l1: Dense::fan_in(n_state, hidden[0], rng),
+            l2: Dense::fan_in(hidden[0] + n_action, hidden[1], rng),
+            l3: Dense::uniform(hidden[1], 1, 3e-3, rng),
+        }
+    }
+
+    fn concat(h1: &Array2<f32>, a: ArrayView2<f32>) -> Array2<f32> {
+        let n = h1.nrows();
+        let mut cat = Array2::zeros((n, h1.ncols() + a.ncols()));
+        cat.slice_mut(s![.., ..h1.ncols()]).assign(h1);
+        cat.slice_mut(s![.., h1.ncols()..]).assign(&a);
+        cat
+    }
+
+    /// Q values `[n, 1]`.
+    pub fn forward(&self, x: ArrayView2<f32>, a: ArrayView2<f32>) -> Array2<f32> {
+        let h1 = self.l1.forward(x).mapv(softplus);
+        let cat = Self::concat(&h1, a);
+        let h2 = self.l2.forward(cat.view()).mapv(softplus);
+        self.l3.forward(h2.view())
+    }
+
+    pub fn forward_cached(&self, x: ArrayView2<f32>, a: ArrayView2<f32>) -> (Array2<f32>, CriticCache) {
+        let (h1, d1) = softplus_with_grad(&self.l1.forward(x));
+        let cat = Self::concat(&h1, a);
+        let (h2, d2) = softplus_with_grad(&self.l2.forward(cat.view()));
+        let q = self.l3.forward(h2.view());
+        (
+            q,
+            CriticCache {
+                x: x.to_owned(),
+                d1,
+                cat,
+                d2,
+                h2,
+            },
+        )
+    }
+
+    /// Parameter gradients given d(loss)/dQ, and d(loss)/d(action).
+    pub fn backward(&self, c: &CriticCache, dq: ArrayView2<f32>) -> ([DenseGrad; 3], Array2<f32>) {
+        let (g3, dh2) = self.l3.backward(c.h2.view(), dq);
+        let dz2 = dh2 * &c.d2;
+        let (g2, dcat) = self.l2.backward(c.cat.view(), dz2.view());
+        let n_h1 = c.d1.ncols();
+        let da = dcat.slice(s![.., n_h1..]).to_owned();
+        let dz1 = &dcat.slice(s![.., ..n_h1]) * &c.d1;
+        let (g1, _) = self.l1.backward(c.x.view(), dz1.view());
+        ([g1, g2, g3], da)
+    }
+
+    /// d(sum of Q)/d(action) only, scaled by `dq` (the actor's update needs
+    /// no critic parameter gradients).
+    pub fn action_gradient(&self, c: &CriticCache, dq: ArrayView2<f32>) -> Array2<f32> {
+        let dh2 = self.l3.backward_input(dq);
+        let dz2 = dh2 * &c.d2;
+        let dcat = self.l2.backward_input(dz2.view());
+        dcat.slice(s![.., c.d1.ncols()..]).to_owned()
+    }
+
+    pub fn layers_mut(&mut self) -> [&mut Dense; 3] {
+        [&mut self.l1, &mut self.l2, &mut self.l3]
+    }
+
+    pub fn layers(&self) -> [&Dense; 3] {
+        [&self.l1, &self.l2, &self.l3]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// Finite-difference check of the critic's and actor's backward passes
+    /// (f64 reference via perturbing single weights).
+    #[test]
+    fn gradients_match_finite_differences() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut critic = Critic::new(4, 2, [7, 5], &mut rng);
+        // larger output weights so the check is not dominated by rounding
+        critic.l3 = Dense::uniform(5, 1, 0.5, &mut rng);
+        let x = Array2::from_shape_fn((6, 4), |_| rng.random_range(-1.0..1.0f32));
+        let a = Array2::from_shape_fn((6, 2), |_| rng.random_range(-1.0..1.0f32));
+        // loss = sum(Q^2)/2 -> dQ = Q
+        let loss = |c: &Critic, a: &Array2<f32>| -> f64 {
+            c.forward(x.view(), a.view())
+                .iter()
+                .map(|&q| 0.5 * (q as f64).powi(2))
+                .sum()
+        };
+        let (q, cache) = critic.forward_cached(x.view(), a.view());
+        let (grads, da) = critic.backward(&cache, q.view());
+        let eps = 1e-2f32;
+        for (li, (i, j)) in [(0, (1, 2)), (1, (8, 3)), (1, (3, 0)), (2, (4, 0))] {
+            let mut c2 = critic.clone();
+            c2.layers_mut()[li].w[[i, j]] += eps;
+            let up = loss(&c2, &a);
+            c2.layers_mut()[li].w[[i, j]] -= 2.0 * eps;
+            let down = loss(&c2, &a);
+            let fd = (up - down) / (2.0 * eps as f64);
+            let an = grads[li].w[[i, j]] as f64;
+            assert!((fd - an).abs() < 2e-3 * (1.0 + fd.abs()), "critic l{li} w[{i},{j}]: fd {fd} vs {an}");
+        }
+        let mut a2 = a.clone();
+        a2[[2, 1]] += eps;
+        let up = loss(&critic, &a2);
+        a2[[2, 1]] -= 2.0 * eps;
+        let down = loss(&critic, &a2);
+        let fd = (up - down) / (2.0 * eps as f64);
+        assert!((fd - da[[2, 1]] as f64).abs() < 2e-3 * (1.0 + fd.abs()));
+        let da2 = critic.action_gradient(&cache, q.view());
+        assert!((&da2 - &da).iter().all(|d| d.abs() < 1e-6));
+
+        let mut actor = Actor::new(4, 2, [7, 5], &mut rng);
+        actor.l3 = Dense::uniform(5, 2, 0.5, &mut rng);
+        let aloss = |ac: &Actor| -> f64 { ac.forward(x.view()).iter().map(|&v| v as f64 * 0.7).sum() };
+        let cache = actor.forward_cached(x.view());
+        let da = Array2::from_elem((6, 2), 0.7f32);
+        let grads = actor.backward(&cache, da.view());
+        for (li, (i, j)) in [(0, (0, 1)), (1, (6, 4)), (2, (2, 1))] {
+            let mut a2 = actor.clone();
+            a2.layers_mut()[li].w[[i, j]] += eps;
+            let up = aloss(&a2);
+            a2.layers_mut()[li].w[[i, j]] -= 2.0 * eps;
+            let down = aloss(&a2);
+            let fd = (up - down) / (2.0 * eps as f64);
+            let an = grads[li].w[[i, j]] as f64;
+            assert!((fd - an).abs() < 2e-3 * (1.0 + fd.abs()), "actor l{li}: fd {fd} vs {an}");
+        }
+    }
+
+    /// Adam's first step moves every parameter by lr against the gradient's sign.
+    #[test]
+    fn adam_first_step_is_lr_times_sign() {
+        let mut l = Dense {
+            w: Array2::zeros((2, 2)),
+            b: Array1::zeros(2),
+        };
+        let mut opt = Adam::new(&l, 0.01);
+        let g = DenseGrad {
+            w: ndarray::arr2(&[[1.0, -2.0], [0.5, 0.0]]),
+            b: ndarray::arr1(&[3.0, -0.1]),
+        };
+        opt.step(&mut l, &g);
+        let expect_w = ndarray::arr2(&[[-0.01, 0.01], [-0.01, 0.0]]);
+        assert!((&l.w - &expect_w).iter().all(|d| d.abs() < 1e-6), "{:?}", l.w);
+        assert!((l.b[0] + 0.01).abs() < 1e-6 && (l.b[1] - 0.01).abs() < 1e-6);
+    }
+
+    #[test]
+    fn soft_update_is_convex_combination() {
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let src = Dense::fan_in(3, 2, &mut rng);
+        let mut tgt = Dense::fan_in(3, 2, &mut rng);
+        let before = tgt.clone();
+        tgt.soft_update(&src, 0.001);
+        for ((t, b), s) in tgt.w.iter().zip(&before.w).zip(&src.w) {
+            assert!((t - (0.001 * s + 0.999 * b)).abs() < 1e-7);
+        }
+        tgt.soft_update(&src, 1.0);
+        assert_eq!(tgt, src);
+    }
+
+    #[test]
+    fn mm_matches_ndarray_dot_for_every_layout() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let a = Array2::from_shape_fn((7, 5), |_| rng.random_range(-1.0..1.0f32));
+        let b = Array2::from_shape_fn((5, 3), |_| rng.random_range(-1.0..1.0f32));
+        let c = Array2::from_shape_fn((7, 3), |_| rng.random_range(-1.0..1.0f32));
+        for (x, y) in [(mm(a.view(), b.view()), a.dot(&b)), (mm(a.t(), c.view()), a.t().dot(&c)), (mm(c.view(), b.t()), c.dot(&b.t()))] {
+            assert!((&x - &y).iter().all(|d| d.abs() < 1e-5));
+        }
+    }
+
+    #[test]
+    fn softplus_matches_closed_form() {
+        // ln(1+e^0) = ln 2; ln(1+e^1) = 1.3132616875
+        assert!((softplus(0.0) - std::f32::consts::LN_2).abs() < 1e-7);
+        assert!((softplus(1.0) - 1.313_261_7).abs() < 1e-6);
+        assert!((softplus(30.0) - 30.0).abs() < 1e-6);
+        assert!((softplus(-30.0) - 9.357_623e-14).abs() < 1e-7);
+        let z = ndarray::arr2(&[[-3.0f32, 0.5, 12.0]]);
+        let (h, d) = softplus_with_grad(&z);
+        for j in 0..3 {
+            assert!((h[[0, j]] - softplus(z[[0, j]])).abs() < 1e-6);
+            assert!((d[[0, j]] - sigmoid(z[[0, j]])).abs() < 1e-6);
+        }
+        assert!((sigmoid(0.0) - 0.5).abs() < 1e-7);
+    }
+}

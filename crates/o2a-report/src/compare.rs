@@ -1,0 +1,223 @@
+//! Metric comparison against a committed baseline (`results/baselines/*.json`),
+//! for `o2a compare` and `o2a nightly`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use o2a_core::results::{MetricRow, RunMeta, RunStatus, read_metrics_csv};
+use serde::{Deserialize, Serialize};
+
+use crate::ReportError;
+
+/// One metric in a baseline, with the tolerance it may move by.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BaselineMetric {
+    pub experiment: String,
+    pub variant: String,
+    pub metric: String,
+    pub value: f64,
+    /// Allowed absolute difference.
+    pub tolerance: f64,
+}
+
+/// A committed baseline: where and when it was measured, and its metrics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Baseline {
+    pub machine: String,
+    pub date: String,
+    pub commit: String,
+    pub metrics: Vec<BaselineMetric>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    Pass,
+    Regression,
+    Missing,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompareRow {
+    pub key: String,
+    pub baseline: f64,
+    pub now: Option<f64>,
+    pub tolerance: f64,
+    pub verdict: Verdict,
+}
+
+/// Key of a metric: experiment / variant / metric (seeds averaged).
+pub fn key(experiment: &str, variant: &str, metric: &str) -> String {
+    format!("{experiment}/{variant}/{metric}")
+}
+
+/// Every complete run's metrics under a results root
+/// (`<root>/<experiment>/seed<N>/metrics.csv`), sorted by path.
+pub fn collect_metrics(root: &Path) -> Result<Vec<MetricRow>, ReportError> {
+    let mut rows = Vec::new();
+    for dir in run_dirs(root)? {
+        rows.extend(read_metrics_csv(&dir.join("metrics.csv"))?);
+    }
+    Ok(rows)
+}
+
+/// Complete run directories under `root`, sorted.
+pub fn run_dirs(root: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    let mut out = Vec::new();
+    let read = |p: &Path| -> Result<Vec<PathBuf>, ReportError> {
+        let mut v: Vec<PathBuf> = std::fs::read_dir(p)
+            .map_err(|source| ReportError::Io {
+                path: p.to_path_buf(),
+                source,
+            })?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_dir())
+            .collect();
+        v.sort();
+        Ok(v)
+    };
+    for exp in read(root)? {
+        for run in read(&exp)? {
+            let Ok(text) = std::fs::read_to_string(run.join("run.json")) else {
+                continue;
+            };
+            let Ok(meta) = serde_json::from_str::<RunMeta>(&text) else {
+                continue;
+            };
+            if meta.status == RunStatus::Complete && run.join("metrics.csv").exists() {
+                out.push(run);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Means over seeds (and steps) per key, ignoring NaN values.
+pub fn aggregate(rows: &[MetricRow]) -> BTreeMap<String, f64> {
+    let mut acc: BTreeMap<String, (f64, usize)> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.value.is_finite()) {
+        let e = acc.entry(key(&r.experiment, &r.variant, &r.metric)).or_default();
+        e.0 += r.value;
+        e.1 += 1;
+    }
+    acc.into_iter().map(|(k, (s, n))| (k, s / n as f64)).collect()
+}
+
+/// Compares `now` with `base`; a metric missing now is a failure too.
+pub fn compare(now: &[MetricRow], base: &Baseline) -> Vec<CompareRow> {
+    let agg = aggregate(now);
+    base.metrics
+        .iter()
+        .map(|m| {
+            let k = key(&m.experiment, &m.variant, &m.metric);
+            let v = agg.get(&k).copied();
+            let verdict = match v {
+                None => Verdict::Missing,
+                Some(x) if (x - m.value).abs() <= m.tolerance => Verdict::Pass,
+                Some(_) => Verdict::Regression,
+            };
+            CompareRow {
+                key: k,
+                baseline: m.value,
+                now: v,
+                tolerance: m.tolerance,
+                verdict,
+            }
+        })
+        .collect()
+}
+
+/// A baseline from current metrics: tolerance `abs + rel * |value|`.
+pub fn make_baseline(now: &[MetricRow], machine: &str, date: &str, commit: &str, abs: f64, rel: f64) -> Baseline {
+    let metrics = aggregate(now)
+        .into_iter()
+        .map(|(k, value)| {
+            let mut parts = k.splitn(3, '/');
+            BaselineMetric {
+                experiment: parts.next().unwrap_or_default().to_string(),
+                variant: parts.next().unwrap_or_default().to_string(),
+                metric: parts.next().unwrap_or_default().to_string(),
+                value,
+                tolerance: abs + rel * value.abs(),
+            }
+        })
+        .collect();
+    Baseline {
+        machine: machine.into(),
+        date: date.into(),
+        commit: commit.into(),
+        metrics,
+    }
+}
+
+pub fn read_baseline(path: &Path) -> Result<Baseline, ReportError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|e| ReportError::Format {
+        path: path.to_path_buf(),
+        message: format!("{e} (a baseline is JSON with machine, date, commit and metrics [experiment, variant, metric, value, tolerance])"),
+    })
+}
+
+pub fn write_baseline(path: &Path, b: &Baseline) -> Result<(), ReportError> {
+    let text = serde_json::to_string_pretty(b).expect("serialise");
+    o2a_core::atomic::write_atomic(path, text.as_bytes()).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// The comparison as a Markdown table.
+pub fn render(rows: &[CompareRow]) -> String {
+    let mut t = String::from("| metric | baseline | now | tolerance | verdict |\n|---|---|---|---|---|\n");
+    for r in rows {
+        t.push_str(&format!(
+            "| {} | {:.4} | {} | {:.4} | {} |\n",
+            r.key,
+            r.baseline,
+            r.now.map(|v| format!("{v:.4}")).unwrap_or_else(|| "missing".into()),
+            r.tolerance,
+            match r.verdict {
+                Verdict::Pass => "ok",
+                Verdict::Regression => "REGRESSION",
+                Verdict::Missing => "MISSING",
+            }
+        ));
+    }
+    t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(metric: &str, seed: u64, value: f64) -> MetricRow {
+        MetricRow {
+            experiment: "e".into(),
+            variant: "v".into(),
+            seed,
+            step: 0,
+            metric: metric.into(),
+            value,
+        }
+    }
+
+    #[test]
+    fn compare_flags_moves_beyond_tolerance_only() {
+        let base = make_baseline(&[row("ari", 0, 0.5), row("ari", 1, 0.7), row("rho", 0, 0.9)], "m", "d", "c", 0.05, 0.0);
+        assert_eq!(base.metrics[0].value, 0.6, "seeds averaged");
+        // within tolerance
+        let now = [row("ari", 0, 0.64), row("rho", 0, 0.86)];
+        assert!(compare(&now, &base).iter().all(|r| r.verdict == Verdict::Pass));
+        // ari moved by 0.1 > 0.05
+        let now = [row("ari", 0, 0.5), row("rho", 0, 0.9)];
+        let c = compare(&now, &base);
+        assert_eq!(c[0].verdict, Verdict::Regression);
+        assert_eq!(c[1].verdict, Verdict::Pass);
+        assert!(render(&c).contains("REGRESSION"));
+        // a metric that disappeared fails
+        let c = compare(&[row("ari", 0, 0.6)], &base);
+        assert_eq!(c[1].verdict, Verdict::Missing);
+    }
+}

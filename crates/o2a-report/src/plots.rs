@@ -1,0 +1,217 @@
+//! Figures through plotters, as PNG and SVG, with an embedded DejaVu Sans
+//! (from Debian's fonts-dejavu-core; licence in `fonts/DejaVu-LICENSE.txt`)
+//! so that no system font library is needed.
+
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+use plotters::prelude::*;
+use plotters::style::{FontStyle, register_font};
+
+use crate::ReportError;
+
+static FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+fn fonts() {
+    REGISTER.call_once(|| {
+        // The font is embedded and valid; registration only fails on a bad font.
+        let _ = register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+fn perr(path: &Path) -> impl Fn(String) -> ReportError + '_ {
+    move |message| ReportError::Plot {
+        path: path.to_path_buf(),
+        message,
+    }
+}
+
+/// Palette for methods / classes.
+pub const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+/// Grouped bars with error bars (Fig 4.7): `groups` are x positions (domain
+/// shifts), each with one (mean, std) per series (methods).
+pub struct Bars<'a> {
+    pub title: &'a str,
+    pub y_label: &'a str,
+    pub groups: &'a [String],
+    pub series: &'a [String],
+    /// `values[series][group]`, `None` where not run.
+    pub values: &'a [Vec<Option<(f64, f64)>>],
+}
+
+fn draw_bars<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, b: &Bars) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| e.to_string())?;
+    let (lo, hi) = b
+        .values
+        .iter()
+        .flatten()
+        .flatten()
+        .fold((0.0f64, 1.0f64), |(lo, hi), (m, s)| (lo.min(m - s), hi.max(m + s)));
+    let ng = b.groups.len().max(1);
+    let ns = b.series.len().max(1);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(b.title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0f64..ng as f64, (lo - 0.05)..(hi + 0.05))
+        .map_err(|e| e.to_string())?;
+    let groups = b.groups.to_vec();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(ng * 2 + 1)
+        .x_label_formatter(&|x| {
+            let i = x.floor() as usize;
+            if (x - i as f64 - 0.5).abs() < 0.26 { groups.get(i).cloned().unwrap_or_default() } else { String::new() }
+        })
+        .y_desc(b.y_label)
+        .label_style(("sans-serif", 15))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let w = 0.8 / ns as f64;
+    for (si, name) in b.series.iter().enumerate() {
+        let c = COLOURS[si % COLOURS.len()];
+        let mut rects = vec![];
+        let mut errs = vec![];
+        for (gi, v) in b.values[si].iter().enumerate() {
+            if let Some((m, s)) = v {
+                let x0 = gi as f64 + 0.1 + si as f64 * w;
+                rects.push(Rectangle::new([(x0, 0.0), (x0 + w * 0.9, *m)], c.filled()));
+                let xc = x0 + w * 0.45;
+                errs.push(PathElement::new(vec![(xc, m - s), (xc, m + s)], BLACK.stroke_width(2)));
+            }
+        }
+        chart
+            .draw_series(rects)
+            .map_err(|e| e.to_string())?
+            .label(name.as_str())
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 12, y + 6)], c.filled()));
+        chart.draw_series(errs).map_err(|e| e.to_string())?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    area.present().map_err(|e| e.to_string())
+}
+
+/// Writes `<stem>.png` and `<stem>.svg`.
+pub fn bars(stem: &Path, b: &Bars) -> Result<Vec<PathBuf>, ReportError> {
+    fonts();
+    let png = stem.with_extension("png");
+    let svg = stem.with_extension("svg");
+    draw_bars(BitMapBackend::new(&png, (900, 520)).into_drawing_area(), b).map_err(perr(&png))?;
+    draw_bars(SVGBackend::new(&svg, (900, 520)).into_drawing_area(), b).map_err(perr(&svg))?;
+    Ok(vec![png, svg])
+}
+
+/// A trajectory map (Figs 4.10–4.17): every episode's path; the top-5 by
+/// reward in red, the rest in blue; the goal as a square.
+pub struct TrajectoryMap<'a> {
+    pub title: &'a str,
+    /// (reward, path) per episode.
+    pub paths: &'a [(f64, Vec<(f64, f64)>)],
+    pub goal: Option<(f64, f64)>,
+}
+
+fn draw_map<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, m: &TrajectoryMap) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| e.to_string())?;
+    let pts = m.paths.iter().flat_map(|(_, p)| p.iter().copied()).chain(m.goal);
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for (x, y) in pts {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if x0 > x1 {
+        (x0, x1, y0, y1) = (-1.0, 1.0, -1.0, 1.0);
+    }
+    let pad = 0.1 * ((x1 - x0).max(y1 - y0)).max(0.1);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(m.title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(50)
+        .build_cartesian_2d((x0 - pad)..(x1 + pad), (y0 - pad)..(y1 + pad))
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("x")
+        .y_desc("y")
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let mut order: Vec<usize> = (0..m.paths.len()).collect();
+    order.sort_by(|&a, &b| m.paths[b].0.total_cmp(&m.paths[a].0));
+    let top: Vec<usize> = order.iter().take(5).copied().collect();
+    let blue = RGBColor(40, 80, 220);
+    let red = RGBColor(220, 30, 30);
+    let mut first_blue = true;
+    for (i, (_, p)) in m.paths.iter().enumerate() {
+        if top.contains(&i) {
+            continue;
+        }
+        let s = chart
+            .draw_series(LineSeries::new(p.iter().copied(), blue.mix(0.6).stroke_width(1)))
+            .map_err(|e| e.to_string())?;
+        if first_blue {
+            s.label("other episodes").legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], blue));
+            first_blue = false;
+        }
+    }
+    for (k, &i) in top.iter().enumerate() {
+        let s = chart
+            .draw_series(LineSeries::new(m.paths[i].1.iter().copied(), red.stroke_width(2)))
+            .map_err(|e| e.to_string())?;
+        if k == 0 {
+            s.label("top-5 by reward").legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], red.stroke_width(2)));
+        }
+    }
+    if let Some(g) = m.goal {
+        chart
+            .draw_series([Rectangle::new([(g.0 - 0.1, g.1 - 0.1), (g.0 + 0.1, g.1 + 0.1)], RGBColor(0, 0, 200).mix(0.4).filled())])
+            .map_err(|e| e.to_string())?
+            .label("target zone")
+            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 10, y + 5)], RGBColor(0, 0, 200).mix(0.4).filled()));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 12))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    area.present().map_err(|e| e.to_string())
+}
+
+pub fn trajectory_map(stem: &Path, m: &TrajectoryMap) -> Result<Vec<PathBuf>, ReportError> {
+    fonts();
+    let png = stem.with_extension("png");
+    let svg = stem.with_extension("svg");
+    draw_map(BitMapBackend::new(&png, (520, 520)).into_drawing_area(), m).map_err(perr(&png))?;
+    draw_map(SVGBackend::new(&svg, (520, 520)).into_drawing_area(), m).map_err(perr(&svg))?;
+    Ok(vec![png, svg])
+}

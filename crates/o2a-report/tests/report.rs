@@ -1,0 +1,104 @@
+//! `o2a report` regenerates the same bytes from the same results (a snapshot
+//! of determinism), and its README gives verdicts from the metrics.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use o2a_core::results::{MetricRow, RunMeta, RunStatus, write_metrics_csv};
+
+fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
+    let name = format!("sim_{task}_{shift}");
+    let dir = root.join(&name).join("seed0");
+    std::fs::create_dir_all(&dir).unwrap();
+    let meta = RunMeta {
+        experiment: name.clone(),
+        run_id: "seed0".into(),
+        seed: 0,
+        git_commit: "abc".into(),
+        status: RunStatus::Complete,
+        started: "2026-12-13T00:00:00Z".into(),
+        finished: Some("2026-12-13T00:01:00Z".into()),
+        resumed: 0,
+        dataset_checksums: BTreeMap::new(),
+        config_sha256: "0".into(),
+    };
+    std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
+    std::fs::write(dir.join("config.yaml"), format!("kind: sim\nsim:\n  task: {task}\n  shift: {shift}\n")).unwrap();
+    std::fs::write(dir.join("table.md"), format!("# {name}\n")).unwrap();
+    std::fs::write(dir.join("episodes.csv"), "method,run,episode,reward,completion,noise_scale\n").unwrap();
+    let mut traj = String::from("method,run,episode,reward,step,x,y\n");
+    for m in ["o2a_pool5", "oracle"] {
+        for ep in 0..7 {
+            for t in 0..5 {
+                traj.push_str(&format!("{m},1,{ep},{},{t},{},{}\n", -(ep as f64), 0.1 * t as f64, 0.05 * (ep * t) as f64));
+            }
+        }
+    }
+    std::fs::write(dir.join("trajectories.csv"), traj).unwrap();
+    let row = |variant: &str, seed: u64, metric: &str, value: f64| MetricRow {
+        experiment: name.clone(),
+        variant: variant.into(),
+        seed,
+        step: 0,
+        metric: metric.into(),
+        value,
+    };
+    let rows = vec![
+        row("o2a_pool5", 1, "top_completion", 0.6),
+        row("o2a_pool5", 0, "completion_mean", 0.6),
+        row("o2a_pool5", 0, "completion_std", 0.1),
+        row("o2a_pool5", 0, "pearson_mean", o2a_rho),
+        row("o2a_pool5", 0, "pearson_std", 0.05),
+        row("baseline_1", 0, "completion_mean", 0.2),
+        row("baseline_1", 0, "completion_std", 0.1),
+        row("baseline_2", 0, "completion_mean", 0.7),
+        row("baseline_2", 0, "completion_std", 0.1),
+        row("oracle", 1, "top_completion", 0.9),
+        row("oracle", 0, "completion_mean", 0.9),
+        row("oracle", 0, "completion_std", 0.02),
+    ];
+    write_metrics_csv(&dir.join("metrics.csv"), &rows).unwrap();
+}
+
+fn reference(task: &str, shift: &str, method: &str) -> Option<(f64, f64)> {
+    (task == "reach" && shift == "I" && method == "o2a_pool5").then_some((0.8567, 0.0079))
+}
+
+#[test]
+fn reports_are_deterministic_and_judge_the_claims() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    fake_sim_run(&results, "reach", "I", 0.8);
+    fake_sim_run(&results, "reach", "V", 0.3);
+    let a = tmp.path().join("a");
+    let b = tmp.path().join("b");
+    let wa = o2a_report::generate(&results, &a, &reference).unwrap();
+    o2a_report::generate(&results, &b, &reference).unwrap();
+    assert!(wa.files.len() >= 8, "{:?}", wa.files);
+    for f in &wa.files {
+        let rel = f.strip_prefix(&a).unwrap();
+        assert_eq!(std::fs::read(f).unwrap(), std::fs::read(b.join(rel)).unwrap(), "{} differs between two generations", rel.display());
+    }
+    for f in ["figures/fig_4_7_reach.png", "figures/fig_4_7_reach.svg", "figures/traj_sim_reach_I_o2a_pool5.png"] {
+        assert!(a.join(f).exists(), "{f} missing");
+    }
+    let png = image_size(&a.join("figures/fig_4_7_reach.png"));
+    assert_eq!(png, (900, 520));
+    let readme = std::fs::read_to_string(a.join("README.md")).unwrap();
+    // rho 0.8 under I but 0.3 under V: the ρ > 0.5 claim does not hold, 1 of 2
+    assert!(readme.contains("does not hold (ours: 1 of 2 shifts above 0.5)"), "{readme}");
+    // o2a 0.6 vs baseline_2 0.7: not better than both under any shift
+    assert!(readme.contains("better than both under 0 of 2 shifts"), "{readme}");
+    assert!(readme.contains("push: O2A vs baselines and oracle (Fig 4.7, Table 4.5) | not yet run"), "{readme}");
+    let t45 = std::fs::read_to_string(a.join("table_4_5.md")).unwrap();
+    assert!(t45.contains("| o2a_pool5 | 0.800 ± 0.050 / 0.857 ± 0.008 | 0.300 ± 0.050 / — |"), "{t45}");
+}
+
+/// Width and height from a PNG's IHDR chunk.
+fn image_size(p: &Path) -> (u32, u32) {
+    let b = std::fs::read(p).unwrap();
+    assert_eq!(&b[1..4], b"PNG");
+    let w = u32::from_be_bytes([b[16], b[17], b[18], b[19]]);
+    let h = u32::from_be_bytes([b[20], b[21], b[22], b[23]]);
+    (w, h)
+}

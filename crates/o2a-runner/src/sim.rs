@@ -1,0 +1,496 @@
+//! `kind: sim` — the simulation experiment of thesis §4.3.2 for one task and
+//! one domain shift: one demonstration recorded in the demonstration domain,
+//! then, for every reward method, `runs` DDPG runs of `episodes` episodes in
+//! the learning domain. Each run keeps the policy of its highest reward; the
+//! top-k runs (by that reward) give the task completion (Fig 4.7: the kept
+//! policy run once without noise) and the Pearson correlation between the
+//! per-episode reward and the oracle reward (Table 4.5).
+//!
+//! Units of work are (method, run); each checkpoints its whole state after
+//! every episode (`checkpoints/<method>/run<r>.bin`) and writes its result
+//! when done (`checkpoints/<method>/run<r>.json`), so a killed experiment
+//! resumes without losing finished episodes. Units run on `sim.threads`
+//! threads; each unit's randomness depends only on (seed, method, run), so
+//! the thread count changes nothing in the results.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
+
+use candle_core::Device;
+use o2a_analysis::stats::{mean_std, pearson};
+use o2a_core::Experiment;
+use o2a_core::config::{DemoSource, RewardMode, SimMethod, SimSpec, StateMode, WeightsSpec};
+use o2a_core::results::MetricRow;
+use o2a_envs::demo::DemoStyle;
+use o2a_envs::record::record_demo;
+use o2a_envs::{Env, Shift, Task, WorldSpec};
+use o2a_learners::ddpg::DdpgConfig;
+use o2a_learners::protocol::{EpisodeRecord, Learner, RunSettings, RunState, StateKind, stream_seed};
+use o2a_learners::reward::{C3dEncoder, ClipEncoder, OracleReward, PerceptualReward, Reward};
+use o2a_model::frames::{FrameCnn, HogConfig, VggConfig};
+use o2a_model::{C3d, Preprocess, init, weights};
+use serde::{Deserialize, Serialize};
+
+use crate::{Progress, RunError, RunOutcome};
+
+/// The demonstration and learning domains of a shift (Table 4.3): the
+/// learning domain carries the shift (another viewpoint, object colour,
+/// clutter, target layout) and the demonstration is recorded in world I;
+/// for M the demonstrator has the other morphology (the thesis's human hand;
+/// here the 4-joint arm) and the learner is the thesis's 3-joint arm.
+pub fn domains(task: Task, shift: Shift, degree: Option<f64>) -> (WorldSpec, WorldSpec) {
+    let base = WorldSpec::new(task);
+    let shifted = match degree {
+        Some(d) => base.clone().with_shift_degree(shift, d),
+        None => base.clone().with_shift(shift),
+    };
+    if shift == Shift::M { (shifted, base) } else { (base, shifted) }
+}
+
+/// A finished unit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UnitResult {
+    pub method: String,
+    pub run: usize,
+    pub episodes: Vec<EpisodeRecord>,
+    pub best_reward: f64,
+    pub best_episode: usize,
+    /// The kept policy run once without exploration noise.
+    pub eval_reward: f64,
+    pub eval_completion: f64,
+    pub eval_path: Vec<[f32; 2]>,
+}
+
+fn ddpg_config(s: &SimSpec) -> Result<DdpgConfig, RunError> {
+    let d = &s.ddpg;
+    Ok(DdpgConfig::builder()
+        .actor_lr(d.actor_lr)
+        .critic_lr(d.critic_lr)
+        .gamma(d.gamma)
+        .tau(d.tau)
+        .batch_size(d.batch_size)
+        .buffer_size(d.buffer_size)
+        .hidden(d.hidden)
+        .ou_theta(d.ou_theta)
+        .ou_sigma(d.ou_sigma)
+        .noise_decay_episodes(d.noise_decay_episodes)
+        .noise_final(d.noise_final)
+        .updates_per_step(d.updates_per_step)
+        .build()?)
+}
+
+fn frame_cnn(s: &SimSpec, device: &Device) -> Result<FrameCnn, RunError> {
+    let cfg = VggConfig {
+        width_div: s.frame_cnn.width_div,
+        size: s.frame_cnn.size,
+        frames: 16,
+    };
+    Ok(match &s.frame_cnn.weights {
+        WeightsSpec::Random { seed } => FrameCnn::random(cfg, *seed, device)?,
+        WeightsSpec::File { path } => FrameCnn::load(cfg, path, device)?,
+    })
+}
+
+fn c3d(exp: &Experiment, random: bool, device: &Device) -> Result<C3d, RunError> {
+    let x = exp.extractor.as_ref().ok_or_else(|| RunError::Input {
+        path: exp.source_file.clone(),
+        message: "this method needs an `extractor:` section".into(),
+    })?;
+    let cfg = crate::analysis::c3d_config(exp).expect("extractor present");
+    let vb = match (&x.weights, random) {
+        (WeightsSpec::Random { seed }, _) => init::random_var_builder(&cfg, *seed, device)?,
+        (WeightsSpec::File { .. }, true) => init::random_var_builder(&cfg, 0, device)?,
+        (WeightsSpec::File { path }, false) => weights::load_var_builder(path, &cfg, device)?,
+    };
+    Ok(C3d::new(cfg, vb)?)
+}
+
+/// The encoder a method scores clips with (`None` for the oracle).
+fn encoder(exp: &Experiment, m: &SimMethod, device: &Device) -> Result<Option<Box<dyn ClipEncoder>>, RunError> {
+    let s = exp.sim.as_ref().expect("sim spec");
+    Ok(match m {
+        SimMethod::O2a(taps) | SimMethod::BaselineR(taps) => {
+            let model = c3d(exp, matches!(m, SimMethod::BaselineR(_)), device)?;
+            let preprocess = Preprocess {
+                frames: model.config.frames,
+                size: model.config.size,
+                ..Default::default()
+            };
+            Some(Box::new(C3dEncoder {
+                model,
+                taps: taps.clone(),
+                preprocess,
+                device: device.clone(),
+            }))
+        }
+        SimMethod::Baseline1 => Some(Box::new(frame_cnn(s, device)?)),
+        SimMethod::Baseline2 => Some(Box::new(HogConfig::default())),
+        SimMethod::Oracle => None,
+    })
+}
+
+/// The demonstration clip: recorded by the scripted demonstrator in the
+/// demonstration domain, or read from `sim.demo`.
+pub fn demonstration(exp: &Experiment) -> Result<(o2a_data::Clip, Option<f64>), RunError> {
+    let s = exp.sim.as_ref().expect("sim spec");
+    let (task, shift) = task_shift(exp)?;
+    match &s.demo {
+        DemoSource::Simulator => {
+            let (demo_world, _) = domains(task, shift, s.degree);
+            let mut env = Env::new(demo_world)?;
+            let cam = env.spec.camera;
+            let steps = s.steps.unwrap_or(task.episode_len_steps());
+            let (clip, completion) = record_demo(&mut env, DemoStyle::default(), steps, &cam, s.render_size)?;
+            Ok((clip, Some(completion)))
+        }
+        DemoSource::Path(p) => Ok((o2a_data::read_frame_folder(p)?, None)),
+    }
+}
+
+fn task_shift(exp: &Experiment) -> Result<(Task, Shift), RunError> {
+    let s = exp.sim.as_ref().expect("sim spec");
+    let task = Task::parse(&s.task).ok_or_else(|| RunError::Input {
+        path: exp.source_file.clone(),
+        message: format!("unknown task {}", s.task),
+    })?;
+    let shift = Shift::parse(&s.shift).ok_or_else(|| RunError::Input {
+        path: exp.source_file.clone(),
+        message: format!("unknown shift {}", s.shift),
+    })?;
+    Ok((task, shift))
+}
+
+fn unit_paths(dir: &Path, method: &str, run: usize) -> (PathBuf, PathBuf) {
+    let base = dir.join("checkpoints").join(method);
+    (base.join(format!("run{run}.bin")), base.join(format!("run{run}.json")))
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
+    move |e| RunError::Input {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+/// Runs one (method, run) unit to completion, resuming from its checkpoint.
+fn run_unit(
+    exp: &Experiment,
+    dir: &Path,
+    method: &SimMethod,
+    run: usize,
+    demo: &o2a_data::Clip,
+    tick: &dyn Fn(),
+) -> Result<UnitResult, RunError> {
+    let s = exp.sim.as_ref().expect("sim spec");
+    let name = method.name();
+    let (ckpt, done) = unit_paths(dir, &name, run);
+    if let Ok(text) = std::fs::read_to_string(&done) {
+        let r: UnitResult = serde_json::from_str(&text).map_err(|e| RunError::Input {
+            path: done.clone(),
+            message: format!("corrupt unit result ({e}); delete it to rerun the unit"),
+        })?;
+        for _ in 0..s.episodes {
+            tick();
+        }
+        return Ok(r);
+    }
+    let device = Device::Cpu;
+    let (task, shift) = task_shift(exp)?;
+    let (_, learn_world) = domains(task, shift, s.degree);
+    let reward: Box<dyn Reward> = match encoder(exp, method, &device)? {
+        Some(enc) => Box::new(PerceptualReward::new(name.clone(), enc, &demo.frames)?),
+        None => Box::new(OracleReward),
+    };
+    let cnn = match s.state {
+        StateMode::Image => Some(frame_cnn(s, &device)?),
+        StateMode::Proprio => None,
+    };
+    let method_index = SimMethod::NAMES.iter().position(|n| *n == name).unwrap_or(99) as u64;
+    let settings = RunSettings {
+        ddpg: ddpg_config(s)?,
+        steps: s.steps.unwrap_or(task.episode_len_steps()),
+        dense: match s.reward {
+            RewardMode::Sparse => None,
+            RewardMode::Dense => Some(s.dense_frames),
+        },
+        render_size: s.render_size,
+        state: match &cnn {
+            Some(c) => StateKind::Image(c),
+            None => StateKind::Proprio,
+        },
+        seed: stream_seed(exp.seed, method_index, run as u64),
+    };
+    let mut learner = Learner {
+        env: Env::new(learn_world)?,
+        reward: reward.as_ref(),
+        settings,
+    };
+    let mut state: RunState = match std::fs::read(&ckpt) {
+        Ok(bytes) => bincode::deserialize(&bytes).map_err(|e| RunError::Input {
+            path: ckpt.clone(),
+            message: format!("corrupt checkpoint ({e}); delete it to restart the unit"),
+        })?,
+        Err(_) => learner.new_state()?,
+    };
+    for _ in 0..state.episodes.len().min(s.episodes) {
+        tick();
+    }
+    while state.episodes.len() < s.episodes {
+        learner.episode(&mut state)?;
+        let bytes = bincode::serialize(&state).map_err(|e| RunError::Input {
+            path: ckpt.clone(),
+            message: e.to_string(),
+        })?;
+        o2a_core::atomic::write_atomic(&ckpt, &bytes).map_err(io(&ckpt))?;
+        tick();
+    }
+    let (best_reward, best_episode, actor) = state.best.clone().expect("at least one episode");
+    let (eval_reward, eval_completion, eval_path) = learner.evaluate(&mut state, &actor)?;
+    let result = UnitResult {
+        method: name,
+        run,
+        episodes: state.episodes,
+        best_reward,
+        best_episode,
+        eval_reward,
+        eval_completion,
+        eval_path,
+    };
+    let text = serde_json::to_string(&result).expect("serialise");
+    o2a_core::atomic::write_atomic(&done, text.as_bytes()).map_err(io(&done))?;
+    let _ = std::fs::remove_file(&ckpt);
+    Ok(result)
+}
+
+/// Summary of one method over its runs.
+///
+/// Task completion (Fig 4.7) is that of the control policy each run returns
+/// for its highest reward (§4.3.2): the actions of its best episode, which
+/// replay exactly in the deterministic simulator, so the completion of that
+/// episode. `policy_completion` is the other reading: the actor network kept
+/// at that episode, run once without exploration noise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MethodSummary {
+    pub method: String,
+    /// Indices of the top-k runs by best reward.
+    pub top: Vec<usize>,
+    pub completion: (f64, f64),
+    pub pearson: (f64, f64),
+    pub policy_completion: (f64, f64),
+}
+
+/// Top-k runs, their completion and reward/oracle correlation.
+pub fn summarise(units: &[UnitResult], top_k: usize) -> MethodSummary {
+    let mut order: Vec<usize> = (0..units.len()).collect();
+    order.sort_by(|&a, &b| units[b].best_reward.total_cmp(&units[a].best_reward).then(a.cmp(&b)));
+    let top: Vec<usize> = order.into_iter().take(top_k).collect();
+    let policy: Vec<f64> = top.iter().map(|&i| units[i].eval_completion).collect();
+    let best_comps: Vec<f64> = top
+        .iter()
+        .map(|&i| units[i].episodes[units[i].best_episode].completion)
+        .collect();
+    let rhos: Vec<f64> = top
+        .iter()
+        .map(|&i| {
+            let r: Vec<f64> = units[i].episodes.iter().map(|e| e.reward).collect();
+            let c: Vec<f64> = units[i].episodes.iter().map(|e| e.completion).collect();
+            pearson(&r, &c).unwrap_or(f64::NAN)
+        })
+        .collect();
+    MethodSummary {
+        method: units.first().map(|u| u.method.clone()).unwrap_or_default(),
+        top: top.iter().map(|&i| units[i].run).collect(),
+        completion: mean_std(&best_comps),
+        pearson: mean_std(&rhos),
+        policy_completion: mean_std(&policy),
+    }
+}
+
+/// Runs a simulation experiment into `dir`.
+pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
+    let s = exp.sim.as_ref().ok_or_else(|| RunError::Input {
+        path: exp.source_file.clone(),
+        message: "kind: sim needs a sim section".into(),
+    })?;
+    let (mut rd, opened) = crate::open_run(exp, dir)?;
+    let (demo, demo_completion) = demonstration(exp)?;
+    if let DemoSource::Path(p) = &s.demo {
+        rd.meta.dataset_checksums.insert(p.display().to_string(), o2a_data::dataset::video_sha256(p)?);
+        rd.write_meta()?;
+    }
+    let units: Vec<(SimMethod, usize)> = s
+        .methods
+        .iter()
+        .flat_map(|m| (0..s.runs).map(move |r| (m.clone(), r)))
+        .collect();
+    progress.start("episodes", (units.len() * s.episodes) as u64);
+    let next = AtomicUsize::new(0);
+    let (tx, rx) = mpsc::channel::<()>();
+    let mut results: Vec<Option<Result<UnitResult, RunError>>> = (0..units.len()).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let mut handles = vec![];
+        for _ in 0..s.threads.min(units.len()) {
+            let tx = tx.clone();
+            let (units, next, demo) = (&units, &next, &demo);
+            handles.push(scope.spawn(move || {
+                let mut out = vec![];
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    if i >= units.len() {
+                        break;
+                    }
+                    let (m, r) = &units[i];
+                    let tick = || {
+                        let _ = tx.send(());
+                    };
+                    let res = run_unit(exp, dir, m, *r, demo, &tick);
+                    let failed = res.is_err();
+                    out.push((i, res));
+                    if failed {
+                        // stop taking work; others finish their unit
+                        next.store(units.len(), Ordering::SeqCst);
+                    }
+                }
+                out
+            }));
+        }
+        drop(tx);
+        for () in rx {
+            progress.inc();
+        }
+        for h in handles {
+            for (i, r) in h.join().expect("worker panicked") {
+                results[i] = Some(r);
+            }
+        }
+    });
+    progress.finish();
+    let mut done = Vec::new();
+    for r in results.into_iter().flatten() {
+        done.push(r?);
+    }
+    if done.len() != units.len() {
+        return Err(RunError::Input {
+            path: dir.to_path_buf(),
+            message: "some units did not run".into(),
+        });
+    }
+
+    // Aggregate.
+    let mut rows = Vec::new();
+    let row = |variant: &str, seed: u64, metric: &str, value: f64| MetricRow {
+        experiment: exp.name.clone(),
+        variant: variant.to_string(),
+        seed,
+        step: 0,
+        metric: metric.to_string(),
+        value,
+    };
+    if let Some(c) = demo_completion {
+        rows.push(row("demonstration", exp.seed, "completion", c));
+    }
+    let mut summaries = vec![];
+    let mut episodes_csv = String::from("method,run,episode,reward,completion,noise_scale\n");
+    let mut traj_csv = String::from("method,run,episode,reward,step,x,y\n");
+    for m in &s.methods {
+        let name = m.name();
+        let mut mu: Vec<UnitResult> = done.iter().filter(|u| u.method == name).cloned().collect();
+        mu.sort_by_key(|u| u.run);
+        let sum = summarise(&mu, s.top_k);
+        for u in &mu {
+            rows.push(row(&name, u.run as u64, "best_reward", u.best_reward));
+            rows.push(row(&name, u.run as u64, "eval_completion", u.eval_completion));
+            for e in &u.episodes {
+                episodes_csv.push_str(&format!(
+                    "{name},{},{},{:.6},{:.6},{:.4}\n",
+                    u.run, e.episode, e.reward, e.completion, e.noise_scale
+                ));
+            }
+        }
+        for &r in &sum.top {
+            let u = &mu[r];
+            let rr: Vec<f64> = u.episodes.iter().map(|e| e.reward).collect();
+            let cc: Vec<f64> = u.episodes.iter().map(|e| e.completion).collect();
+            rows.push(row(&name, r as u64, "top_completion", u.episodes[u.best_episode].completion));
+            rows.push(row(&name, r as u64, "top_policy_completion", u.eval_completion));
+            rows.push(row(&name, r as u64, "top_pearson", pearson(&rr, &cc).unwrap_or(f64::NAN)));
+            for e in &u.episodes {
+                for (t, p) in e.path.iter().enumerate() {
+                    traj_csv.push_str(&format!("{name},{r},{},{:.5},{t},{:.3},{:.3}\n", e.episode, e.reward, p[0], p[1]));
+                }
+            }
+        }
+        rows.push(row(&name, exp.seed, "completion_mean", sum.completion.0));
+        rows.push(row(&name, exp.seed, "completion_std", sum.completion.1));
+        rows.push(row(&name, exp.seed, "policy_completion_mean", sum.policy_completion.0));
+        rows.push(row(&name, exp.seed, "policy_completion_std", sum.policy_completion.1));
+        rows.push(row(&name, exp.seed, "pearson_mean", sum.pearson.0));
+        rows.push(row(&name, exp.seed, "pearson_std", sum.pearson.1));
+        summaries.push(sum);
+    }
+    rd.write_file("episodes.csv", episodes_csv.as_bytes())?;
+    // The learning world's goal, for the trajectory maps.
+    let (task, shift) = task_shift(exp)?;
+    let (_, learn_world) = domains(task, shift, s.degree);
+    rd.write_file(
+        "world.json",
+        format!("{{\"task\": \"{}\", \"goal\": [{}, {}]}}\n", task.name(), learn_world.goal[0], learn_world.goal[1]).as_bytes(),
+    )?;
+    rd.write_file("trajectories.csv", traj_csv.as_bytes())?;
+    let table_md = table(exp, &summaries, demo_completion);
+    rd.write_file("table.md", table_md.as_bytes())?;
+    rd.finish(&rows)?;
+    Ok(RunOutcome {
+        dir: dir.to_path_buf(),
+        resumed: opened == o2a_core::results::Opened::Resumed,
+        table_md,
+    })
+}
+
+fn pm(v: (f64, f64)) -> String {
+    if v.0.is_nan() {
+        return "n/a".into();
+    }
+    format!("{:.3} ± {:.3}", v.0, v.1)
+}
+
+fn table(exp: &Experiment, sums: &[MethodSummary], demo_completion: Option<f64>) -> String {
+    let s = exp.sim.as_ref().expect("sim spec");
+    let mut t = format!(
+        "# {} — {} under shift {}\n\n{} runs x {} episodes per method, top-{} runs kept (§4.3.2); seed {}.\n",
+        exp.name, s.task, s.shift, s.runs, s.episodes, s.top_k, exp.seed
+    );
+    t.push_str(&match (&s.demo, demo_completion) {
+        (DemoSource::Simulator, Some(c)) => format!(
+            "Demonstration: the simulator's scripted demonstrator in the demonstration domain (a stand-in for the thesis's real demonstration), completion {c:.3}.\n"
+        ),
+        (DemoSource::Path(p), _) => format!("Demonstration: {} (real video frames).\n", p.display()),
+        _ => String::new(),
+    });
+    if let Some(x) = &exp.extractor {
+        t.push_str(&format!(
+            "O2A extractor: C3D {:?} profile, weights {}.\n",
+            x.profile,
+            match &x.weights {
+                WeightsSpec::Random { seed } => format!("random (seed {seed}; no pre-trained CPU-profile weights yet, so O2A here equals Baseline-R)"),
+                WeightsSpec::File { path } => path.display().to_string(),
+            }
+        ));
+    }
+    t.push_str("\n| method | task completion (Fig 4.7: best episode of each top run) | kept actor without noise | Pearson r(reward, oracle) | thesis Pearson (Table 4.5) |\n|---|---|---|---|---|\n");
+    for m in sums {
+        let thesis = crate::thesis::pearson_reference(&s.task, &s.shift, &m.method)
+            .map(|(a, b)| format!("{a:.4} ± {b:.4}"))
+            .unwrap_or_else(|| "—".into());
+        t.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            m.method,
+            pm(m.completion),
+            pm(m.policy_completion),
+            pm(m.pearson),
+            thesis
+        ));
+    }
+    t
+}

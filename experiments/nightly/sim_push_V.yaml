@@ -1,0 +1,9 @@
+extends: ../base/sim.yaml
+name: nightly_sim_push_V
+description: "Nightly: push under shift V at a reduced protocol (3 runs x 6 episodes, 5 methods)."
+produces: ["nightly"]
+sim:
+  task: push
+  shift: V
+  runs: 3
+  episodes: 6

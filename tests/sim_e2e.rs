@@ -1,0 +1,124 @@
+//! End-to-end run of a tiny simulation experiment (`kind: sim`): every method
+//! of Fig 4.7 / Table 4.5 runs, the same seed gives the same metrics and
+//! trajectories whatever the thread count, and an interrupted experiment
+//! resumes to the same results.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn o2a() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_o2a"))
+}
+
+fn run_ok(cmd: &mut Command) -> String {
+    let out = cmd.output().unwrap();
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "command failed: {cmd:?}\n{text}");
+    text
+}
+
+const TINY: &str = r#"
+kind: sim
+seed: 3
+extractor: {arch: c3d, profile: cpu, weights: random, num_classes: 20, size: 32}
+sim:
+  task: reach
+  shift: V
+  runs: 2
+  episodes: 3
+  steps: 12
+  top_k: 1
+  render_size: 48
+  threads: THREADS
+  methods: [o2a_pool5, o2a_fc6, baseline_1, baseline_2, oracle]
+  frame_cnn: {weights: random, width_div: 16, size: 64}
+ddpg: {hidden: [16, 12], batch_size: 8, buffer_size: 100}
+"#;
+
+fn write_exp(dir: &Path, threads: usize) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let p = dir.join("tiny_sim.yaml");
+    std::fs::write(&p, TINY.replace("THREADS", &threads.to_string())).unwrap();
+    p
+}
+
+/// Compares two CSV files cell by cell, numbers to 1e-9 relative: the same
+/// seed gives the same results, but a different thread count can move the
+/// last bits (MuJoCo's and Mesa's floating point under another memory layout).
+fn assert_same_csv(x: &str, y: &str, what: &str) {
+    let (lx, ly): (Vec<&str>, Vec<&str>) = (x.lines().collect(), y.lines().collect());
+    assert_eq!(lx.len(), ly.len(), "{what}: line counts differ");
+    for (a, b) in lx.iter().zip(&ly) {
+        for (u, v) in a.split(',').zip(b.split(',')) {
+            match (u.parse::<f64>(), v.parse::<f64>()) {
+                (Ok(p), Ok(q)) => assert!((p - q).abs() <= 1e-9 * (1.0 + p.abs()), "{what}: {a} vs {b}"),
+                _ => assert_eq!(u, v, "{what}: {a} vs {b}"),
+            }
+        }
+    }
+}
+
+fn run(exp: &Path, out: &Path) -> PathBuf {
+    run_ok(o2a().arg("run").arg(exp).arg("--out").arg(out));
+    out.join("tiny_sim").join("seed3")
+}
+
+#[test]
+fn tiny_sim_experiment_runs_deterministically_and_resumes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = run(&write_exp(&tmp.path().join("a"), 2), &tmp.path().join("ra"));
+    let metrics = std::fs::read_to_string(a.join("metrics.csv")).unwrap();
+    for m in ["o2a_pool5", "o2a_fc6", "baseline_1", "baseline_2", "oracle", "demonstration"] {
+        assert!(metrics.contains(m), "{m} missing from metrics:\n{metrics}");
+    }
+    let table = std::fs::read_to_string(a.join("table.md")).unwrap();
+    assert!(table.contains("| oracle |") && table.contains("Table 4.5"), "{table}");
+    // the oracle's reward is its completion: Pearson exactly 1
+    assert!(metrics.contains("oracle,0,0,top_pearson,1") || metrics.contains("oracle,1,0,top_pearson,1"), "{metrics}");
+    let traj = std::fs::read_to_string(a.join("trajectories.csv")).unwrap();
+    // top-1 run x 3 episodes x 13 positions x 5 methods + header
+    assert_eq!(traj.lines().count(), 1 + 5 * 3 * 13);
+
+    // one thread: identical results
+    let b = run(&write_exp(&tmp.path().join("b"), 1), &tmp.path().join("rb"));
+    for f in ["metrics.csv", "episodes.csv", "trajectories.csv"] {
+        let x = std::fs::read_to_string(a.join(f)).unwrap();
+        let y = std::fs::read_to_string(b.join(f)).unwrap();
+        assert_same_csv(&x, &y, f);
+    }
+
+    // interrupt: forget one finished unit and mark the run unfinished
+    std::fs::remove_file(b.join("checkpoints/baseline_2/run1.json")).unwrap();
+    let meta = std::fs::read_to_string(b.join("run.json")).unwrap();
+    std::fs::write(b.join("run.json"), meta.replace("\"complete\"", "\"running\"").replace("\"Complete\"", "\"Running\"")).unwrap();
+    let before = std::fs::read_to_string(b.join("metrics.csv")).unwrap();
+    run(&write_exp(&tmp.path().join("b"), 1), &tmp.path().join("rb"));
+    let after = std::fs::read_to_string(b.join("metrics.csv")).unwrap();
+    assert_same_csv(&before, &after, "resumed metrics.csv");
+}
+
+fn both(cmd: &mut Command) -> String {
+    let out = cmd.output().unwrap();
+    assert!(!out.status.success());
+    format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
+}
+
+#[test]
+fn sim_config_errors_name_the_field() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("bad.yaml");
+    std::fs::write(&p, "kind: sim\nsim:\n  task: reach\n  methods: [o2a_pool6]\n").unwrap();
+    let out = o2a().arg("validate").arg(&p).output().unwrap();
+    let err = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(!out.status.success());
+    assert!(err.contains("sim.methods.0") && err.contains("o2a_pool5"), "{err}");
+    std::fs::write(&p, "kind: sim\nsim:\n  task: reach\n  methods: [oracle]\nddpg:\n  gama: 0.9\n").unwrap();
+    let err = both(o2a().arg("validate").arg(&p));
+    assert!(err.contains("gama") && err.contains("gamma"), "{err}");
+    std::fs::write(&p, "kind: sim\nsim:\n  task: reach\n  methods: [oracle]\nddpg:\n  gamma: 1.5\n").unwrap();
+    let err = both(o2a().arg("validate").arg(&p));
+    assert!(err.contains("ddpg.gamma") && err.contains("[0, 1]"), "{err}");
+    std::fs::write(&p, "kind: sim\nsim:\n  task: reach\n  methods: [o2a_pool5]\n").unwrap();
+    let err = both(o2a().arg("validate").arg(&p));
+    assert!(err.contains("extractor"), "{err}");
+}
