@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.8 table-4.5 fig-4.7 sim-reach sim-push sim-layout reports nightly nightly-baseline pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout reports nightly nightly-baseline pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -23,13 +23,17 @@ demo: $(O2A)
 	$(O2A) run experiments/baseline_r_thesis_demos.yaml
 	$(O2A) run experiments/sim_reach_V.yaml --set sim.runs=2 --out results/demo
 
-## Table 3.6: so far its Baseline-R row, on SynthLMD (stand-in) and on the real demonstrations.
+## Chapter 3 on SynthLMD (stand-in) and on the real demonstrations: ARI per
+## tap (Table 3.6) and concatenation (3.7), cosine similarity (3.8), ARI after
+## PCA (6.3) and the PCA figures (3.9-3.12, 6.3-6.5), written to reports/.
+## Seeded random weights until pre-trained ones exist (see the table's note).
 table-3.6: $(O2A)
 	$(O2A) run experiments/table_3_6_synth_lmd_baseline_r.yaml
 	$(O2A) run experiments/baseline_r_thesis_demos.yaml
-
-## Table 3.8: so far its random-weights matrix (same runs as table-3.6).
-table-3.8: table-3.6
+	$(O2A) run experiments/table_3_6_synth_lmd_layers.yaml
+	$(O2A) run experiments/table_3_6_thesis_demos_layers.yaml
+	$(O2A) report --results results --out reports
+table-3.7 table-3.8 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12: table-3.6
 
 ## Chapter 4 (§4.3): every task x domain shift at the full protocol
 ## (10 runs x 20 episodes x 5 methods each; about 8 min per reach file and
@@ -45,6 +49,12 @@ sim-layout: $(O2A)
 	for f in $(SIM_LAYOUT); do $(O2A) run $$f || exit 1; done
 table-4.5: sim-reach sim-push reports
 fig-4.7: table-4.5
+
+## Figs 4.18-4.19: rewards of reach-push clips of graded completion.
+fig-4.18: $(O2A)
+	$(O2A) run experiments/graded_reach_push.yaml
+	$(O2A) report --results results --out reports
+fig-4.19: fig-4.18
 
 ## Every table and figure in reports/, regenerated from results/ only.
 reports: $(O2A)

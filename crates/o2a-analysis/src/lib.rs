@@ -7,10 +7,12 @@
 
 pub mod ari;
 pub mod kmeans;
+pub mod pca;
 pub mod similarity;
 pub mod stats;
 
 pub use ari::adjusted_rand_index;
+pub use pca::{Keep, Pca};
 pub use kmeans::{KMeans, KMeansError, KMeansParams, KMeansValidParams};
 pub use similarity::class_cosine_similarity;
 pub use stats::{mean_std, pearson};

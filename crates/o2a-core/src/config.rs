@@ -101,6 +101,9 @@ pub enum ExperimentKind {
     /// Observational learning in simulation (§4.3): per domain shift, one
     /// demonstration, DDPG runs per reward method (O2A, baselines, oracle).
     Sim,
+    /// The rewards of clips of graded completion against one demonstration
+    /// (§4.3.7, Figs 4.18–4.19); uses the `sim:` section, no learning.
+    Graded,
 }
 
 /// Where the videos or vectors come from.
@@ -152,6 +155,9 @@ pub enum Metric {
     Ari,
     /// Mean intra/inter-class cosine similarity matrix (Eq 3.4, Table 3.8).
     Cosine,
+    /// PCA keeping at least `analysis.pca_variance` of the variance, then
+    /// K-means ARI (appendix 6.5, Table 6.3).
+    PcaAri,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -195,6 +201,8 @@ pub struct RawSim {
     pub threads: Option<usize>,
     pub methods: Option<Vec<String>>,
     pub frame_cnn: Option<RawFrameCnn>,
+    /// `kind: graded`: the fractions of the task the graded clips attempt.
+    pub extents: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -352,6 +360,7 @@ pub struct SimSpec {
     pub methods: Vec<SimMethod>,
     pub frame_cnn: FrameCnnSpec,
     pub ddpg: DdpgSpec,
+    pub extents: Vec<f64>,
 }
 
 /// Task names `sim.task` accepts.
@@ -420,6 +429,8 @@ pub struct RawAnalysis {
     pub kmeans: Option<RawKMeans>,
     /// Clustering seeds: the ARI is reported as mean ± std over them.
     pub clustering_seeds: Option<u32>,
+    /// Fraction of variance PCA keeps for `pca_ari` (Table 6.3: 0.7).
+    pub pca_variance: Option<f64>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -522,6 +533,7 @@ pub struct AnalysisSpec {
     pub metrics: Vec<Metric>,
     pub kmeans: KMeansSpec,
     pub clustering_seeds: u32,
+    pub pca_variance: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -871,7 +883,7 @@ fn resolve(
     let seed = raw.seed.unwrap_or(0);
 
     let data = match (kind, raw.data) {
-        (ExperimentKind::Sim, None) => RawData {
+        (ExperimentKind::Sim | ExperimentKind::Graded, None) => RawData {
             source: Some(DataSource::Simulator),
             ..Default::default()
         },
@@ -884,10 +896,11 @@ fn resolve(
             "set `data.source` to thesis_demos, frame_folders or npy",
         )
     })?;
-    if (kind == ExperimentKind::Sim) != (source == DataSource::Simulator) {
+    let simulated = matches!(kind, ExperimentKind::Sim | ExperimentKind::Graded);
+    if simulated != (source == DataSource::Simulator) {
         return Err(r.invalid(
             "data.source",
-            if kind == ExperimentKind::Sim {
+            if simulated {
                 "a `kind: sim` experiment takes its data from the simulator: remove `data:` or set `source: simulator` (the demonstration is `sim.demo`)"
             } else {
                 "`source: simulator` is only for `kind: sim` experiments"
@@ -1007,8 +1020,8 @@ fn resolve(
     };
 
     let sim = match (kind, raw.sim) {
-        (ExperimentKind::Sim, sim) => Some(resolve_sim(&r, sim.unwrap_or_default(), raw.ddpg.unwrap_or_default(), extractor.is_some(), &rel)?),
-        (_, Some(_)) => return Err(r.invalid("sim", "only `kind: sim` experiments take a sim section")),
+        (ExperimentKind::Sim | ExperimentKind::Graded, sim) => Some(resolve_sim(&r, sim.unwrap_or_default(), raw.ddpg.unwrap_or_default(), extractor.is_some(), &rel)?),
+        (_, Some(_)) => return Err(r.invalid("sim", "only `kind: sim` and `kind: graded` experiments take a sim section")),
         (_, None) => {
             if raw.ddpg.is_some() {
                 return Err(r.invalid("ddpg", "only `kind: sim` experiments take a ddpg section"));
@@ -1020,7 +1033,7 @@ fn resolve(
     let a = raw.analysis.unwrap_or_default();
     let metrics = a.metrics.unwrap_or_else(|| vec![Metric::Ari]);
     if metrics.is_empty() {
-        return Err(r.invalid("analysis.metrics", "list at least one of: ari, cosine"));
+        return Err(r.invalid("analysis.metrics", "list at least one of: ari, cosine, pca_ari"));
     }
     let km = a.kmeans.unwrap_or_default();
     let kmeans = KMeansSpec {
@@ -1065,6 +1078,11 @@ fn resolve(
             metrics,
             kmeans,
             clustering_seeds,
+            pca_variance: match a.pca_variance {
+                None => 0.7,
+                Some(v) if v.is_finite() && v > 0.0 && v <= 1.0 => v,
+                Some(v) => return Err(r.invalid("analysis.pca_variance", format!("{v} must be in (0, 1]"))),
+            },
         },
         pretrain,
         sim,
@@ -1185,6 +1203,13 @@ fn resolve_sim(
             size: r.range("sim.frame_cnn.size", fc.size.unwrap_or(112), 32, 512)?,
         },
         ddpg,
+        extents: {
+            let e = x.extents.unwrap_or_else(|| vec![0.2, 0.4, 0.6, 0.8, 1.0]);
+            if e.is_empty() || e.iter().any(|v| !(v.is_finite() && (0.0..=1.0).contains(v))) {
+                return Err(r.invalid("sim.extents", format!("{e:?}: list fractions in [0, 1], e.g. [0.2, 0.4, 0.6, 0.8, 1.0]")));
+            }
+            e
+        },
     })
 }
 

@@ -76,6 +76,12 @@ fn metric(rows: &[MetricRow], variant: &str, name: &str) -> Option<f64> {
     rows.iter().find(|r| r.variant == variant && r.metric == name).map(|r| r.value)
 }
 
+fn metric_at(rows: &[MetricRow], variant: &str, name: &str, seed: u64) -> Option<f64> {
+    rows.iter()
+        .find(|r| r.variant == variant && r.metric == name && r.seed == seed)
+        .map(|r| r.value)
+}
+
 fn write(path: &Path, text: &str) -> Result<(), ReportError> {
     o2a_core::atomic::write_atomic(path, text.as_bytes()).map_err(io(path))
 }
@@ -85,6 +91,58 @@ fn pm(v: Option<(f64, f64)>) -> String {
         Some((m, s)) if m.is_finite() => format!("{m:.3} ± {s:.3}"),
         _ => "—".into(),
     }
+}
+
+fn pca_files(dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(io(dir))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .map(|n| n.to_string_lossy())
+                .is_some_and(|n| n.starts_with("pca_") && n.ends_with(".csv"))
+        })
+        .collect();
+    v.sort();
+    Ok(v)
+}
+
+type PcaPoints = (Vec<String>, Vec<(usize, [f64; 3])>, Vec<f64>);
+
+/// `id,class,pc1,pc2,pc3` with a `# explained variance ratio: a b c` line.
+fn read_pca(p: &Path) -> Result<PcaPoints, ReportError> {
+    let text = read_text(p)?;
+    let mut classes: Vec<String> = vec![];
+    let mut points = vec![];
+    let mut ratios = vec![];
+    for line in text.lines().skip(1) {
+        if let Some(r) = line.strip_prefix("# explained variance ratio:") {
+            ratios = r.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 5 {
+            return Err(ReportError::Format {
+                path: p.to_path_buf(),
+                message: format!("expected id,class,pc1,pc2,pc3, found '{line}'"),
+            });
+        }
+        let ci = match classes.iter().position(|c| c == f[1]) {
+            Some(i) => i,
+            None => {
+                classes.push(f[1].to_string());
+                classes.len() - 1
+            }
+        };
+        let num = |s: &str| {
+            s.parse::<f64>().map_err(|e| ReportError::Format {
+                path: p.to_path_buf(),
+                message: format!("'{s}': {e}"),
+            })
+        };
+        points.push((ci, [num(f[2])?, num(f[3])?, num(f[4])?]));
+    }
+    Ok((classes, points, ratios))
 }
 
 /// What `generate` wrote.
@@ -104,6 +162,7 @@ pub fn generate(
     let mut written = Written::default();
     let mut sims = Vec::new();
     let mut analyses: Vec<(String, PathBuf, String)> = Vec::new();
+    let mut graded: Vec<(String, Vec<MetricRow>, String)> = Vec::new();
     for dir in compare::run_dirs(results)? {
         let name = dir
             .parent()
@@ -114,6 +173,11 @@ pub fn generate(
             continue;
         }
         let table_md = std::fs::read_to_string(dir.join("table.md")).unwrap_or_default();
+        let rows_here = read_metrics_csv(&dir.join("metrics.csv"))?;
+        if rows_here.iter().any(|r| r.variant == "clips" && r.metric == "completion") {
+            graded.push((name, rows_here, table_md));
+            continue;
+        }
         if dir.join("episodes.csv").exists() {
             let config = read_text(&dir.join("config.yaml"))?;
             let Some((task, shift)) = sim_identity(&config) else { continue };
@@ -147,6 +211,35 @@ pub fn generate(
             write(&p, md)?;
             written.files.push(p);
             readme.push_str(&format!("- [{name}]({name}.md) (from `{}`)\n", dir.display()));
+            let mut figs = vec![];
+            for csv in pca_files(dir)? {
+                let layer = csv
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().trim_start_matches("pca_").to_string())
+                    .unwrap_or_default();
+                // Figs 3.9-3.12 are per tap; concatenations get no figure.
+                if layer.contains('_') {
+                    continue;
+                }
+                let (classes, points, ratios) = read_pca(&csv)?;
+                let pct = |i: usize| 100.0 * ratios.get(i).copied().unwrap_or(0.0);
+                let title = format!("{name}: PCA of {layer} (PC1 {:.0}%, PC2 {:.0}%, PC3 {:.0}%)", pct(0), pct(1), pct(2));
+                let label = |i: usize| format!("PC{} ({:.1}% of variance)", i + 1, 100.0 * ratios.get(i).copied().unwrap_or(0.0));
+                let stem = out.join("figures").join(format!("pca_{name}_{layer}"));
+                written.files.extend(plots::scatter(
+                    &stem,
+                    &plots::Scatter {
+                        title: &title,
+                        classes: &classes,
+                        points: &points,
+                        axis_labels: [label(0), label(1), label(2)],
+                    },
+                )?);
+                figs.push(format!("[{layer} 2D](figures/pca_{name}_{layer}_2d.png) / [3D](figures/pca_{name}_{layer}_3d.png)"));
+            }
+            if !figs.is_empty() {
+                readme.push_str(&format!("  - PCA projections (Figs 3.9–3.12, 6.3–6.5): {}\n", figs.join(", ")));
+            }
         }
         readme.push('\n');
     }
@@ -283,6 +376,51 @@ pub fn generate(
         }
         readme.push('\n');
     }
+    // Figs 4.18-4.19: rewards of graded clips.
+    for (name, rows, md) in &graded {
+        let p = out.join(format!("{name}.md"));
+        write(&p, md)?;
+        written.files.push(p);
+        let mut clips: Vec<(u64, f64)> = rows
+            .iter()
+            .filter(|r| r.variant == "clips" && r.metric == "completion")
+            .map(|r| (r.seed, r.value))
+            .collect();
+        clips.sort_by_key(|c| c.0);
+        let groups: Vec<String> = clips.iter().map(|(i, c)| format!("clip {} ({c:.2})", i + 1)).collect();
+        let methods: Vec<String> = METHODS
+            .iter()
+            .filter(|m| rows.iter().any(|r| &r.variant == *m && r.metric == "reward"))
+            .map(|m| m.to_string())
+            .collect();
+        let values: Vec<Vec<Option<(f64, f64)>>> = methods
+            .iter()
+            .map(|m| {
+                let rs: Vec<f64> = clips
+                    .iter()
+                    .map(|(i, _)| metric_at(rows, m, "reward", *i).unwrap_or(f64::NAN))
+                    .collect();
+                let (lo, hi) = rs.iter().fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+                rs.iter()
+                    .map(|v| (hi > lo).then(|| ((v - lo) / (hi - lo), 0.0)))
+                    .collect()
+            })
+            .collect();
+        let title = format!("Figs 4.18-4.19 ({name}): reward of graded clips, min-max normalised per method");
+        written.files.extend(plots::bars(
+            &out.join("figures").join(format!("graded_{name}")),
+            &plots::Bars {
+                title: &title,
+                y_label: "normalised reward",
+                groups: &groups,
+                series: &methods,
+                values: &values,
+            },
+        )?);
+        readme.push_str(&format!(
+            "### Graded clips ({name}, Figs 4.18–4.19)\n\n![graded](figures/graded_{name}.png)\n\n[table]({name}.md)\n\n"
+        ));
+    }
     let p = out.join("table_4_5.md");
     write(&p, &table45)?;
     written.files.push(p);
@@ -297,7 +435,30 @@ pub fn generate(
         readme.push_str(&format!("- [{}]({}.md)\n", s.name, s.name));
     }
 
-    readme.push_str("\n## Verdicts on the thesis's claims\n\n| claim | verdict |\n|---|---|\n");
+    for (name, dir, _) in &analyses {
+        let rows = read_metrics_csv(&dir.join("metrics.csv"))?;
+        let aris: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.variant == "Baseline-R" && r.metric == "eval/ari")
+            .map(|r| r.value)
+            .collect();
+        if !aris.is_empty() {
+            let m = aris.iter().sum::<f64>() / aris.len() as f64;
+            claims.push((
+                format!("{name}: random weights give action vectors that do not cluster by task (Baseline-R ARI 0.07, Table 3.6)"),
+                format!("{} (ours: ARI {m:.2} over {} clustering seeds)", if m < 0.2 { "holds" } else { "does not hold" }, aris.len()),
+            ));
+        }
+    }
+    for (name, rows, _) in &graded {
+        if let Some(rho) = metric(rows, "o2a_pool5", "pearson") {
+            claims.push((
+                format!("{name}: the O2A reward rises with task completion (Figs 4.18–4.19)"),
+                format!("{} (ours: Pearson r = {rho:.2} over the graded clips)", if rho > 0.5 { "holds" } else { "does not hold" }),
+            ));
+        }
+    }
+    readme.push_str("\n## Verdicts on the thesis's claims\n\nEvery O2A verdict below is for seeded random C3D weights (see **Extractor** above), so it tests the architecture, not the thesis's pre-trained network.\n\n| claim | verdict |\n|---|---|\n");
     for (c, v) in &claims {
         readme.push_str(&format!("| {c} | {v} |\n"));
     }

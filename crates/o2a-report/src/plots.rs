@@ -215,3 +215,120 @@ pub fn trajectory_map(stem: &Path, m: &TrajectoryMap) -> Result<Vec<PathBuf>, Re
     draw_map(SVGBackend::new(&svg, (520, 520)).into_drawing_area(), m).map_err(perr(&svg))?;
     Ok(vec![png, svg])
 }
+
+/// A PCA projection (Figs 3.9–3.12, 6.3–6.5): points coloured by class.
+pub struct Scatter<'a> {
+    pub title: &'a str,
+    pub classes: &'a [String],
+    /// (class index, coordinates) per point; 2 or 3 coordinates.
+    pub points: &'a [(usize, [f64; 3])],
+    pub axis_labels: [String; 3],
+}
+
+fn bounds(points: &[(usize, [f64; 3])], axis: usize) -> std::ops::Range<f64> {
+    let (lo, hi) = points
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(lo, hi), (_, p)| (lo.min(p[axis]), hi.max(p[axis])));
+    if lo > hi {
+        return -1.0..1.0;
+    }
+    let pad = 0.08 * (hi - lo).max(1e-9);
+    (lo - pad)..(hi + pad)
+}
+
+fn draw_scatter2<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, s: &Scatter) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| e.to_string())?;
+    let mut chart = ChartBuilder::on(&area)
+        .caption(s.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(bounds(s.points, 0), bounds(s.points, 1))
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(s.axis_labels[0].as_str())
+        .y_desc(s.axis_labels[1].as_str())
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (ci, name) in s.classes.iter().enumerate() {
+        let c = COLOURS[ci % COLOURS.len()];
+        chart
+            .draw_series(s.points.iter().filter(|(k, _)| *k == ci).map(|(_, p)| Circle::new((p[0], p[1]), 5, c.filled())))
+            .map_err(|e| e.to_string())?
+            .label(name.as_str())
+            .legend(move |(x, y)| Circle::new((x + 6, y), 5, c.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    area.present().map_err(|e| e.to_string())
+}
+
+fn draw_scatter3<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, s: &Scatter) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| e.to_string())?;
+    let mut chart = ChartBuilder::on(&area)
+        .caption(s.title, ("sans-serif", 18))
+        .margin(12)
+        .build_cartesian_3d(bounds(s.points, 0), bounds(s.points, 1), bounds(s.points, 2))
+        .map_err(|e| e.to_string())?;
+    chart.with_projection(|mut p| {
+        p.pitch = 0.5;
+        p.yaw = 0.7;
+        p.scale = 0.85;
+        p.into_matrix()
+    });
+    chart
+        .configure_axes()
+        .label_style(("sans-serif", 12))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (ci, name) in s.classes.iter().enumerate() {
+        let c = COLOURS[ci % COLOURS.len()];
+        chart
+            .draw_series(s.points.iter().filter(|(k, _)| *k == ci).map(|(_, p)| Circle::new((p[0], p[1], p[2]), 5, c.filled())))
+            .map_err(|e| e.to_string())?
+            .label(name.as_str())
+            .legend(move |(x, y)| Circle::new((x + 6, y), 5, c.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    area.present().map_err(|e| e.to_string())
+}
+
+/// Writes `<stem>_2d.{png,svg}` and `<stem>_3d.{png,svg}`.
+pub fn scatter(stem: &Path, s: &Scatter) -> Result<Vec<PathBuf>, ReportError> {
+    fonts();
+    let name = stem.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let mut out = vec![];
+    for dims in ["2d", "3d"] {
+        for ext in ["png", "svg"] {
+            let p = stem.with_file_name(format!("{name}_{dims}.{ext}"));
+            let r = match (dims, ext) {
+                ("2d", "png") => draw_scatter2(BitMapBackend::new(&p, (640, 520)).into_drawing_area(), s),
+                ("2d", _) => draw_scatter2(SVGBackend::new(&p, (640, 520)).into_drawing_area(), s),
+                (_, "png") => draw_scatter3(BitMapBackend::new(&p, (640, 560)).into_drawing_area(), s),
+                _ => draw_scatter3(SVGBackend::new(&p, (640, 560)).into_drawing_area(), s),
+            };
+            r.map_err(perr(&p))?;
+            out.push(p);
+        }
+    }
+    Ok(out)
+}

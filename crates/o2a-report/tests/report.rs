@@ -64,10 +64,36 @@ fn reference(task: &str, shift: &str, method: &str) -> Option<(f64, f64)> {
     (task == "reach" && shift == "I" && method == "o2a_pool5").then_some((0.8567, 0.0079))
 }
 
+fn fake_analysis_run(root: &Path) {
+    let dir = root.join("table_x").join("seed0");
+    std::fs::create_dir_all(&dir).unwrap();
+    let meta = RunMeta {
+        experiment: "table_x".into(),
+        run_id: "seed0".into(),
+        seed: 0,
+        git_commit: "abc".into(),
+        status: RunStatus::Complete,
+        started: "s".into(),
+        finished: Some("f".into()),
+        resumed: 0,
+        dataset_checksums: BTreeMap::new(),
+        config_sha256: "0".into(),
+    };
+    std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
+    std::fs::write(dir.join("table.md"), "# table_x\n| Layer | ARI |\n").unwrap();
+    write_metrics_csv(&dir.join("metrics.csv"), &[]).unwrap();
+    std::fs::write(
+        dir.join("pca_pool5.csv"),
+        "id,class,pc1,pc2,pc3\n# explained variance ratio: 0.5 0.3 0.1\na,reach,1,2,3\nb,push,-1,0.5,2\nc,reach,0.3,-2,1\n",
+    )
+    .unwrap();
+}
+
 #[test]
 fn reports_are_deterministic_and_judge_the_claims() {
     let tmp = tempfile::tempdir().unwrap();
     let results = tmp.path().join("results");
+    fake_analysis_run(&results);
     fake_sim_run(&results, "reach", "I", 0.8);
     fake_sim_run(&results, "reach", "V", 0.3);
     let a = tmp.path().join("a");
@@ -79,7 +105,8 @@ fn reports_are_deterministic_and_judge_the_claims() {
         let rel = f.strip_prefix(&a).unwrap();
         assert_eq!(std::fs::read(f).unwrap(), std::fs::read(b.join(rel)).unwrap(), "{} differs between two generations", rel.display());
     }
-    for f in ["figures/fig_4_7_reach.png", "figures/fig_4_7_reach.svg", "figures/traj_sim_reach_I_o2a_pool5.png"] {
+    assert!(std::fs::read_to_string(a.join("table_x.md")).unwrap().starts_with("# table_x"));
+    for f in ["figures/pca_table_x_pool5_2d.png", "figures/pca_table_x_pool5_3d.svg", "figures/fig_4_7_reach.png", "figures/fig_4_7_reach.svg", "figures/traj_sim_reach_I_o2a_pool5.png"] {
         assert!(a.join(f).exists(), "{f} missing");
     }
     let png = image_size(&a.join("figures/fig_4_7_reach.png"));

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use candle_core::{Device, Tensor};
 use ndarray::{Array2, Axis};
 
-use o2a_analysis::{KMeans, adjusted_rand_index, class_cosine_similarity, mean_std};
+use o2a_analysis::{KMeans, Keep, Pca, adjusted_rand_index, class_cosine_similarity, mean_std};
 use o2a_core::config::{DataSource, Experiment, Metric, Profile, Tap, WeightsSpec, layer_name};
 use o2a_core::results::{MetricRow, Opened, RunDir};
 use o2a_model::c3d::{C3d, C3dConfig};
@@ -280,6 +280,20 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             .collect();
         rd.write_file("labels.tsv", labels.as_bytes())?;
     }
+    // PCA projections for the figures (Figs 3.9-3.12), 3 components.
+    for (name, m) in &vectors.layers {
+        let pca = Pca::fit(m.view(), Keep::Components(3));
+        let z = pca.transform(m.view());
+        let mut csv = format!(
+            "id,class,pc1,pc2,pc3\n# explained variance ratio: {}\n",
+            pca.explained_variance_ratio.iter().map(|r| format!("{r:.6}")).collect::<Vec<_>>().join(" ")
+        );
+        for (i, id) in vectors.ids.iter().enumerate() {
+            let c = |j: usize| if j < z.ncols() { z[[i, j]] } else { 0.0 };
+            csv.push_str(&format!("{id},{},{:.6},{:.6},{:.6}\n", vectors.classes[vectors.labels[i]], c(0), c(1), c(2)));
+        }
+        rd.write_file(&format!("pca_{}.csv", name.replace('+', "_")), csv.as_bytes())?;
+    }
     let table_md = table(exp, &vectors, &rows);
     rd.write_file("table.md", table_md.as_bytes())?;
     rd.finish(&rows)?;
@@ -328,6 +342,21 @@ pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError
                     adjusted_rand_index(&v.labels, &fit.labels),
                 ));
                 rows.push(row(&variant, s, "eval/kmeans_inertia".into(), fit.inertia));
+            }
+        }
+        if a.metrics.contains(&Metric::PcaAri) {
+            let pca = Pca::fit(m.view(), Keep::Variance(a.pca_variance));
+            let z = pca.transform(m.view());
+            rows.push(row(&variant, exp.seed, "data/pca_components".into(), z.ncols() as f64));
+            for s in 0..u64::from(a.clustering_seeds) {
+                let seed = exp.seed.wrapping_mul(1_000_003).wrapping_add(s);
+                let fit = KMeans::params(k)
+                    .n_init(a.kmeans.n_init)
+                    .max_iter(a.kmeans.max_iter)
+                    .tolerance(a.kmeans.tol)
+                    .seed(seed)
+                    .fit(z.view())?;
+                rows.push(row(&variant, s, "eval/pca_ari".into(), adjusted_rand_index(&v.labels, &fit.labels)));
             }
         }
         if a.metrics.contains(&Metric::Cosine) {
@@ -387,11 +416,18 @@ pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
             exp.analysis.kmeans.tol,
             exp.analysis.clustering_seeds
         );
-        let _ = writeln!(
-            s,
-            "| Layer | Vector size | ARI (ours) | ARI (thesis, on LMD) |"
-        );
-        let _ = writeln!(s, "|---|---:|---:|---:|");
+        let pca = exp.analysis.metrics.contains(&Metric::PcaAri);
+        if pca {
+            let _ = writeln!(
+                s,
+                "| Layer | Vector size | ARI (ours) | ARI (thesis, on LMD) | PCA components (≥ {:.0}% variance) | ARI after PCA (ours) | after PCA (thesis Table 6.3) |",
+                100.0 * exp.analysis.pca_variance
+            );
+            let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|");
+        } else {
+            let _ = writeln!(s, "| Layer | Vector size | ARI (ours) | ARI (thesis, on LMD) |");
+            let _ = writeln!(s, "|---|---:|---:|---:|");
+        }
         for (name, m) in &v.layers {
             let variant = variant_name(name, v.random_weights);
             let aris: Vec<f64> = rows
@@ -403,13 +439,25 @@ pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
             let reference = thesis::ari_reference(name, v.random_weights)
                 .map(|(t, x)| format!("{x:.2} ({t})"))
                 .unwrap_or_else(|| "—".into());
-            let _ = writeln!(
-                s,
-                "| {variant} | {} | {} ± {} | {reference} |",
-                m.ncols(),
-                fmt3(mu),
-                fmt3(sd)
-            );
+            let mut line = format!("| {variant} | {} | {} ± {} | {reference} |", m.ncols(), fmt3(mu), fmt3(sd));
+            if pca {
+                let p: Vec<f64> = rows
+                    .iter()
+                    .filter(|r| r.variant == variant && r.metric == "eval/pca_ari")
+                    .map(|r| r.value)
+                    .collect();
+                let (pm, ps) = mean_std(&p);
+                let nc = rows
+                    .iter()
+                    .find(|r| r.variant == variant && r.metric == "data/pca_components")
+                    .map(|r| format!("{}", r.value))
+                    .unwrap_or_else(|| "—".into());
+                let th = thesis::pca_ari_reference(name, v.random_weights)
+                    .map(|x| format!("{x:.2}"))
+                    .unwrap_or_else(|| "—".into());
+                let _ = write!(line, " {nc} | {} ± {} | {th} |", fmt3(pm), fmt3(ps));
+            }
+            let _ = writeln!(s, "{line}");
         }
         s.push('\n');
     }

@@ -8,6 +8,7 @@
 
 pub mod analysis;
 pub mod datasets;
+pub mod graded;
 pub mod npy;
 pub mod pretrain;
 pub mod sim;
@@ -84,6 +85,7 @@ pub fn run(
         ExperimentKind::Analysis => analysis::run(exp, &run_dir(exp, opts), progress),
         ExperimentKind::Pretrain => pretrain::run(exp, &run_dir(exp, opts), progress),
         ExperimentKind::Sim => sim::run(exp, &run_dir(exp, opts), progress),
+        ExperimentKind::Graded => graded::run(exp, &run_dir(exp, opts), progress),
     }
 }
 

@@ -107,7 +107,7 @@ fn c3d(exp: &Experiment, random: bool, device: &Device) -> Result<C3d, RunError>
 }
 
 /// The encoder a method scores clips with (`None` for the oracle).
-fn encoder(exp: &Experiment, m: &SimMethod, device: &Device) -> Result<Option<Box<dyn ClipEncoder>>, RunError> {
+pub(crate) fn encoder(exp: &Experiment, m: &SimMethod, device: &Device) -> Result<Option<Box<dyn ClipEncoder>>, RunError> {
     let s = exp.sim.as_ref().expect("sim spec");
     Ok(match m {
         SimMethod::O2a(taps) | SimMethod::BaselineR(taps) => {
@@ -148,7 +148,7 @@ pub fn demonstration(exp: &Experiment) -> Result<(o2a_data::Clip, Option<f64>), 
     }
 }
 
-fn task_shift(exp: &Experiment) -> Result<(Task, Shift), RunError> {
+pub(crate) fn task_shift(exp: &Experiment) -> Result<(Task, Shift), RunError> {
     let s = exp.sim.as_ref().expect("sim spec");
     let task = Task::parse(&s.task).ok_or_else(|| RunError::Input {
         path: exp.source_file.clone(),

@@ -81,3 +81,15 @@ pub fn pearson_reference(task: &str, shift: &str, method: &str) -> Option<(f64, 
         _ => None,
     }
 }
+
+/// Table 6.3: ARI on LMD after PCA keeping at least 70% of the variance.
+pub fn pca_ari_reference(layer: &str, random_weights: bool) -> Option<f64> {
+    match (layer, random_weights) {
+        ("pool5", true) => Some(0.01),
+        ("pool5", false) => Some(0.35),
+        ("fc6", false) => Some(0.33),
+        ("fc7", false) => Some(0.29),
+        ("fc8", false) => Some(0.18),
+        _ => None,
+    }
+}

@@ -1106,7 +1106,7 @@ fn analyze(
         },
         extractor: None,
         analysis: AnalysisSpec {
-            metrics: vec![Metric::Ari, Metric::Cosine],
+            metrics: vec![Metric::Ari, Metric::Cosine, Metric::PcaAri],
             kmeans: KMeansSpec {
                 k,
                 n_init: 10,
@@ -1114,6 +1114,7 @@ fn analyze(
                 tol: 1e-4,
             },
             clustering_seeds: seeds,
+            pca_variance: 0.7,
         },
         pretrain: None,
         sim: None,

@@ -1,0 +1,20 @@
+extends: base/thesis_demos.yaml
+name: table_3_6_synth_lmd_layers
+description: |
+  Every tap and concatenation of C3D (Tables 3.6 and 3.7), the class cosine
+  similarity matrices (Table 3.8), ARI after PCA keeping 70% of the variance
+  (Table 6.3) and the PCA projections (Figs 3.9-3.12) on SynthLMD, the
+  simulator-generated stand-in for LMD. The weights are seeded random ones:
+  no pre-trained CPU/paper weights exist yet, so every row is a
+  random-weights row; set `extractor.weights` to a pre-trained file (e.g.
+  c3d-pytorch's Sports-1M weights with num_classes 487) for the others.
+produces: ["Table 3.6", "Table 3.7", "Table 3.8", "Table 6.3", "Figs 3.9-3.12"]
+data:
+  source: synth_lmd
+  classes: [reach, push, reach_push]
+extractor:
+  weights: random
+  weights_seed: 0
+  layers: [pool5, fc6, fc7, fc8, pool5+fc6, pool5+fc7, pool5+fc8, fc6+fc7, fc6+fc8, fc7+fc8]
+analysis:
+  metrics: [ari, cosine, pca_ari]

@@ -1,0 +1,15 @@
+extends: base/thesis_demos.yaml
+name: table_3_6_thesis_demos_layers
+description: |
+  The analyses of table_3_6_synth_lmd_layers on the real thesis
+  demonstrations (reach vs push, 9 videos): ARI per tap and concatenation
+  (Tables 3.6/3.7), cosine similarity (Table 3.8), ARI after PCA (Table 6.3)
+  and the PCA projections with reach and push merged (Figs 6.3-6.5). Seeded
+  random weights (no pre-trained weights exist yet).
+produces: ["Table 3.6 (real demos)", "Table 3.7 (real demos)", "Table 6.3 (real demos)", "Figs 6.3-6.5"]
+extractor:
+  weights: random
+  weights_seed: 0
+  layers: [pool5, fc6, fc7, fc8, pool5+fc6, pool5+fc7, pool5+fc8, fc6+fc7, fc6+fc8, fc7+fc8]
+analysis:
+  metrics: [ari, cosine, pca_ari]
