@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout reports nightly nightly-baseline pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout reports nightly nightly-baseline pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -34,6 +34,11 @@ table-3.6: $(O2A)
 	$(O2A) run experiments/table_3_6_thesis_demos_layers.yaml
 	$(O2A) report --results results --out reports
 table-3.7 table-3.8 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12: table-3.6
+
+## Fig 6.2: ANOVA F-value feature selection (supplementary set generated on first use).
+fig-6.2: $(O2A)
+	$(O2A) run experiments/fig_6_2_anova_synth_lmd.yaml
+	$(O2A) report --results results --out reports
 
 ## Chapter 4 (§4.3): every task x domain shift at the full protocol
 ## (10 runs x 20 episodes x 5 methods each; about 8 min per reach file and

@@ -5,6 +5,7 @@
 //!
 //! Inputs are `ndarray` matrices, one row per video.
 
+pub mod anova;
 pub mod ari;
 pub mod kmeans;
 pub mod pca;

@@ -158,6 +158,10 @@ pub enum Metric {
     /// PCA keeping at least `analysis.pca_variance` of the variance, then
     /// K-means ARI (appendix 6.5, Table 6.3).
     PcaAri,
+    /// ANOVA F-value feature selection fitted on a supplementary two-class
+    /// set, then K-means ARI with the top fractions of features (appendix
+    /// 6.3, Fig 6.2).
+    AnovaAri,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -431,6 +435,11 @@ pub struct RawAnalysis {
     pub clustering_seeds: Option<u32>,
     /// Fraction of variance PCA keeps for `pca_ari` (Table 6.3: 0.7).
     pub pca_variance: Option<f64>,
+    /// `anova_ari`: fractions of features kept (Fig 6.2: 0.2 to 1.0).
+    pub anova_fractions: Option<Vec<f64>>,
+    /// `anova_ari`: the supplementary set `<root>/<class>/<video>`; default
+    /// the generated stand-in `synth-lmd-sup` (move vs displace).
+    pub supplementary: Option<String>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -534,6 +543,8 @@ pub struct AnalysisSpec {
     pub kmeans: KMeansSpec,
     pub clustering_seeds: u32,
     pub pca_variance: f64,
+    pub anova_fractions: Vec<f64>,
+    pub supplementary: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -1033,7 +1044,7 @@ fn resolve(
     let a = raw.analysis.unwrap_or_default();
     let metrics = a.metrics.unwrap_or_else(|| vec![Metric::Ari]);
     if metrics.is_empty() {
-        return Err(r.invalid("analysis.metrics", "list at least one of: ari, cosine, pca_ari"));
+        return Err(r.invalid("analysis.metrics", "list at least one of: ari, cosine, pca_ari, anova_ari"));
     }
     let km = a.kmeans.unwrap_or_default();
     let kmeans = KMeansSpec {
@@ -1083,6 +1094,14 @@ fn resolve(
                 Some(v) if v.is_finite() && v > 0.0 && v <= 1.0 => v,
                 Some(v) => return Err(r.invalid("analysis.pca_variance", format!("{v} must be in (0, 1]"))),
             },
+            anova_fractions: {
+                let f = a.anova_fractions.clone().unwrap_or_else(|| vec![0.2, 0.4, 0.6, 0.8, 1.0]);
+                if f.is_empty() || f.iter().any(|v| !(v.is_finite() && *v > 0.0 && *v <= 1.0)) {
+                    return Err(r.invalid("analysis.anova_fractions", format!("{f:?}: list fractions in (0, 1]")));
+                }
+                f
+            },
+            supplementary: a.supplementary.as_deref().map(rel),
         },
         pretrain,
         sim,

@@ -131,12 +131,42 @@ pub fn generate_synth_lmd_subset(
     seed: u64,
     size: usize,
     per_class: usize,
+    progress: impl FnMut(usize, usize),
+) -> Result<Vec<VideoMeta>, EnvError> {
+    let classes = [
+        (Task::Reach, Task::Reach.name()),
+        (Task::Push, Task::Push.name()),
+        (Task::ReachPush, Task::ReachPush.name()),
+    ];
+    generate_classes(out, seed, size, per_class, &classes, progress)
+}
+
+/// The supplementary two-class set of appendix 6.3 (LMD_Sup: "move" and
+/// "displace", 10 videos each), generated like SynthLMD: move is a reach
+/// (the manipulator moves, the object stays), displace a push. Use a seed
+/// other than SynthLMD's so that no video is shared.
+pub fn generate_synth_sup(
+    out: &Path,
+    seed: u64,
+    size: usize,
+    per_class: usize,
+    progress: impl FnMut(usize, usize),
+) -> Result<Vec<VideoMeta>, EnvError> {
+    generate_classes(out, seed, size, per_class, &[(Task::Reach, "move"), (Task::Push, "displace")], progress)
+}
+
+/// `per_class` videos of each (task, class name), SynthLMD's variations in turn.
+fn generate_classes(
+    out: &Path,
+    seed: u64,
+    size: usize,
+    per_class: usize,
+    classes: &[(Task, &str)],
     mut progress: impl FnMut(usize, usize),
 ) -> Result<Vec<VideoMeta>, EnvError> {
-    let tasks = [Task::Reach, Task::Push, Task::ReachPush];
-    let total = tasks.len() * per_class;
+    let total = classes.len() * per_class;
     let mut metas = Vec::with_capacity(total);
-    for (ti, task) in tasks.iter().enumerate() {
+    for (ti, (task, class)) in classes.iter().enumerate() {
         for i in 0..per_class {
             let mut rng = ChaCha8Rng::seed_from_u64(
                 seed.wrapping_mul(1_000_003)
@@ -153,9 +183,9 @@ pub fn generate_synth_lmd_subset(
             // A clip of `frames` frames is the start plus frames-1 steps.
             let (clip, completion) = record_demo(&mut env, style, frames - 1, &camera, size)?;
             let video = format!("{:02}_{variation}", i);
-            write_png_frames(&clip, &out.join(task.name()).join(&video))?;
+            write_png_frames(&clip, &out.join(class).join(&video))?;
             metas.push(VideoMeta {
-                class: task.name().to_string(),
+                class: class.to_string(),
                 video,
                 variation,
                 frames: clip.len(),

@@ -163,6 +163,7 @@ pub fn generate(
     let mut sims = Vec::new();
     let mut analyses: Vec<(String, PathBuf, String)> = Vec::new();
     let mut graded: Vec<(String, Vec<MetricRow>, String)> = Vec::new();
+    let mut anova_claims: Vec<(String, String)> = Vec::new();
     for dir in compare::run_dirs(results)? {
         let name = dir
             .parent()
@@ -239,6 +240,63 @@ pub fn generate(
             }
             if !figs.is_empty() {
                 readme.push_str(&format!("  - PCA projections (Figs 3.9–3.12, 6.3–6.5): {}\n", figs.join(", ")));
+            }
+            // Fig 6.2: ARI with the top fractions of ANOVA-selected features.
+            let rows = read_metrics_csv(&dir.join("metrics.csv"))?;
+            let mut pcts: Vec<u32> = rows
+                .iter()
+                .filter_map(|r| r.metric.strip_prefix("eval/anova_ari/").and_then(|p| p.parse().ok()))
+                .collect();
+            pcts.sort_unstable();
+            pcts.dedup();
+            if !pcts.is_empty() {
+                let mut layers: Vec<String> = vec![];
+                for r in rows.iter().filter(|r| r.metric.starts_with("eval/anova_ari/")) {
+                    if !layers.contains(&r.variant) {
+                        layers.push(r.variant.clone());
+                    }
+                }
+                let mean_of = |variant: &str, pct: u32| -> Option<(f64, f64)> {
+                    let v: Vec<f64> = rows
+                        .iter()
+                        .filter(|r| r.variant == variant && r.metric == format!("eval/anova_ari/{pct}"))
+                        .map(|r| r.value)
+                        .collect();
+                    if v.is_empty() {
+                        return None;
+                    }
+                    let m = v.iter().sum::<f64>() / v.len() as f64;
+                    let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt();
+                    Some((m, sd))
+                };
+                let values: Vec<Vec<Option<(f64, f64)>>> =
+                    layers.iter().map(|l| pcts.iter().map(|p| mean_of(l, *p)).collect()).collect();
+                let groups: Vec<String> = pcts.iter().map(|p| format!("top {p}%")).collect();
+                let title = format!("Fig 6.2 ({name}): ARI with ANOVA-selected features");
+                written.files.extend(plots::bars(
+                    &out.join("figures").join(format!("fig_6_2_{name}")),
+                    &plots::Bars {
+                        title: &title,
+                        y_label: "ARI",
+                        groups: &groups,
+                        series: &layers,
+                        values: &values,
+                    },
+                )?);
+                readme.push_str(&format!("  - Fig 6.2: ![Fig 6.2](figures/fig_6_2_{name}.png)\n"));
+                let (lo, hi) = (pcts[0], *pcts.last().expect("non-empty"));
+                let better = layers
+                    .iter()
+                    .filter(|l| matches!((mean_of(l, lo), mean_of(l, hi)), (Some(a), Some(b)) if a.0 > b.0))
+                    .count();
+                anova_claims.push((
+                    format!("{name}: the top {lo}% of features by ANOVA F give a higher ARI than all features (Fig 6.2)"),
+                    format!(
+                        "{} (ours: higher for {better} of {} layers)",
+                        if better == layers.len() { "holds" } else { "does not hold" },
+                        layers.len()
+                    ),
+                ));
             }
         }
         readme.push('\n');
@@ -336,7 +394,7 @@ pub fn generate(
         }
 
         // Trajectory maps of the best run of each method (Figs 4.10-4.17).
-        readme.push_str("Trajectory maps (best run per method; top-5 episodes by reward in red):\n\n");
+        readme.push_str("Trajectory maps (Figs 4.10–4.17: the best run of O2A, and of the oracle for reference; every episode drawn, the top-5 by reward in red):\n\n");
         for r in &runs {
             let traj = read_text(&r.dir.join("trajectories.csv"))?;
             let goal = std::fs::read_to_string(r.dir.join("world.json"))
@@ -356,7 +414,8 @@ pub fn generate(
                 e.1.push((x, y));
             }
             let mut cells = Vec::new();
-            for m in &methods {
+            // The thesis draws the maps of O2A (Figs 4.10-4.17); the oracle's for reference.
+            for m in methods.iter().filter(|m| m.starts_with("o2a_") || *m == "oracle") {
                 let best_run = r.rows.iter().filter(|x| &x.variant == m && x.metric == "top_completion").map(|x| x.seed as usize).next();
                 let Some(br) = best_run else { continue };
                 let paths: Vec<(f64, Vec<(f64, f64)>)> = by
@@ -450,6 +509,7 @@ pub fn generate(
             ));
         }
     }
+    claims.extend(anova_claims);
     for (name, rows, _) in &graded {
         if let Some(rho) = metric(rows, "o2a_pool5", "pearson") {
             claims.push((

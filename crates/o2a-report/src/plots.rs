@@ -73,6 +73,7 @@ where
     let groups = b.groups.to_vec();
     chart
         .configure_mesh()
+        .light_line_style(WHITE)
         .disable_x_mesh()
         .x_labels(ng * 2 + 1)
         .x_label_formatter(&|x| {
@@ -159,6 +160,7 @@ where
         .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()
+        .light_line_style(WHITE)
         .x_desc("x")
         .y_desc("y")
         .label_style(("sans-serif", 13))
@@ -211,8 +213,8 @@ pub fn trajectory_map(stem: &Path, m: &TrajectoryMap) -> Result<Vec<PathBuf>, Re
     fonts();
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    draw_map(BitMapBackend::new(&png, (520, 520)).into_drawing_area(), m).map_err(perr(&png))?;
-    draw_map(SVGBackend::new(&svg, (520, 520)).into_drawing_area(), m).map_err(perr(&svg))?;
+    draw_map(BitMapBackend::new(&png, (480, 480)).into_drawing_area(), m).map_err(perr(&png))?;
+    draw_map(SVGBackend::new(&svg, (480, 480)).into_drawing_area(), m).map_err(perr(&svg))?;
     Ok(vec![png, svg])
 }
 
@@ -250,6 +252,7 @@ where
         .map_err(|e| e.to_string())?;
     chart
         .configure_mesh()
+        .light_line_style(WHITE)
         .x_desc(s.axis_labels[0].as_str())
         .y_desc(s.axis_labels[1].as_str())
         .label_style(("sans-serif", 13))

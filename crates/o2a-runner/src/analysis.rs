@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use candle_core::{Device, Tensor};
 use ndarray::{Array2, Axis};
 
+use o2a_analysis::anova::{anova_f, top_features};
 use o2a_analysis::{KMeans, Keep, Pca, adjusted_rand_index, class_cosine_similarity, mean_std};
 use o2a_core::config::{DataSource, Experiment, Metric, Profile, Tap, WeightsSpec, layer_name};
 use o2a_core::results::{MetricRow, Opened, RunDir};
@@ -263,7 +264,26 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             });
         }
     };
-    let rows = analyse(exp, &vectors)?;
+    let mut rows = analyse(exp, &vectors)?;
+    // Fig 6.2: feature selection fitted on the supplementary set.
+    if exp.analysis.metrics.contains(&Metric::AnovaAri) {
+        if exp.data.source == DataSource::Npy {
+            return Err(RunError::Input {
+                path: exp.source_file.clone(),
+                message: "anova_ari extracts the supplementary set's vectors: it needs a video source and an extractor".into(),
+            });
+        }
+        let sup_root = match &exp.analysis.supplementary {
+            Some(p) => p.clone(),
+            None => crate::datasets::ensure_synth_sup(progress)?,
+        };
+        let mut sup_exp = exp.clone();
+        sup_exp.data.source = DataSource::FrameFolders;
+        sup_exp.data.path = Some(sup_root);
+        sup_exp.data.classes = vec![];
+        let sup = extract(&sup_exp, &mut rd, progress)?;
+        rows.extend(anova_rows(exp, &vectors, &sup)?);
+    }
     // Vectors and labels next to the results, for `o2a analyze` and plots.
     if exp.data.source != DataSource::Npy {
         for (name, m) in &vectors.layers {
@@ -370,6 +390,49 @@ pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError
                         sim[[i, j]],
                     ));
                 }
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// ARI on `v` with the top fractions of features by ANOVA F on `sup`
+/// (appendix 6.3, Fig 6.2).
+pub fn anova_rows(exp: &Experiment, v: &Vectors, sup: &Vectors) -> Result<Vec<MetricRow>, RunError> {
+    let a = &exp.analysis;
+    let k = a.kmeans.k.unwrap_or(v.classes.len());
+    let mut rows = Vec::new();
+    for ((name, m), (_, s)) in v.layers.iter().zip(&sup.layers) {
+        let variant = variant_name(name, v.random_weights);
+        let f = anova_f(s.view(), &sup.labels);
+        for &frac in &a.anova_fractions {
+            let cols = top_features(&f, frac);
+            let sub = m.select(Axis(1), &cols);
+            let pct = format!("{:.0}", 100.0 * frac);
+            rows.push(MetricRow {
+                experiment: exp.name.clone(),
+                variant: variant.clone(),
+                seed: exp.seed,
+                step: 0,
+                metric: format!("data/anova_features/{pct}"),
+                value: cols.len() as f64,
+            });
+            for sd in 0..u64::from(a.clustering_seeds) {
+                let seed = exp.seed.wrapping_mul(1_000_003).wrapping_add(sd);
+                let fit = KMeans::params(k)
+                    .n_init(a.kmeans.n_init)
+                    .max_iter(a.kmeans.max_iter)
+                    .tolerance(a.kmeans.tol)
+                    .seed(seed)
+                    .fit(sub.view())?;
+                rows.push(MetricRow {
+                    experiment: exp.name.clone(),
+                    variant: variant.clone(),
+                    seed: sd,
+                    step: 0,
+                    metric: format!("eval/anova_ari/{pct}"),
+                    value: adjusted_rand_index(&v.labels, &fit.labels),
+                });
             }
         }
     }
@@ -499,6 +562,36 @@ pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
             }
             s.push('\n');
         }
+    }
+    if exp.analysis.metrics.contains(&Metric::AnovaAri) {
+        let fr = &exp.analysis.anova_fractions;
+        let _ = writeln!(
+            s,
+            "ARI with the top features by ANOVA F-value, fitted on the supplementary two-class set (appendix 6.3, Fig 6.2; mean ± std over clustering seeds, number of features in brackets):\n"
+        );
+        let _ = writeln!(s, "| Layer | {} |", fr.iter().map(|f| format!("top {:.0}%", 100.0 * f)).collect::<Vec<_>>().join(" | "));
+        let _ = writeln!(s, "|---|{}", "---:|".repeat(fr.len()));
+        for (name, _) in &v.layers {
+            let variant = variant_name(name, v.random_weights);
+            let mut line = format!("| {variant} |");
+            for f in fr {
+                let pct = format!("{:.0}", 100.0 * f);
+                let vals: Vec<f64> = rows
+                    .iter()
+                    .filter(|r| r.variant == variant && r.metric == format!("eval/anova_ari/{pct}"))
+                    .map(|r| r.value)
+                    .collect();
+                let n = rows
+                    .iter()
+                    .find(|r| r.variant == variant && r.metric == format!("data/anova_features/{pct}"))
+                    .map(|r| r.value)
+                    .unwrap_or(f64::NAN);
+                let (mu, sd) = mean_std(&vals);
+                let _ = write!(line, " {} ± {} ({n}) |", fmt3(mu), fmt3(sd));
+            }
+            let _ = writeln!(s, "{line}");
+        }
+        s.push('\n');
     }
     let n_vec = v
         .layers

@@ -67,6 +67,25 @@ pub fn generate_synth_lmd_into(
     Ok(metas)
 }
 
+/// Seed of the supplementary set (not SynthLMD's, so no video is shared).
+pub const SYNTH_SUP_SEED: u64 = 1;
+
+/// The supplementary two-class set of appendix 6.3 (move vs displace, 10
+/// each), generating it into `data/synth-lmd-sup` if absent.
+pub fn ensure_synth_sup(progress: &dyn Progress) -> Result<PathBuf, RunError> {
+    if let Ok(p) = o2a_data::find_data("synth-lmd-sup") {
+        return Ok(p);
+    }
+    let dest = PathBuf::from("data").join("synth-lmd-sup");
+    generate_atomically(&dest, |tmp| {
+        progress.start("generating the supplementary set (stand-in for LMD_Sup)", 20);
+        let m = o2a_envs::generate::generate_synth_sup(tmp, SYNTH_SUP_SEED, 112, 10, |_, _| progress.inc())?;
+        progress.finish();
+        Ok(m)
+    })?;
+    Ok(dest)
+}
+
 /// Clips per class of the canonical generic action set (issue: at least 100).
 pub const GENERIC_PER_CLASS: usize = 100;
 

@@ -1115,6 +1115,8 @@ fn analyze(
             },
             clustering_seeds: seeds,
             pca_variance: 0.7,
+            anova_fractions: vec![0.2, 0.4, 0.6, 0.8, 1.0],
+            supplementary: None,
         },
         pretrain: None,
         sim: None,
