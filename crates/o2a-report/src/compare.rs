@@ -126,7 +126,16 @@ pub fn compare(now: &[MetricRow], base: &Baseline) -> Vec<CompareRow> {
         .collect()
 }
 
-/// A baseline from current metrics: tolerance `abs + rel * |value|`.
+/// The default tolerance of a metric: `abs + rel * |value|` for the
+/// analysis metrics (deterministic up to floating point), and a wide 0.3 for
+/// the outcomes of learning (task completion, correlations, rewards), which
+/// another machine's Mesa or MuJoCo build moves through the rendered pixels.
+pub fn default_tolerance(metric: &str, value: f64, abs: f64, rel: f64) -> f64 {
+    let learned = ["completion", "pearson", "reward"].iter().any(|k| metric.contains(k));
+    if learned { (0.3f64).max(abs + rel * value.abs()) } else { abs + rel * value.abs() }
+}
+
+/// A baseline from current metrics, with [`default_tolerance`].
 pub fn make_baseline(now: &[MetricRow], machine: &str, date: &str, commit: &str, abs: f64, rel: f64) -> Baseline {
     let metrics = aggregate(now)
         .into_iter()
@@ -136,8 +145,8 @@ pub fn make_baseline(now: &[MetricRow], machine: &str, date: &str, commit: &str,
                 experiment: parts.next().unwrap_or_default().to_string(),
                 variant: parts.next().unwrap_or_default().to_string(),
                 metric: parts.next().unwrap_or_default().to_string(),
+                tolerance: default_tolerance(&k, value, abs, rel),
                 value,
-                tolerance: abs + rel * value.abs(),
             }
         })
         .collect();

@@ -27,6 +27,29 @@ fn perr(path: &Path) -> impl Fn(String) -> ReportError + '_ {
     }
 }
 
+/// Draws `$draw(area, $arg)` into `<stem>.png` and `<stem>.svg`.
+macro_rules! png_and_svg {
+    ($stem:expr, $size:expr, $draw:ident, $arg:expr) => {{
+        fonts();
+        let png = $stem.with_extension("png");
+        let svg = $stem.with_extension("svg");
+        $draw(BitMapBackend::new(&png, $size).into_drawing_area(), $arg).map_err(perr(&png))?;
+        $draw(SVGBackend::new(&svg, $size).into_drawing_area(), $arg).map_err(perr(&svg))?;
+        Ok::<_, ReportError>(vec![png, svg])
+    }};
+}
+
+/// The legend box every figure uses.
+macro_rules! legend {
+    ($chart:expr, $size:expr) => {
+        $chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", $size))
+    };
+}
+
 /// Palette for methods / classes.
 pub const COLOURS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
@@ -104,11 +127,7 @@ where
             .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 12, y + 6)], c.filled()));
         chart.draw_series(errs).map_err(|e| e.to_string())?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 14))
+    legend!(chart, 14)
         .position(SeriesLabelPosition::UpperRight)
         .draw()
         .map_err(|e| e.to_string())?;
@@ -117,12 +136,7 @@ where
 
 /// Writes `<stem>.png` and `<stem>.svg`.
 pub fn bars(stem: &Path, b: &Bars) -> Result<Vec<PathBuf>, ReportError> {
-    fonts();
-    let png = stem.with_extension("png");
-    let svg = stem.with_extension("svg");
-    draw_bars(BitMapBackend::new(&png, (900, 520)).into_drawing_area(), b).map_err(perr(&png))?;
-    draw_bars(SVGBackend::new(&svg, (900, 520)).into_drawing_area(), b).map_err(perr(&svg))?;
-    Ok(vec![png, svg])
+    png_and_svg!(stem, (900, 520), draw_bars, b)
 }
 
 /// A trajectory map (Figs 4.10–4.17): every episode's path; the top-5 by
@@ -199,23 +213,14 @@ where
             .label("target zone")
             .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 10, y + 5)], RGBColor(0, 0, 200).mix(0.4).filled()));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 12))
+    legend!(chart, 12)
         .draw()
         .map_err(|e| e.to_string())?;
     area.present().map_err(|e| e.to_string())
 }
 
 pub fn trajectory_map(stem: &Path, m: &TrajectoryMap) -> Result<Vec<PathBuf>, ReportError> {
-    fonts();
-    let png = stem.with_extension("png");
-    let svg = stem.with_extension("svg");
-    draw_map(BitMapBackend::new(&png, (480, 480)).into_drawing_area(), m).map_err(perr(&png))?;
-    draw_map(SVGBackend::new(&svg, (480, 480)).into_drawing_area(), m).map_err(perr(&svg))?;
-    Ok(vec![png, svg])
+    png_and_svg!(stem, (480, 480), draw_map, m)
 }
 
 /// A PCA projection (Figs 3.9–3.12, 6.3–6.5): points coloured by class.
@@ -266,11 +271,7 @@ where
             .label(name.as_str())
             .legend(move |(x, y)| Circle::new((x + 6, y), 5, c.filled()));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
+    legend!(chart, 13)
         .draw()
         .map_err(|e| e.to_string())?;
     area.present().map_err(|e| e.to_string())
@@ -305,11 +306,7 @@ where
             .label(name.as_str())
             .legend(move |(x, y)| Circle::new((x + 6, y), 5, c.filled()));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
+    legend!(chart, 13)
         .draw()
         .map_err(|e| e.to_string())?;
     area.present().map_err(|e| e.to_string())
@@ -317,21 +314,8 @@ where
 
 /// Writes `<stem>_2d.{png,svg}` and `<stem>_3d.{png,svg}`.
 pub fn scatter(stem: &Path, s: &Scatter) -> Result<Vec<PathBuf>, ReportError> {
-    fonts();
     let name = stem.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let mut out = vec![];
-    for dims in ["2d", "3d"] {
-        for ext in ["png", "svg"] {
-            let p = stem.with_file_name(format!("{name}_{dims}.{ext}"));
-            let r = match (dims, ext) {
-                ("2d", "png") => draw_scatter2(BitMapBackend::new(&p, (640, 520)).into_drawing_area(), s),
-                ("2d", _) => draw_scatter2(SVGBackend::new(&p, (640, 520)).into_drawing_area(), s),
-                (_, "png") => draw_scatter3(BitMapBackend::new(&p, (640, 560)).into_drawing_area(), s),
-                _ => draw_scatter3(SVGBackend::new(&p, (640, 560)).into_drawing_area(), s),
-            };
-            r.map_err(perr(&p))?;
-            out.push(p);
-        }
-    }
+    let mut out = png_and_svg!(stem.with_file_name(format!("{name}_2d")), (640, 520), draw_scatter2, s)?;
+    out.extend(png_and_svg!(stem.with_file_name(format!("{name}_3d")), (640, 560), draw_scatter3, s)?);
     Ok(out)
 }

@@ -347,36 +347,17 @@ pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError
         ));
         rows.push(row(&variant, exp.seed, "data/dim".into(), m.ncols() as f64));
         if a.metrics.contains(&Metric::Ari) {
-            for s in 0..u64::from(a.clustering_seeds) {
-                let seed = exp.seed.wrapping_mul(1_000_003).wrapping_add(s);
-                let fit = KMeans::params(k)
-                    .n_init(a.kmeans.n_init)
-                    .max_iter(a.kmeans.max_iter)
-                    .tolerance(a.kmeans.tol)
-                    .seed(seed)
-                    .fit(m.view())?;
-                rows.push(row(
-                    &variant,
-                    s,
-                    "eval/ari".into(),
-                    adjusted_rand_index(&v.labels, &fit.labels),
-                ));
-                rows.push(row(&variant, s, "eval/kmeans_inertia".into(), fit.inertia));
+            for (s, ari, inertia) in ari_over_seeds(exp, m.view(), &v.labels, k)? {
+                rows.push(row(&variant, s, "eval/ari".into(), ari));
+                rows.push(row(&variant, s, "eval/kmeans_inertia".into(), inertia));
             }
         }
         if a.metrics.contains(&Metric::PcaAri) {
             let pca = Pca::fit(m.view(), Keep::Variance(a.pca_variance));
             let z = pca.transform(m.view());
             rows.push(row(&variant, exp.seed, "data/pca_components".into(), z.ncols() as f64));
-            for s in 0..u64::from(a.clustering_seeds) {
-                let seed = exp.seed.wrapping_mul(1_000_003).wrapping_add(s);
-                let fit = KMeans::params(k)
-                    .n_init(a.kmeans.n_init)
-                    .max_iter(a.kmeans.max_iter)
-                    .tolerance(a.kmeans.tol)
-                    .seed(seed)
-                    .fit(z.view())?;
-                rows.push(row(&variant, s, "eval/pca_ari".into(), adjusted_rand_index(&v.labels, &fit.labels)));
+            for (s, ari, _) in ari_over_seeds(exp, z.view(), &v.labels, k)? {
+                rows.push(row(&variant, s, "eval/pca_ari".into(), ari));
             }
         }
         if a.metrics.contains(&Metric::Cosine) {
@@ -394,6 +375,24 @@ pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError
         }
     }
     Ok(rows)
+}
+
+/// K-means (Table 3.5) on `m` for each clustering seed: (seed index, ARI
+/// against `labels`, inertia).
+fn ari_over_seeds(exp: &Experiment, m: ndarray::ArrayView2<f64>, labels: &[usize], k: usize) -> Result<Vec<(u64, f64, f64)>, RunError> {
+    let a = &exp.analysis;
+    (0..u64::from(a.clustering_seeds))
+        .map(|s| {
+            let seed = exp.seed.wrapping_mul(1_000_003).wrapping_add(s);
+            let fit = KMeans::params(k)
+                .n_init(a.kmeans.n_init)
+                .max_iter(a.kmeans.max_iter)
+                .tolerance(a.kmeans.tol)
+                .seed(seed)
+                .fit(m)?;
+            Ok((s, adjusted_rand_index(labels, &fit.labels), fit.inertia))
+        })
+        .collect()
 }
 
 /// ARI on `v` with the top fractions of features by ANOVA F on `sup`
@@ -417,21 +416,14 @@ pub fn anova_rows(exp: &Experiment, v: &Vectors, sup: &Vectors) -> Result<Vec<Me
                 metric: format!("data/anova_features/{pct}"),
                 value: cols.len() as f64,
             });
-            for sd in 0..u64::from(a.clustering_seeds) {
-                let seed = exp.seed.wrapping_mul(1_000_003).wrapping_add(sd);
-                let fit = KMeans::params(k)
-                    .n_init(a.kmeans.n_init)
-                    .max_iter(a.kmeans.max_iter)
-                    .tolerance(a.kmeans.tol)
-                    .seed(seed)
-                    .fit(sub.view())?;
+            for (sd, ari, _) in ari_over_seeds(exp, sub.view(), &v.labels, k)? {
                 rows.push(MetricRow {
                     experiment: exp.name.clone(),
                     variant: variant.clone(),
                     seed: sd,
                     step: 0,
                     metric: format!("eval/anova_ari/{pct}"),
-                    value: adjusted_rand_index(&v.labels, &fit.labels),
+                    value: ari,
                 });
             }
         }

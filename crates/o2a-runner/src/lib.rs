@@ -89,6 +89,18 @@ pub fn run(
     }
 }
 
+/// A metrics row of `exp` at step 0.
+pub fn metric_row(exp: &Experiment, variant: &str, seed: u64, metric: &str, value: f64) -> o2a_core::results::MetricRow {
+    o2a_core::results::MetricRow {
+        experiment: exp.name.clone(),
+        variant: variant.to_string(),
+        seed,
+        step: 0,
+        metric: metric.to_string(),
+        value,
+    }
+}
+
 /// Opens (or resumes) the run directory of `exp` at `dir`.
 pub fn open_run(
     exp: &Experiment,

@@ -21,7 +21,6 @@ use candle_core::Device;
 use o2a_analysis::stats::{mean_std, pearson};
 use o2a_core::Experiment;
 use o2a_core::config::{DemoSource, RewardMode, SimMethod, SimSpec, StateMode, WeightsSpec};
-use o2a_core::results::MetricRow;
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
 use o2a_envs::{Env, Shift, Task, WorldSpec};
@@ -379,14 +378,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
 
     // Aggregate.
     let mut rows = Vec::new();
-    let row = |variant: &str, seed: u64, metric: &str, value: f64| MetricRow {
-        experiment: exp.name.clone(),
-        variant: variant.to_string(),
-        seed,
-        step: 0,
-        metric: metric.to_string(),
-        value,
-    };
+    let row = |variant: &str, seed: u64, metric: &str, value: f64| crate::metric_row(exp, variant, seed, metric, value);
     if let Some(c) = demo_completion {
         rows.push(row("demonstration", exp.seed, "completion", c));
     }
