@@ -122,3 +122,59 @@ fn sim_config_errors_name_the_field() {
     let err = both(o2a().arg("validate").arg(&p));
     assert!(err.contains("extractor"), "{err}");
 }
+
+#[test]
+fn graded_clips_score_against_the_demonstration() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("tiny_graded.yaml");
+    std::fs::write(
+        &p,
+        "kind: graded\nsim:\n  task: reach\n  shift: V\n  steps: 15\n  render_size: 48\n  extents: [0.0, 1.0]\n  methods: [baseline_2, oracle]\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("r");
+    let text = run_ok(o2a().arg("run").arg(&p).arg("--out").arg(&out));
+    assert!(text.contains("| baseline_2 |") && text.contains("| oracle |"), "{text}");
+    let m = std::fs::read_to_string(out.join("tiny_graded/seed0/metrics.csv")).unwrap();
+    // the clip that attempts nothing completes nothing; the full one completes the reach
+    let get = |variant: &str, seed: u64, metric: &str| -> f64 {
+        m.lines()
+            .find(|l| l.starts_with(&format!("tiny_graded,{variant},{seed},0,{metric},")))
+            .and_then(|l| l.rsplit(',').next())
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert!(get("clips", 0, "completion").abs() < 0.05);
+    assert!(get("clips", 1, "completion") > 0.5);
+    assert_eq!(get("oracle", 1, "reward"), get("clips", 1, "completion"));
+    // HOG of the finished reach is nearer the demonstration than the unmoved arm
+    assert!(get("baseline_2", 1, "reward") > get("baseline_2", 0, "reward"));
+}
+
+#[test]
+fn compare_exits_non_zero_on_a_regression() {
+    let tmp = tempfile::tempdir().unwrap();
+    let exp = write_exp(&tmp.path().join("e"), 2);
+    // a finished run to compare
+    let text = std::fs::read_to_string(&exp).unwrap().replace("runs: 2", "runs: 1").replace("top_k: 1", "top_k: 1").replace("[o2a_pool5, o2a_fc6, baseline_1, baseline_2, oracle]", "[oracle]");
+    std::fs::write(&exp, text).unwrap();
+    let results = tmp.path().join("res");
+    run(&exp, &results);
+    let metrics = std::fs::read_to_string(results.join("tiny_sim/seed3/metrics.csv")).unwrap();
+    let line = metrics.lines().find(|l| l.contains(",pearson_mean,")).unwrap();
+    let value: f64 = line.rsplit(',').next().unwrap().parse().unwrap();
+    let baseline = |v: f64| {
+        format!(
+            r#"{{"machine": "test", "date": "d", "commit": "c", "metrics": [{{"experiment": "tiny_sim", "variant": "oracle", "metric": "pearson_mean", "value": {v}, "tolerance": 0.01}}]}}"#
+        )
+    };
+    let b = tmp.path().join("baseline.json");
+    std::fs::write(&b, baseline(value + 0.005)).unwrap();
+    let ok = o2a().arg("compare").arg(&results).arg(&b).output().unwrap();
+    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stdout));
+    std::fs::write(&b, baseline(value + 0.5)).unwrap();
+    let bad = o2a().arg("compare").arg(&results).arg(&b).output().unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stdout).contains("REGRESSION"));
+}
