@@ -58,13 +58,12 @@ pub fn frame_files(dir: &Path) -> Result<Vec<PathBuf>, DataError> {
     Ok(files)
 }
 
-/// Reads a folder of frames (PNG/JPEG) into a clip. All frames must have the
-/// size of the first one.
+/// Reads a folder of frames (PNG/JPEG) into a clip (a video file is decoded
+/// by [`crate::video::read_video`]). All frames must have the size of the
+/// first one.
 pub fn read_frame_folder(dir: &Path) -> Result<Clip, DataError> {
     if dir.is_file() && is_video_file(dir) {
-        return Err(DataError::VideoFileUnsupported {
-            path: dir.to_path_buf(),
-        });
+        return crate::video::read_video(dir);
     }
     let files = frame_files(dir)?;
     if files.is_empty() {

@@ -6,10 +6,12 @@ pub mod clip;
 pub mod dataset;
 pub mod manifest;
 pub mod search;
+pub mod video;
 
 pub use clip::{Clip, read_frame_folder};
 pub use dataset::{LabelledVideo, list_labelled};
 pub use search::find_data;
+pub use video::read_video;
 
 #[derive(Debug, thiserror::Error)]
 pub enum DataError {
@@ -36,10 +38,11 @@ pub enum DataError {
         want_w: u32,
         want_h: u32,
     },
-    #[error(
-        "{path}: video files are not decoded yet (FFmpeg input is tracked in the datasets issue); extract frames with `ffmpeg -i {path} DIR/%04d.png` and pass DIR"
-    )]
-    VideoFileUnsupported { path: std::path::PathBuf },
+    #[error("video {path}: {message}")]
+    Video {
+        path: std::path::PathBuf,
+        message: String,
+    },
     #[error(
         "dataset '{name}' not found; looked in: {searched}. Set O2A_DATA to the folder that holds it"
     )]

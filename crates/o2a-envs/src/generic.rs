@@ -231,7 +231,10 @@ pub fn sample_params(class: &str, rng: &mut ChaCha8Rng) -> Params {
                 rng.random_range(-0.5..0.5),
                 0.3,
             ],
-            distance: rng.random_range(3.5..7.0),
+            // Close enough that actors span 10-30% of the frame: at the CPU
+            // profile's 56x56 input a smaller actor is a few pixels (version 1
+            // used 3.5-7 and sizes 0.12-0.3, and pre-training did not learn).
+            distance: rng.random_range(3.0..5.0),
             azimuth_deg: rng.random_range(0.0..360.0),
             elevation_deg: rng.random_range(-75.0..-15.0),
         },
@@ -239,7 +242,7 @@ pub fn sample_params(class: &str, rng: &mut ChaCha8Rng) -> Params {
         centre: [rng.random_range(-1.2..1.2), rng.random_range(-1.2..1.2)],
         heading: rng.random_range(0.0..2.0 * PI),
         amplitude: rng.random_range(0.5..1.2),
-        size: rng.random_range(0.12..0.3),
+        size: rng.random_range(0.25..0.5),
         speed: rng.random_range(0.6..1.6),
         phase: rng.random_range(0.0..2.0 * PI),
         shapes: (0..n)

@@ -1,0 +1,141 @@
+//! Video files (.avi, .mp4, ...) decoded by a spawned `ffmpeg` (Debian's
+//! `ffmpeg` package) into RGB frames.
+//!
+//! Why a spawned `ffmpeg` rather than a binding (ffmpeg-next, video-rs):
+//! the bindings need the libav* development headers and bindgen/clang at
+//! build time and follow FFmpeg's API versions closely; the command line is
+//! stable across FFmpeg 4–7, needs nothing to build, and decoding time is
+//! FFmpeg's either way. `ffprobe` gives the frame size; `ffmpeg` writes raw
+//! `rgb24` frames to a pipe.
+//!
+//! A video that fails part-way keeps the frames decoded before the damage,
+//! with a warning giving their number; one that yields no frame is an error
+//! naming the file and quoting FFmpeg.
+
+use std::path::Path;
+use std::process::Command;
+
+use image::RgbImage;
+
+use crate::{Clip, DataError};
+
+fn tool_missing(path: &Path, tool: &str) -> DataError {
+    DataError::Video {
+        path: path.to_path_buf(),
+        message: format!(
+            "`{tool}` was not found on PATH; install FFmpeg (Debian: `apt install ffmpeg`, or `make setup`), or extract the frames with `ffmpeg -i {} DIR/%04d.png` and pass DIR",
+            path.display()
+        ),
+    }
+}
+
+/// Width and height of the first video stream.
+pub fn probe_size(path: &Path) -> Result<(u32, u32), DataError> {
+    let out = Command::new("ffprobe")
+        .args(["-v", "error", "-select_streams", "v:0", "-show_entries", "stream=width,height", "-of", "csv=p=0"])
+        .arg(path)
+        .output()
+        .map_err(|_| tool_missing(path, "ffprobe"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut it = text.trim().split(',').map(|s| s.trim().parse::<u32>());
+    match (it.next(), it.next()) {
+        (Some(Ok(w)), Some(Ok(h))) if w > 0 && h > 0 => Ok((w, h)),
+        _ => Err(DataError::Video {
+            path: path.to_path_buf(),
+            message: format!(
+                "not a readable video (ffprobe found no video stream): {}",
+                String::from_utf8_lossy(&out.stderr).trim()
+            ),
+        }),
+    }
+}
+
+/// Decodes every frame of a video file.
+pub fn read_video(path: &Path) -> Result<Clip, DataError> {
+    if !path.is_file() {
+        return Err(DataError::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such video file"),
+        });
+    }
+    let (w, h) = probe_size(path)?;
+    let out = Command::new("ffmpeg")
+        .args(["-nostdin", "-v", "error", "-i"])
+        .arg(path)
+        .args(["-f", "rawvideo", "-pix_fmt", "rgb24", "-"])
+        .output()
+        .map_err(|_| tool_missing(path, "ffmpeg"))?;
+    let frame_len = (w * h * 3) as usize;
+    let n = out.stdout.len() / frame_len;
+    let stderr = String::from_utf8_lossy(&out.stderr).trim().to_string();
+    if n == 0 {
+        return Err(DataError::Video {
+            path: path.to_path_buf(),
+            message: format!("no frame could be decoded: {stderr}"),
+        });
+    }
+    if !out.status.success() || !stderr.is_empty() {
+        tracing::warn!(
+            path = %path.display(),
+            frames = n,
+            "video is damaged; using the {n} frames decoded before the error: {stderr}"
+        );
+    }
+    let frames = out
+        .stdout
+        .chunks_exact(frame_len)
+        .map(|c| RgbImage::from_raw(w, h, c.to_vec()).expect("frame length matches"))
+        .collect();
+    Ok(Clip {
+        frames,
+        source: path.to_path_buf(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn have_ffmpeg() -> bool {
+        Command::new("ffmpeg").arg("-version").output().is_ok()
+    }
+
+    /// A 24-frame 64x48 video made by ffmpeg's test source, decoded back.
+    /// FFmpeg is installed by `make setup`; without it the test says so and
+    /// fails only where O2A_REQUIRE_DATA asks for everything.
+    #[test]
+    fn decodes_a_video_made_in_the_test_and_reports_damage() {
+        if !have_ffmpeg() {
+            assert!(std::env::var_os("O2A_REQUIRE_DATA").is_none(), "ffmpeg is required (make setup installs it)");
+            eprintln!("SKIPPED: ffmpeg not installed");
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let v = dir.path().join("clip.avi");
+        let st = Command::new("ffmpeg")
+            .args(["-v", "error", "-f", "lavfi", "-i", "testsrc=size=64x48:rate=12:duration=2", "-c:v", "mjpeg", "-q:v", "3"])
+            .arg(&v)
+            .status()
+            .unwrap();
+        assert!(st.success());
+        let clip = read_video(&v).unwrap();
+        assert_eq!(clip.len(), 24);
+        assert_eq!(clip.frames[0].dimensions(), (64, 48));
+        // testsrc is not a flat image
+        let px: Vec<u8> = clip.frames[5].as_raw().clone();
+        assert!(px.iter().max() > px.iter().min());
+        // truncate the file: fewer frames, never a panic or zeros
+        let bytes = std::fs::read(&v).unwrap();
+        let cut = dir.path().join("cut.avi");
+        std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+        match read_video(&cut) {
+            Ok(c) => assert!(c.len() > 0 && c.len() < 24, "{} frames", c.len()),
+            Err(e) => assert!(e.to_string().contains("cut.avi"), "{e}"),
+        }
+        // not a video at all
+        let junk = dir.path().join("junk.mp4");
+        std::fs::write(&junk, b"this is not a video").unwrap();
+        let e = read_video(&junk).unwrap_err().to_string();
+        assert!(e.contains("junk.mp4") && e.contains("not a readable video"), "{e}");
+    }
+}
