@@ -127,6 +127,9 @@ pub enum DataSource {
     GenericActions,
     /// The simulator itself (`kind: sim`; the default there).
     Simulator,
+    /// The real UCF101 where a user has it (`data.path`, or `ucf101` on the
+    /// data search path), for pre-training; `data.split` picks the split.
+    Ucf101,
 }
 
 /// The extractor architecture.
@@ -405,6 +408,8 @@ pub struct RawData {
     pub vectors: Option<String>,
     /// Labels file, one label per line (source: npy).
     pub labels: Option<String>,
+    /// UCF101: `official1`, `official2`, `official3` or `thesis_random` (default).
+    pub split: Option<String>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -483,6 +488,7 @@ pub struct DataSpec {
     pub classes: Vec<String>,
     pub vectors: Option<PathBuf>,
     pub labels: Option<PathBuf>,
+    pub split: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -920,12 +926,29 @@ fn resolve(
     }
     let classes = data.classes.unwrap_or_default();
     let data_spec = match source {
+        DataSource::Ucf101 => {
+            let split = data.split.clone().unwrap_or_else(|| "thesis_random".into());
+            let ok = ["official1", "official2", "official3", "thesis_random"];
+            if !ok.contains(&split.as_str()) {
+                let names: Vec<String> = ok.iter().map(|s| s.to_string()).collect();
+                return Err(r.invalid("data.split", format!("unknown split '{split}'{}", suggestion(&split, &names))));
+            }
+            DataSpec {
+                source,
+                path: data.path.as_deref().map(rel),
+                classes,
+                vectors: None,
+                labels: None,
+                split: Some(split),
+            }
+        }
         DataSource::Simulator => DataSpec {
             source,
             path: None,
             classes,
             vectors: None,
             labels: None,
+            split: None,
         },
         DataSource::ThesisDemos
         | DataSource::FrameFolders
@@ -946,6 +969,7 @@ fn resolve(
                 classes,
                 vectors: None,
                 labels: None,
+                split: None,
             }
         }
         DataSource::Npy => {
@@ -964,6 +988,7 @@ fn resolve(
                 classes,
                 vectors: Some(rel(&vectors)),
                 labels: Some(rel(&labels)),
+                split: None,
             }
         }
     };
@@ -988,10 +1013,10 @@ fn resolve(
 
     let pretrain = match (kind, raw.pretrain) {
         (ExperimentKind::Pretrain, p) => {
-            if source != DataSource::GenericActions && source != DataSource::FrameFolders {
+            if !matches!(source, DataSource::GenericActions | DataSource::FrameFolders | DataSource::Ucf101) {
                 return Err(r.invalid(
                     "data.source",
-                    "pre-training reads a labelled training set: generic_actions (or frame_folders with a split)",
+                    "pre-training reads a labelled training set: generic_actions, ucf101 (or frame_folders with a meta.tsv split)",
                 ));
             }
             if let Some(x) = &extractor

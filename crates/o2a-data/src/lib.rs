@@ -6,6 +6,7 @@ pub mod clip;
 pub mod dataset;
 pub mod manifest;
 pub mod search;
+pub mod ucf101;
 pub mod video;
 
 pub use clip::{Clip, read_frame_folder};

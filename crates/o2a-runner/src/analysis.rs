@@ -257,10 +257,10 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         | DataSource::FrameFolders
         | DataSource::SynthLmd
         | DataSource::GenericActions => extract(exp, &mut rd, progress)?,
-        DataSource::Simulator => {
+        DataSource::Simulator | DataSource::Ucf101 => {
             return Err(RunError::Input {
                 path: exp.source_file.clone(),
-                message: "an analysis experiment reads videos or vectors, not `source: simulator`".into(),
+                message: "an analysis experiment reads labelled videos (thesis_demos, frame_folders, synth_lmd) or vectors (npy); simulator and ucf101 are for sim and pretrain experiments".into(),
             });
         }
     };

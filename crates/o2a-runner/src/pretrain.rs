@@ -179,6 +179,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     let root: PathBuf = match (&exp.data.path, exp.data.source) {
         (Some(p), _) => p.clone(),
         (None, DataSource::GenericActions) => crate::datasets::ensure_generic_actions(progress)?,
+        (None, DataSource::Ucf101) => o2a_data::find_data("ucf101")?,
         (None, other) => {
             return Err(input_err(
                 &exp.source_file,
@@ -186,7 +187,24 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             ));
         }
     };
-    let (rows, classes) = read_split(&root)?;
+    // UCF101's videos are under UCF-101/<Class>/, its split in ucfTrainTestlist/.
+    let (root, (rows, classes)) = if exp.data.source == DataSource::Ucf101 {
+        let split = match exp.data.split.as_deref() {
+            Some("official1") => o2a_data::ucf101::Ucf101Split::Official(1),
+            Some("official2") => o2a_data::ucf101::Ucf101Split::Official(2),
+            Some("official3") => o2a_data::ucf101::Ucf101Split::Official(3),
+            _ => o2a_data::ucf101::Ucf101Split::ThesisRandom { seed: exp.seed },
+        };
+        let (items, classes) = o2a_data::ucf101::read_split(&root, split)?;
+        let rows = items
+            .into_iter()
+            .map(|i| (i.class, i.clip, if i.train { "train".to_string() } else { "test".to_string() }))
+            .collect();
+        (root.join("UCF-101"), (rows, classes))
+    } else {
+        let split = read_split(&root)?;
+        (root, split)
+    };
     if classes.len() != cfg.num_classes {
         return Err(input_err(
             &exp.source_file,
@@ -197,10 +215,18 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             ),
         ));
     }
-    let meta = std::fs::read(root.join("meta.tsv")).map_err(|e| input_err(&root, e.to_string()))?;
-    rd.meta
-        .dataset_checksums
-        .insert("meta.tsv".into(), o2a_core::results::sha256_hex(&meta));
+    // The split definition is part of the data's identity.
+    let split_files: Vec<PathBuf> = if exp.data.source == DataSource::Ucf101 {
+        let lists = root.parent().unwrap_or(&root).join("ucfTrainTestlist");
+        ["classInd.txt", "trainlist01.txt", "testlist01.txt"].iter().map(|f| lists.join(f)).collect()
+    } else {
+        vec![root.join("meta.tsv")]
+    };
+    for f in split_files.iter().filter(|f| f.is_file()) {
+        let bytes = std::fs::read(f).map_err(|e| input_err(f, e.to_string()))?;
+        let name = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        rd.meta.dataset_checksums.insert(name, o2a_core::results::sha256_hex(&bytes));
+    }
     rd.write_meta()?;
     let pre = Preprocess {
         frames: cfg.frames,

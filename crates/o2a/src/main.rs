@@ -1103,6 +1103,7 @@ fn analyze(
             classes: vec![],
             vectors: Some(vectors.to_path_buf()),
             labels: Some(labels.to_path_buf()),
+            split: None,
         },
         extractor: None,
         analysis: AnalysisSpec {
