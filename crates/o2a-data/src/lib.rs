@@ -12,7 +12,7 @@ pub mod video;
 pub use clip::{Clip, read_frame_folder};
 pub use dataset::{LabelledVideo, list_labelled};
 pub use search::find_data;
-pub use video::read_video;
+pub use video::{read_video, write_video};
 
 #[derive(Debug, thiserror::Error)]
 pub enum DataError {

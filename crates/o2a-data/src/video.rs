@@ -92,6 +92,57 @@ pub fn read_video(path: &Path) -> Result<Clip, DataError> {
     })
 }
 
+/// Writes a clip as a video file through `ffmpeg` (MPEG-4 Part 2, FFmpeg's
+/// built-in encoder, in whatever container the extension names: .mp4, .avi,
+/// .mkv), at `fps` frames per second. Written to a temporary sibling and
+/// renamed, so a failed encode leaves nothing behind.
+pub fn write_video(clip: &Clip, path: &Path, fps: u32) -> Result<(), DataError> {
+    use std::io::Write;
+    let Some(first) = clip.frames.first() else {
+        return Err(DataError::NoFrames { path: path.to_path_buf() });
+    };
+    let (w, h) = first.dimensions();
+    let ext = path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_else(|| "mp4".into());
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp-{}.{ext}",
+        path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        std::process::id()
+    ));
+    let mut child = Command::new("ffmpeg")
+        .args(["-nostdin", "-v", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", &format!("{w}x{h}"), "-r", &fps.to_string(), "-i", "-"])
+        .args(["-c:v", "mpeg4", "-q:v", "2", "-pix_fmt", "yuv420p"])
+        .arg(&tmp)
+        .stdin(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|_| tool_missing(path, "ffmpeg"))?;
+    {
+        let mut stdin = child.stdin.take().expect("piped stdin");
+        for f in &clip.frames {
+            if f.dimensions() != (w, h) {
+                let _ = child.kill();
+                return Err(DataError::FrameSize {
+                    path: path.to_path_buf(),
+                    got_w: f.width(),
+                    got_h: f.height(),
+                    want_w: w,
+                    want_h: h,
+                });
+            }
+            stdin.write_all(f.as_raw()).map_err(|source| DataError::Io { path: path.to_path_buf(), source })?;
+        }
+    }
+    let out = child.wait_with_output().map_err(|source| DataError::Io { path: path.to_path_buf(), source })?;
+    if !out.status.success() {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(DataError::Video {
+            path: path.to_path_buf(),
+            message: format!("ffmpeg could not encode: {}", String::from_utf8_lossy(&out.stderr).trim()),
+        });
+    }
+    std::fs::rename(&tmp, path).map_err(|source| DataError::Io { path: path.to_path_buf(), source })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,6 +183,20 @@ mod tests {
             Ok(c) => assert!(c.len() > 0 && c.len() < 24, "{} frames", c.len()),
             Err(e) => assert!(e.to_string().contains("cut.avi"), "{e}"),
         }
+        // a clip written as a video reads back with its frame count and size
+        let mp4 = dir.path().join("back.mp4");
+        write_video(&clip, &mp4, 12).unwrap();
+        let back = read_video(&mp4).unwrap();
+        assert_eq!(back.len(), 24);
+        assert_eq!(back.frames[0].dimensions(), (64, 48));
+        let diff: f64 = back.frames[5]
+            .as_raw()
+            .iter()
+            .zip(clip.frames[5].as_raw())
+            .map(|(a, b)| (*a as f64 - *b as f64).abs())
+            .sum::<f64>()
+            / (64.0 * 48.0 * 3.0);
+        assert!(diff < 20.0, "mean absolute difference {diff} after a lossy round trip");
         // not a video at all
         let junk = dir.path().join("junk.mp4");
         std::fs::write(&junk, b"this is not a video").unwrap();

@@ -393,6 +393,60 @@ pub fn generate(
             ));
         }
 
+        // Reward curves: each method's per-episode reward, min-max normalised
+        // within the method and averaged over its runs (rewards of different
+        // extractors have different scales), and the oracle's completion.
+        for r in &runs {
+            let text = read_text(&r.dir.join("episodes.csv"))?;
+            let mut acc: BTreeMap<(String, usize), (f64, usize)> = BTreeMap::new();
+            let mut per_method: BTreeMap<String, Vec<(usize, f64)>> = BTreeMap::new();
+            for line in text.lines().skip(1) {
+                let f: Vec<&str> = line.split(',').collect();
+                if f.len() < 4 {
+                    continue;
+                }
+                if let (Ok(ep), Ok(rw)) = (f[2].parse::<usize>(), f[3].parse::<f64>()) {
+                    per_method.entry(f[0].to_string()).or_default().push((ep, rw));
+                }
+            }
+            for (m, v) in &per_method {
+                let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |(a, b), (_, x)| (a.min(*x), b.max(*x)));
+                for (ep, x) in v {
+                    let e = acc.entry((m.clone(), *ep)).or_default();
+                    e.0 += if hi > lo { (x - lo) / (hi - lo) } else { 0.0 };
+                    e.1 += 1;
+                }
+            }
+            let series: Vec<(String, Vec<(f64, f64)>)> = methods
+                .iter()
+                .map(|m| {
+                    let pts = acc
+                        .iter()
+                        .filter(|((mm, _), _)| mm == m)
+                        .map(|((_, ep), (s, n))| (*ep as f64 + 1.0, s / *n as f64))
+                        .collect();
+                    (m.clone(), pts)
+                })
+                .collect();
+            let title = format!("{}: reward per episode (normalised per method, mean over runs)", r.name);
+            written.files.extend(plots::lines(
+                &out.join("figures").join(format!("rewards_{}", r.name)),
+                &plots::Lines {
+                    title: &title,
+                    x_label: "episode",
+                    y_label: "normalised reward",
+                    series: &series,
+                },
+            )?);
+        }
+        readme.push_str(&format!(
+            "Reward curves: {}\n\n",
+            runs.iter()
+                .map(|r| format!("[{}](figures/rewards_{}.png)", r.shift, r.name))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+
         // Trajectory maps of the best run of each method (Figs 4.10-4.17).
         readme.push_str("Trajectory maps (Figs 4.10–4.17: the best run of O2A, and of the oracle for reference; every episode drawn, the top-5 by reward in red):\n\n");
         for r in &runs {

@@ -319,3 +319,48 @@ pub fn scatter(stem: &Path, s: &Scatter) -> Result<Vec<PathBuf>, ReportError> {
     out.extend(png_and_svg!(stem.with_file_name(format!("{name}_3d")), (640, 560), draw_scatter3, s)?);
     Ok(out)
 }
+
+/// Lines over a shared x axis (reward curves): one (name, points) per series.
+pub struct Lines<'a> {
+    pub title: &'a str,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    pub series: &'a [(String, Vec<(f64, f64)>)],
+}
+
+fn draw_lines<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, l: &Lines) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| e.to_string())?;
+    let pts: Vec<(usize, [f64; 3])> = l.series.iter().flat_map(|(_, p)| p.iter().map(|&(x, y)| (0, [x, y, 0.0]))).collect();
+    let mut chart = ChartBuilder::on(&area)
+        .caption(l.title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(bounds(&pts, 0), bounds(&pts, 1))
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .light_line_style(WHITE)
+        .x_desc(l.x_label)
+        .y_desc(l.y_label)
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (i, (name, p)) in l.series.iter().enumerate() {
+        let c = COLOURS[i % COLOURS.len()];
+        chart
+            .draw_series(LineSeries::new(p.iter().copied(), c.stroke_width(2)))
+            .map_err(|e| e.to_string())?
+            .label(name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], c.stroke_width(2)));
+    }
+    legend!(chart, 13).draw().map_err(|e| e.to_string())?;
+    area.present().map_err(|e| e.to_string())
+}
+
+pub fn lines(stem: &Path, l: &Lines) -> Result<Vec<PathBuf>, ReportError> {
+    png_and_svg!(stem, (760, 480), draw_lines, l)
+}

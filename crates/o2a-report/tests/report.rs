@@ -106,7 +106,7 @@ fn reports_are_deterministic_and_judge_the_claims() {
         assert_eq!(std::fs::read(f).unwrap(), std::fs::read(b.join(rel)).unwrap(), "{} differs between two generations", rel.display());
     }
     assert!(std::fs::read_to_string(a.join("table_x.md")).unwrap().starts_with("# table_x"));
-    for f in ["figures/pca_table_x_pool5_2d.png", "figures/pca_table_x_pool5_3d.svg", "figures/fig_4_7_reach.png", "figures/fig_4_7_reach.svg", "figures/traj_sim_reach_I_o2a_pool5.png"] {
+    for f in ["figures/pca_table_x_pool5_2d.png", "figures/pca_table_x_pool5_3d.svg", "figures/fig_4_7_reach.png", "figures/fig_4_7_reach.svg", "figures/traj_sim_reach_I_o2a_pool5.png", "figures/rewards_sim_reach_I.svg"] {
         assert!(a.join(f).exists(), "{f} missing");
     }
     let png = image_size(&a.join("figures/fig_4_7_reach.png"));

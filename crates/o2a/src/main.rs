@@ -287,6 +287,9 @@ enum EnvCommand {
         world: WorldArgs,
         #[arg(long)]
         out: PathBuf,
+        /// Also write the clip as a video file (.mp4, .avi; needs ffmpeg).
+        #[arg(long)]
+        video: Option<PathBuf>,
         /// Fraction of the task attempted (1 = all; lower gives a partial demonstration).
         #[arg(long, default_value_t = 1.0)]
         extent: f64,
@@ -1017,6 +1020,7 @@ fn env_command(cmd: EnvCommand) -> Result<ExitCode> {
         EnvCommand::Demo {
             world,
             out,
+            video,
             extent,
             noise,
             seed,
@@ -1043,6 +1047,11 @@ fn env_command(cmd: EnvCommand) -> Result<ExitCode> {
                 clip.len(),
                 out.display()
             );
+            if let Some(v) = video {
+                // frame skip 5 x timestep 0.01: 20 frames per simulated second
+                o2a_data::write_video(&clip, &v, 20)?;
+                println!("wrote {}", v.display());
+            }
         }
     }
     Ok(ExitCode::SUCCESS)
