@@ -125,6 +125,10 @@ pub enum DataSource {
     /// (20 classes x 100 clips, with its train/test split); generated into
     /// `data/generic-actions` on first use.
     GenericActions,
+    /// The narrow manipulation set, the simulator-generated stand-in for
+    /// MIME (8 manipulation classes, one arm, 4 fixed viewpoints, with its
+    /// train/test split); generated into `data/narrow-manipulation` on first use.
+    NarrowManipulation,
     /// The simulator itself (`kind: sim`; the default there).
     Simulator,
     /// The real UCF101 where a user has it (`data.path`, or `ucf101` on the
@@ -953,7 +957,8 @@ fn resolve(
         DataSource::ThesisDemos
         | DataSource::FrameFolders
         | DataSource::SynthLmd
-        | DataSource::GenericActions => {
+        | DataSource::GenericActions
+        | DataSource::NarrowManipulation => {
             if source == DataSource::FrameFolders && data.path.is_none() {
                 return Err(r.missing(
                     "data.path",
@@ -1013,10 +1018,10 @@ fn resolve(
 
     let pretrain = match (kind, raw.pretrain) {
         (ExperimentKind::Pretrain, p) => {
-            if !matches!(source, DataSource::GenericActions | DataSource::FrameFolders | DataSource::Ucf101) {
+            if !matches!(source, DataSource::GenericActions | DataSource::NarrowManipulation | DataSource::FrameFolders | DataSource::Ucf101) {
                 return Err(r.invalid(
                     "data.source",
-                    "pre-training reads a labelled training set: generic_actions, ucf101 (or frame_folders with a meta.tsv split)",
+                    "pre-training reads a labelled training set: generic_actions, narrow_manipulation, ucf101 (or frame_folders with a meta.tsv split)",
                 ));
             }
             if let Some(x) = &extractor

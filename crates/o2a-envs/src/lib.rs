@@ -8,6 +8,7 @@ pub mod demo;
 pub mod env;
 pub mod generate;
 pub mod generic;
+pub mod narrow;
 pub mod record;
 pub mod world;
 

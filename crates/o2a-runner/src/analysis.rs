@@ -71,6 +71,7 @@ fn extract(
         (Some(p), _) => p.clone(),
         (None, DataSource::SynthLmd) => crate::datasets::ensure_synth_lmd(progress)?,
         (None, DataSource::GenericActions) => crate::datasets::ensure_generic_actions(progress)?,
+        (None, DataSource::NarrowManipulation) => crate::datasets::ensure_narrow(progress)?,
         (None, _) => o2a_data::find_data("thesis-demos")?,
     };
     // Verify a manifested dataset before reading it.
@@ -256,7 +257,8 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         DataSource::ThesisDemos
         | DataSource::FrameFolders
         | DataSource::SynthLmd
-        | DataSource::GenericActions => extract(exp, &mut rd, progress)?,
+        | DataSource::GenericActions
+        | DataSource::NarrowManipulation => extract(exp, &mut rd, progress)?,
         DataSource::Simulator | DataSource::Ucf101 => {
             return Err(RunError::Input {
                 path: exp.source_file.clone(),

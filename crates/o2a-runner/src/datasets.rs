@@ -86,6 +86,35 @@ pub fn ensure_synth_sup(progress: &dyn Progress) -> Result<PathBuf, RunError> {
     Ok(dest)
 }
 
+/// Clips per class of the narrow manipulation set (8 classes x 4 viewpoints).
+pub const NARROW_PER_CLASS: usize = 24;
+
+/// Generates the narrow manipulation set (MIME stand-in) into `dest` atomically.
+pub fn generate_narrow_into(
+    dest: &Path,
+    seed: u64,
+    per_class: usize,
+    progress: &dyn Progress,
+) -> Result<Vec<o2a_envs::narrow::NarrowMeta>, RunError> {
+    generate_atomically(dest, |tmp| {
+        let total = o2a_envs::narrow::CLASSES.len() * per_class;
+        progress.start("generating the narrow manipulation set (stand-in for MIME)", total as u64);
+        let m = o2a_envs::narrow::generate_narrow(tmp, seed, per_class, 112, |_, _| progress.inc())?;
+        progress.finish();
+        Ok(m)
+    })
+}
+
+/// The narrow manipulation set's folder, generating it into `data/narrow-manipulation` if absent.
+pub fn ensure_narrow(progress: &dyn Progress) -> Result<PathBuf, RunError> {
+    if let Ok(p) = o2a_data::find_data("narrow-manipulation") {
+        return Ok(p);
+    }
+    let dest = PathBuf::from("data").join("narrow-manipulation");
+    generate_narrow_into(&dest, 0, NARROW_PER_CLASS, progress)?;
+    Ok(dest)
+}
+
 /// Clips per class of the canonical generic action set (issue: at least 100).
 pub const GENERIC_PER_CLASS: usize = 100;
 

@@ -180,6 +180,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         (Some(p), _) => p.clone(),
         (None, DataSource::GenericActions) => crate::datasets::ensure_generic_actions(progress)?,
         (None, DataSource::Ucf101) => o2a_data::find_data("ucf101")?,
+        (None, DataSource::NarrowManipulation) => crate::datasets::ensure_narrow(progress)?,
         (None, other) => {
             return Err(input_err(
                 &exp.source_file,

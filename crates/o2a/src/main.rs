@@ -925,9 +925,24 @@ fn data_command(cmd: DataCommand) -> Result<ExitCode> {
                 );
                 return Ok(ExitCode::SUCCESS);
             }
+            if name == "narrow-manipulation" {
+                let metas = o2a_runner::datasets::generate_narrow_into(
+                    &dest,
+                    seed,
+                    o2a_runner::datasets::NARROW_PER_CLASS,
+                    &bar(),
+                )?;
+                println!(
+                    "{name}: {} clips in {} ({:.1} s); split and viewpoint in meta.tsv",
+                    metas.len(),
+                    dest.display(),
+                    start.elapsed().as_secs_f64()
+                );
+                return Ok(ExitCode::SUCCESS);
+            }
             if name != "synth-lmd" {
                 bail!(
-                    "unknown generated dataset '{name}'; available: synth-lmd, generic-actions (the narrow manipulation set is not built yet)"
+                    "unknown generated dataset '{name}'; available: synth-lmd, generic-actions, narrow-manipulation"
                 );
             }
             let metas = o2a_runner::datasets::generate_synth_lmd_into(&dest, seed, &bar())?;
