@@ -383,6 +383,8 @@ pub const SIM_SHIFTS: [&str; 8] = ["I", "V", "Obj", "ObjV", "BG", "M", "LL", "LR
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawPretrain {
+    /// `glorot` (Keras's default, the thesis's) or `he`.
+    pub init: Option<String>,
     pub epochs: Option<usize>,
     /// Table 3.3: 16.
     pub batch_size: Option<usize>,
@@ -394,6 +396,8 @@ pub struct RawPretrain {
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PretrainSpec {
+    /// `glorot` or `he`.
+    pub init: String,
     pub epochs: usize,
     pub batch_size: usize,
     pub lr: f64,
@@ -1044,7 +1048,12 @@ fn resolve(
                     format!("{lr} must be a positive number up to 10"),
                 ));
             }
+            let init = p.init.clone().unwrap_or_else(|| "glorot".into());
+            if init != "glorot" && init != "he" {
+                return Err(r.invalid("pretrain.init", format!("'{init}': use glorot (Keras's default, the thesis's) or he")));
+            }
             Some(PretrainSpec {
+                init,
                 epochs: r.range("pretrain.epochs", p.epochs.unwrap_or(10), 1, 10_000)?,
                 batch_size: r.range("pretrain.batch_size", p.batch_size.unwrap_or(16), 1, 1024)?,
                 lr,

@@ -228,7 +228,14 @@ pub fn run_demo(
         }
         // A redundant arm also holds the hand's heading along the push line;
         // a 3-joint arm has no freedom to spare for it.
-        let heading = (env.spec.task.has_object() && arm.n_joints() > 3).then_some(push_heading);
+        let heading = match env.spec.task {
+            Task::Push => (arm.n_joints() > 3).then_some(push_heading),
+            // Reach-push arrives at the disc from wherever the reach left the
+            // hand; while pushing, turn the hand to face the goal (all three
+            // joints of the thesis's arm then go to position and heading).
+            Task::ReachPush => (arm.n_joints() > 3 || f > REACH_PHASE * 0.7).then_some(push_heading),
+            Task::Reach => None,
+        };
         let next = ik_pose(&arm, target, heading, &q_ref);
         let qd_ref: Vec<f64> = next.iter().zip(&q_ref).map(|(a, b)| (a - b) / dt).collect();
         let qdd_ref: Vec<f64> = qd_ref

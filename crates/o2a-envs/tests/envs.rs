@@ -313,17 +313,17 @@ fn scripted_demonstrators_complete_their_tasks() {
 
 #[test]
 fn reach_push_demonstrator_reaches_then_pushes() {
-    // Known gap (issue note): the 3-joint arm cannot keep its hand square to
-    // the push line, so the disc slips and completion stays near 0.65.
-    let mut env = Env::new(WorldSpec::new(Task::ReachPush)).unwrap();
-    let c = run_demo(
-        &mut env,
-        DemoStyle::default(),
-        Task::ReachPush.episode_len_steps(),
-        |_| Ok(()),
-    )
-    .unwrap();
-    assert!(c > 0.6, "{c}");
+    // The hand turns to face the goal while pushing, so the disc stays in
+    // the gripper: >= 0.9 under I and the appearance shifts. Known gap (issue
+    // note): with the 4-joint arm of M it reaches about 0.8.
+    for shift in [Shift::I, Shift::V, Shift::Obj, Shift::ObjV, Shift::BG] {
+        let mut env = Env::new(WorldSpec::new(Task::ReachPush).with_shift(shift)).unwrap();
+        let c = run_demo(&mut env, DemoStyle::default(), Task::ReachPush.episode_len_steps(), |_| Ok(())).unwrap();
+        assert!(c >= 0.9, "{shift:?}: {c}");
+    }
+    let mut env = Env::new(WorldSpec::new(Task::ReachPush).with_shift(Shift::M)).unwrap();
+    let c = run_demo(&mut env, DemoStyle::default(), Task::ReachPush.episode_len_steps(), |_| Ok(())).unwrap();
+    assert!(c > 0.75, "M: {c}");
 }
 
 #[test]

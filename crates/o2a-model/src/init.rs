@@ -29,11 +29,32 @@ pub fn random_params(config: &C3dConfig, seed: u64) -> HashMap<String, Vec<f32>>
     random_params_for(&config.param_shapes(), seed)
 }
 
+/// Weight initialisation schemes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Init {
+    /// Keras's default, U(±sqrt(6/(fan_in+fan_out))): the thesis's (and Baseline-R's).
+    #[default]
+    Glorot,
+    /// He (Kaiming) uniform, U(±sqrt(6/fan_in)): keeps the activations' variance
+    /// through ReLU layers. In the narrow CPU profile Glorot shrinks it about 3x
+    /// per conv layer (cout = 2 cin), leaving pool5 near constant across clips.
+    He,
+}
+
 /// [`random_params`] for any set of named shapes (`[out, in, kernel...]`
 /// weights, `.bias` vectors): Glorot-uniform weights, zero biases.
 pub fn random_params_for(
     shapes: &std::collections::BTreeMap<String, Vec<usize>>,
     seed: u64,
+) -> HashMap<String, Vec<f32>> {
+    random_params_with(shapes, seed, Init::Glorot)
+}
+
+/// [`random_params_for`] with the given scheme.
+pub fn random_params_with(
+    shapes: &std::collections::BTreeMap<String, Vec<usize>>,
+    seed: u64,
+    init: Init,
 ) -> HashMap<String, Vec<f32>> {
     let mut out = HashMap::new();
     for (name, shape) in shapes {
@@ -43,7 +64,10 @@ pub fn random_params_for(
             continue;
         }
         let (fi, fo) = fans(shape);
-        let bound = (6.0 / (fi + fo) as f32).sqrt();
+        let bound = match init {
+            Init::Glorot => (6.0 / (fi + fo) as f32).sqrt(),
+            Init::He => (6.0 / fi as f32).sqrt(),
+        };
         let mut h: u64 = seed ^ 0x9E37_79B9_7F4A_7C15;
         for b in name.bytes() {
             h = h.rotate_left(5) ^ u64::from(b);
@@ -77,6 +101,16 @@ pub fn random_var_map(
     seed: u64,
     device: &Device,
 ) -> candle_core::Result<(VarMap, VarBuilder<'static>)> {
+    random_var_map_with(config, seed, Init::Glorot, device)
+}
+
+/// [`random_var_map`] with the given scheme.
+pub fn random_var_map_with(
+    config: &C3dConfig,
+    seed: u64,
+    init: Init,
+    device: &Device,
+) -> candle_core::Result<(VarMap, VarBuilder<'static>)> {
     let shapes = config.param_shapes();
     let varmap = VarMap::new();
     {
@@ -84,7 +118,7 @@ pub fn random_var_map(
             .data()
             .lock()
             .map_err(|_| candle_core::Error::Msg("var map poisoned".into()))?;
-        for (name, v) in random_params(config, seed) {
+        for (name, v) in random_params_with(&shapes, seed, init) {
             let t = Tensor::from_vec(v, shapes[&name].as_slice(), device)?;
             data.insert(name, candle_core::Var::from_tensor(&t)?);
         }

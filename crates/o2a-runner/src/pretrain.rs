@@ -255,7 +255,8 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     )?;
 
     let dev = Device::Cpu;
-    let (mut varmap, vb): (VarMap, _) = o2a_model::init::random_var_map(&cfg, init_seed, &dev)?;
+    let scheme = if spec.init == "he" { o2a_model::init::Init::He } else { o2a_model::init::Init::Glorot };
+    let (mut varmap, vb): (VarMap, _) = o2a_model::init::random_var_map_with(&cfg, init_seed, scheme, &dev)?;
     let net = C3d::new(cfg.clone(), vb)?;
     // Sorted names give the optimiser's accumulators a stable order.
     let mut names: Vec<String> = varmap
