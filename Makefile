@@ -73,8 +73,9 @@ nightly: $(O2A)
 nightly-baseline: $(O2A)
 	$(O2A) nightly --update-baseline
 
-## Pre-train the CPU-profile extractor on the generic action set (about 22 min
-## on 2 cores) and install its weights, config and checksum under weights/.
+## Pre-train the CPU-profile extractor on the generic action set (He init,
+## 6 epochs: about 22 min on an idle 2-core machine) and install its weights,
+## config and checksum under weights/.
 pretrain: $(O2A)
 	$(O2A) pretrain experiments/pretrain_cpu_generic.yaml --install weights/c3d_cpu_generic20.safetensors
 

@@ -4,8 +4,10 @@ description: |
   action set (the simulator-generated stand-in for UCF101), as Table 3.3
   did on UCF101: cross-entropy, Adagrad, batch 16, dropout .5, a checkpoint
   with test accuracy each epoch (Fig 3.6; kept for Table 3.9).
-  Status (2026-12-13): runs at about 3.5 min an epoch on 2 cores, but the
-  loss has not left ln(20) within 2 epochs; see the issue note.
+  He initialisation instead of Keras's Glorot: with Glorot the narrow CPU
+  profile's activations shrink about 3x per conv layer and the loss stayed
+  at ln(20) (ln(8) on the narrow set); with He it starts to fall (narrow
+  set: test accuracy 0.125 -> 0.375 in 6 epochs). lr 0.01 diverges.
 produces: ["Table 3.3 (stand-in)", "Fig 3.6 (stand-in)"]
 kind: pretrain
 seed: 0
@@ -18,6 +20,7 @@ extractor:
   weights_seed: 0
   num_classes: 20
 pretrain:
+  init: he          # see above; Table 3.3's Keras code used Glorot
   epochs: 6
   batch_size: 16
   lr: 0.001         # Table 3.3

@@ -16,6 +16,7 @@ extractor:
   weights_seed: 0
   num_classes: 8
 pretrain:
+  init: he          # as pretrain_cpu_generic: Glorot does not train this profile
   epochs: 10
   batch_size: 16
   lr: 0.001

@@ -24,6 +24,7 @@ data:
   - reach_push
   vectors: null
   labels: null
+  split: null
 extractor:
   arch: c3d
   profile: paper
@@ -62,5 +63,12 @@ analysis:
     tol: 0.0001
   clustering_seeds: 10
   pca_variance: 0.7
+  anova_fractions:
+  - 0.2
+  - 0.4
+  - 0.6
+  - 0.8
+  - 1.0
+  supplementary: null
 pretrain: null
 sim: null
