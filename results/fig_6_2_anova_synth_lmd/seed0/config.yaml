@@ -18,6 +18,7 @@ data:
   - reach_push
   vectors: null
   labels: null
+  split: null
 extractor:
   arch: c3d
   profile: paper

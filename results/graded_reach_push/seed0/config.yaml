@@ -11,6 +11,7 @@ data:
   classes: []
   vectors: null
   labels: null
+  split: null
 extractor:
   arch: c3d
   profile: cpu
@@ -32,6 +33,13 @@ analysis:
     tol: 0.0001
   clustering_seeds: 5
   pca_variance: 0.7
+  anova_fractions:
+  - 0.2
+  - 0.4
+  - 0.6
+  - 0.8
+  - 1.0
+  supplementary: null
 pretrain: null
 sim:
   task: reach_push

@@ -10,6 +10,7 @@ data:
   classes: []
   vectors: null
   labels: null
+  split: null
 extractor:
   arch: c3d
   profile: cpu

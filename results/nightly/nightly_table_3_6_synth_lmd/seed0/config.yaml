@@ -13,6 +13,7 @@ data:
   - reach_push
   vectors: null
   labels: null
+  split: null
 extractor:
   arch: c3d
   profile: paper
