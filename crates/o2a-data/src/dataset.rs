@@ -13,6 +13,33 @@ pub struct LabelledVideo {
     /// `<class>/<video>`, a stable id for tables and checksums.
     pub id: String,
     pub path: PathBuf,
+    /// The video's row of `<root>/meta.tsv` where the dataset has one (the
+    /// generated sets: variation, split, viewpoint, completion, ...), by column.
+    pub meta: std::collections::BTreeMap<String, String>,
+}
+
+/// `<root>/meta.tsv` by `<class>/<video>`: the columns after the first two
+/// (class, video or clip) of each row, named by the header.
+pub fn read_meta(root: &Path) -> Result<std::collections::HashMap<String, std::collections::BTreeMap<String, String>>, DataError> {
+    let p = root.join("meta.tsv");
+    let mut out = std::collections::HashMap::new();
+    let Ok(text) = std::fs::read_to_string(&p) else {
+        return Ok(out);
+    };
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split('\t').collect();
+    for (i, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split('\t').collect();
+        if f.len() != header.len() || f.len() < 2 {
+            return Err(DataError::Manifest {
+                path: p.clone(),
+                message: format!("line {}: {} columns, the header has {}", i + 2, f.len(), header.len()),
+            });
+        }
+        let row = header.iter().zip(&f).skip(2).map(|(h, v)| (h.to_string(), v.to_string())).collect();
+        out.insert(format!("{}/{}", f[0], f[1]), row);
+    }
+    Ok(out)
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> DataError + '_ {
@@ -47,6 +74,7 @@ pub fn list_labelled(root: &Path, classes: &[String]) -> Result<Vec<LabelledVide
     } else {
         classes.to_vec()
     };
+    let meta = read_meta(root)?;
     let mut out = Vec::new();
     for (label, class) in classes.iter().enumerate() {
         let dir = root.join(class);
@@ -63,10 +91,12 @@ pub fn list_labelled(root: &Path, classes: &[String]) -> Result<Vec<LabelledVide
                     .file_name()
                     .map(|n| n.to_string_lossy().into_owned())
                     .unwrap_or_default();
+                let id = format!("{class}/{name}");
                 out.push(LabelledVideo {
                     class: class.clone(),
                     label,
-                    id: format!("{class}/{name}"),
+                    meta: meta.get(&id).cloned().unwrap_or_default(),
+                    id,
                     path: v,
                 });
             }
@@ -92,6 +122,30 @@ pub fn video_sha256(path: &Path) -> Result<String, DataError> {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn meta_tsv_rows_reach_the_videos() {
+        let dir = tempfile::tempdir().unwrap();
+        for v in ["00_normal", "01_viewpoint"] {
+            let d = dir.path().join("push").join(v);
+            std::fs::create_dir_all(&d).unwrap();
+            image::RgbImage::new(2, 2).save(d.join("000.png")).unwrap();
+        }
+        std::fs::write(
+            dir.path().join("meta.tsv"),
+            "class\tvideo\tvariation\tframes\tcompletion\n\
+             push\t00_normal\tnormal\t1\t0.9\n\
+             push\t01_viewpoint\tviewpoint\t1\t0.8\n",
+        )
+        .unwrap();
+        let v = list_labelled(dir.path(), &[]).unwrap();
+        assert_eq!(v[1].meta["variation"], "viewpoint");
+        assert_eq!(v[0].meta["completion"], "0.9");
+        std::fs::write(dir.path().join("meta.tsv"), "class\tvideo\tvariation\npush\t00_normal\n").unwrap();
+        let e = list_labelled(dir.path(), &[]).unwrap_err().to_string();
+        assert!(e.contains("meta.tsv") && e.contains("line 2"), "{e}");
+    }
+
     use super::*;
 
     #[test]
