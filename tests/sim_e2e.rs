@@ -12,7 +12,11 @@ fn o2a() -> Command {
 
 fn run_ok(cmd: &mut Command) -> String {
     let out = cmd.output().unwrap();
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(out.status.success(), "command failed: {cmd:?}\n{text}");
     text
 }
@@ -51,7 +55,10 @@ fn assert_same_csv(x: &str, y: &str, what: &str) {
     for (a, b) in lx.iter().zip(&ly) {
         for (u, v) in a.split(',').zip(b.split(',')) {
             match (u.parse::<f64>(), v.parse::<f64>()) {
-                (Ok(p), Ok(q)) => assert!((p - q).abs() <= 1e-9 * (1.0 + p.abs()), "{what}: {a} vs {b}"),
+                (Ok(p), Ok(q)) => assert!(
+                    (p - q).abs() <= 1e-9 * (1.0 + p.abs()),
+                    "{what}: {a} vs {b}"
+                ),
                 _ => assert_eq!(u, v, "{what}: {a} vs {b}"),
             }
         }
@@ -68,13 +75,27 @@ fn tiny_sim_experiment_runs_deterministically_and_resumes() {
     let tmp = tempfile::tempdir().unwrap();
     let a = run(&write_exp(&tmp.path().join("a"), 2), &tmp.path().join("ra"));
     let metrics = std::fs::read_to_string(a.join("metrics.csv")).unwrap();
-    for m in ["o2a_pool5", "o2a_fc6", "baseline_1", "baseline_2", "oracle", "demonstration"] {
+    for m in [
+        "o2a_pool5",
+        "o2a_fc6",
+        "baseline_1",
+        "baseline_2",
+        "oracle",
+        "demonstration",
+    ] {
         assert!(metrics.contains(m), "{m} missing from metrics:\n{metrics}");
     }
     let table = std::fs::read_to_string(a.join("table.md")).unwrap();
-    assert!(table.contains("| oracle |") && table.contains("Table 4.5"), "{table}");
+    assert!(
+        table.contains("| oracle |") && table.contains("Table 4.5"),
+        "{table}"
+    );
     // the oracle's reward is its completion: Pearson exactly 1
-    assert!(metrics.contains("oracle,0,0,top_pearson,1") || metrics.contains("oracle,1,0,top_pearson,1"), "{metrics}");
+    assert!(
+        metrics.contains("oracle,0,0,top_pearson,1")
+            || metrics.contains("oracle,1,0,top_pearson,1"),
+        "{metrics}"
+    );
     let traj = std::fs::read_to_string(a.join("trajectories.csv")).unwrap();
     // top-1 run x 3 episodes x 13 positions x 5 methods + header
     assert_eq!(traj.lines().count(), 1 + 5 * 3 * 13);
@@ -90,7 +111,12 @@ fn tiny_sim_experiment_runs_deterministically_and_resumes() {
     // interrupt: forget one finished unit and mark the run unfinished
     std::fs::remove_file(b.join("checkpoints/baseline_2/run1.json")).unwrap();
     let meta = std::fs::read_to_string(b.join("run.json")).unwrap();
-    std::fs::write(b.join("run.json"), meta.replace("\"complete\"", "\"running\"").replace("\"Complete\"", "\"Running\"")).unwrap();
+    std::fs::write(
+        b.join("run.json"),
+        meta.replace("\"complete\"", "\"running\"")
+            .replace("\"Complete\"", "\"Running\""),
+    )
+    .unwrap();
     let before = std::fs::read_to_string(b.join("metrics.csv")).unwrap();
     run(&write_exp(&tmp.path().join("b"), 1), &tmp.path().join("rb"));
     let after = std::fs::read_to_string(b.join("metrics.csv")).unwrap();
@@ -100,25 +126,55 @@ fn tiny_sim_experiment_runs_deterministically_and_resumes() {
 fn both(cmd: &mut Command) -> String {
     let out = cmd.output().unwrap();
     assert!(!out.status.success());
-    format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr))
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
 }
 
 #[test]
 fn sim_config_errors_name_the_field() {
     let tmp = tempfile::tempdir().unwrap();
     let p = tmp.path().join("bad.yaml");
-    std::fs::write(&p, "kind: sim\nsim:\n  task: reach\n  methods: [o2a_pool6]\n").unwrap();
+    std::fs::write(
+        &p,
+        "kind: sim\nsim:\n  task: reach\n  methods: [o2a_pool6]\n",
+    )
+    .unwrap();
     let out = o2a().arg("validate").arg(&p).output().unwrap();
-    let err = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let err = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(!out.status.success());
-    assert!(err.contains("sim.methods.0") && err.contains("o2a_pool5"), "{err}");
-    std::fs::write(&p, "kind: sim\nsim:\n  task: reach\n  methods: [oracle]\nddpg:\n  gama: 0.9\n").unwrap();
+    assert!(
+        err.contains("sim.methods.0") && err.contains("o2a_pool5"),
+        "{err}"
+    );
+    std::fs::write(
+        &p,
+        "kind: sim\nsim:\n  task: reach\n  methods: [oracle]\nddpg:\n  gama: 0.9\n",
+    )
+    .unwrap();
     let err = both(o2a().arg("validate").arg(&p));
     assert!(err.contains("gama") && err.contains("gamma"), "{err}");
-    std::fs::write(&p, "kind: sim\nsim:\n  task: reach\n  methods: [oracle]\nddpg:\n  gamma: 1.5\n").unwrap();
+    std::fs::write(
+        &p,
+        "kind: sim\nsim:\n  task: reach\n  methods: [oracle]\nddpg:\n  gamma: 1.5\n",
+    )
+    .unwrap();
     let err = both(o2a().arg("validate").arg(&p));
-    assert!(err.contains("ddpg.gamma") && err.contains("[0, 1]"), "{err}");
-    std::fs::write(&p, "kind: sim\nsim:\n  task: reach\n  methods: [o2a_pool5]\n").unwrap();
+    assert!(
+        err.contains("ddpg.gamma") && err.contains("[0, 1]"),
+        "{err}"
+    );
+    std::fs::write(
+        &p,
+        "kind: sim\nsim:\n  task: reach\n  methods: [o2a_pool5]\n",
+    )
+    .unwrap();
     let err = both(o2a().arg("validate").arg(&p));
     assert!(err.contains("extractor"), "{err}");
 }
@@ -134,7 +190,10 @@ fn graded_clips_score_against_the_demonstration() {
     .unwrap();
     let out = tmp.path().join("r");
     let text = run_ok(o2a().arg("run").arg(&p).arg("--out").arg(&out));
-    assert!(text.contains("| baseline_2 |") && text.contains("| oracle |"), "{text}");
+    assert!(
+        text.contains("| baseline_2 |") && text.contains("| oracle |"),
+        "{text}"
+    );
     let m = std::fs::read_to_string(out.join("tiny_graded/seed0/metrics.csv")).unwrap();
     // the clip that attempts nothing completes nothing; the full one completes the reach
     let get = |variant: &str, seed: u64, metric: &str| -> f64 {
@@ -157,12 +216,22 @@ fn compare_exits_non_zero_on_a_regression() {
     let tmp = tempfile::tempdir().unwrap();
     let exp = write_exp(&tmp.path().join("e"), 2);
     // a finished run to compare
-    let text = std::fs::read_to_string(&exp).unwrap().replace("runs: 2", "runs: 1").replace("top_k: 1", "top_k: 1").replace("[o2a_pool5, o2a_fc6, baseline_1, baseline_2, oracle]", "[oracle]");
+    let text = std::fs::read_to_string(&exp)
+        .unwrap()
+        .replace("runs: 2", "runs: 1")
+        .replace("top_k: 1", "top_k: 1")
+        .replace(
+            "[o2a_pool5, o2a_fc6, baseline_1, baseline_2, oracle]",
+            "[oracle]",
+        );
     std::fs::write(&exp, text).unwrap();
     let results = tmp.path().join("res");
     run(&exp, &results);
     let metrics = std::fs::read_to_string(results.join("tiny_sim/seed3/metrics.csv")).unwrap();
-    let line = metrics.lines().find(|l| l.contains(",pearson_mean,")).unwrap();
+    let line = metrics
+        .lines()
+        .find(|l| l.contains(",pearson_mean,"))
+        .unwrap();
     let value: f64 = line.rsplit(',').next().unwrap().parse().unwrap();
     let baseline = |v: f64| {
         format!(
@@ -172,7 +241,11 @@ fn compare_exits_non_zero_on_a_regression() {
     let b = tmp.path().join("baseline.json");
     std::fs::write(&b, baseline(value + 0.005)).unwrap();
     let ok = o2a().arg("compare").arg(&results).arg(&b).output().unwrap();
-    assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stdout));
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stdout)
+    );
     std::fs::write(&b, baseline(value + 0.5)).unwrap();
     let bad = o2a().arg("compare").arg(&results).arg(&b).output().unwrap();
     assert_eq!(bad.status.code(), Some(1));

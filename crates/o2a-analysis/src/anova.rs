@@ -22,9 +22,21 @@ pub fn anova_f(x: ArrayView2<f64>, labels: &[usize]) -> Vec<f64> {
             for (v, &l) in col.iter().zip(labels) {
                 sums[l] += v;
             }
-            let means: Vec<f64> = sums.iter().zip(&counts).map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 }).collect();
-            let ssb: f64 = means.iter().zip(&counts).map(|(m, &c)| c as f64 * (m - mean).powi(2)).sum();
-            let ssw: f64 = col.iter().zip(labels).map(|(v, &l)| (v - means[l]).powi(2)).sum();
+            let means: Vec<f64> = sums
+                .iter()
+                .zip(&counts)
+                .map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 })
+                .collect();
+            let ssb: f64 = means
+                .iter()
+                .zip(&counts)
+                .map(|(m, &c)| c as f64 * (m - mean).powi(2))
+                .sum();
+            let ssw: f64 = col
+                .iter()
+                .zip(labels)
+                .map(|(v, &l)| (v - means[l]).powi(2))
+                .sum();
             let msb = ssb / (groups as f64 - 1.0);
             let msw = ssw / (n as f64 - groups as f64);
             msb / msw
@@ -37,7 +49,13 @@ pub fn anova_f(x: ArrayView2<f64>, labels: &[usize]) -> Vec<f64> {
 pub fn top_features(f: &[f64], fraction: f64) -> Vec<usize> {
     let keep = ((f.len() as f64 * fraction).round() as usize).clamp(1, f.len().max(1));
     let mut order: Vec<usize> = (0..f.len()).collect();
-    let key = |i: usize| if f[i].is_nan() { f64::NEG_INFINITY } else { f[i] };
+    let key = |i: usize| {
+        if f[i].is_nan() {
+            f64::NEG_INFINITY
+        } else {
+            f[i]
+        }
+    };
     order.sort_by(|&a, &b| key(b).total_cmp(&key(a)).then(a.cmp(&b)));
     let mut top: Vec<usize> = order.into_iter().take(keep).collect();
     top.sort_unstable();

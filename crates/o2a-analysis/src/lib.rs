@@ -13,7 +13,7 @@ pub mod similarity;
 pub mod stats;
 
 pub use ari::adjusted_rand_index;
-pub use pca::{Keep, Pca};
 pub use kmeans::{KMeans, KMeansError, KMeansParams, KMeansValidParams};
+pub use pca::{Keep, Pca};
 pub use similarity::class_cosine_similarity;
 pub use stats::{mean_std, pearson};

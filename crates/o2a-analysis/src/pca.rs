@@ -47,9 +47,15 @@ impl Pca {
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
         let denom = (n.max(2) - 1) as f64;
-        let vars: Vec<f64> = order.iter().map(|&i| eig.eigenvalues[i].max(0.0) / denom).collect();
+        let vars: Vec<f64> = order
+            .iter()
+            .map(|&i| eig.eigenvalues[i].max(0.0) / denom)
+            .collect();
         let total: f64 = vars.iter().sum();
-        let ratios: Vec<f64> = vars.iter().map(|v| if total > 0.0 { v / total } else { 0.0 }).collect();
+        let ratios: Vec<f64> = vars
+            .iter()
+            .map(|v| if total > 0.0 { v / total } else { 0.0 })
+            .collect();
         let max_k = n.min(d);
         let k = match keep {
             Keep::Components(k) => k.min(max_k),
@@ -74,7 +80,10 @@ impl Pca {
             }
             let u = Array1::from_iter((0..n).map(|r| eig.eigenvectors[(r, i)]));
             let mut v = xc.t().dot(&u) / s;
-            let big = v.iter().cloned().fold(0.0f64, |m, x| if x.abs() > m.abs() { x } else { m });
+            let big = v
+                .iter()
+                .cloned()
+                .fold(0.0f64, |m, x| if x.abs() > m.abs() { x } else { m });
             if big < 0.0 {
                 v.mapv_inplace(|x| -x);
             }
@@ -134,15 +143,24 @@ mod tests {
             [-3.0733795, 0.40428522, -0.85136154],
         ]);
         for ((i, j), w) in want.indexed_iter() {
-            assert!((z[[i, j]] - w).abs() < 1e-6, "z[{i},{j}] {} vs {w}", z[[i, j]]);
+            assert!(
+                (z[[i, j]] - w).abs() < 1e-6,
+                "z[{i},{j}] {} vs {w}",
+                z[[i, j]]
+            );
         }
-        assert_eq!(Pca::fit(x.view(), Keep::Variance(0.7)).components.nrows(), 2);
+        assert_eq!(
+            Pca::fit(x.view(), Keep::Variance(0.7)).components.nrows(),
+            2
+        );
     }
 
     #[test]
     fn wide_data_keeps_at_most_n_minus_1_components() {
         // 4 points in 10 dimensions: rank 3 after centring
-        let x = Array2::from_shape_fn((4, 10), |(i, j)| ((i * 7 + j * 3) % 5) as f64 + (i * j) as f64 * 0.1);
+        let x = Array2::from_shape_fn((4, 10), |(i, j)| {
+            ((i * 7 + j * 3) % 5) as f64 + (i * j) as f64 * 0.1
+        });
         let p = Pca::fit(x.view(), Keep::Variance(1.0));
         assert!(p.components.nrows() <= 3);
         let s: f64 = p.explained_variance_ratio.sum();

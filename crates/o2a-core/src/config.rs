@@ -301,8 +301,15 @@ impl SimMethod {
                 } else {
                     (true, s.strip_prefix("baseline_r_")?)
                 };
-                let taps = taps.split('+').map(Tap::parse).collect::<Option<Vec<_>>>()?;
-                Some(if random { SimMethod::BaselineR(taps) } else { SimMethod::O2a(taps) })
+                let taps = taps
+                    .split('+')
+                    .map(Tap::parse)
+                    .collect::<Option<Vec<_>>>()?;
+                Some(if random {
+                    SimMethod::BaselineR(taps)
+                } else {
+                    SimMethod::O2a(taps)
+                })
             }
         }
     }
@@ -939,7 +946,10 @@ fn resolve(
             let ok = ["official1", "official2", "official3", "thesis_random"];
             if !ok.contains(&split.as_str()) {
                 let names: Vec<String> = ok.iter().map(|s| s.to_string()).collect();
-                return Err(r.invalid("data.split", format!("unknown split '{split}'{}", suggestion(&split, &names))));
+                return Err(r.invalid(
+                    "data.split",
+                    format!("unknown split '{split}'{}", suggestion(&split, &names)),
+                ));
             }
             DataSpec {
                 source,
@@ -1022,7 +1032,13 @@ fn resolve(
 
     let pretrain = match (kind, raw.pretrain) {
         (ExperimentKind::Pretrain, p) => {
-            if !matches!(source, DataSource::GenericActions | DataSource::NarrowManipulation | DataSource::FrameFolders | DataSource::Ucf101) {
+            if !matches!(
+                source,
+                DataSource::GenericActions
+                    | DataSource::NarrowManipulation
+                    | DataSource::FrameFolders
+                    | DataSource::Ucf101
+            ) {
                 return Err(r.invalid(
                     "data.source",
                     "pre-training reads a labelled training set: generic_actions, narrow_manipulation, ucf101 (or frame_folders with a meta.tsv split)",
@@ -1050,7 +1066,10 @@ fn resolve(
             }
             let init = p.init.clone().unwrap_or_else(|| "glorot".into());
             if init != "glorot" && init != "he" {
-                return Err(r.invalid("pretrain.init", format!("'{init}': use glorot (Keras's default, the thesis's) or he")));
+                return Err(r.invalid(
+                    "pretrain.init",
+                    format!("'{init}': use glorot (Keras's default, the thesis's) or he"),
+                ));
             }
             Some(PretrainSpec {
                 init,
@@ -1070,8 +1089,19 @@ fn resolve(
     };
 
     let sim = match (kind, raw.sim) {
-        (ExperimentKind::Sim | ExperimentKind::Graded, sim) => Some(resolve_sim(&r, sim.unwrap_or_default(), raw.ddpg.unwrap_or_default(), extractor.is_some(), &rel)?),
-        (_, Some(_)) => return Err(r.invalid("sim", "only `kind: sim` and `kind: graded` experiments take a sim section")),
+        (ExperimentKind::Sim | ExperimentKind::Graded, sim) => Some(resolve_sim(
+            &r,
+            sim.unwrap_or_default(),
+            raw.ddpg.unwrap_or_default(),
+            extractor.is_some(),
+            &rel,
+        )?),
+        (_, Some(_)) => {
+            return Err(r.invalid(
+                "sim",
+                "only `kind: sim` and `kind: graded` experiments take a sim section",
+            ));
+        }
         (_, None) => {
             if raw.ddpg.is_some() {
                 return Err(r.invalid("ddpg", "only `kind: sim` experiments take a ddpg section"));
@@ -1083,7 +1113,10 @@ fn resolve(
     let a = raw.analysis.unwrap_or_default();
     let metrics = a.metrics.unwrap_or_else(|| vec![Metric::Ari]);
     if metrics.is_empty() {
-        return Err(r.invalid("analysis.metrics", "list at least one of: ari, cosine, pca_ari, anova_ari"));
+        return Err(r.invalid(
+            "analysis.metrics",
+            "list at least one of: ari, cosine, pca_ari, anova_ari",
+        ));
     }
     let km = a.kmeans.unwrap_or_default();
     let kmeans = KMeansSpec {
@@ -1131,12 +1164,22 @@ fn resolve(
             pca_variance: match a.pca_variance {
                 None => 0.7,
                 Some(v) if v.is_finite() && v > 0.0 && v <= 1.0 => v,
-                Some(v) => return Err(r.invalid("analysis.pca_variance", format!("{v} must be in (0, 1]"))),
+                Some(v) => {
+                    return Err(
+                        r.invalid("analysis.pca_variance", format!("{v} must be in (0, 1]"))
+                    );
+                }
             },
             anova_fractions: {
-                let f = a.anova_fractions.clone().unwrap_or_else(|| vec![0.2, 0.4, 0.6, 0.8, 1.0]);
+                let f = a
+                    .anova_fractions
+                    .clone()
+                    .unwrap_or_else(|| vec![0.2, 0.4, 0.6, 0.8, 1.0]);
                 if f.is_empty() || f.iter().any(|v| !(v.is_finite() && *v > 0.0 && *v <= 1.0)) {
-                    return Err(r.invalid("analysis.anova_fractions", format!("{f:?}: list fractions in (0, 1]")));
+                    return Err(r.invalid(
+                        "analysis.anova_fractions",
+                        format!("{f:?}: list fractions in (0, 1]"),
+                    ));
                 }
                 f
             },
@@ -1155,16 +1198,28 @@ fn resolve_sim(
     has_extractor: bool,
     rel: &dyn Fn(&str) -> PathBuf,
 ) -> Result<SimSpec, ConfigError> {
-    let task = x.task.ok_or_else(|| r.missing("sim.task", "set `sim.task` to reach, push or reach_push"))?;
+    let task = x
+        .task
+        .ok_or_else(|| r.missing("sim.task", "set `sim.task` to reach, push or reach_push"))?;
     if !SIM_TASKS.contains(&task.as_str()) {
         let names: Vec<String> = SIM_TASKS.iter().map(|s| s.to_string()).collect();
-        return Err(r.invalid("sim.task", format!("unknown task '{task}'{}", suggestion(&task, &names))));
+        return Err(r.invalid(
+            "sim.task",
+            format!("unknown task '{task}'{}", suggestion(&task, &names)),
+        ));
     }
     let shift = x.shift.unwrap_or_else(|| "I".into());
-    let shift = if shift == "Obj+V" { "ObjV".to_string() } else { shift };
+    let shift = if shift == "Obj+V" {
+        "ObjV".to_string()
+    } else {
+        shift
+    };
     if !SIM_SHIFTS.contains(&shift.as_str()) {
         let names: Vec<String> = SIM_SHIFTS.iter().map(|s| s.to_string()).collect();
-        return Err(r.invalid("sim.shift", format!("unknown shift '{shift}'{}", suggestion(&shift, &names))));
+        return Err(r.invalid(
+            "sim.shift",
+            format!("unknown shift '{shift}'{}", suggestion(&shift, &names)),
+        ));
     }
     let degree = match x.degree {
         Some(v) if !(v.is_finite() && (0.0..=1.0).contains(&v)) => {
@@ -1178,21 +1233,36 @@ fn resolve_sim(
     };
     let names: Vec<String> = SimMethod::NAMES.iter().map(|s| s.to_string()).collect();
     let method_strs = x.methods.unwrap_or_else(|| {
-        ["o2a_pool5", "o2a_fc6", "baseline_1", "baseline_2", "oracle"].iter().map(|s| s.to_string()).collect()
+        ["o2a_pool5", "o2a_fc6", "baseline_1", "baseline_2", "oracle"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
     });
     if method_strs.is_empty() {
-        return Err(r.invalid("sim.methods", "list at least one method such as o2a_pool5 or oracle"));
+        return Err(r.invalid(
+            "sim.methods",
+            "list at least one method such as o2a_pool5 or oracle",
+        ));
     }
     let mut methods = Vec::new();
     for (i, m) in method_strs.iter().enumerate() {
         let method = SimMethod::parse(m).ok_or_else(|| {
-            r.invalid(&format!("sim.methods.{i}"), format!("unknown method '{m}'{}", suggestion(m, &names)))
+            r.invalid(
+                &format!("sim.methods.{i}"),
+                format!("unknown method '{m}'{}", suggestion(m, &names)),
+            )
         })?;
         if matches!(method, SimMethod::O2a(_) | SimMethod::BaselineR(_)) && !has_extractor {
-            return Err(r.missing("extractor", format!("method '{m}' needs an `extractor:` section (arch, profile, weights)")));
+            return Err(r.missing(
+                "extractor",
+                format!("method '{m}' needs an `extractor:` section (arch, profile, weights)"),
+            ));
         }
         if methods.contains(&method) {
-            return Err(r.invalid(&format!("sim.methods.{i}"), format!("'{m}' is listed twice")));
+            return Err(r.invalid(
+                &format!("sim.methods.{i}"),
+                format!("'{m}' is listed twice"),
+            ));
         }
         methods.push(method);
     }
@@ -1204,13 +1274,14 @@ fn resolve_sim(
         },
         Some(p) => WeightsSpec::File { path: rel(p) },
     };
-    let positive = |field: &str, v: Option<f64>, default: f64, hi: f64| -> Result<f64, ConfigError> {
-        let v = v.unwrap_or(default);
-        if !(v.is_finite() && v > 0.0 && v <= hi) {
-            return Err(r.invalid(field, format!("{v} must be a number in (0, {hi}]")));
-        }
-        Ok(v)
-    };
+    let positive =
+        |field: &str, v: Option<f64>, default: f64, hi: f64| -> Result<f64, ConfigError> {
+            let v = v.unwrap_or(default);
+            if !(v.is_finite() && v > 0.0 && v <= hi) {
+                return Err(r.invalid(field, format!("{v} must be a number in (0, {hi}]")));
+            }
+            Ok(v)
+        };
     let unit = |field: &str, v: Option<f64>, default: f64| -> Result<f64, ConfigError> {
         let v = v.unwrap_or(default);
         if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
@@ -1219,10 +1290,18 @@ fn resolve_sim(
         Ok(v)
     };
     let episodes = r.range("sim.episodes", x.episodes.unwrap_or(20), 1, 100_000)?;
-    let buffer_size = r.range("ddpg.buffer_size", d.buffer_size.unwrap_or(10_000), 1, 10_000_000)?;
+    let buffer_size = r.range(
+        "ddpg.buffer_size",
+        d.buffer_size.unwrap_or(10_000),
+        1,
+        10_000_000,
+    )?;
     let hidden = d.hidden.unwrap_or([400, 300]);
     if hidden.contains(&0) || hidden.iter().any(|&h| h > 100_000) {
-        return Err(r.invalid("ddpg.hidden", format!("{hidden:?}: each layer needs 1 to 100000 units")));
+        return Err(r.invalid(
+            "ddpg.hidden",
+            format!("{hidden:?}: each layer needs 1 to 100000 units"),
+        ));
     }
     let runs = r.range("sim.runs", x.runs.unwrap_or(10), 1, 10_000)?;
     let ddpg = DdpgSpec {
@@ -1231,14 +1310,29 @@ fn resolve_sim(
         critic_lr: positive("ddpg.critic_lr", d.critic_lr, 1e-3, 1.0)?,
         gamma: unit("ddpg.gamma", d.gamma, 0.99)?,
         tau: positive("ddpg.tau", d.tau, 0.001, 1.0)?,
-        batch_size: r.range("ddpg.batch_size", d.batch_size.unwrap_or(64), 1, buffer_size)?,
+        batch_size: r.range(
+            "ddpg.batch_size",
+            d.batch_size.unwrap_or(64),
+            1,
+            buffer_size,
+        )?,
         buffer_size,
         hidden,
         ou_theta: unit("ddpg.ou_theta", d.ou_theta, 0.15)?,
         ou_sigma: positive("ddpg.ou_sigma", d.ou_sigma, 0.2, 10.0)?,
-        noise_decay_episodes: positive("ddpg.noise_decay_episodes", d.noise_decay_episodes, episodes as f64, 1e9)?,
+        noise_decay_episodes: positive(
+            "ddpg.noise_decay_episodes",
+            d.noise_decay_episodes,
+            episodes as f64,
+            1e9,
+        )?,
         noise_final: unit("ddpg.noise_final", d.noise_final, 0.1)?,
-        updates_per_step: r.range("ddpg.updates_per_step", d.updates_per_step.unwrap_or(1), 1, 100)?,
+        updates_per_step: r.range(
+            "ddpg.updates_per_step",
+            d.updates_per_step.unwrap_or(1),
+            1,
+            100,
+        )?,
     };
     Ok(SimSpec {
         task,
@@ -1247,7 +1341,10 @@ fn resolve_sim(
         demo,
         runs,
         episodes,
-        steps: x.steps.map(|s| r.range("sim.steps", s, 2, 100_000)).transpose()?,
+        steps: x
+            .steps
+            .map(|s| r.range("sim.steps", s, 2, 100_000))
+            .transpose()?,
         top_k: r.range("sim.top_k", x.top_k.unwrap_or(2), 1, runs)?,
         reward,
         dense_frames: r.range("sim.dense_frames", x.dense_frames.unwrap_or(16), 1, 256)?,
@@ -1263,8 +1360,14 @@ fn resolve_sim(
         ddpg,
         extents: {
             let e = x.extents.unwrap_or_else(|| vec![0.2, 0.4, 0.6, 0.8, 1.0]);
-            if e.is_empty() || e.iter().any(|v| !(v.is_finite() && (0.0..=1.0).contains(v))) {
-                return Err(r.invalid("sim.extents", format!("{e:?}: list fractions in [0, 1], e.g. [0.2, 0.4, 0.6, 0.8, 1.0]")));
+            if e.is_empty()
+                || e.iter()
+                    .any(|v| !(v.is_finite() && (0.0..=1.0).contains(v)))
+            {
+                return Err(r.invalid(
+                    "sim.extents",
+                    format!("{e:?}: list fractions in [0, 1], e.g. [0.2, 0.4, 0.6, 0.8, 1.0]"),
+                ));
             }
             e
         },

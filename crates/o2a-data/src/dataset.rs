@@ -18,26 +18,49 @@ pub struct LabelledVideo {
     pub meta: std::collections::BTreeMap<String, String>,
 }
 
-/// `<root>/meta.tsv` by `<class>/<video>`: the columns after the first two
-/// (class, video or clip) of each row, named by the header.
-pub fn read_meta(root: &Path) -> Result<std::collections::HashMap<String, std::collections::BTreeMap<String, String>>, DataError> {
+/// One row of a generated set's `meta.tsv`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MetaRow {
+    pub class: String,
+    /// The video (or clip) folder name.
+    pub video: String,
+    /// The other columns, named by the header (variation, split, viewpoint, ...).
+    pub fields: std::collections::BTreeMap<String, String>,
+}
+
+/// The rows of `<root>/meta.tsv` in file order (empty if there is none);
+/// the first two columns are the class and the video.
+pub fn read_meta(root: &Path) -> Result<Vec<MetaRow>, DataError> {
     let p = root.join("meta.tsv");
-    let mut out = std::collections::HashMap::new();
     let Ok(text) = std::fs::read_to_string(&p) else {
-        return Ok(out);
+        return Ok(vec![]);
     };
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split('\t').collect();
+    let mut out = Vec::new();
     for (i, line) in lines.enumerate() {
         let f: Vec<&str> = line.split('\t').collect();
         if f.len() != header.len() || f.len() < 2 {
             return Err(DataError::Manifest {
                 path: p.clone(),
-                message: format!("line {}: {} columns, the header has {}", i + 2, f.len(), header.len()),
+                message: format!(
+                    "line {}: {} columns, the header has {}",
+                    i + 2,
+                    f.len(),
+                    header.len()
+                ),
             });
         }
-        let row = header.iter().zip(&f).skip(2).map(|(h, v)| (h.to_string(), v.to_string())).collect();
-        out.insert(format!("{}/{}", f[0], f[1]), row);
+        out.push(MetaRow {
+            class: f[0].to_string(),
+            video: f[1].to_string(),
+            fields: header
+                .iter()
+                .zip(&f)
+                .skip(2)
+                .map(|(h, v)| (h.to_string(), v.to_string()))
+                .collect(),
+        });
     }
     Ok(out)
 }
@@ -74,7 +97,10 @@ pub fn list_labelled(root: &Path, classes: &[String]) -> Result<Vec<LabelledVide
     } else {
         classes.to_vec()
     };
-    let meta = read_meta(root)?;
+    let meta: std::collections::HashMap<String, MetaRow> = read_meta(root)?
+        .into_iter()
+        .map(|r| (format!("{}/{}", r.class, r.video), r))
+        .collect();
     let mut out = Vec::new();
     for (label, class) in classes.iter().enumerate() {
         let dir = root.join(class);
@@ -95,7 +121,7 @@ pub fn list_labelled(root: &Path, classes: &[String]) -> Result<Vec<LabelledVide
                 out.push(LabelledVideo {
                     class: class.clone(),
                     label,
-                    meta: meta.get(&id).cloned().unwrap_or_default(),
+                    meta: meta.get(&id).map(|r| r.fields.clone()).unwrap_or_default(),
                     id,
                     path: v,
                 });
@@ -141,7 +167,11 @@ mod tests {
         let v = list_labelled(dir.path(), &[]).unwrap();
         assert_eq!(v[1].meta["variation"], "viewpoint");
         assert_eq!(v[0].meta["completion"], "0.9");
-        std::fs::write(dir.path().join("meta.tsv"), "class\tvideo\tvariation\npush\t00_normal\n").unwrap();
+        std::fs::write(
+            dir.path().join("meta.tsv"),
+            "class\tvideo\tvariation\npush\t00_normal\n",
+        )
+        .unwrap();
         let e = list_labelled(dir.path(), &[]).unwrap_err().to_string();
         assert!(e.contains("meta.tsv") && e.contains("line 2"), "{e}");
     }

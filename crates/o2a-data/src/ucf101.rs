@@ -60,16 +60,30 @@ pub fn read_class_ind(path: &Path) -> Result<Vec<String>, DataError> {
         let (id, name) = line
             .split_once(' ')
             .ok_or_else(|| bad(path, i + 1, "expected '<id> <ClassName>'"))?;
-        let id: usize = id.parse().map_err(|_| bad(path, i + 1, format!("'{id}' is not a class id")))?;
+        let id: usize = id
+            .parse()
+            .map_err(|_| bad(path, i + 1, format!("'{id}' is not a class id")))?;
         if id != classes.len() + 1 {
-            return Err(bad(path, i + 1, format!("class id {id} out of order (expected {})", classes.len() + 1)));
+            return Err(bad(
+                path,
+                i + 1,
+                format!(
+                    "class id {id} out of order (expected {})",
+                    classes.len() + 1
+                ),
+            ));
         }
         classes.push(name.trim().to_string());
     }
     Ok(classes)
 }
 
-fn parse_list(path: &Path, classes: &[String], with_id: bool, train: bool) -> Result<Vec<SplitItem>, DataError> {
+fn parse_list(
+    path: &Path,
+    classes: &[String],
+    with_id: bool,
+    train: bool,
+) -> Result<Vec<SplitItem>, DataError> {
     let mut out = Vec::new();
     for (i, line) in read(path)?.lines().enumerate() {
         let line = line.trim();
@@ -82,7 +96,11 @@ fn parse_list(path: &Path, classes: &[String], with_id: bool, train: bool) -> Re
             .split_once('/')
             .ok_or_else(|| bad(path, i + 1, format!("'{file}' is not <Class>/<file>.avi")))?;
         let Some(ci) = classes.iter().position(|c| c == class) else {
-            return Err(bad(path, i + 1, format!("class '{class}' is not in classInd.txt")));
+            return Err(bad(
+                path,
+                i + 1,
+                format!("class '{class}' is not in classInd.txt"),
+            ));
         };
         if with_id {
             let id: usize = parts
@@ -90,7 +108,11 @@ fn parse_list(path: &Path, classes: &[String], with_id: bool, train: bool) -> Re
                 .and_then(|s| s.parse().ok())
                 .ok_or_else(|| bad(path, i + 1, "missing class id after the file name"))?;
             if id != ci + 1 {
-                return Err(bad(path, i + 1, format!("id {id} but '{class}' is class {} in classInd.txt", ci + 1)));
+                return Err(bad(
+                    path,
+                    i + 1,
+                    format!("id {id} but '{class}' is class {} in classInd.txt", ci + 1),
+                ));
             }
         }
         out.push(SplitItem {
@@ -104,7 +126,10 @@ fn parse_list(path: &Path, classes: &[String], with_id: bool, train: bool) -> Re
 
 /// The clips of `split` under `root` (holding `UCF-101/` and `ucfTrainTestlist/`),
 /// and the class names in id order.
-pub fn read_split(root: &Path, split: Ucf101Split) -> Result<(Vec<SplitItem>, Vec<String>), DataError> {
+pub fn read_split(
+    root: &Path,
+    split: Ucf101Split,
+) -> Result<(Vec<SplitItem>, Vec<String>), DataError> {
     let lists = root.join("ucfTrainTestlist");
     let classes = read_class_ind(&lists.join("classInd.txt"))?;
     let items = match split {
@@ -115,8 +140,18 @@ pub fn read_split(root: &Path, split: Ucf101Split) -> Result<(Vec<SplitItem>, Ve
                     message: format!("official split {n} does not exist (1, 2 or 3)"),
                 });
             }
-            let mut v = parse_list(&lists.join(format!("trainlist0{n}.txt")), &classes, true, true)?;
-            v.extend(parse_list(&lists.join(format!("testlist0{n}.txt")), &classes, false, false)?);
+            let mut v = parse_list(
+                &lists.join(format!("trainlist0{n}.txt")),
+                &classes,
+                true,
+                true,
+            )?;
+            v.extend(parse_list(
+                &lists.join(format!("testlist0{n}.txt")),
+                &classes,
+                false,
+                false,
+            )?);
             v
         }
         Ucf101Split::ThesisRandom { seed } => {
@@ -128,10 +163,15 @@ pub fn read_split(root: &Path, split: Ucf101Split) -> Result<(Vec<SplitItem>, Ve
                     .filter(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("avi")))
                     .collect();
                 files.sort();
-                all.extend(files.into_iter().map(|p| SplitItem {
-                    class: c.clone(),
-                    clip: p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
-                    train: false,
+                all.extend(files.into_iter().map(|p| {
+                    SplitItem {
+                        class: c.clone(),
+                        clip: p
+                            .file_name()
+                            .map(|n| n.to_string_lossy().into_owned())
+                            .unwrap_or_default(),
+                        train: false,
+                    }
                 }));
             }
             let mut order: Vec<usize> = (0..all.len()).collect();
@@ -159,7 +199,11 @@ mod tests {
             "ApplyEyeMakeup/v_ApplyEyeMakeup_g08_c01.avi 1\nArchery/v_Archery_g09_c02.avi 2\n",
         )
         .unwrap();
-        std::fs::write(lists.join("testlist01.txt"), "Archery/v_Archery_g01_c01.avi\n").unwrap();
+        std::fs::write(
+            lists.join("testlist01.txt"),
+            "Archery/v_Archery_g01_c01.avi\n",
+        )
+        .unwrap();
         for (c, n) in [("ApplyEyeMakeup", 5), ("Archery", 3)] {
             let d = root.join("UCF-101").join(c);
             std::fs::create_dir_all(&d).unwrap();
@@ -177,10 +221,23 @@ mod tests {
         assert_eq!(classes, vec!["ApplyEyeMakeup", "Archery"]);
         assert_eq!(items.len(), 3);
         assert_eq!(items.iter().filter(|i| i.train).count(), 2);
-        assert_eq!(items[2], SplitItem { class: "Archery".into(), clip: "v_Archery_g01_c01.avi".into(), train: false });
+        assert_eq!(
+            items[2],
+            SplitItem {
+                class: "Archery".into(),
+                clip: "v_Archery_g01_c01.avi".into(),
+                train: false
+            }
+        );
         // a wrong id is refused with the line
-        std::fs::write(dir.path().join("ucfTrainTestlist/trainlist01.txt"), "Archery/v_Archery_g09_c02.avi 1\n").unwrap();
-        let e = read_split(dir.path(), Ucf101Split::Official(1)).unwrap_err().to_string();
+        std::fs::write(
+            dir.path().join("ucfTrainTestlist/trainlist01.txt"),
+            "Archery/v_Archery_g09_c02.avi 1\n",
+        )
+        .unwrap();
+        let e = read_split(dir.path(), Ucf101Split::Official(1))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 1") && e.contains("class 2"), "{e}");
         assert!(read_split(dir.path(), Ucf101Split::Official(4)).is_err());
     }

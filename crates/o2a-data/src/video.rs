@@ -32,7 +32,16 @@ fn tool_missing(path: &Path, tool: &str) -> DataError {
 /// Width and height of the first video stream.
 pub fn probe_size(path: &Path) -> Result<(u32, u32), DataError> {
     let out = Command::new("ffprobe")
-        .args(["-v", "error", "-select_streams", "v:0", "-show_entries", "stream=width,height", "-of", "csv=p=0"])
+        .args([
+            "-v",
+            "error",
+            "-select_streams",
+            "v:0",
+            "-show_entries",
+            "stream=width,height",
+            "-of",
+            "csv=p=0",
+        ])
         .arg(path)
         .output()
         .map_err(|_| tool_missing(path, "ffprobe"))?;
@@ -99,17 +108,39 @@ pub fn read_video(path: &Path) -> Result<Clip, DataError> {
 pub fn write_video(clip: &Clip, path: &Path, fps: u32) -> Result<(), DataError> {
     use std::io::Write;
     let Some(first) = clip.frames.first() else {
-        return Err(DataError::NoFrames { path: path.to_path_buf() });
+        return Err(DataError::NoFrames {
+            path: path.to_path_buf(),
+        });
     };
     let (w, h) = first.dimensions();
-    let ext = path.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_else(|| "mp4".into());
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "mp4".into());
     let tmp = path.with_file_name(format!(
         ".{}.tmp-{}.{ext}",
-        path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        path.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
         std::process::id()
     ));
     let mut child = Command::new("ffmpeg")
-        .args(["-nostdin", "-v", "error", "-y", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", &format!("{w}x{h}"), "-r", &fps.to_string(), "-i", "-"])
+        .args([
+            "-nostdin",
+            "-v",
+            "error",
+            "-y",
+            "-f",
+            "rawvideo",
+            "-pix_fmt",
+            "rgb24",
+            "-s",
+            &format!("{w}x{h}"),
+            "-r",
+            &fps.to_string(),
+            "-i",
+            "-",
+        ])
         .args(["-c:v", "mpeg4", "-q:v", "2", "-pix_fmt", "yuv420p"])
         .arg(&tmp)
         .stdin(std::process::Stdio::piped())
@@ -129,18 +160,32 @@ pub fn write_video(clip: &Clip, path: &Path, fps: u32) -> Result<(), DataError> 
                     want_h: h,
                 });
             }
-            stdin.write_all(f.as_raw()).map_err(|source| DataError::Io { path: path.to_path_buf(), source })?;
+            stdin
+                .write_all(f.as_raw())
+                .map_err(|source| DataError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                })?;
         }
     }
-    let out = child.wait_with_output().map_err(|source| DataError::Io { path: path.to_path_buf(), source })?;
+    let out = child.wait_with_output().map_err(|source| DataError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     if !out.status.success() {
         let _ = std::fs::remove_file(&tmp);
         return Err(DataError::Video {
             path: path.to_path_buf(),
-            message: format!("ffmpeg could not encode: {}", String::from_utf8_lossy(&out.stderr).trim()),
+            message: format!(
+                "ffmpeg could not encode: {}",
+                String::from_utf8_lossy(&out.stderr).trim()
+            ),
         });
     }
-    std::fs::rename(&tmp, path).map_err(|source| DataError::Io { path: path.to_path_buf(), source })
+    std::fs::rename(&tmp, path).map_err(|source| DataError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 #[cfg(test)]
@@ -157,14 +202,28 @@ mod tests {
     #[test]
     fn decodes_a_video_made_in_the_test_and_reports_damage() {
         if !have_ffmpeg() {
-            assert!(std::env::var_os("O2A_REQUIRE_DATA").is_none(), "ffmpeg is required (make setup installs it)");
+            assert!(
+                std::env::var_os("O2A_REQUIRE_DATA").is_none(),
+                "ffmpeg is required (make setup installs it)"
+            );
             eprintln!("SKIPPED: ffmpeg not installed");
             return;
         }
         let dir = tempfile::tempdir().unwrap();
         let v = dir.path().join("clip.avi");
         let st = Command::new("ffmpeg")
-            .args(["-v", "error", "-f", "lavfi", "-i", "testsrc=size=64x48:rate=12:duration=2", "-c:v", "mjpeg", "-q:v", "3"])
+            .args([
+                "-v",
+                "error",
+                "-f",
+                "lavfi",
+                "-i",
+                "testsrc=size=64x48:rate=12:duration=2",
+                "-c:v",
+                "mjpeg",
+                "-q:v",
+                "3",
+            ])
             .arg(&v)
             .status()
             .unwrap();
@@ -196,11 +255,17 @@ mod tests {
             .map(|(a, b)| (*a as f64 - *b as f64).abs())
             .sum::<f64>()
             / (64.0 * 48.0 * 3.0);
-        assert!(diff < 20.0, "mean absolute difference {diff} after a lossy round trip");
+        assert!(
+            diff < 20.0,
+            "mean absolute difference {diff} after a lossy round trip"
+        );
         // not a video at all
         let junk = dir.path().join("junk.mp4");
         std::fs::write(&junk, b"this is not a video").unwrap();
         let e = read_video(&junk).unwrap_err().to_string();
-        assert!(e.contains("junk.mp4") && e.contains("not a readable video"), "{e}");
+        assert!(
+            e.contains("junk.mp4") && e.contains("not a readable video"),
+            "{e}"
+        );
     }
 }

@@ -233,7 +233,9 @@ pub fn run_demo(
             // Reach-push arrives at the disc from wherever the reach left the
             // hand; while pushing, turn the hand to face the goal (all three
             // joints of the thesis's arm then go to position and heading).
-            Task::ReachPush => (arm.n_joints() > 3 || f > REACH_PHASE * 0.7).then_some(push_heading),
+            Task::ReachPush => {
+                (arm.n_joints() > 3 || f > REACH_PHASE * 0.7).then_some(push_heading)
+            }
             Task::Reach => None,
         };
         let next = ik_pose(&arm, target, heading, &q_ref);

@@ -152,7 +152,14 @@ pub fn generate_synth_sup(
     per_class: usize,
     progress: impl FnMut(usize, usize),
 ) -> Result<Vec<VideoMeta>, EnvError> {
-    generate_classes(out, seed, size, per_class, &[(Task::Reach, "move"), (Task::Push, "displace")], progress)
+    generate_classes(
+        out,
+        seed,
+        size,
+        per_class,
+        &[(Task::Reach, "move"), (Task::Push, "displace")],
+        progress,
+    )
 }
 
 /// `per_class` videos of each (task, class name), SynthLMD's variations in turn.

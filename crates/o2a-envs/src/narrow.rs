@@ -30,7 +30,12 @@ pub const CLASSES: [(&str, Task, f64); 8] = [
 ];
 
 /// The 4 fixed viewpoints (azimuth, elevation in degrees), as MIME's 4 cameras.
-pub const VIEWPOINTS: [(f64, f64); 4] = [(-90.0, -90.0), (-90.0, -60.0), (-60.0, -45.0), (-120.0, -45.0)];
+pub const VIEWPOINTS: [(f64, f64); 4] = [
+    (-90.0, -90.0),
+    (-90.0, -60.0),
+    (-60.0, -45.0),
+    (-120.0, -45.0),
+];
 
 /// One generated clip.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,7 +76,10 @@ pub fn generate_narrow(
     let mut metas = Vec::with_capacity(total);
     for (ci, (class, task, dx)) in CLASSES.iter().enumerate() {
         for i in 0..per_class {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed.wrapping_mul(1_000_003).wrapping_add((ci * 10_000 + i) as u64));
+            let mut rng = ChaCha8Rng::seed_from_u64(
+                seed.wrapping_mul(1_000_003)
+                    .wrapping_add((ci * 10_000 + i) as u64),
+            );
             let viewpoint = i % VIEWPOINTS.len();
             let world = narrow_world(*task, *dx, viewpoint);
             let camera = world.camera;
@@ -81,13 +89,18 @@ pub fn generate_narrow(
                 seed: rng.random(),
                 ..Default::default()
             };
-            let (clip, completion) = record_demo(&mut env, style, task.episode_len_steps(), &camera, size)?;
+            let (clip, completion) =
+                record_demo(&mut env, style, task.episode_len_steps(), &camera, size)?;
             let name = format!("{class}_{i:04}");
             write_png_frames(&clip, &out.join(class).join(&name))?;
             metas.push(NarrowMeta {
                 class: class.to_string(),
                 clip: name,
-                split: if (i / VIEWPOINTS.len()) % 4 == 3 { "test" } else { "train" },
+                split: if (i / VIEWPOINTS.len()) % 4 == 3 {
+                    "test"
+                } else {
+                    "train"
+                },
                 viewpoint,
                 frames: clip.len(),
                 completion,
@@ -95,10 +108,16 @@ pub fn generate_narrow(
             progress(metas.len(), total);
         }
     }
-    let mut tsv = String::from("class\tclip\tsplit\tviewpoint\tazimuth_deg\televation_deg\tframes\tcompletion\n");
+    let mut tsv = String::from(
+        "class\tclip\tsplit\tviewpoint\tazimuth_deg\televation_deg\tframes\tcompletion\n",
+    );
     for m in &metas {
         let (az, el) = VIEWPOINTS[m.viewpoint];
-        let _ = writeln!(tsv, "{}\t{}\t{}\t{}\t{az}\t{el}\t{}\t{:.4}", m.class, m.clip, m.split, m.viewpoint, m.frames, m.completion);
+        let _ = writeln!(
+            tsv,
+            "{}\t{}\t{}\t{}\t{az}\t{el}\t{}\t{:.4}",
+            m.class, m.clip, m.split, m.viewpoint, m.frames, m.completion
+        );
     }
     let p = out.join("meta.tsv");
     std::fs::write(&p, tsv).map_err(|source| EnvError::Io { path: p, source })?;
@@ -116,8 +135,9 @@ mod tests {
         assert_eq!(a.camera, b.camera);
         assert_eq!(a.object, b.object);
         assert!((b.goal[0] - a.goal[0] - 1.6).abs() < 1e-12);
-        let views: std::collections::BTreeSet<String> =
-            (0..8).map(|v| format!("{:?}", narrow_world(Task::Push, 0.0, v).camera)).collect();
+        let views: std::collections::BTreeSet<String> = (0..8)
+            .map(|v| format!("{:?}", narrow_world(Task::Push, 0.0, v).camera))
+            .collect();
         assert_eq!(views.len(), 4, "exactly 4 viewpoints");
     }
 
@@ -130,7 +150,10 @@ mod tests {
         assert_eq!(tsv.lines().count(), 1 + CLASSES.len());
         assert!(metas.iter().all(|m| m.split == "train" && m.viewpoint == 0));
         // the scripted demonstrations do their tasks
-        for m in metas.iter().filter(|m| m.class.starts_with("reach_") && !m.class.starts_with("reach_push")) {
+        for m in metas
+            .iter()
+            .filter(|m| m.class.starts_with("reach_") && !m.class.starts_with("reach_push"))
+        {
             assert!(m.completion > 0.8, "{m:?}");
         }
     }

@@ -318,11 +318,23 @@ fn reach_push_demonstrator_reaches_then_pushes() {
     // note): with the 4-joint arm of M it reaches about 0.8.
     for shift in [Shift::I, Shift::V, Shift::Obj, Shift::ObjV, Shift::BG] {
         let mut env = Env::new(WorldSpec::new(Task::ReachPush).with_shift(shift)).unwrap();
-        let c = run_demo(&mut env, DemoStyle::default(), Task::ReachPush.episode_len_steps(), |_| Ok(())).unwrap();
+        let c = run_demo(
+            &mut env,
+            DemoStyle::default(),
+            Task::ReachPush.episode_len_steps(),
+            |_| Ok(()),
+        )
+        .unwrap();
         assert!(c >= 0.9, "{shift:?}: {c}");
     }
     let mut env = Env::new(WorldSpec::new(Task::ReachPush).with_shift(Shift::M)).unwrap();
-    let c = run_demo(&mut env, DemoStyle::default(), Task::ReachPush.episode_len_steps(), |_| Ok(())).unwrap();
+    let c = run_demo(
+        &mut env,
+        DemoStyle::default(),
+        Task::ReachPush.episode_len_steps(),
+        |_| Ok(()),
+    )
+    .unwrap();
     assert!(c > 0.75, "M: {c}");
 }
 

@@ -10,7 +10,12 @@ use crate::LearnError;
 use crate::ddpg::{Ddpg, DdpgConfig, ReplayBuffer, Transition};
 
 /// Mean milliseconds of one DDPG update (Algorithm 1) at `config`'s sizes.
-pub fn ddpg_update_ms(config: &DdpgConfig, n_state: usize, n_action: usize, repeats: usize) -> Result<f64, LearnError> {
+pub fn ddpg_update_ms(
+    config: &DdpgConfig,
+    n_state: usize,
+    n_action: usize,
+    repeats: usize,
+) -> Result<f64, LearnError> {
     let mut agent = Ddpg::new(config.clone(), n_state, n_action, 0)?;
     let mut buf = ReplayBuffer::new(config.buffer_size);
     let mut rng = ChaCha8Rng::seed_from_u64(0);
@@ -33,7 +38,10 @@ pub fn ddpg_update_ms(config: &DdpgConfig, n_state: usize, n_action: usize, repe
 }
 
 /// Mean milliseconds of `f` over `repeats` calls (after one warm-up call).
-pub fn time_ms(repeats: usize, mut f: impl FnMut() -> Result<(), LearnError>) -> Result<f64, LearnError> {
+pub fn time_ms(
+    repeats: usize,
+    mut f: impl FnMut() -> Result<(), LearnError>,
+) -> Result<f64, LearnError> {
     f()?;
     let start = Instant::now();
     for _ in 0..repeats {

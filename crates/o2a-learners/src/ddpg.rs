@@ -99,7 +99,12 @@ impl DdpgConfig {
 
     /// Checks every hyper-parameter; the error names the field and its range.
     pub fn validate(&self) -> Result<(), LearnError> {
-        let bad = |field: &'static str, msg: String| Err(LearnError::Hyper { field, message: msg });
+        let bad = |field: &'static str, msg: String| {
+            Err(LearnError::Hyper {
+                field,
+                message: msg,
+            })
+        };
         let pos = |field: &'static str, v: f64, hi: f64| {
             if !(v.is_finite() && v > 0.0 && v <= hi) {
                 return bad(field, format!("{v} must be in (0, {hi}]"));
@@ -114,7 +119,11 @@ impl DdpgConfig {
         if !(self.gamma.is_finite() && (0.0..=1.0).contains(&self.gamma)) {
             return bad("gamma", format!("{} must be in [0, 1]", self.gamma));
         }
-        for (f, v) in [("ou_theta", self.ou_theta), ("ou_sigma", self.ou_sigma), ("noise_final", self.noise_final)] {
+        for (f, v) in [
+            ("ou_theta", self.ou_theta),
+            ("ou_sigma", self.ou_sigma),
+            ("noise_final", self.noise_final),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(f, format!("{v} must be a finite number >= 0"));
             }
@@ -122,14 +131,20 @@ impl DdpgConfig {
         if self.batch_size == 0 || self.batch_size > self.buffer_size {
             return bad(
                 "batch_size",
-                format!("{} must be at least 1 and at most buffer_size ({})", self.batch_size, self.buffer_size),
+                format!(
+                    "{} must be at least 1 and at most buffer_size ({})",
+                    self.batch_size, self.buffer_size
+                ),
             );
         }
         if self.hidden.contains(&0) {
             return bad("hidden", "both hidden layers need at least one unit".into());
         }
         if self.updates_per_step > 100 {
-            return bad("updates_per_step", format!("{} must be at most 100", self.updates_per_step));
+            return bad(
+                "updates_per_step",
+                format!("{} must be at most 100", self.updates_per_step),
+            );
         }
         Ok(())
     }
@@ -191,9 +206,10 @@ impl ReplayBuffer {
 
     /// Indices of a uniform sample with replacement.
     pub fn sample_indices(&self, n: usize, rng: &mut impl Rng) -> Vec<usize> {
-        (0..n).map(|_| rng.random_range(0..self.items.len())).collect()
+        (0..n)
+            .map(|_| rng.random_range(0..self.items.len()))
+            .collect()
     }
-
 }
 
 /// The Ornstein-Uhlenbeck process `dx = θ(μ − x)dt + σ √dt N(0, 1)`, μ = 0.
@@ -258,13 +274,26 @@ pub struct UpdateStats {
 
 impl Ddpg {
     /// A fresh agent; weights drawn from `seed`.
-    pub fn new(config: DdpgConfig, n_state: usize, n_action: usize, seed: u64) -> Result<Self, LearnError> {
+    pub fn new(
+        config: DdpgConfig,
+        n_state: usize,
+        n_action: usize,
+        seed: u64,
+    ) -> Result<Self, LearnError> {
         config.validate()?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let actor = Actor::new(n_state, n_action, config.hidden, &mut rng);
         let critic = Critic::new(n_state, n_action, config.hidden, &mut rng);
-        let actor_opt = actor.layers().iter().map(|l| Adam::new(l, config.actor_lr as f32)).collect();
-        let critic_opt = critic.layers().iter().map(|l| Adam::new(l, config.critic_lr as f32)).collect();
+        let actor_opt = actor
+            .layers()
+            .iter()
+            .map(|l| Adam::new(l, config.actor_lr as f32))
+            .collect();
+        let critic_opt = critic
+            .layers()
+            .iter()
+            .map(|l| Adam::new(l, config.critic_lr as f32))
+            .collect();
         Ok(Ddpg {
             n_state,
             n_action,
@@ -288,16 +317,25 @@ impl Ddpg {
             });
         }
         if let Some(i) = s.iter().position(|v| !v.is_finite()) {
-            return Err(LearnError::NonFinite { what: "state", index: i });
+            return Err(LearnError::NonFinite {
+                what: "state",
+                index: i,
+            });
         }
         let x = Array2::from_shape_vec((1, self.n_state), s.to_vec()).expect("shape");
         Ok(self.actor.forward(x.view()).row(0).to_vec())
     }
 
-    fn batch(buf: &ReplayBuffer, idx: &[usize], f: impl Fn(&Transition) -> &[f32], n: usize) -> Array2<f32> {
+    fn batch(
+        buf: &ReplayBuffer,
+        idx: &[usize],
+        f: impl Fn(&Transition) -> &[f32],
+        n: usize,
+    ) -> Array2<f32> {
         let mut m = Array2::zeros((idx.len(), n));
         for (row, &i) in idx.iter().enumerate() {
-            m.row_mut(row).assign(&ndarray::ArrayView1::from(f(buf.get(i))));
+            m.row_mut(row)
+                .assign(&ndarray::ArrayView1::from(f(buf.get(i))));
         }
         m
     }
@@ -313,11 +351,17 @@ impl Ddpg {
         let a = Self::batch(buf, &idx, |t| &t.a, self.n_action);
         let s2 = Self::batch(buf, &idx, |t| &t.s2, self.n_state);
         let r = Array1::from_iter(idx.iter().map(|&i| buf.get(i).r));
-        let not_done = Array1::from_iter(idx.iter().map(|&i| if buf.get(i).done { 0.0f32 } else { 1.0 }));
+        let not_done = Array1::from_iter(
+            idx.iter()
+                .map(|&i| if buf.get(i).done { 0.0f32 } else { 1.0 }),
+        );
 
         // y = r + γ Q'(s', μ'(s'))
         let a2 = self.actor_target.forward(s2.view());
-        let q2 = self.critic_target.forward(s2.view(), a2.view()).index_axis_move(Axis(1), 0);
+        let q2 = self
+            .critic_target
+            .forward(s2.view(), a2.view())
+            .index_axis_move(Axis(1), 0);
         let y = &r + &(q2 * &not_done * self.config.gamma as f32);
 
         // critic: L = mean (y - Q(s, a))^2
@@ -327,7 +371,13 @@ impl Ddpg {
         let critic_loss = diff.mapv(|d| d * d).mean().unwrap_or(0.0);
         let dq = (diff * (2.0 / n as f32)).insert_axis(Axis(1));
         let (grads, _) = self.critic.backward(&cache, dq.view());
-        for ((layer, opt), g) in self.critic.layers_mut().into_iter().zip(&mut self.critic_opt).zip(&grads) {
+        for ((layer, opt), g) in self
+            .critic
+            .layers_mut()
+            .into_iter()
+            .zip(&mut self.critic_opt)
+            .zip(&grads)
+        {
             opt.step(layer, g);
         }
 
@@ -337,7 +387,13 @@ impl Ddpg {
         let dq = Array2::from_elem((n, 1), -1.0 / n as f32);
         let da = self.critic.action_gradient(&cc, dq.view());
         let grads = self.actor.backward(&ac, da.view());
-        for ((layer, opt), g) in self.actor.layers_mut().into_iter().zip(&mut self.actor_opt).zip(&grads) {
+        for ((layer, opt), g) in self
+            .actor
+            .layers_mut()
+            .into_iter()
+            .zip(&mut self.actor_opt)
+            .zip(&grads)
+        {
             opt.step(layer, g);
         }
 
@@ -351,10 +407,20 @@ impl Ddpg {
     /// Eqs 4.5–4.6 with the configured τ.
     pub fn soft_update_targets(&mut self) {
         let tau = self.config.tau as f32;
-        for (t, s) in self.actor_target.layers_mut().into_iter().zip(self.actor.layers()) {
+        for (t, s) in self
+            .actor_target
+            .layers_mut()
+            .into_iter()
+            .zip(self.actor.layers())
+        {
             t.soft_update(s, tau);
         }
-        for (t, s) in self.critic_target.layers_mut().into_iter().zip(self.critic.layers()) {
+        for (t, s) in self
+            .critic_target
+            .layers_mut()
+            .into_iter()
+            .zip(self.critic.layers())
+        {
             t.soft_update(s, tau);
         }
     }
@@ -367,15 +433,30 @@ mod tests {
     #[test]
     fn builder_validates() {
         assert!(DdpgConfig::builder().build().is_ok());
-        let e = DdpgConfig::builder().gamma(1.5).build().unwrap_err().to_string();
+        let e = DdpgConfig::builder()
+            .gamma(1.5)
+            .build()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("gamma") && e.contains("[0, 1]"), "{e}");
-        let e = DdpgConfig::builder().batch_size(20_000).build().unwrap_err().to_string();
+        let e = DdpgConfig::builder()
+            .batch_size(20_000)
+            .build()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("batch_size") && e.contains("buffer_size"), "{e}");
-        let e = DdpgConfig::builder().actor_lr(f64::NAN).build().unwrap_err().to_string();
+        let e = DdpgConfig::builder()
+            .actor_lr(f64::NAN)
+            .build()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("actor_lr"), "{e}");
         // Table 4.4
         let c = DdpgConfig::default();
-        assert_eq!((c.actor_lr, c.critic_lr, c.gamma, c.tau), (1e-4, 1e-3, 0.99, 0.001));
+        assert_eq!(
+            (c.actor_lr, c.critic_lr, c.gamma, c.tau),
+            (1e-4, 1e-3, 0.99, 0.001)
+        );
         assert_eq!((c.batch_size, c.buffer_size), (64, 10_000));
     }
 
@@ -394,7 +475,11 @@ mod tests {
         assert_eq!(b.len(), 5);
         let mut held: Vec<f32> = (0..5).map(|i| b.get(i).s[0]).collect();
         held.sort_by(f32::total_cmp);
-        assert_eq!(held, vec![3.0, 4.0, 5.0, 6.0, 7.0], "oldest three overwritten");
+        assert_eq!(
+            held,
+            vec![3.0, 4.0, 5.0, 6.0, 7.0],
+            "oldest three overwritten"
+        );
         // uniform: 50,000 draws over 5 slots, each within 3% of 10,000
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let mut counts = [0usize; 5];
@@ -410,7 +495,10 @@ mod tests {
     fn ou_noise_has_its_stationary_statistics() {
         let mut ou = OuNoise::new(1, 0.15, 0.2, 1.0);
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let xs: Vec<f64> = (0..200_000).map(|_| ou.sample(&mut rng)[0]).skip(1000).collect();
+        let xs: Vec<f64> = (0..200_000)
+            .map(|_| ou.sample(&mut rng)[0])
+            .skip(1000)
+            .collect();
         let n = xs.len() as f64;
         let mean = xs.iter().sum::<f64>() / n;
         let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n;
@@ -419,7 +507,12 @@ mod tests {
         assert!(mean.abs() < 0.02, "mean {mean}");
         assert!((var.sqrt() - 0.379_65).abs() < 0.01, "std {}", var.sqrt());
         // lag-1 autocorrelation 1 - θ = 0.85
-        let c1 = xs.windows(2).map(|w| (w[0] - mean) * (w[1] - mean)).sum::<f64>() / (n - 1.0) / var;
+        let c1 = xs
+            .windows(2)
+            .map(|w| (w[0] - mean) * (w[1] - mean))
+            .sum::<f64>()
+            / (n - 1.0)
+            / var;
         assert!((c1 - 0.85).abs() < 0.01, "autocorrelation {c1}");
     }
 

@@ -15,9 +15,16 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum LearnError {
     #[error("DDPG hyper-parameter '{field}': {message}")]
-    Hyper { field: &'static str, message: String },
+    Hyper {
+        field: &'static str,
+        message: String,
+    },
     #[error("{what} has {got} values, the agent expects {want}")]
-    Shape { what: &'static str, want: usize, got: usize },
+    Shape {
+        what: &'static str,
+        want: usize,
+        got: usize,
+    },
     #[error("{what}[{index}] is not finite (NaN or infinite)")]
     NonFinite { what: &'static str, index: usize },
     #[error(transparent)]

@@ -103,8 +103,10 @@ impl Dense {
 
     /// Soft update towards `src`: `θ' ← τ θ + (1 − τ) θ'` (Eqs 4.5–4.6).
     pub fn soft_update(&mut self, src: &Dense, tau: f32) {
-        self.w.zip_mut_with(&src.w, |t, &s| *t = tau * s + (1.0 - tau) * *t);
-        self.b.zip_mut_with(&src.b, |t, &s| *t = tau * s + (1.0 - tau) * *t);
+        self.w
+            .zip_mut_with(&src.w, |t, &s| *t = tau * s + (1.0 - tau) * *t);
+        self.b
+            .zip_mut_with(&src.b, |t, &s| *t = tau * s + (1.0 - tau) * *t);
     }
 
     pub fn num_params(&self) -> usize {
@@ -128,7 +130,11 @@ pub fn softplus_with_grad(z: &Array2<f32>) -> (Array2<f32>, Array2<f32>) {
         let x = *h;
         let e = (-x.abs()).exp();
         *h = x.max(0.0) + (1.0 + e).ln();
-        *d = if x >= 0.0 { 1.0 / (1.0 + e) } else { e / (1.0 + e) };
+        *d = if x >= 0.0 {
+            1.0 / (1.0 + e)
+        } else {
+            e / (1.0 + e)
+        };
     });
     (h, d)
 }
@@ -187,11 +193,15 @@ fn adam_update<D: ndarray::Dimension>(
     c2: f32,
 ) {
     let (b1, b2) = (Adam::BETA1, Adam::BETA2);
-    ndarray::Zip::from(p).and(m).and(v).and(g).for_each(|p, m, v, &g| {
-        *m = b1 * *m + (1.0 - b1) * g;
-        *v = b2 * *v + (1.0 - b2) * g * g;
-        *p -= lr * (*m / c1) / ((*v / c2).sqrt() + Adam::EPS);
-    });
+    ndarray::Zip::from(p)
+        .and(m)
+        .and(v)
+        .and(g)
+        .for_each(|p, m, v, &g| {
+            *m = b1 * *m + (1.0 - b1) * g;
+            *v = b2 * *v + (1.0 - b2) * g * g;
+            *p -= lr * (*m / c1) / ((*v / c2).sqrt() + Adam::EPS);
+        });
 }
 
 /// The actor of Fig 4.5: state → hidden1 (softplus) → hidden2 (softplus) →
@@ -313,7 +323,11 @@ impl Critic {
         self.l3.forward(h2.view())
     }
 
-    pub fn forward_cached(&self, x: ArrayView2<f32>, a: ArrayView2<f32>) -> (Array2<f32>, CriticCache) {
+    pub fn forward_cached(
+        &self,
+        x: ArrayView2<f32>,
+        a: ArrayView2<f32>,
+    ) -> (Array2<f32>, CriticCache) {
         let (h1, d1) = softplus_with_grad(&self.l1.forward(x));
         let cat = Self::concat(&h1, a);
         let (h2, d2) = softplus_with_grad(&self.l2.forward(cat.view()));
@@ -394,7 +408,10 @@ mod tests {
             let down = loss(&c2, &a);
             let fd = (up - down) / (2.0 * eps as f64);
             let an = grads[li].w[[i, j]] as f64;
-            assert!((fd - an).abs() < 2e-3 * (1.0 + fd.abs()), "critic l{li} w[{i},{j}]: fd {fd} vs {an}");
+            assert!(
+                (fd - an).abs() < 2e-3 * (1.0 + fd.abs()),
+                "critic l{li} w[{i},{j}]: fd {fd} vs {an}"
+            );
         }
         let mut a2 = a.clone();
         a2[[2, 1]] += eps;
@@ -408,7 +425,8 @@ mod tests {
 
         let mut actor = Actor::new(4, 2, [7, 5], &mut rng);
         actor.l3 = Dense::uniform(5, 2, 0.5, &mut rng);
-        let aloss = |ac: &Actor| -> f64 { ac.forward(x.view()).iter().map(|&v| v as f64 * 0.7).sum() };
+        let aloss =
+            |ac: &Actor| -> f64 { ac.forward(x.view()).iter().map(|&v| v as f64 * 0.7).sum() };
         let cache = actor.forward_cached(x.view());
         let da = Array2::from_elem((6, 2), 0.7f32);
         let grads = actor.backward(&cache, da.view());
@@ -420,7 +438,10 @@ mod tests {
             let down = aloss(&a2);
             let fd = (up - down) / (2.0 * eps as f64);
             let an = grads[li].w[[i, j]] as f64;
-            assert!((fd - an).abs() < 2e-3 * (1.0 + fd.abs()), "actor l{li}: fd {fd} vs {an}");
+            assert!(
+                (fd - an).abs() < 2e-3 * (1.0 + fd.abs()),
+                "actor l{li}: fd {fd} vs {an}"
+            );
         }
     }
 
@@ -438,7 +459,11 @@ mod tests {
         };
         opt.step(&mut l, &g);
         let expect_w = ndarray::arr2(&[[-0.01, 0.01], [-0.01, 0.0]]);
-        assert!((&l.w - &expect_w).iter().all(|d| d.abs() < 1e-6), "{:?}", l.w);
+        assert!(
+            (&l.w - &expect_w).iter().all(|d| d.abs() < 1e-6),
+            "{:?}",
+            l.w
+        );
         assert!((l.b[0] + 0.01).abs() < 1e-6 && (l.b[1] - 0.01).abs() < 1e-6);
     }
 
@@ -462,7 +487,11 @@ mod tests {
         let a = Array2::from_shape_fn((7, 5), |_| rng.random_range(-1.0..1.0f32));
         let b = Array2::from_shape_fn((5, 3), |_| rng.random_range(-1.0..1.0f32));
         let c = Array2::from_shape_fn((7, 3), |_| rng.random_range(-1.0..1.0f32));
-        for (x, y) in [(mm(a.view(), b.view()), a.dot(&b)), (mm(a.t(), c.view()), a.t().dot(&c)), (mm(c.view(), b.t()), c.dot(&b.t()))] {
+        for (x, y) in [
+            (mm(a.view(), b.view()), a.dot(&b)),
+            (mm(a.t(), c.view()), a.t().dot(&c)),
+            (mm(c.view(), b.t()), c.dot(&b.t())),
+        ] {
             assert!((&x - &y).iter().all(|d| d.abs() < 1e-5));
         }
     }

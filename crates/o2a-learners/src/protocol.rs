@@ -72,7 +72,10 @@ pub struct RunSettings<'a> {
 pub fn stream_seed(seed: u64, a: u64, b: u64) -> u64 {
     let mut h = seed ^ 0x243F_6A88_85A3_08D3;
     for v in [a, b] {
-        h ^= v.wrapping_add(0x9E37_79B9_7F4A_7C15).wrapping_add(h << 6).wrapping_add(h >> 2);
+        h ^= v
+            .wrapping_add(0x9E37_79B9_7F4A_7C15)
+            .wrapping_add(h << 6)
+            .wrapping_add(h >> 2);
         h = h.wrapping_mul(0xBF58_476D_1CE4_E5B9);
     }
     h
@@ -103,7 +106,11 @@ impl<'a> Learner<'a> {
         let mut s: Vec<f32> = match self.settings.state {
             StateKind::Proprio => obs.to_vec().into_iter().map(|v| v as f32).collect(),
             StateKind::Image(cnn) => {
-                let f = self.env.render(&self.env.spec.camera.clone(), cnn.config.size, cnn.config.size)?;
+                let f = self.env.render(
+                    &self.env.spec.camera.clone(),
+                    cnn.config.size,
+                    cnn.config.size,
+                )?;
                 cnn.frame_features(&[&f])?.remove(0)
             }
         };
@@ -116,7 +123,12 @@ impl<'a> Learner<'a> {
         let n_state = self.n_state()?;
         let n_action = self.env.n_actions();
         Ok(RunState {
-            agent: Ddpg::new(self.settings.ddpg.clone(), n_state, n_action, stream_seed(self.settings.seed, 0, 0))?,
+            agent: Ddpg::new(
+                self.settings.ddpg.clone(),
+                n_state,
+                n_action,
+                stream_seed(self.settings.seed, 0, 0),
+            )?,
             buffer: ReplayBuffer::new(self.settings.ddpg.buffer_size),
             episodes: vec![],
             best: None,
@@ -124,14 +136,24 @@ impl<'a> Learner<'a> {
     }
 
     fn tracked(&self, o: &o2a_envs::Observation) -> [f32; 2] {
-        let p = if self.env.spec.task == Task::Reach { o.tip } else { o.object };
+        let p = if self.env.spec.task == Task::Reach {
+            o.tip
+        } else {
+            o.object
+        };
         [p[0] as f32, p[1] as f32]
     }
 
     /// Runs one episode. With `learn`, explores with OU noise and updates the
     /// agent after every step (Algorithm 1); without, acts deterministically
     /// with `actor` (Eq 4.8).
-    fn rollout(&mut self, st: &mut RunState, actor: Option<&Actor>, episode: usize, learn: bool) -> Result<Rollout, LearnError> {
+    fn rollout(
+        &mut self,
+        st: &mut RunState,
+        actor: Option<&Actor>,
+        episode: usize,
+        learn: bool,
+    ) -> Result<Rollout, LearnError> {
         let steps = self.settings.steps;
         let nf = self.reward.frames();
         let needs_frames = self.reward.needs_frames();
@@ -157,10 +179,16 @@ impl<'a> Learner<'a> {
             self.settings.ddpg.ou_sigma,
             self.settings.ddpg.ou_dt,
         );
-        let noise_scale = if learn { self.settings.ddpg.noise_scale(episode) } else { 0.0 };
+        let noise_scale = if learn {
+            self.settings.ddpg.noise_scale(episode)
+        } else {
+            0.0
+        };
         let scale = self.reward.learning_scale();
 
-        let mut obs = self.env.reset(stream_seed(self.settings.seed, 2, episode as u64));
+        let mut obs = self
+            .env
+            .reset(stream_seed(self.settings.seed, 2, episode as u64));
         let mut frames: Vec<RgbImage> = Vec::new();
         if wanted[0] {
             frames.push(self.env.render(&camera, size, size)?);
@@ -171,7 +199,14 @@ impl<'a> Learner<'a> {
         let mut completion = 0.0;
         for t in 0..steps {
             let mut a = match actor {
-                Some(ac) => ac.forward(ndarray::Array2::from_shape_vec((1, s.len()), s.clone()).expect("shape").view()).row(0).to_vec(),
+                Some(ac) => ac
+                    .forward(
+                        ndarray::Array2::from_shape_vec((1, s.len()), s.clone())
+                            .expect("shape")
+                            .view(),
+                    )
+                    .row(0)
+                    .to_vec(),
                 None => st.agent.act(&s)?,
             };
             if noise_scale > 0.0 {
@@ -225,7 +260,10 @@ impl<'a> Learner<'a> {
             s = s2;
         }
         if !total.is_finite() {
-            return Err(LearnError::NonFinite { what: "episode reward", index: episode });
+            return Err(LearnError::NonFinite {
+                what: "episode reward",
+                index: episode,
+            });
         }
         Ok(Rollout {
             reward: total,
@@ -252,7 +290,11 @@ impl<'a> Learner<'a> {
     }
 
     /// Runs `actor` deterministically for one episode: (reward, completion, path).
-    pub fn evaluate(&mut self, st: &mut RunState, actor: &Actor) -> Result<(f64, f64, Vec<[f32; 2]>), LearnError> {
+    pub fn evaluate(
+        &mut self,
+        st: &mut RunState,
+        actor: &Actor,
+    ) -> Result<(f64, f64, Vec<[f32; 2]>), LearnError> {
         let out = self.rollout(st, Some(actor), usize::MAX / 2, false)?;
         Ok((out.reward, out.completion, out.path))
     }

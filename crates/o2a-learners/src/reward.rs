@@ -45,7 +45,11 @@ impl ClipEncoder for C3dEncoder {
             source: "trial".into(),
         };
         let x = clip_to_tensor(&clip, &self.preprocess, &self.device)?.unsqueeze(0)?;
-        Ok(self.model.action_vector(&x, &self.taps)?.squeeze(0)?.to_vec1()?)
+        Ok(self
+            .model
+            .action_vector(&x, &self.taps)?
+            .squeeze(0)?
+            .to_vec1()?)
     }
 }
 
@@ -105,10 +109,17 @@ pub struct PerceptualReward {
 
 impl PerceptualReward {
     /// Encodes the demonstration once.
-    pub fn new(name: impl Into<String>, encoder: Box<dyn ClipEncoder>, demo_frames: &[RgbImage]) -> Result<Self, LearnError> {
+    pub fn new(
+        name: impl Into<String>,
+        encoder: Box<dyn ClipEncoder>,
+        demo_frames: &[RgbImage],
+    ) -> Result<Self, LearnError> {
         let demo = encoder.encode(demo_frames)?;
         if let Some(i) = demo.iter().position(|v| !v.is_finite()) {
-            return Err(LearnError::NonFinite { what: "demonstration vector", index: i });
+            return Err(LearnError::NonFinite {
+                what: "demonstration vector",
+                index: i,
+            });
         }
         let demo_norm = l2(&demo, None);
         Ok(PerceptualReward {
@@ -123,7 +134,12 @@ impl PerceptualReward {
 /// ‖a − b‖₂ (or ‖a‖₂).
 pub fn l2(a: &[f32], b: Option<&[f32]>) -> f64 {
     match b {
-        Some(b) => a.iter().zip(b).map(|(x, y)| ((x - y) as f64).powi(2)).sum::<f64>().sqrt(),
+        Some(b) => a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| ((x - y) as f64).powi(2))
+            .sum::<f64>()
+            .sqrt(),
         None => a.iter().map(|x| (*x as f64).powi(2)).sum::<f64>().sqrt(),
     }
 }
@@ -156,7 +172,11 @@ impl Reward for PerceptualReward {
         Ok(-l2(&self.demo, Some(&x)))
     }
     fn learning_scale(&self) -> f64 {
-        if self.demo_norm > 0.0 { 1.0 / self.demo_norm } else { 1.0 }
+        if self.demo_norm > 0.0 {
+            1.0 / self.demo_norm
+        } else {
+            1.0
+        }
     }
 }
 
@@ -188,7 +208,14 @@ mod tests {
             2
         }
         fn encode(&self, frames: &[RgbImage]) -> Result<Vec<f32>, LearnError> {
-            Ok(vec![frames.iter().map(|f| f.get_pixel(0, 0)[0] as f32).sum::<f32>() / frames.len() as f32, 1.0])
+            Ok(vec![
+                frames
+                    .iter()
+                    .map(|f| f.get_pixel(0, 0)[0] as f32)
+                    .sum::<f32>()
+                    / frames.len() as f32,
+                1.0,
+            ])
         }
     }
 
@@ -200,15 +227,32 @@ mod tests {
     fn perceptual_reward_is_negative_distance() {
         let r = PerceptualReward::new("m", Box::new(Mean), &[px(10), px(20)]).unwrap();
         // demo vector (15, 1); trial (3, 1): r = -12
-        let s = r.score(&Trial { frames: &[px(2), px(4)], completion: 0.0 }).unwrap();
+        let s = r
+            .score(&Trial {
+                frames: &[px(2), px(4)],
+                completion: 0.0,
+            })
+            .unwrap();
         assert!((s + 12.0).abs() < 1e-9);
-        assert_eq!(r.score(&Trial { frames: &[px(10), px(20)], completion: 0.0 }).unwrap(), 0.0);
+        assert_eq!(
+            r.score(&Trial {
+                frames: &[px(10), px(20)],
+                completion: 0.0
+            })
+            .unwrap(),
+            0.0
+        );
         assert!((r.learning_scale() - 1.0 / (226f64).sqrt()).abs() < 1e-12);
     }
 
     #[test]
     fn oracle_is_completion() {
-        let s = OracleReward.score(&Trial { frames: &[], completion: 0.37 }).unwrap();
+        let s = OracleReward
+            .score(&Trial {
+                frames: &[],
+                completion: 0.37,
+            })
+            .unwrap();
         assert_eq!(s, 0.37);
     }
 }

@@ -20,7 +20,11 @@ fn step(x: f32, v: f32, a: f32) -> (f32, f32) {
     (x + 0.1 * a.clamp(-1.0, 1.0), v)
 }
 
-fn episode(agent: &Ddpg, buf: Option<&mut ReplayBuffer>, noise: Option<(&mut OuNoise, &mut ChaCha8Rng, f64)>) -> f32 {
+fn episode(
+    agent: &Ddpg,
+    buf: Option<&mut ReplayBuffer>,
+    noise: Option<(&mut OuNoise, &mut ChaCha8Rng, f64)>,
+) -> f32 {
     let (mut x, mut v) = (0.0f32, 0.0f32);
     let mut trans = vec![];
     let mut noise = noise;
@@ -67,7 +71,11 @@ fn ddpg_learns_a_point_mass_to_its_target() {
     let mut last = vec![];
     for ep in 0..100 {
         ou.reset();
-        episode(&agent, Some(&mut buf), Some((&mut ou, &mut rng, cfg.noise_scale(ep))));
+        episode(
+            &agent,
+            Some(&mut buf),
+            Some((&mut ou, &mut rng, cfg.noise_scale(ep))),
+        );
         for _ in 0..40 {
             agent.update(&buf, &mut rng);
         }
@@ -75,26 +83,46 @@ fn ddpg_learns_a_point_mass_to_its_target() {
             last.push(episode(&agent, None, None));
         }
     }
-    assert!(before > 0.9, "untrained policy should stay near the start, got {before}");
+    assert!(
+        before > 0.9,
+        "untrained policy should stay near the start, got {before}"
+    );
     let mean = last.iter().sum::<f32>() / last.len() as f32;
-    assert!(mean < 0.15, "trained policy's final distance over episodes 90-99: {last:?} (threshold: mean < 0.15)");
+    assert!(
+        mean < 0.15,
+        "trained policy's final distance over episodes 90-99: {last:?} (threshold: mean < 0.15)"
+    );
 }
 
 #[test]
 fn ddpg_solves_a_contextual_bandit() {
     use rand::Rng;
-    let cfg = DdpgConfig::builder().hidden([64, 48]).batch_size(32).build().unwrap();
+    let cfg = DdpgConfig::builder()
+        .hidden([64, 48])
+        .batch_size(32)
+        .build()
+        .unwrap();
     let mut agent = Ddpg::new(cfg.clone(), 1, 1, 11).unwrap();
     let mut buf = ReplayBuffer::new(cfg.buffer_size);
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     for _ in 0..4000 {
         let x: f32 = rng.random_range(-1.0..1.0);
         let a: f32 = rng.random_range(-1.0..1.0);
-        buf.push(Transition { s: vec![x], a: vec![a], r: -(a - 0.5 * x).powi(2), s2: vec![x], done: true });
+        buf.push(Transition {
+            s: vec![x],
+            a: vec![a],
+            r: -(a - 0.5 * x).powi(2),
+            s2: vec![x],
+            done: true,
+        });
         agent.update(&buf, &mut rng);
     }
     for x in [-1.0f32, -0.4, 0.3, 1.0] {
         let a = agent.act(&[x]).unwrap()[0];
-        assert!((a - 0.5 * x).abs() < 0.06, "mu({x}) = {a}, optimum {}", 0.5 * x);
+        assert!(
+            (a - 0.5 * x).abs() < 0.06,
+            "mu({x}) = {a}, optimum {}",
+            0.5 * x
+        );
     }
 }

@@ -9,7 +9,12 @@ use o2a_learners::reward::OracleReward;
 
 fn settings(seed: u64) -> RunSettings<'static> {
     RunSettings {
-        ddpg: DdpgConfig::builder().hidden([32, 24]).batch_size(16).buffer_size(500).build().unwrap(),
+        ddpg: DdpgConfig::builder()
+            .hidden([32, 24])
+            .batch_size(16)
+            .buffer_size(500)
+            .build()
+            .unwrap(),
         steps: 20,
         dense: None,
         render_size: 32,
@@ -32,7 +37,10 @@ fn oracle_reward_is_the_completion_and_runs_resume_exactly() {
     let mut st = l.new_state().unwrap();
     for _ in 0..2 {
         let e = l.episode(&mut st).unwrap().clone();
-        assert_eq!(e.reward, e.completion, "the oracle's reward is Table 4.1's completion");
+        assert_eq!(
+            e.reward, e.completion,
+            "the oracle's reward is Table 4.1's completion"
+        );
         assert_eq!(e.path.len(), 21);
     }
     let saved = bincode::serialize(&st).unwrap();
@@ -49,5 +57,9 @@ fn oracle_reward_is_the_completion_and_runs_resume_exactly() {
     let mut st3 = l3.new_state().unwrap();
     let e = l3.episode(&mut st3).unwrap().clone();
     assert!((e.completion - l3.env.completion()).abs() < 1e-12);
-    assert_ne!(st3.episodes, uninterrupted.episodes[..1], "another seed explores differently");
+    assert_ne!(
+        st3.episodes,
+        uninterrupted.episodes[..1],
+        "another seed explores differently"
+    );
 }

@@ -22,7 +22,13 @@ use image::RgbImage;
 use crate::preprocess::{resize_bilinear, sample_indices};
 
 /// VGG16's conv widths per block (configuration "D").
-pub const VGG16_BLOCKS: [&[usize]; 5] = [&[64, 64], &[128, 128], &[256, 256, 256], &[512, 512, 512], &[512, 512, 512]];
+pub const VGG16_BLOCKS: [&[usize]; 5] = [
+    &[64, 64],
+    &[128, 128],
+    &[256, 256, 256],
+    &[512, 512, 512],
+    &[512, 512, 512],
+];
 
 /// torchvision's `features.N` indices of VGG16's 13 conv layers.
 pub const VGG16_CONV_INDICES: [usize; 13] = [0, 2, 5, 7, 10, 12, 14, 17, 19, 21, 24, 26, 28];
@@ -91,7 +97,13 @@ impl FrameCnn {
         let mut convs = Vec::new();
         let mut cin = 3;
         for (&idx, w) in VGG16_CONV_INDICES.iter().zip(config.widths()) {
-            convs.push(candle_nn::conv2d(cin, w, 3, cfg, vb.pp(format!("features.{idx}")))?);
+            convs.push(candle_nn::conv2d(
+                cin,
+                w,
+                3,
+                cfg,
+                vb.pp(format!("features.{idx}")),
+            )?);
             cin = w;
         }
         Ok(FrameCnn {
@@ -106,9 +118,16 @@ impl FrameCnn {
         let shapes = config.param_shapes();
         let mut tensors = HashMap::new();
         for (name, v) in crate::init::random_params_for(&shapes, seed) {
-            tensors.insert(name.clone(), Tensor::from_vec(v, shapes[&name].as_slice(), device)?);
+            tensors.insert(
+                name.clone(),
+                Tensor::from_vec(v, shapes[&name].as_slice(), device)?,
+            );
         }
-        Self::from_vb(config, VarBuilder::from_tensors(tensors, DType::F32, device), device)
+        Self::from_vb(
+            config,
+            VarBuilder::from_tensors(tensors, DType::F32, device),
+            device,
+        )
     }
 
     /// Weights from a safetensors/PyTorch file in torchvision naming
@@ -116,9 +135,18 @@ impl FrameCnn {
     pub fn load(config: VggConfig, path: &Path, device: &Device) -> crate::Result<Self> {
         let mut tensors = crate::weights::read_tensors(path, device)?;
         tensors.retain(|k, _| k.starts_with("features."));
-        crate::weights::check_shapes(path, &config.param_shapes(), &tensors, "VGG16 features (torchvision naming)")?;
+        crate::weights::check_shapes(
+            path,
+            &config.param_shapes(),
+            &tensors,
+            "VGG16 features (torchvision naming)",
+        )?;
         crate::weights::check_finite(path, &tensors)?;
-        Self::from_vb(config, VarBuilder::from_tensors(tensors, DType::F32, device), device)
+        Self::from_vb(
+            config,
+            VarBuilder::from_tensors(tensors, DType::F32, device),
+            device,
+        )
     }
 
     /// `[b, 3, s, s]` -> `[b, feature_len]`.
@@ -227,7 +255,8 @@ impl HogConfig {
             let l = 0.299 * chw[i] + 0.587 * chw[plane + i] + 0.114 * chw[2 * plane + i];
             image::Luma([l.round().clamp(0.0, 255.0) as u8])
         });
-        imageproc::hog::hog(&grey, self.options()).map_err(|message| crate::ModelError::Config(format!("HOG: {message}")))
+        imageproc::hog::hog(&grey, self.options())
+            .map_err(|message| crate::ModelError::Config(format!("HOG: {message}")))
     }
 
     pub fn clip_vector(&self, frames: &[RgbImage]) -> crate::Result<Vec<f32>> {
@@ -248,7 +277,11 @@ mod tests {
         let c = VggConfig::vgg16();
         assert_eq!(c.feature_len(), 4608, "Table 4.4 state size");
         // VGG16's conv trunk has 14,714,688 parameters (torchvision).
-        let n: usize = c.param_shapes().values().map(|s| s.iter().product::<usize>()).sum();
+        let n: usize = c
+            .param_shapes()
+            .values()
+            .map(|s| s.iter().product::<usize>())
+            .sum();
         assert_eq!(n, 14_714_688);
     }
 
@@ -260,7 +293,9 @@ mod tests {
             frames: 4,
         };
         let net = FrameCnn::random(cfg.clone(), 0, &Device::Cpu).unwrap();
-        let a = RgbImage::from_fn(80, 60, |x, y| image::Rgb([(x * 3) as u8, (y * 4) as u8, 100]));
+        let a = RgbImage::from_fn(80, 60, |x, y| {
+            image::Rgb([(x * 3) as u8, (y * 4) as u8, 100])
+        });
         let b = RgbImage::from_fn(80, 60, |x, _| image::Rgb([255 - x as u8, 0, 50]));
         let fa = net.frame_features(&[&a]).unwrap().remove(0);
         let fb = net.frame_features(&[&b]).unwrap().remove(0);
@@ -280,7 +315,9 @@ mod tests {
         assert_eq!(v.len(), 13 * 13 * 4 * 9);
         assert!(v.iter().all(|x| *x == 0.0), "a flat image has no gradients");
         // a vertical edge: all gradient energy in the horizontal-gradient bin
-        let edge = RgbImage::from_fn(112, 112, |x, _| image::Rgb(if x < 60 { [0; 3] } else { [255; 3] }));
+        let edge = RgbImage::from_fn(112, 112, |x, _| {
+            image::Rgb(if x < 60 { [0; 3] } else { [255; 3] })
+        });
         let v = c.frame(&edge).unwrap();
         let mut per_bin = [0f32; 9];
         for (i, x) in v.iter().enumerate() {

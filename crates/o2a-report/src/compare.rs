@@ -95,11 +95,15 @@ pub fn run_dirs(root: &Path) -> Result<Vec<PathBuf>, ReportError> {
 pub fn aggregate(rows: &[MetricRow]) -> BTreeMap<String, f64> {
     let mut acc: BTreeMap<String, (f64, usize)> = BTreeMap::new();
     for r in rows.iter().filter(|r| r.value.is_finite()) {
-        let e = acc.entry(key(&r.experiment, &r.variant, &r.metric)).or_default();
+        let e = acc
+            .entry(key(&r.experiment, &r.variant, &r.metric))
+            .or_default();
         e.0 += r.value;
         e.1 += 1;
     }
-    acc.into_iter().map(|(k, (s, n))| (k, s / n as f64)).collect()
+    acc.into_iter()
+        .map(|(k, (s, n))| (k, s / n as f64))
+        .collect()
 }
 
 /// Compares `now` with `base`; a metric missing now is a failure too.
@@ -131,12 +135,25 @@ pub fn compare(now: &[MetricRow], base: &Baseline) -> Vec<CompareRow> {
 /// the outcomes of learning (task completion, correlations, rewards), which
 /// another machine's Mesa or MuJoCo build moves through the rendered pixels.
 pub fn default_tolerance(metric: &str, value: f64, abs: f64, rel: f64) -> f64 {
-    let learned = ["completion", "pearson", "reward"].iter().any(|k| metric.contains(k));
-    if learned { (0.3f64).max(abs + rel * value.abs()) } else { abs + rel * value.abs() }
+    let learned = ["completion", "pearson", "reward"]
+        .iter()
+        .any(|k| metric.contains(k));
+    if learned {
+        (0.3f64).max(abs + rel * value.abs())
+    } else {
+        abs + rel * value.abs()
+    }
 }
 
 /// A baseline from current metrics, with [`default_tolerance`].
-pub fn make_baseline(now: &[MetricRow], machine: &str, date: &str, commit: &str, abs: f64, rel: f64) -> Baseline {
+pub fn make_baseline(
+    now: &[MetricRow],
+    machine: &str,
+    date: &str,
+    commit: &str,
+    abs: f64,
+    rel: f64,
+) -> Baseline {
     let metrics = aggregate(now)
         .into_iter()
         .map(|(k, value)| {
@@ -179,13 +196,16 @@ pub fn write_baseline(path: &Path, b: &Baseline) -> Result<(), ReportError> {
 
 /// The comparison as a Markdown table.
 pub fn render(rows: &[CompareRow]) -> String {
-    let mut t = String::from("| metric | baseline | now | tolerance | verdict |\n|---|---|---|---|---|\n");
+    let mut t =
+        String::from("| metric | baseline | now | tolerance | verdict |\n|---|---|---|---|---|\n");
     for r in rows {
         t.push_str(&format!(
             "| {} | {:.4} | {} | {:.4} | {} |\n",
             r.key,
             r.baseline,
-            r.now.map(|v| format!("{v:.4}")).unwrap_or_else(|| "missing".into()),
+            r.now
+                .map(|v| format!("{v:.4}"))
+                .unwrap_or_else(|| "missing".into()),
             r.tolerance,
             match r.verdict {
                 Verdict::Pass => "ok",
@@ -214,11 +234,22 @@ mod tests {
 
     #[test]
     fn compare_flags_moves_beyond_tolerance_only() {
-        let base = make_baseline(&[row("ari", 0, 0.5), row("ari", 1, 0.7), row("rho", 0, 0.9)], "m", "d", "c", 0.05, 0.0);
+        let base = make_baseline(
+            &[row("ari", 0, 0.5), row("ari", 1, 0.7), row("rho", 0, 0.9)],
+            "m",
+            "d",
+            "c",
+            0.05,
+            0.0,
+        );
         assert_eq!(base.metrics[0].value, 0.6, "seeds averaged");
         // within tolerance
         let now = [row("ari", 0, 0.64), row("rho", 0, 0.86)];
-        assert!(compare(&now, &base).iter().all(|r| r.verdict == Verdict::Pass));
+        assert!(
+            compare(&now, &base)
+                .iter()
+                .all(|r| r.verdict == Verdict::Pass)
+        );
         // ari moved by 0.1 > 0.05
         let now = [row("ari", 0, 0.5), row("rho", 0, 0.9)];
         let c = compare(&now, &base);

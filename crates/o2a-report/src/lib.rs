@@ -40,7 +40,14 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> ReportError + '_ {
 /// Shifts in the order of Fig 4.7 / Table 4.5, then the layout shifts.
 pub const SHIFTS: [&str; 8] = ["I", "V", "Obj", "ObjV", "BG", "M", "LL", "LR"];
 /// Methods in the order of Fig 4.7.
-pub const METHODS: [&str; 6] = ["o2a_pool5", "o2a_fc6", "baseline_r", "baseline_1", "baseline_2", "oracle"];
+pub const METHODS: [&str; 6] = [
+    "o2a_pool5",
+    "o2a_fc6",
+    "baseline_r",
+    "baseline_1",
+    "baseline_2",
+    "oracle",
+];
 
 /// One finished simulation run, read back from its directory.
 struct SimRun {
@@ -73,7 +80,9 @@ fn sim_identity(config: &str) -> Option<(String, String)> {
 }
 
 fn metric(rows: &[MetricRow], variant: &str, name: &str) -> Option<f64> {
-    rows.iter().find(|r| r.variant == variant && r.metric == name).map(|r| r.value)
+    rows.iter()
+        .find(|r| r.variant == variant && r.metric == name)
+        .map(|r| r.value)
 }
 
 fn metric_at(rows: &[MetricRow], variant: &str, name: &str, seed: u64) -> Option<f64> {
@@ -117,7 +126,10 @@ fn read_pca(p: &Path) -> Result<PcaPoints, ReportError> {
     let mut ratios = vec![];
     for line in text.lines().skip(1) {
         if let Some(r) = line.strip_prefix("# explained variance ratio:") {
-            ratios = r.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+            ratios = r
+                .split_whitespace()
+                .filter_map(|x| x.parse().ok())
+                .collect();
             continue;
         }
         let f: Vec<&str> = line.split(',').collect();
@@ -175,13 +187,18 @@ pub fn generate(
         }
         let table_md = std::fs::read_to_string(dir.join("table.md")).unwrap_or_default();
         let rows_here = read_metrics_csv(&dir.join("metrics.csv"))?;
-        if rows_here.iter().any(|r| r.variant == "clips" && r.metric == "completion") {
+        if rows_here
+            .iter()
+            .any(|r| r.variant == "clips" && r.metric == "completion")
+        {
             graded.push((name, rows_here, table_md));
             continue;
         }
         if dir.join("episodes.csv").exists() {
             let config = read_text(&dir.join("config.yaml"))?;
-            let Some((task, shift)) = sim_identity(&config) else { continue };
+            let Some((task, shift)) = sim_identity(&config) else {
+                continue;
+            };
             sims.push(SimRun {
                 rows: read_metrics_csv(&dir.join("metrics.csv"))?,
                 name,
@@ -211,7 +228,10 @@ pub fn generate(
             let p = out.join(format!("{name}.md"));
             write(&p, md)?;
             written.files.push(p);
-            readme.push_str(&format!("- [{name}]({name}.md) (from `{}`)\n", dir.display()));
+            readme.push_str(&format!(
+                "- [{name}]({name}.md) (from `{}`)\n",
+                dir.display()
+            ));
             let mut figs = vec![];
             for csv in pca_files(dir)? {
                 let layer = csv
@@ -224,8 +244,19 @@ pub fn generate(
                 }
                 let (classes, points, ratios) = read_pca(&csv)?;
                 let pct = |i: usize| 100.0 * ratios.get(i).copied().unwrap_or(0.0);
-                let title = format!("{name}: PCA of {layer} (PC1 {:.0}%, PC2 {:.0}%, PC3 {:.0}%)", pct(0), pct(1), pct(2));
-                let label = |i: usize| format!("PC{} ({:.1}% of variance)", i + 1, 100.0 * ratios.get(i).copied().unwrap_or(0.0));
+                let title = format!(
+                    "{name}: PCA of {layer} (PC1 {:.0}%, PC2 {:.0}%, PC3 {:.0}%)",
+                    pct(0),
+                    pct(1),
+                    pct(2)
+                );
+                let label = |i: usize| {
+                    format!(
+                        "PC{} ({:.1}% of variance)",
+                        i + 1,
+                        100.0 * ratios.get(i).copied().unwrap_or(0.0)
+                    )
+                };
                 let stem = out.join("figures").join(format!("pca_{name}_{layer}"));
                 written.files.extend(plots::scatter(
                     &stem,
@@ -239,19 +270,29 @@ pub fn generate(
                 figs.push(format!("[{layer} 2D](figures/pca_{name}_{layer}_2d.png) / [3D](figures/pca_{name}_{layer}_3d.png)"));
             }
             if !figs.is_empty() {
-                readme.push_str(&format!("  - PCA projections (Figs 3.9–3.12, 6.3–6.5): {}\n", figs.join(", ")));
+                readme.push_str(&format!(
+                    "  - PCA projections (Figs 3.9–3.12, 6.3–6.5): {}\n",
+                    figs.join(", ")
+                ));
             }
             // Fig 6.2: ARI with the top fractions of ANOVA-selected features.
             let rows = read_metrics_csv(&dir.join("metrics.csv"))?;
             let mut pcts: Vec<u32> = rows
                 .iter()
-                .filter_map(|r| r.metric.strip_prefix("eval/anova_ari/").and_then(|p| p.parse().ok()))
+                .filter_map(|r| {
+                    r.metric
+                        .strip_prefix("eval/anova_ari/")
+                        .and_then(|p| p.parse().ok())
+                })
                 .collect();
             pcts.sort_unstable();
             pcts.dedup();
             if !pcts.is_empty() {
                 let mut layers: Vec<String> = vec![];
-                for r in rows.iter().filter(|r| r.metric.starts_with("eval/anova_ari/")) {
+                for r in rows
+                    .iter()
+                    .filter(|r| r.metric.starts_with("eval/anova_ari/"))
+                {
                     if !layers.contains(&r.variant) {
                         layers.push(r.variant.clone());
                     }
@@ -259,18 +300,17 @@ pub fn generate(
                 let mean_of = |variant: &str, pct: u32| -> Option<(f64, f64)> {
                     let v: Vec<f64> = rows
                         .iter()
-                        .filter(|r| r.variant == variant && r.metric == format!("eval/anova_ari/{pct}"))
+                        .filter(|r| {
+                            r.variant == variant && r.metric == format!("eval/anova_ari/{pct}")
+                        })
                         .map(|r| r.value)
                         .collect();
-                    if v.is_empty() {
-                        return None;
-                    }
-                    let m = v.iter().sum::<f64>() / v.len() as f64;
-                    let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / v.len() as f64).sqrt();
-                    Some((m, sd))
+                    (!v.is_empty()).then(|| o2a_analysis::mean_std(&v))
                 };
-                let values: Vec<Vec<Option<(f64, f64)>>> =
-                    layers.iter().map(|l| pcts.iter().map(|p| mean_of(l, *p)).collect()).collect();
+                let values: Vec<Vec<Option<(f64, f64)>>> = layers
+                    .iter()
+                    .map(|l| pcts.iter().map(|p| mean_of(l, *p)).collect())
+                    .collect();
                 let groups: Vec<String> = pcts.iter().map(|p| format!("top {p}%")).collect();
                 let title = format!("Fig 6.2 ({name}): ARI with ANOVA-selected features");
                 written.files.extend(plots::bars(
@@ -283,7 +323,9 @@ pub fn generate(
                         values: &values,
                     },
                 )?);
-                readme.push_str(&format!("  - Fig 6.2: ![Fig 6.2](figures/fig_6_2_{name}.png)\n"));
+                readme.push_str(&format!(
+                    "  - Fig 6.2: ![Fig 6.2](figures/fig_6_2_{name}.png)\n"
+                ));
                 let (lo, hi) = (pcts[0], *pcts.last().expect("non-empty"));
                 let better = layers
                     .iter()
@@ -304,8 +346,12 @@ pub fn generate(
 
     // Chapter 4.
     readme.push_str("## Chapter 4: observational learning in simulation\n\n");
-    let mut table45 = String::from("# Table 4.5 — Pearson correlation of per-episode rewards with the oracle (top runs)\n\nOurs (mean ± std over the top runs) / thesis.\n\n");
-    let mut csv = String::from("task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std\n");
+    let mut table45 = String::from(
+        "# Table 4.5 — Pearson correlation of per-episode rewards with the oracle (top runs)\n\nOurs (mean ± std over the top runs) / thesis.\n\n",
+    );
+    let mut csv = String::from(
+        "task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std\n",
+    );
     let mut claims: Vec<(String, String)> = Vec::new();
     for task in ["reach", "push"] {
         let runs: Vec<&SimRun> = sims.iter().filter(|s| s.task == task).collect();
@@ -316,14 +362,23 @@ pub fn generate(
             .collect();
         let methods: Vec<String> = METHODS
             .iter()
-            .filter(|m| runs.iter().any(|r| metric(&r.rows, m, "completion_mean").is_some()))
+            .filter(|m| {
+                runs.iter()
+                    .any(|r| metric(&r.rows, m, "completion_mean").is_some())
+            })
             .map(|m| m.to_string())
             .collect();
         if shifts.is_empty() {
-            readme.push_str(&format!("- {task}: not yet run (`make fig-4.7` runs `experiments/sim_{task}_*.yaml`).\n"));
+            readme.push_str(&format!(
+                "- {task}: not yet run (`make fig-4.7` runs `experiments/sim_{task}_*.yaml`).\n"
+            ));
             continue;
         }
-        table45.push_str(&format!("## {task}\n\n| method | {} |\n|---|{}\n", shifts.join(" | "), "---|".repeat(shifts.len())));
+        table45.push_str(&format!(
+            "## {task}\n\n| method | {} |\n|---|{}\n",
+            shifts.join(" | "),
+            "---|".repeat(shifts.len())
+        ));
         let mut values = Vec::new();
         for m in &methods {
             let mut cells = Vec::new();
@@ -336,8 +391,16 @@ pub fn generate(
                 let th = thesis_pearson(task, sh, m);
                 cells.push(format!("{} / {}", pm(rho), pm(th)));
                 bars.push(comp);
-                let f = |v: Option<(f64, f64)>| v.map(|(a, b)| format!("{a:.6},{b:.6}")).unwrap_or_else(|| ",".into());
-                csv.push_str(&format!("{task},{m},{sh},{},{},{}\n", f(rho), f(comp), f(th)));
+                let f = |v: Option<(f64, f64)>| {
+                    v.map(|(a, b)| format!("{a:.6},{b:.6}"))
+                        .unwrap_or_else(|| ",".into())
+                };
+                csv.push_str(&format!(
+                    "{task},{m},{sh},{},{},{}\n",
+                    f(rho),
+                    f(comp),
+                    f(th)
+                ));
             }
             table45.push_str(&format!("| {m} | {} |\n", cells.join(" | ")));
             values.push(bars);
@@ -354,7 +417,9 @@ pub fn generate(
                 values: &values,
             },
         )?;
-        readme.push_str(&format!("### {task}\n\n![Fig 4.7 {task}](figures/fig_4_7_{task}.png)\n\n"));
+        readme.push_str(&format!(
+            "### {task}\n\n![Fig 4.7 {task}](figures/fig_4_7_{task}.png)\n\n"
+        ));
         written.files.extend(files);
 
         // Claims (§4.3.3-4.3.4) over the shifts run.
@@ -379,7 +444,9 @@ pub fn generate(
         let mut total = 0;
         for r in runs.iter().filter(|r| !r.shift.starts_with('L')) {
             let c = |m: &str| metric(&r.rows, m, "completion_mean");
-            if let (Some(o), Some(b1), Some(b2)) = (c("o2a_pool5"), c("baseline_1"), c("baseline_2")) {
+            if let (Some(o), Some(b1), Some(b2)) =
+                (c("o2a_pool5"), c("baseline_1"), c("baseline_2"))
+            {
                 total += 1;
                 if o > b1 && o > b2 {
                     wins += 1;
@@ -389,7 +456,14 @@ pub fn generate(
         if total > 0 {
             claims.push((
                 format!("{task}: O2A outperforms both baselines in task completion (Fig 4.7)"),
-                format!("{} (ours: better than both under {wins} of {total} shifts)", if wins == total { "holds" } else { "does not hold" }),
+                format!(
+                    "{} (ours: better than both under {wins} of {total} shifts)",
+                    if wins == total {
+                        "holds"
+                    } else {
+                        "does not hold"
+                    }
+                ),
             ));
         }
 
@@ -406,11 +480,16 @@ pub fn generate(
                     continue;
                 }
                 if let (Ok(ep), Ok(rw)) = (f[2].parse::<usize>(), f[3].parse::<f64>()) {
-                    per_method.entry(f[0].to_string()).or_default().push((ep, rw));
+                    per_method
+                        .entry(f[0].to_string())
+                        .or_default()
+                        .push((ep, rw));
                 }
             }
             for (m, v) in &per_method {
-                let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |(a, b), (_, x)| (a.min(*x), b.max(*x)));
+                let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |(a, b), (_, x)| {
+                    (a.min(*x), b.max(*x))
+                });
                 for (ep, x) in v {
                     let e = acc.entry((m.clone(), *ep)).or_default();
                     e.0 += if hi > lo { (x - lo) / (hi - lo) } else { 0.0 };
@@ -428,7 +507,10 @@ pub fn generate(
                     (m.clone(), pts)
                 })
                 .collect();
-            let title = format!("{}: reward per episode (normalised per method, mean over runs)", r.name);
+            let title = format!(
+                "{}: reward per episode (normalised per method, mean over runs)",
+                r.name
+            );
             written.files.extend(plots::lines(
                 &out.join("figures").join(format!("rewards_{}", r.name)),
                 &plots::Lines {
@@ -461,16 +543,32 @@ pub fn generate(
                 if f.len() != 7 {
                     continue;
                 }
-                let (Ok(run), Ok(ep), Ok(rw), Ok(x), Ok(y)) = (f[1].parse::<usize>(), f[2].parse::<usize>(), f[3].parse::<f64>(), f[5].parse::<f64>(), f[6].parse::<f64>()) else {
+                let (Ok(run), Ok(ep), Ok(rw), Ok(x), Ok(y)) = (
+                    f[1].parse::<usize>(),
+                    f[2].parse::<usize>(),
+                    f[3].parse::<f64>(),
+                    f[5].parse::<f64>(),
+                    f[6].parse::<f64>(),
+                ) else {
                     continue;
                 };
-                let e = by.entry((f[0].to_string(), run, ep)).or_insert((rw, vec![]));
+                let e = by
+                    .entry((f[0].to_string(), run, ep))
+                    .or_insert((rw, vec![]));
                 e.1.push((x, y));
             }
             let mut cells = Vec::new();
             // The thesis draws the maps of O2A (Figs 4.10-4.17); the oracle's for reference.
-            for m in methods.iter().filter(|m| m.starts_with("o2a_") || *m == "oracle") {
-                let best_run = r.rows.iter().filter(|x| &x.variant == m && x.metric == "top_completion").map(|x| x.seed as usize).next();
+            for m in methods
+                .iter()
+                .filter(|m| m.starts_with("o2a_") || *m == "oracle")
+            {
+                let best_run = r
+                    .rows
+                    .iter()
+                    .filter(|x| &x.variant == m && x.metric == "top_completion")
+                    .map(|x| x.seed as usize)
+                    .next();
                 let Some(br) = best_run else { continue };
                 let paths: Vec<(f64, Vec<(f64, f64)>)> = by
                     .iter()
@@ -482,7 +580,14 @@ pub fn generate(
                 }
                 let stem = out.join("figures").join(format!("traj_{}_{m}", r.name));
                 let title = format!("{} {m} (run {br})", r.name);
-                written.files.extend(plots::trajectory_map(&stem, &plots::TrajectoryMap { title: &title, paths: &paths, goal })?);
+                written.files.extend(plots::trajectory_map(
+                    &stem,
+                    &plots::TrajectoryMap {
+                        title: &title,
+                        paths: &paths,
+                        goal,
+                    },
+                )?);
                 cells.push(format!("[{m}](figures/traj_{}_{m}.png)", r.name));
             }
             readme.push_str(&format!("- {}: {}\n", r.name, cells.join(", ")));
@@ -500,10 +605,16 @@ pub fn generate(
             .map(|r| (r.seed, r.value))
             .collect();
         clips.sort_by_key(|c| c.0);
-        let groups: Vec<String> = clips.iter().map(|(i, c)| format!("clip {} ({c:.2})", i + 1)).collect();
+        let groups: Vec<String> = clips
+            .iter()
+            .map(|(i, c)| format!("clip {} ({c:.2})", i + 1))
+            .collect();
         let methods: Vec<String> = METHODS
             .iter()
-            .filter(|m| rows.iter().any(|r| &r.variant == *m && r.metric == "reward"))
+            .filter(|m| {
+                rows.iter()
+                    .any(|r| &r.variant == *m && r.metric == "reward")
+            })
             .map(|m| m.to_string())
             .collect();
         let values: Vec<Vec<Option<(f64, f64)>>> = methods
@@ -513,13 +624,17 @@ pub fn generate(
                     .iter()
                     .map(|(i, _)| metric_at(rows, m, "reward", *i).unwrap_or(f64::NAN))
                     .collect();
-                let (lo, hi) = rs.iter().fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+                let (lo, hi) = rs
+                    .iter()
+                    .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
                 rs.iter()
                     .map(|v| (hi > lo).then(|| ((v - lo) / (hi - lo), 0.0)))
                     .collect()
             })
             .collect();
-        let title = format!("Figs 4.18-4.19 ({name}): reward of graded clips, min-max normalised per method");
+        let title = format!(
+            "Figs 4.18-4.19 ({name}): reward of graded clips, min-max normalised per method"
+        );
         written.files.extend(plots::bars(
             &out.join("figures").join(format!("graded_{name}")),
             &plots::Bars {
@@ -540,7 +655,9 @@ pub fn generate(
     let p = out.join("table_4_5.csv");
     write(&p, &csv)?;
     written.files.push(p);
-    readme.push_str("Tables: [Table 4.5](table_4_5.md) ([CSV](table_4_5.csv)).\n\nPer-experiment tables:\n\n");
+    readme.push_str(
+        "Tables: [Table 4.5](table_4_5.md) ([CSV](table_4_5.csv)).\n\nPer-experiment tables:\n\n",
+    );
     for s in &sims {
         let p = out.join(format!("{}.md", s.name));
         write(&p, &s.table_md)?;
@@ -556,7 +673,7 @@ pub fn generate(
             .map(|r| r.value)
             .collect();
         if !aris.is_empty() {
-            let m = aris.iter().sum::<f64>() / aris.len() as f64;
+            let m = o2a_analysis::mean_std(&aris).0;
             claims.push((
                 format!("{name}: random weights give action vectors that do not cluster by task (Baseline-R ARI 0.07, Table 3.6)"),
                 format!("{} (ours: ARI {m:.2} over {} clustering seeds)", if m < 0.2 { "holds" } else { "does not hold" }, aris.len()),
@@ -568,7 +685,10 @@ pub fn generate(
         if let Some(rho) = metric(rows, "o2a_pool5", "pearson") {
             claims.push((
                 format!("{name}: the O2A reward rises with task completion (Figs 4.18–4.19)"),
-                format!("{} (ours: Pearson r = {rho:.2} over the graded clips)", if rho > 0.5 { "holds" } else { "does not hold" }),
+                format!(
+                    "{} (ours: Pearson r = {rho:.2} over the graded clips)",
+                    if rho > 0.5 { "holds" } else { "does not hold" }
+                ),
             ));
         }
     }
@@ -578,7 +698,9 @@ pub fn generate(
     }
     for task in ["reach", "push"] {
         if !sims.iter().any(|s| s.task == task) {
-            readme.push_str(&format!("| {task}: O2A vs baselines and oracle (Fig 4.7, Table 4.5) | not yet run |\n"));
+            readme.push_str(&format!(
+                "| {task}: O2A vs baselines and oracle (Fig 4.7, Table 4.5) | not yet run |\n"
+            ));
         }
     }
     readme.push_str("| Layout shifts L-L / L-R: O2A fails (§4.3.6) | ");
@@ -590,7 +712,14 @@ pub fn generate(
     readme.push_str(&if layout.is_empty() {
         "not yet run |\n".to_string()
     } else {
-        format!("ours: O2A completion {} |\n", layout.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>().join(", "))
+        format!(
+            "ours: O2A completion {} |\n",
+            layout
+                .iter()
+                .map(|v| format!("{v:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
     });
     let p = out.join("README.md");
     write(&p, &readme)?;

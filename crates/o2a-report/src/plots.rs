@@ -73,7 +73,10 @@ pub struct Bars<'a> {
     pub values: &'a [Vec<Option<(f64, f64)>>],
 }
 
-fn draw_bars<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, b: &Bars) -> Result<(), String>
+fn draw_bars<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    b: &Bars,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -83,7 +86,9 @@ where
         .iter()
         .flatten()
         .flatten()
-        .fold((0.0f64, 1.0f64), |(lo, hi), (m, s)| (lo.min(m - s), hi.max(m + s)));
+        .fold((0.0f64, 1.0f64), |(lo, hi), (m, s)| {
+            (lo.min(m - s), hi.max(m + s))
+        });
     let ng = b.groups.len().max(1);
     let ns = b.series.len().max(1);
     let mut chart = ChartBuilder::on(&area)
@@ -101,7 +106,11 @@ where
         .x_labels(ng * 2 + 1)
         .x_label_formatter(&|x| {
             let i = x.floor() as usize;
-            if (x - i as f64 - 0.5).abs() < 0.26 { groups.get(i).cloned().unwrap_or_default() } else { String::new() }
+            if (x - i as f64 - 0.5).abs() < 0.26 {
+                groups.get(i).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
         })
         .y_desc(b.y_label)
         .label_style(("sans-serif", 15))
@@ -117,7 +126,10 @@ where
                 let x0 = gi as f64 + 0.1 + si as f64 * w;
                 rects.push(Rectangle::new([(x0, 0.0), (x0 + w * 0.9, *m)], c.filled()));
                 let xc = x0 + w * 0.45;
-                errs.push(PathElement::new(vec![(xc, m - s), (xc, m + s)], BLACK.stroke_width(2)));
+                errs.push(PathElement::new(
+                    vec![(xc, m - s), (xc, m + s)],
+                    BLACK.stroke_width(2),
+                ));
             }
         }
         chart
@@ -148,12 +160,19 @@ pub struct TrajectoryMap<'a> {
     pub goal: Option<(f64, f64)>,
 }
 
-fn draw_map<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, m: &TrajectoryMap) -> Result<(), String>
+fn draw_map<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    m: &TrajectoryMap,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     area.fill(&WHITE).map_err(|e| e.to_string())?;
-    let pts = m.paths.iter().flat_map(|(_, p)| p.iter().copied()).chain(m.goal);
+    let pts = m
+        .paths
+        .iter()
+        .flat_map(|(_, p)| p.iter().copied())
+        .chain(m.goal);
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     for (x, y) in pts {
         x0 = x0.min(x);
@@ -191,31 +210,46 @@ where
             continue;
         }
         let s = chart
-            .draw_series(LineSeries::new(p.iter().copied(), blue.mix(0.6).stroke_width(1)))
+            .draw_series(LineSeries::new(
+                p.iter().copied(),
+                blue.mix(0.6).stroke_width(1),
+            ))
             .map_err(|e| e.to_string())?;
         if first_blue {
-            s.label("other episodes").legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], blue));
+            s.label("other episodes")
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], blue));
             first_blue = false;
         }
     }
     for (k, &i) in top.iter().enumerate() {
         let s = chart
-            .draw_series(LineSeries::new(m.paths[i].1.iter().copied(), red.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                m.paths[i].1.iter().copied(),
+                red.stroke_width(2),
+            ))
             .map_err(|e| e.to_string())?;
         if k == 0 {
-            s.label("top-5 by reward").legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 15, y)], red.stroke_width(2)));
+            s.label("top-5 by reward").legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 15, y)], red.stroke_width(2))
+            });
         }
     }
     if let Some(g) = m.goal {
         chart
-            .draw_series([Rectangle::new([(g.0 - 0.1, g.1 - 0.1), (g.0 + 0.1, g.1 + 0.1)], RGBColor(0, 0, 200).mix(0.4).filled())])
+            .draw_series([Rectangle::new(
+                [(g.0 - 0.1, g.1 - 0.1), (g.0 + 0.1, g.1 + 0.1)],
+                RGBColor(0, 0, 200).mix(0.4).filled(),
+            )])
             .map_err(|e| e.to_string())?
             .label("target zone")
-            .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 10, y + 5)], RGBColor(0, 0, 200).mix(0.4).filled()));
+            .legend(|(x, y)| {
+                Rectangle::new(
+                    [(x, y - 5), (x + 10, y + 5)],
+                    RGBColor(0, 0, 200).mix(0.4).filled(),
+                )
+            });
     }
-    legend!(chart, 12)
-        .draw()
-        .map_err(|e| e.to_string())?;
+    legend!(chart, 12).draw().map_err(|e| e.to_string())?;
     area.present().map_err(|e| e.to_string())
 }
 
@@ -235,7 +269,9 @@ pub struct Scatter<'a> {
 fn bounds(points: &[(usize, [f64; 3])], axis: usize) -> std::ops::Range<f64> {
     let (lo, hi) = points
         .iter()
-        .fold((f64::MAX, f64::MIN), |(lo, hi), (_, p)| (lo.min(p[axis]), hi.max(p[axis])));
+        .fold((f64::MAX, f64::MIN), |(lo, hi), (_, p)| {
+            (lo.min(p[axis]), hi.max(p[axis]))
+        });
     if lo > hi {
         return -1.0..1.0;
     }
@@ -243,7 +279,10 @@ fn bounds(points: &[(usize, [f64; 3])], axis: usize) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
-fn draw_scatter2<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, s: &Scatter) -> Result<(), String>
+fn draw_scatter2<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    s: &Scatter,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -266,18 +305,24 @@ where
     for (ci, name) in s.classes.iter().enumerate() {
         let c = COLOURS[ci % COLOURS.len()];
         chart
-            .draw_series(s.points.iter().filter(|(k, _)| *k == ci).map(|(_, p)| Circle::new((p[0], p[1]), 5, c.filled())))
+            .draw_series(
+                s.points
+                    .iter()
+                    .filter(|(k, _)| *k == ci)
+                    .map(|(_, p)| Circle::new((p[0], p[1]), 5, c.filled())),
+            )
             .map_err(|e| e.to_string())?
             .label(name.as_str())
             .legend(move |(x, y)| Circle::new((x + 6, y), 5, c.filled()));
     }
-    legend!(chart, 13)
-        .draw()
-        .map_err(|e| e.to_string())?;
+    legend!(chart, 13).draw().map_err(|e| e.to_string())?;
     area.present().map_err(|e| e.to_string())
 }
 
-fn draw_scatter3<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, s: &Scatter) -> Result<(), String>
+fn draw_scatter3<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    s: &Scatter,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -285,7 +330,11 @@ where
     let mut chart = ChartBuilder::on(&area)
         .caption(s.title, ("sans-serif", 18))
         .margin(12)
-        .build_cartesian_3d(bounds(s.points, 0), bounds(s.points, 1), bounds(s.points, 2))
+        .build_cartesian_3d(
+            bounds(s.points, 0),
+            bounds(s.points, 1),
+            bounds(s.points, 2),
+        )
         .map_err(|e| e.to_string())?;
     chart.with_projection(|mut p| {
         p.pitch = 0.5;
@@ -301,22 +350,38 @@ where
     for (ci, name) in s.classes.iter().enumerate() {
         let c = COLOURS[ci % COLOURS.len()];
         chart
-            .draw_series(s.points.iter().filter(|(k, _)| *k == ci).map(|(_, p)| Circle::new((p[0], p[1], p[2]), 5, c.filled())))
+            .draw_series(
+                s.points
+                    .iter()
+                    .filter(|(k, _)| *k == ci)
+                    .map(|(_, p)| Circle::new((p[0], p[1], p[2]), 5, c.filled())),
+            )
             .map_err(|e| e.to_string())?
             .label(name.as_str())
             .legend(move |(x, y)| Circle::new((x + 6, y), 5, c.filled()));
     }
-    legend!(chart, 13)
-        .draw()
-        .map_err(|e| e.to_string())?;
+    legend!(chart, 13).draw().map_err(|e| e.to_string())?;
     area.present().map_err(|e| e.to_string())
 }
 
 /// Writes `<stem>_2d.{png,svg}` and `<stem>_3d.{png,svg}`.
 pub fn scatter(stem: &Path, s: &Scatter) -> Result<Vec<PathBuf>, ReportError> {
-    let name = stem.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let mut out = png_and_svg!(stem.with_file_name(format!("{name}_2d")), (640, 520), draw_scatter2, s)?;
-    out.extend(png_and_svg!(stem.with_file_name(format!("{name}_3d")), (640, 560), draw_scatter3, s)?);
+    let name = stem
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut out = png_and_svg!(
+        stem.with_file_name(format!("{name}_2d")),
+        (640, 520),
+        draw_scatter2,
+        s
+    )?;
+    out.extend(png_and_svg!(
+        stem.with_file_name(format!("{name}_3d")),
+        (640, 560),
+        draw_scatter3,
+        s
+    )?);
     Ok(out)
 }
 
@@ -328,12 +393,19 @@ pub struct Lines<'a> {
     pub series: &'a [(String, Vec<(f64, f64)>)],
 }
 
-fn draw_lines<DB: DrawingBackend>(area: DrawingArea<DB, plotters::coord::Shift>, l: &Lines) -> Result<(), String>
+fn draw_lines<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    l: &Lines,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     area.fill(&WHITE).map_err(|e| e.to_string())?;
-    let pts: Vec<(usize, [f64; 3])> = l.series.iter().flat_map(|(_, p)| p.iter().map(|&(x, y)| (0, [x, y, 0.0]))).collect();
+    let pts: Vec<(usize, [f64; 3])> = l
+        .series
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|&(x, y)| (0, [x, y, 0.0])))
+        .collect();
     let mut chart = ChartBuilder::on(&area)
         .caption(l.title, ("sans-serif", 18))
         .margin(12)

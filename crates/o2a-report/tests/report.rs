@@ -23,14 +23,27 @@ fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
         config_sha256: "0".into(),
     };
     std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
-    std::fs::write(dir.join("config.yaml"), format!("kind: sim\nsim:\n  task: {task}\n  shift: {shift}\n")).unwrap();
+    std::fs::write(
+        dir.join("config.yaml"),
+        format!("kind: sim\nsim:\n  task: {task}\n  shift: {shift}\n"),
+    )
+    .unwrap();
     std::fs::write(dir.join("table.md"), format!("# {name}\n")).unwrap();
-    std::fs::write(dir.join("episodes.csv"), "method,run,episode,reward,completion,noise_scale\n").unwrap();
+    std::fs::write(
+        dir.join("episodes.csv"),
+        "method,run,episode,reward,completion,noise_scale\n",
+    )
+    .unwrap();
     let mut traj = String::from("method,run,episode,reward,step,x,y\n");
     for m in ["o2a_pool5", "oracle"] {
         for ep in 0..7 {
             for t in 0..5 {
-                traj.push_str(&format!("{m},1,{ep},{},{t},{},{}\n", -(ep as f64), 0.1 * t as f64, 0.05 * (ep * t) as f64));
+                traj.push_str(&format!(
+                    "{m},1,{ep},{},{t},{},{}\n",
+                    -(ep as f64),
+                    0.1 * t as f64,
+                    0.05 * (ep * t) as f64
+                ));
             }
         }
     }
@@ -103,22 +116,50 @@ fn reports_are_deterministic_and_judge_the_claims() {
     assert!(wa.files.len() >= 8, "{:?}", wa.files);
     for f in &wa.files {
         let rel = f.strip_prefix(&a).unwrap();
-        assert_eq!(std::fs::read(f).unwrap(), std::fs::read(b.join(rel)).unwrap(), "{} differs between two generations", rel.display());
+        assert_eq!(
+            std::fs::read(f).unwrap(),
+            std::fs::read(b.join(rel)).unwrap(),
+            "{} differs between two generations",
+            rel.display()
+        );
     }
-    assert!(std::fs::read_to_string(a.join("table_x.md")).unwrap().starts_with("# table_x"));
-    for f in ["figures/pca_table_x_pool5_2d.png", "figures/pca_table_x_pool5_3d.svg", "figures/fig_4_7_reach.png", "figures/fig_4_7_reach.svg", "figures/traj_sim_reach_I_o2a_pool5.png", "figures/rewards_sim_reach_I.svg"] {
+    assert!(
+        std::fs::read_to_string(a.join("table_x.md"))
+            .unwrap()
+            .starts_with("# table_x")
+    );
+    for f in [
+        "figures/pca_table_x_pool5_2d.png",
+        "figures/pca_table_x_pool5_3d.svg",
+        "figures/fig_4_7_reach.png",
+        "figures/fig_4_7_reach.svg",
+        "figures/traj_sim_reach_I_o2a_pool5.png",
+        "figures/rewards_sim_reach_I.svg",
+    ] {
         assert!(a.join(f).exists(), "{f} missing");
     }
     let png = image_size(&a.join("figures/fig_4_7_reach.png"));
     assert_eq!(png, (900, 520));
     let readme = std::fs::read_to_string(a.join("README.md")).unwrap();
     // rho 0.8 under I but 0.3 under V: the ρ > 0.5 claim does not hold, 1 of 2
-    assert!(readme.contains("does not hold (ours: 1 of 2 shifts above 0.5)"), "{readme}");
+    assert!(
+        readme.contains("does not hold (ours: 1 of 2 shifts above 0.5)"),
+        "{readme}"
+    );
     // o2a 0.6 vs baseline_2 0.7: not better than both under any shift
-    assert!(readme.contains("better than both under 0 of 2 shifts"), "{readme}");
-    assert!(readme.contains("push: O2A vs baselines and oracle (Fig 4.7, Table 4.5) | not yet run"), "{readme}");
+    assert!(
+        readme.contains("better than both under 0 of 2 shifts"),
+        "{readme}"
+    );
+    assert!(
+        readme.contains("push: O2A vs baselines and oracle (Fig 4.7, Table 4.5) | not yet run"),
+        "{readme}"
+    );
     let t45 = std::fs::read_to_string(a.join("table_4_5.md")).unwrap();
-    assert!(t45.contains("| o2a_pool5 | 0.800 ± 0.050 / 0.857 ± 0.008 | 0.300 ± 0.050 / — |"), "{t45}");
+    assert!(
+        t45.contains("| o2a_pool5 | 0.800 ± 0.050 / 0.857 ± 0.008 | 0.300 ± 0.050 / — |"),
+        "{t45}"
+    );
 }
 
 /// Width and height from a PNG's IHDR chunk.

@@ -308,13 +308,26 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         let z = pca.transform(m.view());
         let mut csv = format!(
             "id,class,pc1,pc2,pc3\n# explained variance ratio: {}\n",
-            pca.explained_variance_ratio.iter().map(|r| format!("{r:.6}")).collect::<Vec<_>>().join(" ")
+            pca.explained_variance_ratio
+                .iter()
+                .map(|r| format!("{r:.6}"))
+                .collect::<Vec<_>>()
+                .join(" ")
         );
         for (i, id) in vectors.ids.iter().enumerate() {
             let c = |j: usize| if j < z.ncols() { z[[i, j]] } else { 0.0 };
-            csv.push_str(&format!("{id},{},{:.6},{:.6},{:.6}\n", vectors.classes[vectors.labels[i]], c(0), c(1), c(2)));
+            csv.push_str(&format!(
+                "{id},{},{:.6},{:.6},{:.6}\n",
+                vectors.classes[vectors.labels[i]],
+                c(0),
+                c(1),
+                c(2)
+            ));
         }
-        rd.write_file(&format!("pca_{}.csv", name.replace('+', "_")), csv.as_bytes())?;
+        rd.write_file(
+            &format!("pca_{}.csv", name.replace('+', "_")),
+            csv.as_bytes(),
+        )?;
     }
     let table_md = table(exp, &vectors, &rows);
     rd.write_file("table.md", table_md.as_bytes())?;
@@ -357,7 +370,12 @@ pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError
         if a.metrics.contains(&Metric::PcaAri) {
             let pca = Pca::fit(m.view(), Keep::Variance(a.pca_variance));
             let z = pca.transform(m.view());
-            rows.push(row(&variant, exp.seed, "data/pca_components".into(), z.ncols() as f64));
+            rows.push(row(
+                &variant,
+                exp.seed,
+                "data/pca_components".into(),
+                z.ncols() as f64,
+            ));
             for (s, ari, _) in ari_over_seeds(exp, z.view(), &v.labels, k)? {
                 rows.push(row(&variant, s, "eval/pca_ari".into(), ari));
             }
@@ -381,7 +399,12 @@ pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError
 
 /// K-means (Table 3.5) on `m` for each clustering seed: (seed index, ARI
 /// against `labels`, inertia).
-fn ari_over_seeds(exp: &Experiment, m: ndarray::ArrayView2<f64>, labels: &[usize], k: usize) -> Result<Vec<(u64, f64, f64)>, RunError> {
+fn ari_over_seeds(
+    exp: &Experiment,
+    m: ndarray::ArrayView2<f64>,
+    labels: &[usize],
+    k: usize,
+) -> Result<Vec<(u64, f64, f64)>, RunError> {
     let a = &exp.analysis;
     (0..u64::from(a.clustering_seeds))
         .map(|s| {
@@ -399,7 +422,11 @@ fn ari_over_seeds(exp: &Experiment, m: ndarray::ArrayView2<f64>, labels: &[usize
 
 /// ARI on `v` with the top fractions of features by ANOVA F on `sup`
 /// (appendix 6.3, Fig 6.2).
-pub fn anova_rows(exp: &Experiment, v: &Vectors, sup: &Vectors) -> Result<Vec<MetricRow>, RunError> {
+pub fn anova_rows(
+    exp: &Experiment,
+    v: &Vectors,
+    sup: &Vectors,
+) -> Result<Vec<MetricRow>, RunError> {
     let a = &exp.analysis;
     let k = a.kmeans.k.unwrap_or(v.classes.len());
     let mut rows = Vec::new();
@@ -410,23 +437,22 @@ pub fn anova_rows(exp: &Experiment, v: &Vectors, sup: &Vectors) -> Result<Vec<Me
             let cols = top_features(&f, frac);
             let sub = m.select(Axis(1), &cols);
             let pct = format!("{:.0}", 100.0 * frac);
-            rows.push(MetricRow {
-                experiment: exp.name.clone(),
-                variant: variant.clone(),
-                seed: exp.seed,
-                step: 0,
-                metric: format!("data/anova_features/{pct}"),
-                value: cols.len() as f64,
-            });
+            let features = format!("data/anova_features/{pct}");
+            rows.push(crate::metric_row(
+                exp,
+                &variant,
+                exp.seed,
+                &features,
+                cols.len() as f64,
+            ));
             for (sd, ari, _) in ari_over_seeds(exp, sub.view(), &v.labels, k)? {
-                rows.push(MetricRow {
-                    experiment: exp.name.clone(),
-                    variant: variant.clone(),
-                    seed: sd,
-                    step: 0,
-                    metric: format!("eval/anova_ari/{pct}"),
-                    value: ari,
-                });
+                rows.push(crate::metric_row(
+                    exp,
+                    &variant,
+                    sd,
+                    &format!("eval/anova_ari/{pct}"),
+                    ari,
+                ));
             }
         }
     }
@@ -482,7 +508,10 @@ pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
             );
             let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|");
         } else {
-            let _ = writeln!(s, "| Layer | Vector size | ARI (ours) | ARI (thesis, on LMD) |");
+            let _ = writeln!(
+                s,
+                "| Layer | Vector size | ARI (ours) | ARI (thesis, on LMD) |"
+            );
             let _ = writeln!(s, "|---|---:|---:|---:|");
         }
         for (name, m) in &v.layers {
@@ -496,7 +525,12 @@ pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
             let reference = thesis::ari_reference(name, v.random_weights)
                 .map(|(t, x)| format!("{x:.2} ({t})"))
                 .unwrap_or_else(|| "—".into());
-            let mut line = format!("| {variant} | {} | {} ± {} | {reference} |", m.ncols(), fmt3(mu), fmt3(sd));
+            let mut line = format!(
+                "| {variant} | {} | {} ± {} | {reference} |",
+                m.ncols(),
+                fmt3(mu),
+                fmt3(sd)
+            );
             if pca {
                 let p: Vec<f64> = rows
                     .iter()
@@ -563,7 +597,14 @@ pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
             s,
             "ARI with the top features by ANOVA F-value, fitted on the supplementary two-class set (appendix 6.3, Fig 6.2; mean ± std over clustering seeds, number of features in brackets):\n"
         );
-        let _ = writeln!(s, "| Layer | {} |", fr.iter().map(|f| format!("top {:.0}%", 100.0 * f)).collect::<Vec<_>>().join(" | "));
+        let _ = writeln!(
+            s,
+            "| Layer | {} |",
+            fr.iter()
+                .map(|f| format!("top {:.0}%", 100.0 * f))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
         let _ = writeln!(s, "|---|{}", "---:|".repeat(fr.len()));
         for (name, _) in &v.layers {
             let variant = variant_name(name, v.random_weights);
@@ -577,7 +618,9 @@ pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
                     .collect();
                 let n = rows
                     .iter()
-                    .find(|r| r.variant == variant && r.metric == format!("data/anova_features/{pct}"))
+                    .find(|r| {
+                        r.variant == variant && r.metric == format!("data/anova_features/{pct}")
+                    })
                     .map(|r| r.value)
                     .unwrap_or(f64::NAN);
                 let (mu, sd) = mean_std(&vals);

@@ -78,8 +78,13 @@ pub fn ensure_synth_sup(progress: &dyn Progress) -> Result<PathBuf, RunError> {
     }
     let dest = PathBuf::from("data").join("synth-lmd-sup");
     generate_atomically(&dest, |tmp| {
-        progress.start("generating the supplementary set (stand-in for LMD_Sup)", 20);
-        let m = o2a_envs::generate::generate_synth_sup(tmp, SYNTH_SUP_SEED, 112, 10, |_, _| progress.inc())?;
+        progress.start(
+            "generating the supplementary set (stand-in for LMD_Sup)",
+            20,
+        );
+        let m = o2a_envs::generate::generate_synth_sup(tmp, SYNTH_SUP_SEED, 112, 10, |_, _| {
+            progress.inc()
+        })?;
         progress.finish();
         Ok(m)
     })?;
@@ -98,8 +103,12 @@ pub fn generate_narrow_into(
 ) -> Result<Vec<o2a_envs::narrow::NarrowMeta>, RunError> {
     generate_atomically(dest, |tmp| {
         let total = o2a_envs::narrow::CLASSES.len() * per_class;
-        progress.start("generating the narrow manipulation set (stand-in for MIME)", total as u64);
-        let m = o2a_envs::narrow::generate_narrow(tmp, seed, per_class, 112, |_, _| progress.inc())?;
+        progress.start(
+            "generating the narrow manipulation set (stand-in for MIME)",
+            total as u64,
+        );
+        let m =
+            o2a_envs::narrow::generate_narrow(tmp, seed, per_class, 112, |_, _| progress.inc())?;
         progress.finish();
         Ok(m)
     })

@@ -45,7 +45,9 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     progress.finish();
     let device = Device::Cpu;
     let mut rows = Vec::new();
-    let row = |variant: &str, seed: u64, metric: &str, value: f64| crate::metric_row(exp, variant, seed, metric, value);
+    let row = |variant: &str, seed: u64, metric: &str, value: f64| {
+        crate::metric_row(exp, variant, seed, metric, value)
+    };
     if let Some(c) = demo_completion {
         rows.push(row("demonstration", exp.seed, "completion", c));
     }
@@ -56,7 +58,11 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         exp.name,
         s.task,
         s.shift,
-        s.extents.iter().map(|e| format!("{:.0}%", 100.0 * e)).collect::<Vec<_>>().join(", ")
+        s.extents
+            .iter()
+            .map(|e| format!("{:.0}%", 100.0 * e))
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     for (i, (_, _, c)) in clips.iter().enumerate() {
         t.push_str(&format!(" clip {} (completion {c:.2}) |", i + 1));
@@ -85,7 +91,10 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         rows.push(row(&name, exp.seed, "pearson", rho));
         t.push_str(&format!(
             "| {name} | {} | {rho:.3} |\n",
-            rs.iter().map(|r| format!("{r:.4}")).collect::<Vec<_>>().join(" | ")
+            rs.iter()
+                .map(|r| format!("{r:.4}"))
+                .collect::<Vec<_>>()
+                .join(" | ")
         ));
     }
     rd.write_file("table.md", t.as_bytes())?;

@@ -90,7 +90,13 @@ pub fn run(
 }
 
 /// A metrics row of `exp` at step 0.
-pub fn metric_row(exp: &Experiment, variant: &str, seed: u64, metric: &str, value: f64) -> o2a_core::results::MetricRow {
+pub fn metric_row(
+    exp: &Experiment,
+    variant: &str,
+    seed: u64,
+    metric: &str,
+    value: f64,
+) -> o2a_core::results::MetricRow {
     o2a_core::results::MetricRow {
         experiment: exp.name.clone(),
         variant: variant.to_string(),

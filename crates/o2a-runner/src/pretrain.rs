@@ -36,24 +36,30 @@ fn input_err(path: &Path, message: impl Into<String>) -> RunError {
     }
 }
 
-/// Reads `meta.tsv` (class, clip, split, ...) of a generated set.
+/// The (class, clip, split) rows and classes of a generated set's `meta.tsv`.
 fn read_split(root: &Path) -> Result<(Vec<(String, String, String)>, Vec<String>), RunError> {
     let p = root.join("meta.tsv");
-    let text = std::fs::read_to_string(&p).map_err(|e| input_err(&p, e.to_string()))?;
+    let meta = o2a_data::dataset::read_meta(root)?;
+    if meta.is_empty() {
+        return Err(input_err(
+            &p,
+            "missing or empty; a training set needs meta.tsv with class, clip, split",
+        ));
+    }
     let mut rows = Vec::new();
     let mut classes: Vec<String> = Vec::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        let f: Vec<&str> = line.split('\t').collect();
-        if f.len() < 3 || !(f[2] == "train" || f[2] == "test") {
+    for (i, r) in meta.into_iter().enumerate() {
+        let split = r.fields.get("split").cloned().unwrap_or_default();
+        if split != "train" && split != "test" {
             return Err(input_err(
                 &p,
-                format!("line {}: expected class, clip, split (train|test)", i + 1),
+                format!("line {}: expected class, clip, split (train|test)", i + 2),
             ));
         }
-        if !classes.iter().any(|c| c == f[0]) {
-            classes.push(f[0].to_string());
+        if !classes.contains(&r.class) {
+            classes.push(r.class.clone());
         }
-        rows.push((f[0].to_string(), f[1].to_string(), f[2].to_string()));
+        rows.push((r.class, r.video, split));
     }
     Ok((rows, classes))
 }
@@ -199,7 +205,17 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         let (items, classes) = o2a_data::ucf101::read_split(&root, split)?;
         let rows = items
             .into_iter()
-            .map(|i| (i.class, i.clip, if i.train { "train".to_string() } else { "test".to_string() }))
+            .map(|i| {
+                (
+                    i.class,
+                    i.clip,
+                    if i.train {
+                        "train".to_string()
+                    } else {
+                        "test".to_string()
+                    },
+                )
+            })
             .collect();
         (root.join("UCF-101"), (rows, classes))
     } else {
@@ -219,14 +235,22 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     // The split definition is part of the data's identity.
     let split_files: Vec<PathBuf> = if exp.data.source == DataSource::Ucf101 {
         let lists = root.parent().unwrap_or(&root).join("ucfTrainTestlist");
-        ["classInd.txt", "trainlist01.txt", "testlist01.txt"].iter().map(|f| lists.join(f)).collect()
+        ["classInd.txt", "trainlist01.txt", "testlist01.txt"]
+            .iter()
+            .map(|f| lists.join(f))
+            .collect()
     } else {
         vec![root.join("meta.tsv")]
     };
     for f in split_files.iter().filter(|f| f.is_file()) {
         let bytes = std::fs::read(f).map_err(|e| input_err(f, e.to_string()))?;
-        let name = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        rd.meta.dataset_checksums.insert(name, o2a_core::results::sha256_hex(&bytes));
+        let name = f
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        rd.meta
+            .dataset_checksums
+            .insert(name, o2a_core::results::sha256_hex(&bytes));
     }
     rd.write_meta()?;
     let pre = Preprocess {
@@ -255,8 +279,13 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     )?;
 
     let dev = Device::Cpu;
-    let scheme = if spec.init == "he" { o2a_model::init::Init::He } else { o2a_model::init::Init::Glorot };
-    let (mut varmap, vb): (VarMap, _) = o2a_model::init::random_var_map_with(&cfg, init_seed, scheme, &dev)?;
+    let scheme = if spec.init == "he" {
+        o2a_model::init::Init::He
+    } else {
+        o2a_model::init::Init::Glorot
+    };
+    let (mut varmap, vb): (VarMap, _) =
+        o2a_model::init::random_var_map_with(&cfg, init_seed, scheme, &dev)?;
     let net = C3d::new(cfg.clone(), vb)?;
     // Sorted names give the optimiser's accumulators a stable order.
     let mut names: Vec<String> = varmap

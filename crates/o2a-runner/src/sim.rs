@@ -10,8 +10,9 @@
 //! every episode (`checkpoints/<method>/run<r>.bin`) and writes its result
 //! when done (`checkpoints/<method>/run<r>.json`), so a killed experiment
 //! resumes without losing finished episodes. Units run on `sim.threads`
-//! threads; each unit's randomness depends only on (seed, method, run), so
-//! the thread count changes nothing in the results.
+//! threads; each unit's randomness depends only on (seed, method, run).
+//! Known defect: under another thread count or load, metrics have been seen
+//! to differ in their last bits (below 1e-9); the cause is not found yet.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -25,10 +26,12 @@ use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
 use o2a_envs::{Env, Shift, Task, WorldSpec};
 use o2a_learners::ddpg::DdpgConfig;
-use o2a_learners::protocol::{EpisodeRecord, Learner, RunSettings, RunState, StateKind, stream_seed};
+use o2a_learners::protocol::{
+    EpisodeRecord, Learner, RunSettings, RunState, StateKind, stream_seed,
+};
 use o2a_learners::reward::{C3dEncoder, ClipEncoder, OracleReward, PerceptualReward, Reward};
 use o2a_model::frames::{FrameCnn, HogConfig, VggConfig};
-use o2a_model::{C3d, Preprocess, init, weights};
+use o2a_model::{C3d, Preprocess, init};
 use serde::{Deserialize, Serialize};
 
 use crate::{Progress, RunError, RunOutcome};
@@ -44,7 +47,11 @@ pub fn domains(task: Task, shift: Shift, degree: Option<f64>) -> (WorldSpec, Wor
         Some(d) => base.clone().with_shift_degree(shift, d),
         None => base.clone().with_shift(shift),
     };
-    if shift == Shift::M { (shifted, base) } else { (base, shifted) }
+    if shift == Shift::M {
+        (shifted, base)
+    } else {
+        (base, shifted)
+    }
 }
 
 /// A finished unit.
@@ -91,22 +98,27 @@ fn frame_cnn(s: &SimSpec, device: &Device) -> Result<FrameCnn, RunError> {
     })
 }
 
+/// The experiment's extractor for O2A; for Baseline-R its architecture with
+/// seeded random weights (the extractor's own seed when it is random, else 0).
 fn c3d(exp: &Experiment, random: bool, device: &Device) -> Result<C3d, RunError> {
-    let x = exp.extractor.as_ref().ok_or_else(|| RunError::Input {
-        path: exp.source_file.clone(),
-        message: "this method needs an `extractor:` section".into(),
-    })?;
-    let cfg = crate::analysis::c3d_config(exp).expect("extractor present");
-    let vb = match (&x.weights, random) {
-        (WeightsSpec::Random { seed }, _) => init::random_var_builder(&cfg, *seed, device)?,
-        (WeightsSpec::File { .. }, true) => init::random_var_builder(&cfg, 0, device)?,
-        (WeightsSpec::File { path }, false) => weights::load_var_builder(path, &cfg, device)?,
-    };
-    Ok(C3d::new(cfg, vb)?)
+    match (&exp.extractor, random) {
+        (Some(x), true) if matches!(x.weights, WeightsSpec::File { .. }) => {
+            let cfg = crate::analysis::c3d_config(exp).expect("extractor present");
+            Ok(C3d::new(
+                cfg.clone(),
+                init::random_var_builder(&cfg, 0, device)?,
+            )?)
+        }
+        _ => Ok(crate::analysis::build_extractor(exp, device)?.0),
+    }
 }
 
 /// The encoder a method scores clips with (`None` for the oracle).
-pub(crate) fn encoder(exp: &Experiment, m: &SimMethod, device: &Device) -> Result<Option<Box<dyn ClipEncoder>>, RunError> {
+pub(crate) fn encoder(
+    exp: &Experiment,
+    m: &SimMethod,
+    device: &Device,
+) -> Result<Option<Box<dyn ClipEncoder>>, RunError> {
     let s = exp.sim.as_ref().expect("sim spec");
     Ok(match m {
         SimMethod::O2a(taps) | SimMethod::BaselineR(taps) => {
@@ -140,7 +152,8 @@ pub fn demonstration(exp: &Experiment) -> Result<(o2a_data::Clip, Option<f64>), 
             let mut env = Env::new(demo_world)?;
             let cam = env.spec.camera;
             let steps = s.steps.unwrap_or(task.episode_len_steps());
-            let (clip, completion) = record_demo(&mut env, DemoStyle::default(), steps, &cam, s.render_size)?;
+            let (clip, completion) =
+                record_demo(&mut env, DemoStyle::default(), steps, &cam, s.render_size)?;
             Ok((clip, Some(completion)))
         }
         DemoSource::Path(p) => Ok((o2a_data::read_frame_folder(p)?, None)),
@@ -162,7 +175,10 @@ pub(crate) fn task_shift(exp: &Experiment) -> Result<(Task, Shift), RunError> {
 
 fn unit_paths(dir: &Path, method: &str, run: usize) -> (PathBuf, PathBuf) {
     let base = dir.join("checkpoints").join(method);
-    (base.join(format!("run{run}.bin")), base.join(format!("run{run}.json")))
+    (
+        base.join(format!("run{run}.bin")),
+        base.join(format!("run{run}.json")),
+    )
 }
 
 fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
@@ -205,7 +221,10 @@ fn run_unit(
         StateMode::Image => Some(frame_cnn(s, &device)?),
         StateMode::Proprio => None,
     };
-    let method_index = SimMethod::NAMES.iter().position(|n| *n == name).unwrap_or(99) as u64;
+    let method_index = SimMethod::NAMES
+        .iter()
+        .position(|n| *n == name)
+        .unwrap_or(99) as u64;
     let settings = RunSettings {
         ddpg: ddpg_config(s)?,
         steps: s.steps.unwrap_or(task.episode_len_steps()),
@@ -282,7 +301,12 @@ pub struct MethodSummary {
 /// Top-k runs, their completion and reward/oracle correlation.
 pub fn summarise(units: &[UnitResult], top_k: usize) -> MethodSummary {
     let mut order: Vec<usize> = (0..units.len()).collect();
-    order.sort_by(|&a, &b| units[b].best_reward.total_cmp(&units[a].best_reward).then(a.cmp(&b)));
+    order.sort_by(|&a, &b| {
+        units[b]
+            .best_reward
+            .total_cmp(&units[a].best_reward)
+            .then(a.cmp(&b))
+    });
     let top: Vec<usize> = order.into_iter().take(top_k).collect();
     let policy: Vec<f64> = top.iter().map(|&i| units[i].eval_completion).collect();
     let best_comps: Vec<f64> = top
@@ -315,7 +339,9 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     let (mut rd, opened) = crate::open_run(exp, dir)?;
     let (demo, demo_completion) = demonstration(exp)?;
     if let DemoSource::Path(p) = &s.demo {
-        rd.meta.dataset_checksums.insert(p.display().to_string(), o2a_data::dataset::video_sha256(p)?);
+        rd.meta
+            .dataset_checksums
+            .insert(p.display().to_string(), o2a_data::dataset::video_sha256(p)?);
         rd.write_meta()?;
     }
     let units: Vec<(SimMethod, usize)> = s
@@ -326,7 +352,8 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     progress.start("episodes", (units.len() * s.episodes) as u64);
     let next = AtomicUsize::new(0);
     let (tx, rx) = mpsc::channel::<()>();
-    let mut results: Vec<Option<Result<UnitResult, RunError>>> = (0..units.len()).map(|_| None).collect();
+    let mut results: Vec<Option<Result<UnitResult, RunError>>> =
+        (0..units.len()).map(|_| None).collect();
     std::thread::scope(|scope| {
         let mut handles = vec![];
         for _ in 0..s.threads.min(units.len()) {
@@ -378,7 +405,9 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
 
     // Aggregate.
     let mut rows = Vec::new();
-    let row = |variant: &str, seed: u64, metric: &str, value: f64| crate::metric_row(exp, variant, seed, metric, value);
+    let row = |variant: &str, seed: u64, metric: &str, value: f64| {
+        crate::metric_row(exp, variant, seed, metric, value)
+    };
     if let Some(c) = demo_completion {
         rows.push(row("demonstration", exp.seed, "completion", c));
     }
@@ -392,7 +421,12 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         let sum = summarise(&mu, s.top_k);
         for u in &mu {
             rows.push(row(&name, u.run as u64, "best_reward", u.best_reward));
-            rows.push(row(&name, u.run as u64, "eval_completion", u.eval_completion));
+            rows.push(row(
+                &name,
+                u.run as u64,
+                "eval_completion",
+                u.eval_completion,
+            ));
             for e in &u.episodes {
                 episodes_csv.push_str(&format!(
                     "{name},{},{},{:.6},{:.6},{:.4}\n",
@@ -404,19 +438,47 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             let u = &mu[r];
             let rr: Vec<f64> = u.episodes.iter().map(|e| e.reward).collect();
             let cc: Vec<f64> = u.episodes.iter().map(|e| e.completion).collect();
-            rows.push(row(&name, r as u64, "top_completion", u.episodes[u.best_episode].completion));
-            rows.push(row(&name, r as u64, "top_policy_completion", u.eval_completion));
-            rows.push(row(&name, r as u64, "top_pearson", pearson(&rr, &cc).unwrap_or(f64::NAN)));
+            rows.push(row(
+                &name,
+                r as u64,
+                "top_completion",
+                u.episodes[u.best_episode].completion,
+            ));
+            rows.push(row(
+                &name,
+                r as u64,
+                "top_policy_completion",
+                u.eval_completion,
+            ));
+            rows.push(row(
+                &name,
+                r as u64,
+                "top_pearson",
+                pearson(&rr, &cc).unwrap_or(f64::NAN),
+            ));
             for e in &u.episodes {
                 for (t, p) in e.path.iter().enumerate() {
-                    traj_csv.push_str(&format!("{name},{r},{},{:.5},{t},{:.3},{:.3}\n", e.episode, e.reward, p[0], p[1]));
+                    traj_csv.push_str(&format!(
+                        "{name},{r},{},{:.5},{t},{:.3},{:.3}\n",
+                        e.episode, e.reward, p[0], p[1]
+                    ));
                 }
             }
         }
         rows.push(row(&name, exp.seed, "completion_mean", sum.completion.0));
         rows.push(row(&name, exp.seed, "completion_std", sum.completion.1));
-        rows.push(row(&name, exp.seed, "policy_completion_mean", sum.policy_completion.0));
-        rows.push(row(&name, exp.seed, "policy_completion_std", sum.policy_completion.1));
+        rows.push(row(
+            &name,
+            exp.seed,
+            "policy_completion_mean",
+            sum.policy_completion.0,
+        ));
+        rows.push(row(
+            &name,
+            exp.seed,
+            "policy_completion_std",
+            sum.policy_completion.1,
+        ));
         rows.push(row(&name, exp.seed, "pearson_mean", sum.pearson.0));
         rows.push(row(&name, exp.seed, "pearson_std", sum.pearson.1));
         summaries.push(sum);
@@ -427,7 +489,13 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     let (_, learn_world) = domains(task, shift, s.degree);
     rd.write_file(
         "world.json",
-        format!("{{\"task\": \"{}\", \"goal\": [{}, {}]}}\n", task.name(), learn_world.goal[0], learn_world.goal[1]).as_bytes(),
+        format!(
+            "{{\"task\": \"{}\", \"goal\": [{}, {}]}}\n",
+            task.name(),
+            learn_world.goal[0],
+            learn_world.goal[1]
+        )
+        .as_bytes(),
     )?;
     rd.write_file("trajectories.csv", traj_csv.as_bytes())?;
     let table_md = table(exp, &summaries, demo_completion);

@@ -412,8 +412,8 @@ fn nightly(
     abs_tol: f64,
     rel_tol: f64,
 ) -> Result<ExitCode> {
-    let files = o2a_runner::experiment_files(dir)
-        .with_context(|| format!("reading {}", dir.display()))?;
+    let files =
+        o2a_runner::experiment_files(dir).with_context(|| format!("reading {}", dir.display()))?;
     if files.is_empty() {
         bail!("{}: no experiment files", dir.display());
     }
@@ -433,7 +433,9 @@ fn nightly(
         let machine = format!(
             "{} ({} cores)",
             std::env::consts::ARCH,
-            std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
         );
         let b = o2a_report::compare::make_baseline(
             &now,
@@ -447,7 +449,11 @@ fn nightly(
             std::fs::create_dir_all(p)?;
         }
         o2a_report::compare::write_baseline(baseline, &b)?;
-        println!("wrote baseline {} ({} metrics)", baseline.display(), b.metrics.len());
+        println!(
+            "wrote baseline {} ({} metrics)",
+            baseline.display(),
+            b.metrics.len()
+        );
         return Ok(ExitCode::SUCCESS);
     }
     compare_and_print(out, baseline)
@@ -468,7 +474,14 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             update_baseline,
             abs_tolerance,
             rel_tolerance,
-        } => nightly(&dir, &out, &baseline, update_baseline, abs_tolerance, rel_tolerance),
+        } => nightly(
+            &dir,
+            &out,
+            &baseline,
+            update_baseline,
+            abs_tolerance,
+            rel_tolerance,
+        ),
         Command::Run {
             exp: ExperimentArgs { file, set, out },
             seed,
@@ -699,14 +712,20 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
 fn bench_ddpg(repeats: usize, out: &Path) -> Result<ExitCode> {
     use o2a_learners::bench::{ddpg_update_ms, time_ms};
     use o2a_learners::reward::ClipEncoder;
-    let threads = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
     let mut csv = String::from("case,ms,repeats,threads\n");
     let add = |case: &str, ms: f64, csv: &mut String| {
         println!("{case:<40} {ms:9.3} ms");
         csv.push_str(&format!("{case},{ms:.4},{repeats},{threads}\n"));
     };
     let cfg = o2a_learners::ddpg::DdpgConfig::default();
-    add("ddpg_update_400_300_batch64", ddpg_update_ms(&cfg, 9, 3, repeats)?, &mut csv);
+    add(
+        "ddpg_update_400_300_batch64",
+        ddpg_update_ms(&cfg, 9, 3, repeats)?,
+        &mut csv,
+    );
     let mut env = o2a_envs::Env::new(o2a_envs::WorldSpec::new(o2a_envs::Task::Reach))?;
     let cam = env.spec.camera;
     env.reset(0);
@@ -724,20 +743,40 @@ fn bench_ddpg(repeats: usize, out: &Path) -> Result<ExitCode> {
     let c3d_cfg = o2a_model::C3dConfig::cpu(20);
     let vb = o2a_model::init::random_var_builder(&c3d_cfg, 0, &device)?;
     let enc = o2a_learners::reward::C3dEncoder {
-        preprocess: o2a_model::Preprocess { frames: 16, size: c3d_cfg.size, ..Default::default() },
+        preprocess: o2a_model::Preprocess {
+            frames: 16,
+            size: c3d_cfg.size,
+            ..Default::default()
+        },
         model: o2a_model::C3d::new(c3d_cfg, vb)?,
         taps: vec![o2a_model::Tap::Pool5],
         device: device.clone(),
     };
-    add("encode_c3d_cpu_pool5", time_ms(repeats, || enc.encode(&frames).map(|_| ()))?, &mut csv);
+    add(
+        "encode_c3d_cpu_pool5",
+        time_ms(repeats, || enc.encode(&frames).map(|_| ()))?,
+        &mut csv,
+    );
     let vgg = o2a_model::frames::FrameCnn::random(
-        o2a_model::frames::VggConfig { width_div: 8, size: 112, frames: 16 },
+        o2a_model::frames::VggConfig {
+            width_div: 8,
+            size: 112,
+            frames: 16,
+        },
         0,
         &device,
     )?;
-    add("encode_frame_cnn_vgg16_div8", time_ms(repeats, || vgg.encode(&frames).map(|_| ()))?, &mut csv);
+    add(
+        "encode_frame_cnn_vgg16_div8",
+        time_ms(repeats, || vgg.encode(&frames).map(|_| ()))?,
+        &mut csv,
+    );
     let hog = o2a_model::frames::HogConfig::default();
-    add("encode_hog", time_ms(repeats, || hog.encode(&frames).map(|_| ()))?, &mut csv);
+    add(
+        "encode_hog",
+        time_ms(repeats, || hog.encode(&frames).map(|_| ()))?,
+        &mut csv,
+    );
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir)?;
     }
