@@ -169,6 +169,10 @@ pub enum Metric {
     /// set, then K-means ARI with the top fractions of features (appendix
     /// 6.3, Fig 6.2).
     AnovaAri,
+    /// K-means ARI of the extractor's layers from every checkpoint of a
+    /// pre-training run (`analysis.checkpoints`), beside the checkpoint's test
+    /// accuracy (Table 3.9, Fig 3.13).
+    CheckpointAri,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -444,6 +448,12 @@ pub struct RawExtractor {
     pub size: Option<usize>,
     /// Taps to extract: pool5, fc6, fc7, fc8 or concatenations like `pool5+fc6`.
     pub layers: Option<Vec<String>>,
+    /// Per-channel mean in 0..255 units subtracted from the pixels before
+    /// they are divided by `scale` (default none: the thesis fed pixels
+    /// without a mean; the Sports-1M weights expect theirs).
+    pub mean: Option<[f32; 3]>,
+    /// Pixels are divided by this (default 255: values in [0, 1]).
+    pub scale: Option<f32>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -460,6 +470,9 @@ pub struct RawAnalysis {
     /// `anova_ari`: the supplementary set `<root>/<class>/<video>`; default
     /// the generated stand-in `synth-lmd-sup` (move vs displace).
     pub supplementary: Option<String>,
+    /// `checkpoint_ari`: a pre-training run's `checkpoints/` folder, holding
+    /// `epoch_NNN_weights.safetensors` and `epoch_NNN_metrics.csv`.
+    pub checkpoints: Option<String>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -517,6 +530,11 @@ pub struct ExtractorSpec {
     pub size: Option<usize>,
     /// Each entry one action vector: a list of taps concatenated in order.
     pub layers: Vec<Vec<Tap>>,
+    /// Input normalisation `(pixel - mean[c]) / scale`, pixels in 0..255.
+    /// `None` takes what the weights file records (o2a's pre-training writes
+    /// it), else no mean and scale 255.
+    pub mean: Option<[f32; 3]>,
+    pub scale: Option<f32>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -566,6 +584,7 @@ pub struct AnalysisSpec {
     pub pca_variance: f64,
     pub anova_fractions: Vec<f64>,
     pub supplementary: Option<PathBuf>,
+    pub checkpoints: Option<PathBuf>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -1112,10 +1131,11 @@ fn resolve(
 
     let a = raw.analysis.unwrap_or_default();
     let metrics = a.metrics.unwrap_or_else(|| vec![Metric::Ari]);
+    let wants_checkpoints = metrics.contains(&Metric::CheckpointAri);
     if metrics.is_empty() {
         return Err(r.invalid(
             "analysis.metrics",
-            "list at least one of: ari, cosine, pca_ari, anova_ari",
+            "list at least one of: ari, cosine, pca_ari, anova_ari, checkpoint_ari",
         ));
     }
     let km = a.kmeans.unwrap_or_default();
@@ -1184,6 +1204,22 @@ fn resolve(
                 f
             },
             supplementary: a.supplementary.as_deref().map(rel),
+            checkpoints: match (a.checkpoints.as_deref(), wants_checkpoints) {
+                (Some(c), true) => Some(rel(c)),
+                (None, true) => {
+                    return Err(r.missing(
+                        "analysis.checkpoints",
+                        "checkpoint_ari needs a pre-training run's checkpoints folder, e.g. ../results/pretrain_cpu_generic/seed0/checkpoints",
+                    ));
+                }
+                (Some(_), false) => {
+                    return Err(r.invalid(
+                        "analysis.checkpoints",
+                        "only used by the checkpoint_ari metric; add it to analysis.metrics or remove this",
+                    ));
+                }
+                (None, false) => None,
+            },
         },
         pretrain,
         sim,
@@ -1441,6 +1477,21 @@ fn resolve_extractor(
             .map(|s| r.range("extractor.size", s, 32, 256))
             .transpose()?,
         layers,
+        mean: match x.mean {
+            Some(m) if m.iter().any(|v| !v.is_finite()) => {
+                return Err(r.invalid("extractor.mean", "values must be finite numbers"));
+            }
+            m => m,
+        },
+        scale: match x.scale {
+            Some(v) if !(v.is_finite() && v > 0.0) => {
+                return Err(r.invalid(
+                    "extractor.scale",
+                    format!("{v} must be a positive number (255 gives pixels in [0, 1])"),
+                ));
+            }
+            v => v,
+        },
     })
 }
 

@@ -191,3 +191,50 @@ fn errors_in_the_base_are_located_in_the_base() {
     let msg = load_experiment(&child, &[]).unwrap_err().to_string();
     assert!(msg.contains("base.yaml:14:5"), "{msg}");
 }
+
+#[test]
+fn input_normalisation_is_checked() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = GOOD.replace(
+        "  layers: [pool5, pool5+fc6]\n",
+        "  layers: [pool5, pool5+fc6]\n  mean: [133.3, 135.5, 134.3]\n  scale: 68.8\n",
+    );
+    let p = write(tmp.path(), "t.yaml", &text);
+    let x = load_experiment(&p, &[]).unwrap().extractor.unwrap();
+    assert_eq!((x.mean, x.scale), (Some([133.3, 135.5, 134.3]), Some(68.8)));
+    let msg = err_of(&text.replace("scale: 68.8", "scale: 0"));
+    assert!(
+        msg.contains("extractor.scale") && msg.contains("positive"),
+        "{msg}"
+    );
+    let msg = err_of(&text.replace("[133.3, 135.5, 134.3]", "[133.3, 135.5]"));
+    assert!(msg.contains("mean"), "{msg}");
+}
+
+#[test]
+fn checkpoint_ari_needs_its_folder_and_only_it_uses_one() {
+    let msg = err_of(&GOOD.replace("metrics: [ari, cosine]", "metrics: [ari, checkpoint_ari]"));
+    assert!(
+        msg.contains("analysis.checkpoints") && msg.contains("checkpoints folder"),
+        "{msg}"
+    );
+    let msg = err_of(&GOOD.replace(
+        "metrics: [ari, cosine]",
+        "metrics: [ari]\n  checkpoints: ck",
+    ));
+    assert!(
+        msg.contains("analysis.checkpoints") && msg.contains("only used by the checkpoint_ari"),
+        "{msg}"
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let p = write(
+        tmp.path(),
+        "t.yaml",
+        &GOOD.replace(
+            "metrics: [ari, cosine]",
+            "metrics: [checkpoint_ari]\n  checkpoints: ck",
+        ),
+    );
+    let e = load_experiment(&p, &[]).unwrap();
+    assert_eq!(e.analysis.checkpoints, Some(tmp.path().join("ck")));
+}

@@ -11,6 +11,7 @@ pub mod c3d;
 pub mod conv3d;
 pub mod frames;
 pub mod init;
+mod legacy_pth;
 pub mod optim;
 pub mod pool3d;
 pub mod preprocess;

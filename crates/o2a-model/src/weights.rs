@@ -42,8 +42,24 @@ pub fn read_tensors(path: &Path, device: &Device) -> Result<HashMap<String, Tens
             })
         }
         "pth" | "pt" | "pickle" | "pkl" => {
-            let v = candle_core::pickle::read_all(path)
-                .map_err(|e| werr(path, format!("not a readable PyTorch checkpoint ({e})")))?;
+            let mut head = [0u8; 4];
+            {
+                use std::io::Read as _;
+                let mut f = std::fs::File::open(path).map_err(|e| werr(path, e.to_string()))?;
+                let n = f.read(&mut head).map_err(|e| werr(path, e.to_string()))?;
+                if n < 4 {
+                    return Err(werr(path, "truncated: too short for a PyTorch checkpoint"));
+                }
+            }
+            let v = if head == *b"PK\x03\x04" {
+                // torch >= 1.6: a zip archive, read by candle.
+                candle_core::pickle::read_all(path)
+                    .map_err(|e| werr(path, format!("not a readable PyTorch checkpoint ({e})")))?
+            } else {
+                // torch < 1.6 (c3d-pytorch's `c3d.pickle`): consecutive pickles.
+                let bytes = std::fs::read(path).map_err(|e| werr(path, e.to_string()))?;
+                crate::legacy_pth::read(&bytes).map_err(|m| werr(path, m))?
+            };
             v.into_iter()
                 .map(|(k, t)| {
                     // Checkpoints saved from nn.DataParallel prefix names with "module.".
@@ -145,7 +161,118 @@ pub fn check_finite(path: &Path, tensors: &HashMap<String, Tensor>) -> Result<()
 
 /// Saves tensors as safetensors, atomically.
 pub fn save_safetensors(path: &Path, tensors: &HashMap<String, Tensor>) -> Result<()> {
+    save_safetensors_with(path, tensors, HashMap::new())
+}
+
+/// Saves tensors as safetensors with string metadata (the header's
+/// `__metadata__`, e.g. the input normalisation), atomically.
+pub fn save_safetensors_with(
+    path: &Path,
+    tensors: &HashMap<String, Tensor>,
+    metadata: HashMap<String, String>,
+) -> Result<()> {
     let tmp = path.with_extension("safetensors.tmp");
-    candle_core::safetensors::save(tensors, &tmp).map_err(|e| werr(path, e.to_string()))?;
+    let meta = (!metadata.is_empty()).then_some(metadata);
+    let mut sorted: Vec<(&String, &Tensor)> = tensors.iter().collect();
+    sorted.sort_by(|a, b| a.0.cmp(b.0));
+    safetensors::serialize_to_file(sorted, meta, &tmp).map_err(|e| werr(path, e.to_string()))?;
     std::fs::rename(&tmp, path).map_err(|e| werr(path, e.to_string()))
+}
+
+/// Metadata key of the per-channel input mean a network was trained with.
+pub const META_MEAN: &str = "o2a.mean";
+/// Metadata key of the input scale a network was trained with.
+pub const META_SCALE: &str = "o2a.scale";
+
+/// The `__metadata__` of a safetensors file (empty for other formats or
+/// when the file has none).
+pub fn read_metadata(path: &Path) -> Result<HashMap<String, String>> {
+    let is_st = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("safetensors"));
+    if !is_st {
+        return Ok(HashMap::new());
+    }
+    let bytes = std::fs::read(path).map_err(|e| werr(path, e.to_string()))?;
+    let (_, meta) = safetensors::SafeTensors::read_metadata(&bytes)
+        .map_err(|e| werr(path, format!("not a valid safetensors file ({e})")))?;
+    Ok(meta.metadata().clone().unwrap_or_default())
+}
+
+/// The input normalisation `(mean, scale)` recorded in weights metadata.
+pub fn normalisation_metadata(
+    path: &Path,
+    meta: &HashMap<String, String>,
+) -> Result<(Option<[f32; 3]>, Option<f32>)> {
+    let mean = match meta.get(META_MEAN) {
+        None => None,
+        Some(s) => {
+            let v: Vec<f32> = s
+                .split(',')
+                .map(|x| x.trim().parse::<f32>())
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|_| werr(path, format!("metadata {META_MEAN} '{s}' is not r,g,b")))?;
+            let m: [f32; 3] = v
+                .try_into()
+                .map_err(|_| werr(path, format!("metadata {META_MEAN} '{s}' needs 3 values")))?;
+            Some(m)
+        }
+    };
+    let scale = match meta.get(META_SCALE) {
+        None => None,
+        Some(s) => Some(
+            s.trim()
+                .parse::<f32>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| {
+                    werr(path, format!("metadata {META_SCALE} '{s}' is not positive"))
+                })?,
+        ),
+    };
+    Ok((mean, scale))
+}
+
+/// Metadata recording an input normalisation, for [`save_safetensors_with`].
+pub fn normalisation_to_metadata(mean: Option<[f32; 3]>, scale: f32) -> HashMap<String, String> {
+    let mut m = HashMap::new();
+    if let Some([r, g, b]) = mean {
+        m.insert(META_MEAN.to_string(), format!("{r},{g},{b}"));
+    }
+    m.insert(META_SCALE.to_string(), format!("{scale}"));
+    m
+}
+
+/// The preprocessing for a network: explicit `mean`/`scale` win; otherwise
+/// those the weights file records; otherwise the thesis's default (no mean,
+/// pixels in [0, 1]). An explicit value that differs from the file's is
+/// logged as a warning: the network then sees inputs it was not trained on.
+pub fn preprocess_for(
+    weights: Option<&Path>,
+    config: &C3dConfig,
+    mean: Option<[f32; 3]>,
+    scale: Option<f32>,
+) -> Result<crate::Preprocess> {
+    let (fm, fs) = match weights {
+        Some(p) => normalisation_metadata(p, &read_metadata(p)?)?,
+        None => (None, None),
+    };
+    if let (Some(p), Some(a), Some(b)) = (weights, mean, fm)
+        && a != b
+    {
+        tracing::warn!(weights = %p.display(), config = ?a, file = ?b, "extractor.mean differs from the mean the weights were trained with");
+    }
+    if let (Some(p), Some(a), Some(b)) = (weights, scale, fs)
+        && a != b
+    {
+        tracing::warn!(weights = %p.display(), config = a, file = b, "extractor.scale differs from the scale the weights were trained with");
+    }
+    Ok(crate::Preprocess {
+        frames: config.frames,
+        size: config.size,
+        mean: mean.or(fm),
+        scale: scale.or(fs).unwrap_or(255.0),
+        ..Default::default()
+    })
 }

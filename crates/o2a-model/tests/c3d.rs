@@ -226,3 +226,131 @@ fn real_demo_through_the_paper_network() {
     assert!(v.iter().all(|x| x.is_finite() && *x >= 0.0));
     assert!(v.iter().any(|x| *x > 0.0));
 }
+
+/// The tiny C3D of `scripts/make_pth_fixtures.py` (channels 1,2,...,2; fc 4; NC 3).
+fn tiny() -> C3dConfig {
+    C3dConfig {
+        num_classes: 3,
+        channels: [1, 2, 2, 2, 2, 2, 2, 2],
+        fc: 4,
+        frames: 16,
+        size: 32,
+    }
+}
+
+fn fixture(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
+}
+
+#[test]
+fn pytorch_checkpoints_load_in_both_formats() {
+    // Fixtures written without torch by scripts/make_pth_fixtures.py, which
+    // emits torch.save's pickles (zip format, torch >= 1.6; legacy format,
+    // torch < 1.6, as c3d-pytorch's c3d.pickle): tensor k in name order holds
+    // (k + 1) * 0.01 * arange(n) - 1.
+    let cfg = tiny();
+    let shapes = cfg.param_shapes(); // BTreeMap: name order
+    for file in [
+        "c3d_tiny_zip.pth",
+        "c3d_tiny_legacy.pickle",
+        "c3d_tiny_dataparallel.pth",
+    ] {
+        let path = fixture(file);
+        let t = weights::read_tensors(&path, &Device::Cpu).unwrap();
+        assert_eq!(t.len(), 22, "{file}");
+        for (k, (name, shape)) in shapes.iter().enumerate() {
+            let v = &t[name];
+            assert_eq!(v.dims(), shape.as_slice(), "{file} {name}");
+            let got = v.flatten_all().unwrap().to_vec1::<f32>().unwrap();
+            for (i, g) in got.iter().enumerate() {
+                let want = ((k + 1) as f64 * 0.01 * i as f64 - 1.0) as f32;
+                assert!((g - want).abs() < 1e-6, "{file} {name}[{i}]: {g} vs {want}");
+            }
+        }
+        // and they pass the architecture check of the c3d-pytorch naming
+        let net = C3d::new(
+            cfg.clone(),
+            weights::load_var_builder(&path, &cfg, &Device::Cpu).unwrap(),
+        )
+        .unwrap();
+        let x = Tensor::ones((1, 3, 16, 32, 32), DType::F32, &Device::Cpu).unwrap();
+        assert_eq!(net.action_vector(&x, &[Tap::Fc8]).unwrap().dims(), &[1, 3]);
+    }
+}
+
+#[test]
+fn truncated_or_foreign_pytorch_files_are_clear_errors() {
+    let cfg = tiny();
+    let dir = tempfile::tempdir().unwrap();
+    let legacy = std::fs::read(fixture("c3d_tiny_legacy.pickle")).unwrap();
+    let p = dir.path().join("cut.pickle");
+    // cut inside the raw storages
+    std::fs::write(&p, &legacy[..legacy.len() - 100]).unwrap();
+    let msg = load_err(&p, &cfg);
+    assert!(
+        msg.contains("cut.pickle") && msg.contains("truncated"),
+        "{msg}"
+    );
+    // cut inside the state dict's pickle
+    std::fs::write(&p, &legacy[..200]).unwrap();
+    let msg = load_err(&p, &cfg);
+    assert!(msg.contains("truncated or corrupt"), "{msg}");
+    // not a checkpoint at all
+    let p = dir.path().join("junk.pth");
+    std::fs::write(&p, b"hello, this is not a checkpoint").unwrap();
+    let msg = load_err(&p, &cfg);
+    assert!(msg.contains("no magic number"), "{msg}");
+    let p = dir.path().join("tiny.pth");
+    std::fs::write(&p, b"PK").unwrap();
+    assert!(load_err(&p, &cfg).contains("too short"));
+    // a zip checkpoint cut in half
+    let zip = std::fs::read(fixture("c3d_tiny_zip.pth")).unwrap();
+    let p = dir.path().join("half.pth");
+    std::fs::write(&p, &zip[..zip.len() / 2]).unwrap();
+    let msg = load_err(&p, &cfg);
+    assert!(
+        msg.contains("half.pth") && msg.contains("not a readable PyTorch checkpoint"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn weights_carry_their_input_normalisation() {
+    let cfg = small();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("w.safetensors");
+    let meta = weights::normalisation_to_metadata(Some([133.3, 135.5, 134.25]), 68.8);
+    weights::save_safetensors_with(&path, &to_tensors(&cfg, 5), meta).unwrap();
+    // the file still loads as weights
+    weights::load_var_builder(&path, &cfg, &Device::Cpu).unwrap();
+    let m = weights::read_metadata(&path).unwrap();
+    assert_eq!(m[weights::META_MEAN], "133.3,135.5,134.25");
+    // nothing given: the file's normalisation
+    let p = weights::preprocess_for(Some(&path), &cfg, None, None).unwrap();
+    assert_eq!(p.mean, Some([133.3, 135.5, 134.25]));
+    assert_eq!(p.scale, 68.8);
+    assert_eq!((p.frames, p.size), (16, 32));
+    // explicit values win
+    let p = weights::preprocess_for(Some(&path), &cfg, Some([0.0; 3]), Some(255.0)).unwrap();
+    assert_eq!((p.mean, p.scale), (Some([0.0; 3]), 255.0));
+    // a file without metadata, or no file: the thesis's default
+    let plain = dir.path().join("plain.safetensors");
+    weights::save_safetensors(&plain, &to_tensors(&cfg, 5)).unwrap();
+    let p = weights::preprocess_for(Some(&plain), &cfg, None, None).unwrap();
+    assert_eq!((p.mean, p.scale), (None, 255.0));
+    let p = weights::preprocess_for(None, &cfg, None, None).unwrap();
+    assert_eq!((p.mean, p.scale), (None, 255.0));
+    // bad metadata is an error naming the key
+    let mut bad = std::collections::HashMap::new();
+    bad.insert(weights::META_MEAN.to_string(), "1,2".to_string());
+    weights::save_safetensors_with(&path, &to_tensors(&cfg, 5), bad).unwrap();
+    let e = weights::preprocess_for(Some(&path), &cfg, None, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("o2a.mean") && e.contains("needs 3 values"),
+        "{e}"
+    );
+}

@@ -275,8 +275,58 @@ pub fn generate(
                     figs.join(", ")
                 ));
             }
-            // Fig 6.2: ARI with the top fractions of ANOVA-selected features.
             let rows = read_metrics_csv(&dir.join("metrics.csv"))?;
+            // Fig 3.13: ARI along pre-training against the checkpoint's test accuracy.
+            let acc: Vec<(u64, f64)> = rows
+                .iter()
+                .filter(|r| r.variant == "checkpoint" && r.metric == "eval/test_accuracy")
+                .map(|r| (r.step, r.value))
+                .collect();
+            if !acc.is_empty() {
+                let mut layers: Vec<String> = vec![];
+                for r in rows.iter().filter(|r| r.metric == "eval/ari") {
+                    if let Some(l) = r.variant.strip_prefix("checkpoint/")
+                        && !layers.iter().any(|x| x == l)
+                    {
+                        layers.push(l.to_string());
+                    }
+                }
+                let series: Vec<(String, Vec<(f64, f64)>)> = layers
+                    .iter()
+                    .map(|l| {
+                        let pts = acc
+                            .iter()
+                            .filter_map(|(ep, a)| {
+                                let v: Vec<f64> = rows
+                                    .iter()
+                                    .filter(|r| {
+                                        r.step == *ep
+                                            && r.metric == "eval/ari"
+                                            && r.variant == format!("checkpoint/{l}")
+                                    })
+                                    .map(|r| r.value)
+                                    .collect();
+                                (!v.is_empty()).then(|| (100.0 * a, o2a_analysis::mean_std(&v).0))
+                            })
+                            .collect();
+                        (l.clone(), pts)
+                    })
+                    .collect();
+                let title = format!("Fig 3.13 ({name}): ARI along pre-training");
+                written.files.extend(plots::lines(
+                    &out.join("figures").join(format!("fig_3_13_{name}")),
+                    &plots::Lines {
+                        title: &title,
+                        x_label: "test accuracy of the checkpoint (%)",
+                        y_label: "ARI (mean over clustering seeds)",
+                        series: &series,
+                    },
+                )?);
+                readme.push_str(&format!(
+                    "  - Fig 3.13: ![Fig 3.13](figures/fig_3_13_{name}.png)\n"
+                ));
+            }
+            // Fig 6.2: ARI with the top fractions of ANOVA-selected features.
             let mut pcts: Vec<u32> = rows
                 .iter()
                 .filter_map(|r| {

@@ -43,6 +43,22 @@ pub fn c3d_config(exp: &Experiment) -> Option<C3dConfig> {
     Some(cfg)
 }
 
+/// The preprocessing of an experiment's extractor (Fig 3.5): `extractor.mean`
+/// and `extractor.scale`, else the normalisation its weights file records.
+pub fn preprocess(exp: &Experiment, cfg: &C3dConfig) -> Result<Preprocess, RunError> {
+    let x = exp.extractor.as_ref();
+    let file = x.and_then(|x| match &x.weights {
+        WeightsSpec::File { path } => Some(path.as_path()),
+        WeightsSpec::Random { .. } => None,
+    });
+    Ok(o2a_model::weights::preprocess_for(
+        file,
+        cfg,
+        x.and_then(|x| x.mean),
+        x.and_then(|x| x.scale),
+    )?)
+}
+
 /// Builds the extractor an experiment names.
 pub fn build_extractor(exp: &Experiment, device: &Device) -> Result<(C3d, bool), RunError> {
     let (Some(x), Some(cfg)) = (exp.extractor.as_ref(), c3d_config(exp)) else {
@@ -58,8 +74,16 @@ pub fn build_extractor(exp: &Experiment, device: &Device) -> Result<(C3d, bool),
     Ok((C3d::new(cfg, vb)?, random))
 }
 
-fn unit_name(id: &str) -> String {
-    format!("vec__{}.f32", id.replace(['/', '\\'], "__"))
+/// The checkpoint unit of one video's vector under one set of weights.
+fn unit_name(weights: &WeightsSpec, id: &str) -> String {
+    let tag = match weights {
+        WeightsSpec::Random { seed } => format!("random{seed}"),
+        WeightsSpec::File { path } => path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+    };
+    format!("vec__{tag}__{}.f32", id.replace(['/', '\\'], "__"))
 }
 
 fn extract(
@@ -108,16 +132,12 @@ fn extract(
     taps.dedup();
     let widths: Vec<usize> = taps.iter().map(|t| net.config.tap_len(*t)).collect();
     let total: usize = widths.iter().sum();
-    let pre = Preprocess {
-        frames: net.config.frames,
-        size: net.config.size,
-        ..Default::default()
-    };
+    let pre = preprocess(exp, &net.config)?;
 
     progress.start("extracting action vectors", videos.len() as u64);
     let mut rows: Vec<Vec<f32>> = Vec::with_capacity(videos.len());
     for v in &videos {
-        let unit = unit_name(&v.id);
+        let unit = unit_name(&spec.weights, &v.id);
         let row = match run.load_checkpoint(&unit)? {
             Some(bytes) if bytes.len() == total * 4 => bytes
                 .chunks_exact(4)
@@ -286,6 +306,10 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         let sup = extract(&sup_exp, &mut rd, progress)?;
         rows.extend(anova_rows(exp, &vectors, &sup)?);
     }
+    // Table 3.9 / Fig 3.13: the same analysis along pre-training.
+    if exp.analysis.metrics.contains(&Metric::CheckpointAri) {
+        rows.extend(checkpoint_rows(exp, &mut rd, progress)?);
+    }
     // Vectors and labels next to the results, for `o2a analyze` and plots.
     if exp.data.source != DataSource::Npy {
         for (name, m) in &vectors.layers {
@@ -393,6 +417,90 @@ pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError
                 }
             }
         }
+    }
+    Ok(rows)
+}
+
+/// The epochs of a pre-training run's checkpoints folder that have both
+/// weights and metrics, with their test accuracy.
+pub fn pretrain_checkpoints(dir: &Path) -> Result<Vec<(u64, PathBuf, f64)>, RunError> {
+    let entries = std::fs::read_dir(dir).map_err(|e| RunError::Input {
+        path: dir.to_path_buf(),
+        message: format!("{e}; run the pre-training first (`make pretrain`)"),
+    })?;
+    let mut out = Vec::new();
+    for e in entries.filter_map(|e| e.ok()) {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(epoch) = name
+            .strip_prefix("epoch_")
+            .and_then(|n| n.strip_suffix("_weights.safetensors"))
+            .and_then(|n| n.parse::<u64>().ok())
+        else {
+            continue;
+        };
+        let m = dir.join(format!("epoch_{epoch:03}_metrics.csv"));
+        if !m.is_file() {
+            continue; // an epoch killed while checkpointing
+        }
+        let acc = o2a_core::results::read_metrics_csv(&m)?
+            .into_iter()
+            .find(|r| r.metric == "eval/test_accuracy")
+            .map(|r| r.value)
+            .ok_or_else(|| RunError::Input {
+                path: m.clone(),
+                message: "no eval/test_accuracy row".into(),
+            })?;
+        out.push((epoch, e.path(), acc));
+    }
+    out.sort_by_key(|c| c.0);
+    if out.is_empty() {
+        return Err(RunError::Input {
+            path: dir.to_path_buf(),
+            message: "no epoch_NNN_weights.safetensors with its metrics; run the pre-training first (`make pretrain`)".into(),
+        });
+    }
+    Ok(out)
+}
+
+/// ARI of every layer with the weights of each pre-training checkpoint
+/// (Table 3.9): rows `eval/ari` per layer and clustering seed, and
+/// `eval/test_accuracy`, all with `step` = the epoch.
+fn checkpoint_rows(
+    exp: &Experiment,
+    rd: &mut RunDir,
+    progress: &dyn Progress,
+) -> Result<Vec<MetricRow>, RunError> {
+    let dir = exp
+        .analysis
+        .checkpoints
+        .as_ref()
+        .ok_or_else(|| RunError::Input {
+            path: exp.source_file.clone(),
+            message: "checkpoint_ari needs analysis.checkpoints".into(),
+        })?;
+    let mut rows = Vec::new();
+    for (epoch, weights, acc) in pretrain_checkpoints(dir)? {
+        let mut e = exp.clone();
+        if let Some(x) = e.extractor.as_mut() {
+            x.weights = WeightsSpec::File { path: weights };
+        }
+        let v = extract(&e, rd, progress)?;
+        let k = exp.analysis.kmeans.k.unwrap_or(v.classes.len());
+        let row = |variant: &str, seed: u64, metric: &str, value: f64| MetricRow {
+            experiment: exp.name.clone(),
+            variant: variant.to_string(),
+            seed,
+            step: epoch,
+            metric: metric.to_string(),
+            value,
+        };
+        rows.push(row("checkpoint", exp.seed, "eval/test_accuracy", acc));
+        for (name, m) in &v.layers {
+            for (s, ari, _) in ari_over_seeds(exp, m.view(), &v.labels, k)? {
+                rows.push(row(&format!("checkpoint/{name}"), s, "eval/ari", ari));
+            }
+        }
+        tracing::info!(epoch, test_accuracy = acc, "checkpoint analysed");
     }
     Ok(rows)
 }
@@ -629,6 +737,63 @@ pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
             let _ = writeln!(s, "{line}");
         }
         s.push('\n');
+    }
+    if exp.analysis.metrics.contains(&Metric::CheckpointAri) {
+        let epochs: Vec<u64> = {
+            let mut e: Vec<u64> = rows
+                .iter()
+                .filter(|r| r.metric == "eval/test_accuracy" && r.variant == "checkpoint")
+                .map(|r| r.step)
+                .collect();
+            e.dedup();
+            e
+        };
+        let _ = writeln!(
+            s,
+            "ARI along pre-training (Table 3.9, Fig 3.13): the extractor of each epoch's checkpoint; mean ± std over clustering seeds.\n"
+        );
+        let names: Vec<&String> = v.layers.iter().map(|(n, _)| n).collect();
+        let _ = writeln!(
+            s,
+            "| Epoch | Test accuracy (stand-in set) | {} |",
+            names
+                .iter()
+                .map(|n| format!("ARI {n}"))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+        let _ = writeln!(s, "|---:|---:|{}", "---:|".repeat(names.len()));
+        for ep in &epochs {
+            let acc = rows
+                .iter()
+                .find(|r| r.step == *ep && r.metric == "eval/test_accuracy")
+                .map(|r| r.value)
+                .unwrap_or(f64::NAN);
+            let mut line = format!("| {ep} | {:.2}% |", 100.0 * acc);
+            for n in &names {
+                let vals: Vec<f64> = rows
+                    .iter()
+                    .filter(|r| {
+                        r.step == *ep
+                            && r.metric == "eval/ari"
+                            && r.variant == format!("checkpoint/{n}")
+                    })
+                    .map(|r| r.value)
+                    .collect();
+                let (mu, sd) = mean_std(&vals);
+                let _ = write!(line, " {} ± {} |", fmt3(mu), fmt3(sd));
+            }
+            let _ = writeln!(s, "{line}");
+        }
+        let _ = writeln!(
+            s,
+            "\nThesis Table 3.9 (NN:UCF101 on LMD; training time, UCF101 test accuracy, ARI pool5, ARI fc6): {}.\n",
+            thesis::TABLE_3_9
+                .iter()
+                .map(|(t, a, p, f)| format!("{t} {:.2}% {p:.2} {f:.2}", 100.0 * a))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
     }
     let n_vec = v
         .layers

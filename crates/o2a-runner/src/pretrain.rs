@@ -94,18 +94,23 @@ fn load_set(
     Ok(set)
 }
 
+/// A batch `(x, y)`, pixels normalised as `norm` says: `(p - mean[c]) / scale`.
 fn batch(
     set: &ClipSet,
     idx: &[usize],
-    dims: (usize, usize, usize),
+    norm: &Preprocess,
     dev: &Device,
 ) -> candle_core::Result<(Tensor, Tensor)> {
-    let (t, s, _) = dims;
-    let mut px = Vec::with_capacity(idx.len() * 3 * t * s * s);
+    let (t, s) = (norm.frames, norm.size);
+    let plane = t * s * s;
+    let mean = norm.mean.unwrap_or([0.0; 3]);
+    let mut px: Vec<f32> = Vec::with_capacity(idx.len() * 3 * plane);
     for &i in idx {
-        px.extend_from_slice(&set.pixels[i]);
+        for (c, chan) in set.pixels[i].chunks_exact(plane).enumerate() {
+            px.extend(chan.iter().map(|&p| (p as f32 - mean[c]) / norm.scale));
+        }
     }
-    let x = (Tensor::from_vec(px, (idx.len(), 3, t, s, s), dev)?.to_dtype(DType::F32)? / 255.0)?;
+    let x = Tensor::from_vec(px, (idx.len(), 3, t, s, s), dev)?;
     let y = Tensor::from_vec(
         idx.iter().map(|&i| set.labels[i]).collect::<Vec<u32>>(),
         idx.len(),
@@ -139,13 +144,13 @@ fn accuracy(
     net: &C3d,
     set: &ClipSet,
     bs: usize,
-    dims: (usize, usize, usize),
+    norm: &Preprocess,
     dev: &Device,
 ) -> candle_core::Result<f64> {
     let idx: Vec<usize> = (0..set.labels.len()).collect();
     let mut correct = 0usize;
     for chunk in idx.chunks(bs) {
-        let (x, y) = batch(set, chunk, dims, dev)?;
+        let (x, y) = batch(set, chunk, norm, dev)?;
         let pred = net.logits(&x, None)?.argmax(1)?;
         correct += pred
             .eq(&y)?
@@ -154,6 +159,23 @@ fn accuracy(
             .to_scalar::<u32>()? as usize;
     }
     Ok(correct as f64 / set.labels.len().max(1) as f64)
+}
+
+/// Saves the network's weights with the input normalisation they expect.
+fn save_weights(
+    varmap: &VarMap,
+    path: &Path,
+    meta: &HashMap<String, String>,
+) -> Result<(), RunError> {
+    let tensors: HashMap<String, Tensor> = varmap
+        .data()
+        .lock()
+        .map_err(|_| input_err(path, "var map poisoned"))?
+        .iter()
+        .map(|(k, v)| (k.clone(), v.as_tensor().clone()))
+        .collect();
+    o2a_model::weights::save_safetensors_with(path, &tensors, meta.clone())?;
+    Ok(())
 }
 
 fn ckpt_name(epoch: usize, what: &str) -> String {
@@ -253,12 +275,14 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             .insert(name, o2a_core::results::sha256_hex(&bytes));
     }
     rd.write_meta()?;
+    // Clips are held as 0..255 pixels; `norm` (extractor.mean/scale) applies per batch.
     let pre = Preprocess {
         frames: cfg.frames,
         size: cfg.size,
         ..Default::default()
     };
-    let dims = (cfg.frames, cfg.size, cfg.size);
+    let norm = crate::analysis::preprocess(exp, &cfg)?;
+    let norm_meta = o2a_model::weights::normalisation_to_metadata(norm.mean, norm.scale);
     let train_rows: Vec<_> = rows.iter().filter(|r| r.2 == "train").collect();
     let test_rows: Vec<_> = rows.iter().filter(|r| r.2 == "test").collect();
     let train = load_set(
@@ -352,7 +376,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         );
         let (mut loss_sum, mut n_batches) = (0.0, 0usize);
         for chunk in order.chunks(spec.batch_size) {
-            let (xb, yb) = batch(&train, chunk, dims, &dev)?;
+            let (xb, yb) = batch(&train, chunk, &norm, &dev)?;
             let m6 = dropout_mask(&mut rng, chunk.len(), cfg.fc, spec.dropout, &dev)?;
             let m7 = dropout_mask(&mut rng, chunk.len(), cfg.fc, spec.dropout, &dev)?;
             let logits = net.logits(&xb, Some((&m6, &m7)))?;
@@ -370,7 +394,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             progress.inc();
         }
         progress.finish();
-        let test_acc = accuracy(&net, &test, spec.batch_size, dims, &dev)?;
+        let test_acc = accuracy(&net, &test, spec.batch_size, &norm, &dev)?;
         let train_loss = loss_sum / n_batches.max(1) as f64;
         tracing::info!(epoch, train_loss, test_acc, "epoch done");
         let rows = vec![
@@ -378,7 +402,11 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             row("eval/test_accuracy", epoch as u64, test_acc),
         ];
         // Checkpoint: weights, optimiser state, then the metrics that mark it complete.
-        varmap.save(rd.checkpoint_path(&ckpt_name(epoch, "weights")))?;
+        save_weights(
+            &varmap,
+            &rd.checkpoint_path(&ckpt_name(epoch, "weights")),
+            &norm_meta,
+        )?;
         let accs: HashMap<String, Tensor> = names
             .iter()
             .cloned()
@@ -392,7 +420,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         metrics.extend(rows);
     }
     let weights = dir.join("weights.safetensors");
-    varmap.save(&weights)?;
+    save_weights(&varmap, &weights, &norm_meta)?;
     let bytes = std::fs::read(&weights).map_err(|e| input_err(&weights, e.to_string()))?;
     let sha = o2a_core::results::sha256_hex(&bytes);
 

@@ -31,7 +31,7 @@ use o2a_learners::protocol::{
 };
 use o2a_learners::reward::{C3dEncoder, ClipEncoder, OracleReward, PerceptualReward, Reward};
 use o2a_model::frames::{FrameCnn, HogConfig, VggConfig};
-use o2a_model::{C3d, Preprocess, init};
+use o2a_model::{C3d, init};
 use serde::{Deserialize, Serialize};
 
 use crate::{Progress, RunError, RunOutcome};
@@ -123,11 +123,7 @@ pub(crate) fn encoder(
     Ok(match m {
         SimMethod::O2a(taps) | SimMethod::BaselineR(taps) => {
             let model = c3d(exp, matches!(m, SimMethod::BaselineR(_)), device)?;
-            let preprocess = Preprocess {
-                frames: model.config.frames,
-                size: model.config.size,
-                ..Default::default()
-            };
+            let preprocess = crate::analysis::preprocess(exp, &model.config)?;
             Some(Box::new(C3dEncoder {
                 model,
                 taps: taps.clone(),

@@ -149,3 +149,13 @@ pub fn pca_ari_reference(layer: &str, random_weights: bool) -> Option<f64> {
         _ => None,
     }
 }
+
+/// Table 3.9: test accuracy on UCF101 and LMD ARI of pool5 and fc6 along
+/// pre-training (48 to 96 hours).
+pub const TABLE_3_9: [(&str, f64, f64, f64); 5] = [
+    ("48 h", 0.6072, 0.26, 0.34),
+    ("60 h", 0.7023, 0.33, 0.23),
+    ("72 h", 0.7705, 0.33, 0.33),
+    ("84 h", 0.7952, 0.34, 0.36),
+    ("96 h", 0.8062, 0.34, 0.35),
+];

@@ -13,7 +13,7 @@ fn experiment(dir: &Path, data: &Path, epochs: usize) -> o2a_core::Experiment {
         &f,
         format!(
             "name: pt\nkind: pretrain\nseed: 2\ndata:\n  source: frame_folders\n  path: {}\n\
-             extractor:\n  profile: cpu\n  weights: random\n  num_classes: 20\n  size: 32\n\
+             extractor:\n  profile: cpu\n  weights: random\n  num_classes: 20\n  size: 32\n  mean: [120, 121, 122]\n  scale: 60\n\
              pretrain:\n  epochs: {epochs}\n  batch_size: 8\n  lr: 0.01\n",
             data.display()
         ),
@@ -54,6 +54,80 @@ fn pretraining_checkpoints_and_resumes_identically() {
         );
     }
     assert!(full.table_md.contains("| 3 |"), "{}", full.table_md);
+    // The weights record the input normalisation they were trained with.
+    let meta = o2a_model::weights::read_metadata(&full.dir.join("weights.safetensors")).unwrap();
+    assert_eq!(meta[o2a_model::weights::META_MEAN], "120,121,122");
+    assert_eq!(meta[o2a_model::weights::META_SCALE], "60");
+
+    // Table 3.9: ARI along the checkpoints, each beside its test accuracy,
+    // equal to a plain analysis with that checkpoint's weights.
+    let ck = full.dir.join("checkpoints");
+    let analysis = |name: &str, weights: &Path, extra: &str| {
+        let f = tmp.path().join(format!("{name}.yaml"));
+        std::fs::write(
+            &f,
+            format!(
+                "name: {name}\nkind: analysis\nseed: 1\ndata:\n  source: frame_folders\n  path: {}\n\
+                 extractor:\n  profile: cpu\n  weights: {}\n  num_classes: 20\n  size: 32\n  layers: [pool5, fc6]\n\
+                 analysis:\n  clustering_seeds: 2\n{extra}",
+                data.display(),
+                weights.display()
+            ),
+        )
+        .unwrap();
+        let exp = load_experiment(&f, &[]).unwrap();
+        let out = o2a_runner::run(
+            &exp,
+            &RunOptions {
+                results_root: tmp.path().join("an"),
+            },
+            &NoProgress,
+        )
+        .unwrap();
+        o2a_core::results::read_metrics_csv(&out.dir.join("metrics.csv")).unwrap()
+    };
+    let along = analysis(
+        "t39",
+        &full.dir.join("weights.safetensors"),
+        &format!(
+            "  metrics: [ari, checkpoint_ari]\n  checkpoints: {}\n",
+            ck.display()
+        ),
+    );
+    let accs: Vec<(u64, f64)> = along
+        .iter()
+        .filter(|r| r.metric == "eval/test_accuracy")
+        .map(|r| (r.step, r.value))
+        .collect();
+    let trained: Vec<(u64, f64)> =
+        o2a_core::results::read_metrics_csv(&full.dir.join("metrics.csv"))
+            .unwrap()
+            .into_iter()
+            .filter(|r| r.metric == "eval/test_accuracy")
+            .map(|r| (r.step, r.value))
+            .collect();
+    assert_eq!(accs, trained);
+    let plain = analysis(
+        "plain2",
+        &ck.join("epoch_002_weights.safetensors"),
+        "  metrics: [ari]\n",
+    );
+    for layer in ["pool5", "fc6"] {
+        let a: Vec<f64> = along
+            .iter()
+            .filter(|r| {
+                r.step == 2 && r.variant == format!("checkpoint/{layer}") && r.metric == "eval/ari"
+            })
+            .map(|r| r.value)
+            .collect();
+        let b: Vec<f64> = plain
+            .iter()
+            .filter(|r| r.variant == layer && r.metric == "eval/ari")
+            .map(|r| r.value)
+            .collect();
+        assert_eq!(a.len(), 2);
+        assert_eq!(a, b, "{layer}");
+    }
 
     // Kill after epoch 1: later checkpoints and final files gone, status running.
     let b = tmp.path().join("b");

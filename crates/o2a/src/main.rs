@@ -105,6 +105,13 @@ enum Command {
         /// Output .npy.
         #[arg(long)]
         out: PathBuf,
+        /// Per-channel input mean in 0..255 units, `r,g,b` (default: what the
+        /// weights file records, else none).
+        #[arg(long)]
+        mean: Option<String>,
+        /// Pixels are divided by this (default: the weights file's, else 255).
+        #[arg(long)]
+        scale: Option<f32>,
     },
     /// Inspect the extractor architecture.
     Model {
@@ -660,6 +667,8 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             videos,
             layer,
             out,
+            mean,
+            scale,
         } => extract(
             &weights,
             weights_seed,
@@ -668,6 +677,7 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             &videos,
             &layer,
             &out,
+            (mean.as_deref(), scale),
         ),
         Command::Env { command } => env_command(command),
         Command::Data { command } => data_command(command),
@@ -1181,6 +1191,7 @@ fn analyze(
             pca_variance: 0.7,
             anova_fractions: vec![0.2, 0.4, 0.6, 0.8, 1.0],
             supplementary: None,
+            checkpoints: None,
         },
         pretrain: None,
         sim: None,
@@ -1206,8 +1217,25 @@ fn extract(
     videos: &[PathBuf],
     layer: &str,
     out: &Path,
+    (mean, scale): (Option<&str>, Option<f32>),
 ) -> Result<ExitCode> {
     use candle_core::{Device, Tensor};
+    let mean: Option<[f32; 3]> = mean
+        .map(|m| -> Result<[f32; 3]> {
+            let v: Vec<f32> = m
+                .split(',')
+                .map(|x| x.trim().parse::<f32>())
+                .collect::<std::result::Result<_, _>>()
+                .with_context(|| format!("--mean '{m}': expected three numbers r,g,b"))?;
+            v.try_into()
+                .map_err(|_| anyhow::anyhow!("--mean '{m}': expected three numbers r,g,b"))
+        })
+        .transpose()?;
+    if let Some(s) = scale
+        && !(s.is_finite() && s > 0.0)
+    {
+        anyhow::bail!("--scale {s}: must be a positive number (255 gives pixels in [0, 1])");
+    }
     let cfg = profile_config(profile, classes)?;
     let device = Device::Cpu;
     let vb = if weights == "random" {
@@ -1223,11 +1251,8 @@ fn extract(
                 .with_context(|| format!("unknown --layer '{s}'; use pool5, fc6, fc7 or fc8"))
         })
         .collect::<Result<_>>()?;
-    let pre = o2a_model::Preprocess {
-        frames: cfg.frames,
-        size: cfg.size,
-        ..Default::default()
-    };
+    let file = (weights != "random").then(|| Path::new(weights));
+    let pre = o2a_model::weights::preprocess_for(file, &cfg, mean, scale)?;
     let b = bar();
     b.start("extracting", videos.len() as u64);
     let mut rows = Vec::new();

@@ -31,6 +31,11 @@ extractor:
   size: null
   layers:
   - - pool5
+  mean:
+  - 133.3
+  - 135.5
+  - 134.3
+  scale: 68.8
 analysis:
   metrics:
   - ari
@@ -50,7 +55,7 @@ analysis:
   supplementary: null
 pretrain:
   init: he
-  epochs: 6
+  epochs: 8
   batch_size: 16
   lr: 0.001
   dropout: 0.5
