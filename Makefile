@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout reports nightly nightly-baseline pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout reports nightly nightly-baseline pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -25,15 +25,27 @@ demo: $(O2A)
 
 ## Chapter 3 on SynthLMD (stand-in) and on the real demonstrations: ARI per
 ## tap (Table 3.6) and concatenation (3.7), cosine similarity (3.8), ARI after
-## PCA (6.3) and the PCA figures (3.9-3.12, 6.3-6.5), written to reports/.
-## Seeded random weights until pre-trained ones exist (see the table's note).
+## PCA (6.3) and the PCA figures (3.9-3.12, 6.3-6.5), written to reports/:
+## with the committed pre-trained CPU-profile weights (weights/, from
+## `make pretrain`) and, for the Baseline-R rows, seeded random weights.
 table-3.6: $(O2A)
 	$(O2A) run experiments/table_3_6_synth_lmd_baseline_r.yaml
 	$(O2A) run experiments/baseline_r_thesis_demos.yaml
+	$(O2A) run experiments/table_3_6_synth_lmd_pretrained.yaml
+	$(O2A) run experiments/table_3_6_thesis_demos_pretrained.yaml
 	$(O2A) run experiments/table_3_6_synth_lmd_layers.yaml
 	$(O2A) run experiments/table_3_6_thesis_demos_layers.yaml
 	$(O2A) report --results results --out reports
 table-3.7 table-3.8 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12: table-3.6
+
+## Table 3.9 / Fig 3.13: ARI along the pre-training checkpoints (needs the
+## checkpoints of `make pretrain`, which are not committed; pre-trains first
+## when they are missing).
+table-3.9: $(O2A)
+	test -f results/pretrain_cpu_generic/seed0/checkpoints/epoch_001_metrics.csv || $(MAKE) pretrain
+	$(O2A) run experiments/table_3_9_synth_lmd.yaml
+	$(O2A) report --results results --out reports
+fig-3.13: table-3.9
 
 ## Fig 6.2: ANOVA F-value feature selection (supplementary set generated on first use).
 fig-6.2: $(O2A)
@@ -74,10 +86,12 @@ nightly-baseline: $(O2A)
 	$(O2A) nightly --update-baseline
 
 ## Pre-train the CPU-profile extractor on the generic action set (He init,
-## 6 epochs: about 22 min on an idle 2-core machine) and install its weights,
-## config and checksum under weights/.
+## input normalisation, 8 epochs: under 30 min on an idle 2-core machine) and
+## install its weights, config and checksum under weights/; then the
+## NN:MIME stand-in on the narrow manipulation set (about 4 min).
 pretrain: $(O2A)
 	$(O2A) pretrain experiments/pretrain_cpu_generic.yaml --install weights/c3d_cpu_generic20.safetensors
+	$(O2A) pretrain experiments/pretrain_cpu_narrow.yaml --install weights/c3d_cpu_narrow8.safetensors
 
 ## Stand-in datasets.
 data: $(O2A)

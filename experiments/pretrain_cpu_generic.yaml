@@ -19,9 +19,16 @@ extractor:
   weights: random
   weights_seed: 0
   num_classes: 20
+  # Input normalisation (pixel - mean) / scale with this set's channel means
+  # and std (measured over 400 random frames of generic-actions v3). With it
+  # the narrow set reached 0.78 test accuracy in 4 epochs, against 0.375 in
+  # 6 without. Table 3.3's code fed pixels without a mean. The weights file
+  # records it, so extraction uses the same.
+  mean: [132.4, 135.6, 133.4]
+  scale: 72.9
 pretrain:
   init: he          # see above; Table 3.3's Keras code used Glorot
-  epochs: 6
+  epochs: 8
   batch_size: 16
   lr: 0.001         # Table 3.3
   dropout: 0.5

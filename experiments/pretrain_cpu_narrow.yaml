@@ -15,6 +15,11 @@ extractor:
   weights: random
   weights_seed: 0
   num_classes: 8
+  # (pixel - mean) / scale with this set's channel means and std (400 random
+  # frames): with it test accuracy reached 0.78 in 4 epochs, against 0.375
+  # in 6 without (mean 128, scale 64 in that comparison).
+  mean: [244.2, 244.1, 244.6]
+  scale: 29.6
 pretrain:
   init: he          # as pretrain_cpu_generic: Glorot does not train this profile
   epochs: 10

@@ -227,22 +227,24 @@ pub fn sample_params(class: &str, rng: &mut ChaCha8Rng) -> Params {
     Params {
         camera: CameraSpec {
             lookat: [
-                rng.random_range(-0.5..0.5),
-                rng.random_range(-0.5..0.5),
+                rng.random_range(-0.3..0.3),
+                rng.random_range(-0.3..0.3),
                 0.3,
             ],
-            // Close enough that actors span 10-30% of the frame: at the CPU
-            // profile's 56x56 input a smaller actor is a few pixels (version 1
-            // used 3.5-7 and sizes 0.12-0.3, and pre-training did not learn).
-            distance: rng.random_range(3.0..5.0),
+            // Close enough that an actor spans about 25-50% of the frame, as
+            // UCF101's people do: at the CPU profile's 56x56 input a smaller
+            // actor is a few pixels. Version 1 (distance 3.5-7, sizes
+            // 0.12-0.3) and version 2 (3-5, 0.25-0.5) did not pre-train: the
+            // loss stayed at ln(20) for two epochs at lr 0.001 and 0.005.
+            distance: rng.random_range(2.5..4.0),
             azimuth_deg: rng.random_range(0.0..360.0),
             elevation_deg: rng.random_range(-75.0..-15.0),
         },
-        // Often off-centre (the frame shows about +-1.5 around the look-at).
-        centre: [rng.random_range(-1.2..1.2), rng.random_range(-1.2..1.2)],
+        // Often off-centre (the frame shows about +-1.0-1.6 around the look-at).
+        centre: [rng.random_range(-0.6..0.6), rng.random_range(-0.6..0.6)],
         heading: rng.random_range(0.0..2.0 * PI),
-        amplitude: rng.random_range(0.5..1.2),
-        size: rng.random_range(0.25..0.5),
+        amplitude: rng.random_range(0.4..0.8),
+        size: rng.random_range(0.4..0.7),
         speed: rng.random_range(0.6..1.6),
         phase: rng.random_range(0.0..2.0 * PI),
         shapes: (0..n)

@@ -34,6 +34,7 @@ pub fn read_tensors(path: &Path, device: &Device) -> Result<HashMap<String, Tens
         "safetensors" => {
             // Read into memory (not mmap) so a file truncated under us cannot fault.
             let bytes = std::fs::read(path).map_err(|e| werr(path, e.to_string()))?;
+            check_sidecar(path, &bytes)?;
             candle_core::safetensors::load_buffer(&bytes, device).map_err(|e| {
                 werr(
                     path,
@@ -73,6 +74,33 @@ pub fn read_tensors(path: &Path, device: &Device) -> Result<HashMap<String, Tens
             format!("unknown weights format '.{ext}'; use .safetensors or .pth/.pickle"),
         )),
     }
+}
+
+/// Installed weights (`o2a pretrain --install W`) have a sidecar `W.yaml`
+/// with their sha256; a file that no longer matches it is refused.
+fn check_sidecar(path: &Path, bytes: &[u8]) -> Result<()> {
+    let side = path.with_extension("yaml");
+    let Ok(text) = std::fs::read_to_string(&side) else {
+        return Ok(());
+    };
+    let Some(want) = text
+        .lines()
+        .find_map(|l| l.strip_prefix("sha256:"))
+        .map(|v| v.trim().to_string())
+    else {
+        return Ok(());
+    };
+    let got = o2a_core::results::sha256_hex(bytes);
+    if got != want {
+        return Err(werr(
+            path,
+            format!(
+                "sha256 {got} does not match {} ({want}); restore the file (git checkout) or regenerate it with `make pretrain`",
+                side.display()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Checks names and shapes against `config`; lists every difference.
@@ -179,10 +207,11 @@ pub fn save_safetensors_with(
     std::fs::rename(&tmp, path).map_err(|e| werr(path, e.to_string()))
 }
 
-/// Metadata key of the per-channel input mean a network was trained with.
-pub const META_MEAN: &str = "o2a.mean";
-/// Metadata key of the input scale a network was trained with.
-pub const META_SCALE: &str = "o2a.scale";
+/// Metadata key of the input normalisation a network was trained with:
+/// `mean=R,G,B;scale=S` (`mean=` absent when there was none). One key,
+/// because the safetensors writer orders metadata by a randomly seeded hash
+/// map: two keys would make the same weights different files.
+pub const META_NORMALISATION: &str = "o2a.input_normalisation";
 
 /// The `__metadata__` of a safetensors file (empty for other formats or
 /// when the file has none).
@@ -205,43 +234,58 @@ pub fn normalisation_metadata(
     path: &Path,
     meta: &HashMap<String, String>,
 ) -> Result<(Option<[f32; 3]>, Option<f32>)> {
-    let mean = match meta.get(META_MEAN) {
-        None => None,
-        Some(s) => {
-            let v: Vec<f32> = s
-                .split(',')
-                .map(|x| x.trim().parse::<f32>())
-                .collect::<std::result::Result<_, _>>()
-                .map_err(|_| werr(path, format!("metadata {META_MEAN} '{s}' is not r,g,b")))?;
-            let m: [f32; 3] = v
-                .try_into()
-                .map_err(|_| werr(path, format!("metadata {META_MEAN} '{s}' needs 3 values")))?;
-            Some(m)
+    // Files from the first version of this code carried two keys.
+    let legacy = match (meta.get("o2a.mean"), meta.get("o2a.scale")) {
+        (Some(m), Some(s)) => Some(format!("mean={m};scale={s}")),
+        (None, Some(s)) => Some(format!("scale={s}")),
+        _ => None,
+    };
+    let Some(text) = meta.get(META_NORMALISATION).or(legacy.as_ref()) else {
+        return Ok((None, None));
+    };
+    let bad = |what: &str| {
+        werr(
+            path,
+            format!("metadata {META_NORMALISATION} '{text}': {what}; expected mean=R,G,B;scale=S"),
+        )
+    };
+    let (mut mean, mut scale) = (None, None);
+    for part in text.split(';').map(str::trim).filter(|p| !p.is_empty()) {
+        match part.split_once('=') {
+            Some(("mean", v)) => {
+                let vals: Vec<f32> = v
+                    .split(',')
+                    .map(|x| x.trim().parse::<f32>())
+                    .collect::<std::result::Result<_, _>>()
+                    .map_err(|_| bad("the mean is not numbers"))?;
+                let m: [f32; 3] = vals
+                    .try_into()
+                    .map_err(|_| bad("the mean needs 3 values"))?;
+                mean = Some(m);
+            }
+            Some(("scale", v)) => {
+                scale = Some(
+                    v.trim()
+                        .parse::<f32>()
+                        .ok()
+                        .filter(|v| v.is_finite() && *v > 0.0)
+                        .ok_or_else(|| bad("the scale is not a positive number"))?,
+                );
+            }
+            _ => return Err(bad(&format!("unknown part '{part}'"))),
         }
-    };
-    let scale = match meta.get(META_SCALE) {
-        None => None,
-        Some(s) => Some(
-            s.trim()
-                .parse::<f32>()
-                .ok()
-                .filter(|v| v.is_finite() && *v > 0.0)
-                .ok_or_else(|| {
-                    werr(path, format!("metadata {META_SCALE} '{s}' is not positive"))
-                })?,
-        ),
-    };
+    }
     Ok((mean, scale))
 }
 
 /// Metadata recording an input normalisation, for [`save_safetensors_with`].
 pub fn normalisation_to_metadata(mean: Option<[f32; 3]>, scale: f32) -> HashMap<String, String> {
-    let mut m = HashMap::new();
+    let mut v = String::new();
     if let Some([r, g, b]) = mean {
-        m.insert(META_MEAN.to_string(), format!("{r},{g},{b}"));
+        v.push_str(&format!("mean={r},{g},{b};"));
     }
-    m.insert(META_SCALE.to_string(), format!("{scale}"));
-    m
+    v.push_str(&format!("scale={scale}"));
+    HashMap::from([(META_NORMALISATION.to_string(), v)])
 }
 
 /// The preprocessing for a network: explicit `mean`/`scale` win; otherwise

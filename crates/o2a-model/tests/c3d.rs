@@ -326,7 +326,10 @@ fn weights_carry_their_input_normalisation() {
     // the file still loads as weights
     weights::load_var_builder(&path, &cfg, &Device::Cpu).unwrap();
     let m = weights::read_metadata(&path).unwrap();
-    assert_eq!(m[weights::META_MEAN], "133.3,135.5,134.25");
+    assert_eq!(
+        m[weights::META_NORMALISATION],
+        "mean=133.3,135.5,134.25;scale=68.8"
+    );
     // nothing given: the file's normalisation
     let p = weights::preprocess_for(Some(&path), &cfg, None, None).unwrap();
     assert_eq!(p.mean, Some([133.3, 135.5, 134.25]));
@@ -344,13 +347,38 @@ fn weights_carry_their_input_normalisation() {
     assert_eq!((p.mean, p.scale), (None, 255.0));
     // bad metadata is an error naming the key
     let mut bad = std::collections::HashMap::new();
-    bad.insert(weights::META_MEAN.to_string(), "1,2".to_string());
+    bad.insert(
+        weights::META_NORMALISATION.to_string(),
+        "mean=1,2;scale=3".to_string(),
+    );
     weights::save_safetensors_with(&path, &to_tensors(&cfg, 5), bad).unwrap();
     let e = weights::preprocess_for(Some(&path), &cfg, None, None)
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("o2a.mean") && e.contains("needs 3 values"),
+        e.contains("o2a.input_normalisation") && e.contains("needs 3 values"),
         "{e}"
+    );
+}
+
+#[test]
+fn installed_weights_are_checked_against_their_sidecar() {
+    let cfg = small();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("w.safetensors");
+    weights::save_safetensors(&path, &to_tensors(&cfg, 5)).unwrap();
+    let sha = o2a_core::results::sha256_hex(&std::fs::read(&path).unwrap());
+    std::fs::write(
+        dir.path().join("w.yaml"),
+        format!("sha256: {sha}\nbytes: 1\n"),
+    )
+    .unwrap();
+    weights::load_var_builder(&path, &cfg, &Device::Cpu).unwrap();
+    // other weights under the same name: refused, naming the sidecar
+    weights::save_safetensors(&path, &to_tensors(&cfg, 6)).unwrap();
+    let msg = load_err(&path, &cfg);
+    assert!(
+        msg.contains("does not match") && msg.contains("w.yaml") && msg.contains("make pretrain"),
+        "{msg}"
     );
 }

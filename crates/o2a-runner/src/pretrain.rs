@@ -334,7 +334,29 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     )?;
 
     // Resume: the last epoch whose weights and optimiser state both exist.
-    let mut metrics: Vec<MetricRow> = Vec::new();
+    let row = |metric: &str, step: u64, value: f64| MetricRow {
+        experiment: exp.name.clone(),
+        variant: format!("c3d-{:?}", x.profile).to_lowercase(),
+        seed: exp.seed,
+        step,
+        metric: metric.to_string(),
+        value,
+    };
+    // Epoch 0: the initial weights and their test accuracy (the first row of
+    // Table 3.9). They are a function of the config and seed alone, so a run
+    // that lacks them (made before they were kept) gets them on resume.
+    let m0 = rd.checkpoint_path("epoch_000_metrics.csv");
+    if !m0.is_file() {
+        let acc0 = accuracy(&net, &test, spec.batch_size, &norm, &dev)?;
+        tracing::info!(test_acc = acc0, "initial weights");
+        save_weights(
+            &varmap,
+            &rd.checkpoint_path(&ckpt_name(0, "weights")),
+            &norm_meta,
+        )?;
+        o2a_core::results::write_metrics_csv(&m0, &[row("eval/test_accuracy", 0, acc0)])?;
+    }
+    let mut metrics: Vec<MetricRow> = o2a_core::results::read_metrics_csv(&m0)?;
     let mut start_epoch = 1;
     if opened == Opened::Resumed {
         for e in (1..=spec.epochs).rev() {
@@ -357,14 +379,6 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         }
     }
 
-    let row = |metric: &str, step: u64, value: f64| MetricRow {
-        experiment: exp.name.clone(),
-        variant: format!("c3d-{:?}", x.profile).to_lowercase(),
-        seed: exp.seed,
-        step,
-        metric: metric.to_string(),
-        value,
-    };
     for epoch in start_epoch..=spec.epochs {
         let mut rng =
             ChaCha8Rng::seed_from_u64(exp.seed.wrapping_mul(1_000_003).wrapping_add(epoch as u64));
@@ -448,7 +462,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         md,
         "| Epoch | Train loss | Test accuracy |\n|---:|---:|---:|"
     );
-    for e in 1..=spec.epochs as u64 {
+    for e in 0..=spec.epochs as u64 {
         let get = |m: &str| {
             metrics
                 .iter()
@@ -456,10 +470,15 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
                 .map(|r| r.value)
                 .unwrap_or(f64::NAN)
         };
+        let loss = get("train/loss");
+        let loss = if loss.is_nan() {
+            "— (initial weights)".to_string()
+        } else {
+            format!("{loss:.4}")
+        };
         let _ = writeln!(
             md,
-            "| {e} | {:.4} | {:.2}% |",
-            get("train/loss"),
+            "| {e} | {loss} | {:.2}% |",
             100.0 * get("eval/test_accuracy")
         );
     }

@@ -56,8 +56,10 @@ fn pretraining_checkpoints_and_resumes_identically() {
     assert!(full.table_md.contains("| 3 |"), "{}", full.table_md);
     // The weights record the input normalisation they were trained with.
     let meta = o2a_model::weights::read_metadata(&full.dir.join("weights.safetensors")).unwrap();
-    assert_eq!(meta[o2a_model::weights::META_MEAN], "120,121,122");
-    assert_eq!(meta[o2a_model::weights::META_SCALE], "60");
+    assert_eq!(
+        meta[o2a_model::weights::META_NORMALISATION],
+        "mean=120,121,122;scale=60"
+    );
 
     // Table 3.9: ARI along the checkpoints, each beside its test accuracy,
     // equal to a plain analysis with that checkpoint's weights.

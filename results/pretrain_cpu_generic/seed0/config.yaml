@@ -32,10 +32,10 @@ extractor:
   layers:
   - - pool5
   mean:
-  - 133.3
-  - 135.5
-  - 134.3
-  scale: 68.8
+  - 132.4
+  - 135.6
+  - 133.4
+  scale: 72.9
 analysis:
   metrics:
   - ari
@@ -53,6 +53,7 @@ analysis:
   - 0.8
   - 1.0
   supplementary: null
+  checkpoints: null
 pretrain:
   init: he
   epochs: 8

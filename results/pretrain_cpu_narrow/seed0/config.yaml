@@ -26,6 +26,11 @@ extractor:
   size: null
   layers:
   - - pool5
+  mean:
+  - 244.2
+  - 244.1
+  - 244.6
+  scale: 29.6
 analysis:
   metrics:
   - ari
@@ -43,7 +48,9 @@ analysis:
   - 0.8
   - 1.0
   supplementary: null
+  checkpoints: null
 pretrain:
+  init: he
   epochs: 10
   batch_size: 16
   lr: 0.001
