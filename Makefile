@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout reports nightly nightly-baseline pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout sim-pretrained reports nightly nightly-baseline pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -33,6 +33,8 @@ table-3.6: $(O2A)
 	$(O2A) run experiments/baseline_r_thesis_demos.yaml
 	$(O2A) run experiments/table_3_6_synth_lmd_pretrained.yaml
 	$(O2A) run experiments/table_3_6_thesis_demos_pretrained.yaml
+	$(O2A) run experiments/table_3_6_synth_lmd_cpu_random.yaml
+	$(O2A) run experiments/table_3_6_synth_lmd_narrow.yaml
 	$(O2A) run experiments/table_3_6_synth_lmd_layers.yaml
 	$(O2A) run experiments/table_3_6_thesis_demos_layers.yaml
 	$(O2A) report --results results --out reports
@@ -64,6 +66,10 @@ sim-push: $(O2A)
 	for f in $(SIM_PUSH); do $(O2A) run $$f || exit 1; done
 sim-layout: $(O2A)
 	for f in $(SIM_LAYOUT); do $(O2A) run $$f || exit 1; done
+## Reach under V with the pre-trained (generic) extractor in the O2A rewards.
+sim-pretrained: $(O2A)
+	$(O2A) run experiments/sim_reach_V_pretrained.yaml
+	$(O2A) report --results results --out reports
 table-4.5: sim-reach sim-push reports
 fig-4.7: table-4.5
 

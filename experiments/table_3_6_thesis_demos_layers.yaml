@@ -4,8 +4,9 @@ description: |
   The analyses of table_3_6_synth_lmd_layers on the real thesis
   demonstrations (reach vs push, 9 videos): ARI per tap and concatenation
   (Tables 3.6/3.7), cosine similarity (Table 3.8), ARI after PCA (Table 6.3)
-  and the PCA projections with reach and push merged (Figs 6.3-6.5). Seeded
-  random weights (no pre-trained weights exist yet).
+  and the PCA projections with reach and push merged (Figs 6.3-6.5). Paper
+  profile with seeded random weights; the pre-trained CPU-profile rows are
+  in table_3_6_thesis_demos_pretrained.
 produces: ["Table 3.6 (real demos)", "Table 3.7 (real demos)", "Table 6.3 (real demos)", "Figs 6.3-6.5"]
 extractor:
   weights: random

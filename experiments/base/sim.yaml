@@ -5,10 +5,11 @@ kind: sim
 seed: 0
 extractor:
   arch: c3d
-  # CPU profile (channels /8, fc 512, 16x56x56 input). No pre-trained
-  # CPU-profile weights exist yet (see the extractor issue), so the O2A rows
-  # use seeded random weights; point `weights:` at a pre-trained
-  # .safetensors (e.g. from `make pretrain`) to use one.
+  # CPU profile (channels /8, fc 512, 16x56x56 input) with seeded random
+  # weights, as every committed sim result was run; point `weights:` at
+  # ../weights/c3d_cpu_generic20.safetensors (and set `weights_seed: null`)
+  # for the extractor this project pre-trained, as sim_reach_V_pretrained.yaml
+  # does.
   profile: cpu
   weights: random
   weights_seed: 0

@@ -3,8 +3,8 @@ description: |
   Baseline-R (pool5 of C3D, Table 3.2, with seeded random weights) on
   SynthLMD, the simulator-generated stand-in for LMD (reach, push,
   reach-push; 17 videos each): the Baseline-R row of Table 3.6 and the
-  random-weights matrix of Table 3.8. The pre-trained rows need the
-  pre-training issue.
+  random-weights matrix of Table 3.8. The pre-trained rows are in
+  table_3_6_synth_lmd_pretrained.
 produces:
 - Table 3.6 (Baseline-R)
 - Table 3.8 (random)
@@ -31,6 +31,8 @@ extractor:
   size: null
   layers:
   - - pool5
+  mean: null
+  scale: null
 analysis:
   metrics:
   - ari
@@ -49,5 +51,6 @@ analysis:
   - 0.8
   - 1.0
   supplementary: null
+  checkpoints: null
 pretrain: null
 sim: null

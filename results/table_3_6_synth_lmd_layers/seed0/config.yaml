@@ -3,10 +3,11 @@ description: |
   Every tap and concatenation of C3D (Tables 3.6 and 3.7), the class cosine
   similarity matrices (Table 3.8), ARI after PCA keeping 70% of the variance
   (Table 6.3) and the PCA projections (Figs 3.9-3.12) on SynthLMD, the
-  simulator-generated stand-in for LMD. The weights are seeded random ones:
-  no pre-trained CPU/paper weights exist yet, so every row is a
-  random-weights row; set `extractor.weights` to a pre-trained file (e.g.
-  c3d-pytorch's Sports-1M weights with num_classes 487) for the others.
+  simulator-generated stand-in for LMD, with the paper profile (Table 3.2)
+  and seeded random weights: every row is a random-weights row. The
+  pre-trained rows (the CPU profile this project trained) are in
+  table_3_6_synth_lmd_pretrained; c3d-pytorch's Sports-1M weights load here
+  with `extractor.weights: c3d.pickle` and num_classes 487.
 produces:
 - Table 3.6
 - Table 3.7
@@ -51,6 +52,8 @@ extractor:
     - fc8
   - - fc7
     - fc8
+  mean: null
+  scale: null
 analysis:
   metrics:
   - ari
@@ -70,5 +73,6 @@ analysis:
   - 0.8
   - 1.0
   supplementary: null
+  checkpoints: null
 pretrain: null
 sim: null

@@ -3,8 +3,9 @@ description: |
   The analyses of table_3_6_synth_lmd_layers on the real thesis
   demonstrations (reach vs push, 9 videos): ARI per tap and concatenation
   (Tables 3.6/3.7), cosine similarity (Table 3.8), ARI after PCA (Table 6.3)
-  and the PCA projections with reach and push merged (Figs 6.3-6.5). Seeded
-  random weights (no pre-trained weights exist yet).
+  and the PCA projections with reach and push merged (Figs 6.3-6.5). Paper
+  profile with seeded random weights; the pre-trained CPU-profile rows are
+  in table_3_6_thesis_demos_pretrained.
 produces:
 - Table 3.6 (real demos)
 - Table 3.7 (real demos)
@@ -20,6 +21,7 @@ data:
   - push
   vectors: null
   labels: null
+  split: null
 extractor:
   arch: c3d
   profile: paper
@@ -46,6 +48,8 @@ extractor:
     - fc8
   - - fc7
     - fc8
+  mean: null
+  scale: null
 analysis:
   metrics:
   - ari
@@ -58,5 +62,13 @@ analysis:
     tol: 0.0001
   clustering_seeds: 10
   pca_variance: 0.7
+  anova_fractions:
+  - 0.2
+  - 0.4
+  - 0.6
+  - 0.8
+  - 1.0
+  supplementary: null
+  checkpoints: null
 pretrain: null
 sim: null
