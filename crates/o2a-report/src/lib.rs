@@ -332,7 +332,7 @@ pub fn generate(
                     .map(|l| {
                         let pts = acc
                             .iter()
-                            .filter_map(|(ep, a)| {
+                            .filter_map(|(ep, _)| {
                                 let v: Vec<f64> = rows
                                     .iter()
                                     .filter(|r| {
@@ -342,18 +342,25 @@ pub fn generate(
                                     })
                                     .map(|r| r.value)
                                     .collect();
-                                (!v.is_empty()).then(|| (100.0 * a, o2a_analysis::mean_std(&v).0))
+                                (!v.is_empty()).then(|| (*ep as f64, o2a_analysis::mean_std(&v).0))
                             })
                             .collect();
                         (l.clone(), pts)
                     })
                     .collect();
+                // x is the epoch: our test accuracy is not monotonic in it
+                // (the thesis's rose with training time), so the table gives it.
+                let accs: Vec<String> = acc
+                    .iter()
+                    .map(|(e, a)| format!("{e}: {:.1}%", 100.0 * a))
+                    .collect();
                 let title = format!("Fig 3.13 ({name}): ARI along pre-training");
+                let x_label = format!("epoch (test accuracy {})", accs.join(", "));
                 written.files.extend(plots::lines(
                     &out.join("figures").join(format!("fig_3_13_{name}")),
                     &plots::Lines {
                         title: &title,
-                        x_label: "test accuracy of the checkpoint (%)",
+                        x_label: &x_label,
                         y_label: "ARI (mean over clustering seeds)",
                         series: &series,
                     },
