@@ -403,6 +403,39 @@ pub struct RawPretrain {
     pub lr: Option<f64>,
     /// Dropout after fc6 and fc7 (Table 3.2: 0.5).
     pub dropout: Option<f64>,
+    /// `c3d` (default) or `frame_cnn`: Baseline-1's VGG16 frame CNN
+    /// (§4.3.3), trained as a clip classifier on the mean of its frame
+    /// features, with a linear layer on top.
+    pub network: Option<String>,
+    /// `network: frame_cnn` only.
+    pub frame_cnn: Option<RawPretrainFrames>,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawPretrainFrames {
+    /// VGG16's widths divided by this (sim.frame_cnn's default: 8).
+    pub width_div: Option<usize>,
+    /// Frame side (default 112, Table 4.4's input).
+    pub size: Option<usize>,
+    /// Frames sampled uniformly per clip in training (default 4; extraction
+    /// averages N_f = 16).
+    pub frames: Option<usize>,
+}
+
+/// Which network `kind: pretrain` trains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PretrainNetwork {
+    C3d,
+    FrameCnn,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PretrainFrames {
+    pub width_div: usize,
+    pub size: usize,
+    pub frames: usize,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -413,6 +446,9 @@ pub struct PretrainSpec {
     pub batch_size: usize,
     pub lr: f64,
     pub dropout: f64,
+    pub network: PretrainNetwork,
+    /// Set when `network` is `frame_cnn`.
+    pub frame_cnn: Option<PretrainFrames>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -1090,12 +1126,51 @@ fn resolve(
                     format!("'{init}': use glorot (Keras's default, the thesis's) or he"),
                 ));
             }
+            let network = match p.network.as_deref() {
+                None | Some("c3d") => PretrainNetwork::C3d,
+                Some("frame_cnn") => PretrainNetwork::FrameCnn,
+                Some(other) => {
+                    return Err(r.invalid(
+                        "pretrain.network",
+                        format!("'{other}': use c3d or frame_cnn"),
+                    ));
+                }
+            };
+            let frame_cnn = match (network, p.frame_cnn.clone()) {
+                (PretrainNetwork::FrameCnn, f) => {
+                    let f = f.unwrap_or_default();
+                    Some(PretrainFrames {
+                        width_div: r.range(
+                            "pretrain.frame_cnn.width_div",
+                            f.width_div.unwrap_or(8),
+                            1,
+                            64,
+                        )?,
+                        size: r.range("pretrain.frame_cnn.size", f.size.unwrap_or(112), 32, 512)?,
+                        frames: r.range(
+                            "pretrain.frame_cnn.frames",
+                            f.frames.unwrap_or(4),
+                            1,
+                            64,
+                        )?,
+                    })
+                }
+                (PretrainNetwork::C3d, Some(_)) => {
+                    return Err(r.invalid(
+                        "pretrain.frame_cnn",
+                        "only for `network: frame_cnn`; remove it or set the network",
+                    ));
+                }
+                (PretrainNetwork::C3d, None) => None,
+            };
             Some(PretrainSpec {
                 init,
                 epochs: r.range("pretrain.epochs", p.epochs.unwrap_or(10), 1, 10_000)?,
                 batch_size: r.range("pretrain.batch_size", p.batch_size.unwrap_or(16), 1, 1024)?,
                 lr,
                 dropout,
+                network,
+                frame_cnn,
             })
         }
         (_, Some(_)) => {

@@ -89,6 +89,12 @@ pub struct FrameCnn {
 }
 
 impl FrameCnn {
+    /// The network over the tensors `vb` holds (torchvision naming), e.g. a
+    /// `VarMap`'s for training.
+    pub fn new(config: VggConfig, vb: VarBuilder, device: &Device) -> crate::Result<Self> {
+        Self::from_vb(config, vb, device)
+    }
+
     fn from_vb(config: VggConfig, vb: VarBuilder, device: &Device) -> crate::Result<Self> {
         let cfg = Conv2dConfig {
             padding: 1,

@@ -111,14 +111,23 @@ pub fn random_var_map_with(
     init: Init,
     device: &Device,
 ) -> candle_core::Result<(VarMap, VarBuilder<'static>)> {
-    let shapes = config.param_shapes();
+    random_var_map_for(&config.param_shapes(), seed, init, device)
+}
+
+/// A trainable `VarMap` of the named shapes, seeded as [`random_params_with`].
+pub fn random_var_map_for(
+    shapes: &std::collections::BTreeMap<String, Vec<usize>>,
+    seed: u64,
+    init: Init,
+    device: &Device,
+) -> candle_core::Result<(VarMap, VarBuilder<'static>)> {
     let varmap = VarMap::new();
     {
         let mut data = varmap
             .data()
             .lock()
             .map_err(|_| candle_core::Error::Msg("var map poisoned".into()))?;
-        for (name, v) in random_params_with(&shapes, seed, init) {
+        for (name, v) in random_params_with(shapes, seed, init) {
             let t = Tensor::from_vec(v, shapes[&name].as_slice(), device)?;
             data.insert(name, candle_core::Var::from_tensor(&t)?);
         }

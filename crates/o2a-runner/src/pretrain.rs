@@ -14,9 +14,10 @@ use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use o2a_core::config::{DataSource, Experiment, WeightsSpec};
+use o2a_core::config::{DataSource, Experiment, PretrainNetwork, WeightsSpec};
 use o2a_core::results::{MetricRow, Opened};
 use o2a_model::c3d::C3d;
+use o2a_model::frames::{FrameCnn, VggConfig};
 use o2a_model::optim::{Adagrad, ParamsAdagrad};
 use o2a_model::{Preprocess, clip_to_tensor};
 
@@ -140,8 +141,91 @@ fn dropout_mask(
     Tensor::from_vec(v, (b, n), dev)
 }
 
+/// The network being trained.
+enum Net {
+    C3d(C3d),
+    /// Baseline-1's frame CNN (§4.3.3) with a linear classifier on the mean
+    /// of the features of `frames` frames per clip.
+    Frames {
+        cnn: FrameCnn,
+        head: candle_nn::Linear,
+        frames: usize,
+    },
+}
+
+impl Net {
+    /// Width of the layers dropout applies to (fc6 and fc7; the averaged
+    /// frame features).
+    fn dropout_width(&self) -> usize {
+        match self {
+            Net::C3d(n) => n.config.fc,
+            Net::Frames { cnn, .. } => cnn.config.feature_len(),
+        }
+    }
+
+    fn batch(
+        &self,
+        set: &ClipSet,
+        idx: &[usize],
+        norm: &Preprocess,
+        dev: &Device,
+    ) -> candle_core::Result<(Tensor, Tensor)> {
+        match self {
+            Net::C3d(_) => batch(set, idx, norm, dev),
+            Net::Frames { .. } => batch_frames(set, idx, norm, dev),
+        }
+    }
+
+    fn logits(&self, x: &Tensor, masks: Option<(&Tensor, &Tensor)>) -> candle_core::Result<Tensor> {
+        match self {
+            Net::C3d(n) => n.logits(x, masks),
+            Net::Frames { cnn, head, frames } => {
+                let f = cnn.forward(x)?;
+                let (bt, w) = f.dims2()?;
+                let mut m = f.reshape((bt / frames, *frames, w))?.mean(1)?;
+                if let Some((m6, _)) = masks {
+                    m = (m * m6)?;
+                }
+                candle_core::Module::forward(head, &m)
+            }
+        }
+    }
+}
+
+/// Frames `[b * t, 3, s, s]`, ImageNet-normalised as Baseline-1 extracts them.
+fn batch_frames(
+    set: &ClipSet,
+    idx: &[usize],
+    norm: &Preprocess,
+    dev: &Device,
+) -> candle_core::Result<(Tensor, Tensor)> {
+    use o2a_model::frames::{IMAGENET_MEAN, IMAGENET_STD};
+    let (t, s) = (norm.frames, norm.size);
+    let plane = s * s;
+    let mut px: Vec<f32> = Vec::with_capacity(idx.len() * t * 3 * plane);
+    for &i in idx {
+        let clip = &set.pixels[i]; // [3][t][s][s]
+        for f in 0..t {
+            for c in 0..3 {
+                let src = &clip[(c * t + f) * plane..][..plane];
+                px.extend(
+                    src.iter()
+                        .map(|&p| (p as f32 / 255.0 - IMAGENET_MEAN[c]) / IMAGENET_STD[c]),
+                );
+            }
+        }
+    }
+    let x = Tensor::from_vec(px, (idx.len() * t, 3, s, s), dev)?;
+    let y = Tensor::from_vec(
+        idx.iter().map(|&i| set.labels[i]).collect::<Vec<u32>>(),
+        idx.len(),
+        dev,
+    )?;
+    Ok((x, y))
+}
+
 fn accuracy(
-    net: &C3d,
+    net: &Net,
     set: &ClipSet,
     bs: usize,
     norm: &Preprocess,
@@ -150,7 +234,7 @@ fn accuracy(
     let idx: Vec<usize> = (0..set.labels.len()).collect();
     let mut correct = 0usize;
     for chunk in idx.chunks(bs) {
-        let (x, y) = batch(set, chunk, norm, dev)?;
+        let (x, y) = net.batch(set, chunk, norm, dev)?;
         let pred = net.logits(&x, None)?.argmax(1)?;
         correct += pred
             .eq(&y)?
@@ -276,13 +360,25 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     }
     rd.write_meta()?;
     // Clips are held as 0..255 pixels; `norm` (extractor.mean/scale) applies per batch.
+    // The frame CNN sees `frame_cnn.frames` frames per clip at its own size,
+    // ImageNet-normalised as Baseline-1 extracts them; its weights carry no
+    // o2a normalisation.
+    let (frames, size) = match &spec.frame_cnn {
+        Some(fc) if spec.network == PretrainNetwork::FrameCnn => (fc.frames, fc.size),
+        _ => (cfg.frames, cfg.size),
+    };
     let pre = Preprocess {
-        frames: cfg.frames,
-        size: cfg.size,
+        frames,
+        size,
         ..Default::default()
     };
-    let norm = crate::analysis::preprocess(exp, &cfg)?;
-    let norm_meta = o2a_model::weights::normalisation_to_metadata(norm.mean, norm.scale);
+    let (norm, norm_meta) = if spec.network == PretrainNetwork::FrameCnn {
+        (pre.clone(), HashMap::new())
+    } else {
+        let n = crate::analysis::preprocess(exp, &cfg)?;
+        let m = o2a_model::weights::normalisation_to_metadata(n.mean, n.scale);
+        (n, m)
+    };
     let train_rows: Vec<_> = rows.iter().filter(|r| r.2 == "train").collect();
     let test_rows: Vec<_> = rows.iter().filter(|r| r.2 == "test").collect();
     let train = load_set(
@@ -308,9 +404,38 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     } else {
         o2a_model::init::Init::Glorot
     };
-    let (mut varmap, vb): (VarMap, _) =
-        o2a_model::init::random_var_map_with(&cfg, init_seed, scheme, &dev)?;
-    let net = C3d::new(cfg.clone(), vb)?;
+    let (mut varmap, net) = match (&spec.network, &spec.frame_cnn) {
+        (PretrainNetwork::FrameCnn, Some(fc)) => {
+            let vcfg = VggConfig {
+                width_div: fc.width_div,
+                size: fc.size,
+                frames: 16,
+            };
+            let mut shapes = vcfg.param_shapes();
+            shapes.insert(
+                "classifier.weight".into(),
+                vec![cfg.num_classes, vcfg.feature_len()],
+            );
+            shapes.insert("classifier.bias".into(), vec![cfg.num_classes]);
+            let (varmap, vb) =
+                o2a_model::init::random_var_map_for(&shapes, init_seed, scheme, &dev)?;
+            let head = candle_nn::linear(vcfg.feature_len(), cfg.num_classes, vb.pp("classifier"))?;
+            let cnn = FrameCnn::new(vcfg, vb, &dev)?;
+            (
+                varmap,
+                Net::Frames {
+                    cnn,
+                    head,
+                    frames: fc.frames,
+                },
+            )
+        }
+        _ => {
+            let (varmap, vb): (VarMap, _) =
+                o2a_model::init::random_var_map_with(&cfg, init_seed, scheme, &dev)?;
+            (varmap, Net::C3d(C3d::new(cfg.clone(), vb)?))
+        }
+    };
     // Sorted names give the optimiser's accumulators a stable order.
     let mut names: Vec<String> = varmap
         .data()
@@ -336,7 +461,10 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     // Resume: the last epoch whose weights and optimiser state both exist.
     let row = |metric: &str, step: u64, value: f64| MetricRow {
         experiment: exp.name.clone(),
-        variant: format!("c3d-{:?}", x.profile).to_lowercase(),
+        variant: match spec.network {
+            PretrainNetwork::C3d => format!("c3d-{:?}", x.profile).to_lowercase(),
+            PretrainNetwork::FrameCnn => "frame_cnn".to_string(),
+        },
         seed: exp.seed,
         step,
         metric: metric.to_string(),
@@ -390,9 +518,10 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         );
         let (mut loss_sum, mut n_batches) = (0.0, 0usize);
         for chunk in order.chunks(spec.batch_size) {
-            let (xb, yb) = batch(&train, chunk, &norm, &dev)?;
-            let m6 = dropout_mask(&mut rng, chunk.len(), cfg.fc, spec.dropout, &dev)?;
-            let m7 = dropout_mask(&mut rng, chunk.len(), cfg.fc, spec.dropout, &dev)?;
+            let (xb, yb) = net.batch(&train, chunk, &norm, &dev)?;
+            let w = net.dropout_width();
+            let m6 = dropout_mask(&mut rng, chunk.len(), w, spec.dropout, &dev)?;
+            let m7 = dropout_mask(&mut rng, chunk.len(), w, spec.dropout, &dev)?;
             let logits = net.logits(&xb, Some((&m6, &m7)))?;
             let loss = candle_nn::loss::cross_entropy(&logits, &yb)?;
             let l = loss.to_scalar::<f32>()? as f64;
@@ -448,15 +577,25 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         classes.len(),
         root.display()
     );
+    let network = match (&net, &spec.frame_cnn) {
+        (Net::Frames { cnn, .. }, Some(fc)) => format!(
+            "Baseline-1's frame CNN (VGG16 conv layers, widths /{}, {}x{} frames, {} frames per clip averaged, linear classifier; {}-d features)",
+            fc.width_div,
+            fc.size,
+            fc.size,
+            fc.frames,
+            cnn.config.feature_len()
+        ),
+        _ => format!(
+            "C3D {:?} profile, {} parameters",
+            x.profile,
+            cfg.num_params()
+        ),
+    };
     let _ = writeln!(
         md,
-        "C3D {:?} profile, {} parameters; Adagrad lr {}, batch {}, dropout {}; seed {}. Thesis (Table 3.3, UCF101, paper profile): best test accuracy 60.72% after 119 epochs.\n",
-        x.profile,
-        cfg.num_params(),
-        spec.lr,
-        spec.batch_size,
-        spec.dropout,
-        exp.seed
+        "{network}; Adagrad lr {}, batch {}, dropout {}, init {}; seed {}. Thesis (Table 3.3, UCF101, paper profile C3D): best test accuracy 60.72% after 119 epochs.\n",
+        spec.lr, spec.batch_size, spec.dropout, spec.init, exp.seed
     );
     let _ = writeln!(
         md,

@@ -195,3 +195,63 @@ fn class_count_mismatch_is_a_clear_error() {
         "{err}"
     );
 }
+
+#[test]
+fn baseline_1_frame_cnn_trains_and_loads_as_baseline_1() {
+    // Baseline-1's frame CNN trained as a clip classifier on the mean of its
+    // frame features: the loss falls, and the saved weights load through
+    // FrameCnn::load (torchvision naming; the classifier is ignored there).
+    let tmp = tempfile::tempdir().unwrap();
+    let data = tmp.path().join("generic");
+    o2a_envs::generic::generate_generic(&data, 1, 3, 32, |_, _| {}).unwrap();
+    let f = tmp.path().join("fc.yaml");
+    std::fs::write(
+        &f,
+        format!(
+            "name: fc\nkind: pretrain\nseed: 2\ndata:\n  source: frame_folders\n  path: {}\n\
+             extractor:\n  profile: cpu\n  weights: random\n  num_classes: 20\n  size: 32\n\
+             pretrain:\n  network: frame_cnn\n  frame_cnn: {{width_div: 16, size: 32, frames: 2}}\n  init: he\n  epochs: 3\n  batch_size: 8\n  lr: 0.01\n",
+            data.display()
+        ),
+    )
+    .unwrap();
+    let exp = load_experiment(&f, &[]).unwrap();
+    let out = o2a_runner::run(
+        &exp,
+        &RunOptions {
+            results_root: tmp.path().join("r"),
+        },
+        &NoProgress,
+    )
+    .unwrap();
+    let rows = o2a_core::results::read_metrics_csv(&out.dir.join("metrics.csv")).unwrap();
+    let losses: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.metric == "train/loss")
+        .map(|r| r.value)
+        .collect();
+    assert_eq!(losses.len(), 3);
+    assert!(losses[2] < losses[0], "loss did not fall: {losses:?}");
+    assert!(rows.iter().all(|r| r.variant == "frame_cnn"));
+    assert!(
+        out.table_md.contains("Baseline-1's frame CNN"),
+        "{}",
+        out.table_md
+    );
+    let cfg = o2a_model::frames::VggConfig {
+        width_div: 16,
+        size: 32,
+        frames: 16,
+    };
+    let cnn = o2a_model::frames::FrameCnn::load(
+        cfg,
+        &out.dir.join("weights.safetensors"),
+        &candle_core::Device::Cpu,
+    )
+    .unwrap();
+    let clip: Vec<image::RgbImage> = (0..4)
+        .map(|i| image::RgbImage::from_pixel(40, 40, image::Rgb([i * 50, 100, 200])))
+        .collect();
+    let v = cnn.clip_vector(&clip).unwrap();
+    assert_eq!(v.len(), cnn.config.feature_len());
+}
