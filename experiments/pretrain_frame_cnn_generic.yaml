@@ -24,7 +24,7 @@ pretrain:
   network: frame_cnn
   frame_cnn: {width_div: 8, size: 112, frames: 4}
   init: he
-  epochs: 4
+  epochs: 2         # about 7 min an epoch on 2 cores (candle's conv2d backward)
   batch_size: 16
   lr: 0.001
   dropout: 0.5
