@@ -8,7 +8,11 @@ description: |
   project's default Baseline-1 network. The generic set's classes differ by
   motion while appearance is drawn independently of the class, so what a
   frame-averaged network can learn is limited: the positions its features
-  average over.
+  average over. Measured 2026-12-13: test accuracy 4.5% after epoch 1
+  (chance 5%; about 14 min for that epoch beside another job), so no weights
+  from it are committed and Baseline-1 keeps seeded random weights by
+  default. On the narrow set (whose classes differ in where the arm goes)
+  the same network reached 25% after one epoch (chance 12.5%).
 produces: ["Baseline-1 frame CNN (stand-in for ImageNet VGG16)"]
 kind: pretrain
 seed: 0
