@@ -424,11 +424,11 @@ pub struct RawPretrainFrames {
 }
 
 /// Which network `kind: pretrain` trains.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PretrainNetwork {
     C3d,
-    FrameCnn,
+    FrameCnn(PretrainFrames),
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -447,8 +447,6 @@ pub struct PretrainSpec {
     pub lr: f64,
     pub dropout: f64,
     pub network: PretrainNetwork,
-    /// Set when `network` is `frame_cnn`.
-    pub frame_cnn: Option<PretrainFrames>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -1126,20 +1124,17 @@ fn resolve(
                     format!("'{init}': use glorot (Keras's default, the thesis's) or he"),
                 ));
             }
-            let network = match p.network.as_deref() {
-                None | Some("c3d") => PretrainNetwork::C3d,
-                Some("frame_cnn") => PretrainNetwork::FrameCnn,
-                Some(other) => {
+            let network = match (p.network.as_deref(), p.frame_cnn.clone()) {
+                (None | Some("c3d"), None) => PretrainNetwork::C3d,
+                (None | Some("c3d"), Some(_)) => {
                     return Err(r.invalid(
-                        "pretrain.network",
-                        format!("'{other}': use c3d or frame_cnn"),
+                        "pretrain.frame_cnn",
+                        "only for `network: frame_cnn`; remove it or set the network",
                     ));
                 }
-            };
-            let frame_cnn = match (network, p.frame_cnn.clone()) {
-                (PretrainNetwork::FrameCnn, f) => {
+                (Some("frame_cnn"), f) => {
                     let f = f.unwrap_or_default();
-                    Some(PretrainFrames {
+                    PretrainNetwork::FrameCnn(PretrainFrames {
                         width_div: r.range(
                             "pretrain.frame_cnn.width_div",
                             f.width_div.unwrap_or(8),
@@ -1155,13 +1150,12 @@ fn resolve(
                         )?,
                     })
                 }
-                (PretrainNetwork::C3d, Some(_)) => {
+                (Some(other), _) => {
                     return Err(r.invalid(
-                        "pretrain.frame_cnn",
-                        "only for `network: frame_cnn`; remove it or set the network",
+                        "pretrain.network",
+                        format!("'{other}': use c3d or frame_cnn"),
                     ));
                 }
-                (PretrainNetwork::C3d, None) => None,
             };
             Some(PretrainSpec {
                 init,
@@ -1170,7 +1164,6 @@ fn resolve(
                 lr,
                 dropout,
                 network,
-                frame_cnn,
             })
         }
         (_, Some(_)) => {

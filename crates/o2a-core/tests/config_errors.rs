@@ -238,3 +238,33 @@ fn checkpoint_ari_needs_its_folder_and_only_it_uses_one() {
     let e = load_experiment(&p, &[]).unwrap();
     assert_eq!(e.analysis.checkpoints, Some(tmp.path().join("ck")));
 }
+
+#[test]
+fn pretrain_network_and_its_settings_are_checked() {
+    const PT: &str = "name: pt\nkind: pretrain\ndata:\n  source: generic_actions\nextractor:\n  profile: cpu\n  weights: random\n  num_classes: 20\npretrain:\n  epochs: 1\n";
+    let tmp = tempfile::tempdir().unwrap();
+    let p = write(
+        tmp.path(),
+        "pt.yaml",
+        &format!("{PT}  network: frame_cnn\n  frame_cnn: {{width_div: 16}}\n"),
+    );
+    let e = load_experiment(&p, &[]).unwrap();
+    assert_eq!(
+        e.pretrain.unwrap().network,
+        o2a_core::config::PretrainNetwork::FrameCnn(o2a_core::config::PretrainFrames {
+            width_div: 16,
+            size: 112,
+            frames: 4,
+        })
+    );
+    let msg = err_of(&format!("{PT}  network: resnet\n"));
+    assert!(
+        msg.contains("pretrain.network") && msg.contains("c3d or frame_cnn"),
+        "{msg}"
+    );
+    let msg = err_of(&format!("{PT}  frame_cnn: {{size: 64}}\n"));
+    assert!(
+        msg.contains("pretrain.frame_cnn") && msg.contains("only for"),
+        "{msg}"
+    );
+}

@@ -229,6 +229,15 @@ pub fn read_metadata(path: &Path) -> Result<HashMap<String, String>> {
     Ok(meta.metadata().clone().unwrap_or_default())
 }
 
+/// Three comma-separated numbers `r,g,b` (a per-channel mean).
+pub fn parse_rgb(s: &str) -> Option<[f32; 3]> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f32>().ok().filter(|v| v.is_finite()))
+        .collect::<Option<_>>()?;
+    v.try_into().ok()
+}
+
 /// The input normalisation `(mean, scale)` recorded in weights metadata.
 pub fn normalisation_metadata(
     path: &Path,
@@ -253,15 +262,7 @@ pub fn normalisation_metadata(
     for part in text.split(';').map(str::trim).filter(|p| !p.is_empty()) {
         match part.split_once('=') {
             Some(("mean", v)) => {
-                let vals: Vec<f32> = v
-                    .split(',')
-                    .map(|x| x.trim().parse::<f32>())
-                    .collect::<std::result::Result<_, _>>()
-                    .map_err(|_| bad("the mean is not numbers"))?;
-                let m: [f32; 3] = vals
-                    .try_into()
-                    .map_err(|_| bad("the mean needs 3 values"))?;
-                mean = Some(m);
+                mean = Some(parse_rgb(v).ok_or_else(|| bad("the mean needs 3 numbers"))?);
             }
             Some(("scale", v)) => {
                 scale = Some(

@@ -356,7 +356,7 @@ fn weights_carry_their_input_normalisation() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("o2a.input_normalisation") && e.contains("needs 3 values"),
+        e.contains("o2a.input_normalisation") && e.contains("needs 3 numbers"),
         "{e}"
     );
 }

@@ -95,6 +95,15 @@ fn load_set(
     Ok(set)
 }
 
+/// The labels of a batch.
+fn labels(set: &ClipSet, idx: &[usize], dev: &Device) -> candle_core::Result<Tensor> {
+    Tensor::from_vec(
+        idx.iter().map(|&i| set.labels[i]).collect::<Vec<u32>>(),
+        idx.len(),
+        dev,
+    )
+}
+
 /// A batch `(x, y)`, pixels normalised as `norm` says: `(p - mean[c]) / scale`.
 fn batch(
     set: &ClipSet,
@@ -112,12 +121,7 @@ fn batch(
         }
     }
     let x = Tensor::from_vec(px, (idx.len(), 3, t, s, s), dev)?;
-    let y = Tensor::from_vec(
-        idx.iter().map(|&i| set.labels[i]).collect::<Vec<u32>>(),
-        idx.len(),
-        dev,
-    )?;
-    Ok((x, y))
+    Ok((x, labels(set, idx, dev)?))
 }
 
 /// Inverted-dropout masks for fc6 and fc7 from our seeded RNG.
@@ -183,6 +187,8 @@ impl Net {
                 let f = cnn.forward(x)?;
                 let (bt, w) = f.dims2()?;
                 let mut m = f.reshape((bt / frames, *frames, w))?.mean(1)?;
+                // One dropout layer: the loop draws two masks for C3D's fc6
+                // and fc7; the second is unused here.
                 if let Some((m6, _)) = masks {
                     m = (m * m6)?;
                 }
@@ -216,12 +222,7 @@ fn batch_frames(
         }
     }
     let x = Tensor::from_vec(px, (idx.len() * t, 3, s, s), dev)?;
-    let y = Tensor::from_vec(
-        idx.iter().map(|&i| set.labels[i]).collect::<Vec<u32>>(),
-        idx.len(),
-        dev,
-    )?;
-    Ok((x, y))
+    Ok((x, labels(set, idx, dev)?))
 }
 
 fn accuracy(
@@ -363,21 +364,22 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     // The frame CNN sees `frame_cnn.frames` frames per clip at its own size,
     // ImageNet-normalised as Baseline-1 extracts them; its weights carry no
     // o2a normalisation.
-    let (frames, size) = match &spec.frame_cnn {
-        Some(fc) if spec.network == PretrainNetwork::FrameCnn => (fc.frames, fc.size),
-        _ => (cfg.frames, cfg.size),
+    let (frames, size) = match &spec.network {
+        PretrainNetwork::FrameCnn(fc) => (fc.frames, fc.size),
+        PretrainNetwork::C3d => (cfg.frames, cfg.size),
     };
     let pre = Preprocess {
         frames,
         size,
         ..Default::default()
     };
-    let (norm, norm_meta) = if spec.network == PretrainNetwork::FrameCnn {
-        (pre.clone(), HashMap::new())
-    } else {
-        let n = crate::analysis::preprocess(exp, &cfg)?;
-        let m = o2a_model::weights::normalisation_to_metadata(n.mean, n.scale);
-        (n, m)
+    let (norm, norm_meta) = match spec.network {
+        PretrainNetwork::FrameCnn(_) => (pre.clone(), HashMap::new()),
+        PretrainNetwork::C3d => {
+            let n = crate::analysis::preprocess(exp, &cfg)?;
+            let m = o2a_model::weights::normalisation_to_metadata(n.mean, n.scale);
+            (n, m)
+        }
     };
     let train_rows: Vec<_> = rows.iter().filter(|r| r.2 == "train").collect();
     let test_rows: Vec<_> = rows.iter().filter(|r| r.2 == "test").collect();
@@ -404,8 +406,8 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     } else {
         o2a_model::init::Init::Glorot
     };
-    let (mut varmap, net) = match (&spec.network, &spec.frame_cnn) {
-        (PretrainNetwork::FrameCnn, Some(fc)) => {
+    let (mut varmap, net) = match &spec.network {
+        PretrainNetwork::FrameCnn(fc) => {
             let vcfg = VggConfig {
                 width_div: fc.width_div,
                 size: fc.size,
@@ -430,7 +432,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
                 },
             )
         }
-        _ => {
+        PretrainNetwork::C3d => {
             let (varmap, vb): (VarMap, _) =
                 o2a_model::init::random_var_map_with(&cfg, init_seed, scheme, &dev)?;
             (varmap, Net::C3d(C3d::new(cfg.clone(), vb)?))
@@ -463,7 +465,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         experiment: exp.name.clone(),
         variant: match spec.network {
             PretrainNetwork::C3d => format!("c3d-{:?}", x.profile).to_lowercase(),
-            PretrainNetwork::FrameCnn => "frame_cnn".to_string(),
+            PretrainNetwork::FrameCnn(_) => "frame_cnn".to_string(),
         },
         seed: exp.seed,
         step,
@@ -577,8 +579,8 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         classes.len(),
         root.display()
     );
-    let network = match (&net, &spec.frame_cnn) {
-        (Net::Frames { cnn, .. }, Some(fc)) => format!(
+    let network = match (&net, &spec.network) {
+        (Net::Frames { cnn, .. }, PretrainNetwork::FrameCnn(fc)) => format!(
             "Baseline-1's frame CNN (VGG16 conv layers, widths /{}, {}x{} frames, {} frames per clip averaged, linear classifier; {}-d features)",
             fc.width_div,
             fc.size,

@@ -1242,14 +1242,9 @@ fn extract(
 ) -> Result<ExitCode> {
     use candle_core::{Device, Tensor};
     let mean: Option<[f32; 3]> = mean
-        .map(|m| -> Result<[f32; 3]> {
-            let v: Vec<f32> = m
-                .split(',')
-                .map(|x| x.trim().parse::<f32>())
-                .collect::<std::result::Result<_, _>>()
-                .with_context(|| format!("--mean '{m}': expected three numbers r,g,b"))?;
-            v.try_into()
-                .map_err(|_| anyhow::anyhow!("--mean '{m}': expected three numbers r,g,b"))
+        .map(|m| {
+            o2a_model::weights::parse_rgb(m)
+                .with_context(|| format!("--mean '{m}': expected three numbers r,g,b"))
         })
         .transpose()?;
     if let Some(s) = scale
