@@ -185,6 +185,9 @@ fn generate_classes(
             let mut env = Env::new(world)?;
             let style = DemoStyle {
                 seed: rng.random(),
+                // The scripted plans, as this set's manifest version was
+                // generated with (a plan search would change its clips).
+                plan_search: false,
                 ..Default::default()
             };
             // A clip of `frames` frames is the start plus frames-1 steps.

@@ -87,6 +87,9 @@ pub fn generate_narrow(
             let style = DemoStyle {
                 torque_noise: rng.random_range(0.0..0.05),
                 seed: rng.random(),
+                // The scripted plans, as this set's manifest version was
+                // generated with (a plan search would change its clips).
+                plan_search: false,
                 ..Default::default()
             };
             let (clip, completion) =

@@ -233,9 +233,18 @@ impl ArmSpec {
     /// Smallest distance from point `p` to the links' centre lines (the
     /// hand excluded).
     pub fn link_clearance(&self, q: &[f64], p: [f64; 2]) -> f64 {
+        self.link_nearest(q, p)
+            .into_iter()
+            .map(|(d, _)| d)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// For each link, the distance from `p` to its axis and where along the
+    /// link (0 = its joint, 1 = its end) the nearest point lies.
+    pub fn link_nearest(&self, q: &[f64], p: [f64; 2]) -> Vec<(f64, f64)> {
         let mut a = 0.0;
         let mut j = self.base;
-        let mut best = f64::INFINITY;
+        let mut out = Vec::with_capacity(self.links.len());
         for i in 0..self.links.len() {
             a += self.offsets[i] + q[i];
             let k = [
@@ -246,10 +255,20 @@ impl ArmSpec {
             let t =
                 (((p[0] - j[0]) * dx + (p[1] - j[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
             let (cx, cy) = (j[0] + t * dx, j[1] + t * dy);
-            best = best.min(((p[0] - cx).powi(2) + (p[1] - cy).powi(2)).sqrt());
+            out.push((((p[0] - cx).powi(2) + (p[1] - cy).powi(2)).sqrt(), t));
             j = k;
         }
-        best
+        out
+    }
+
+    /// Whether, in configuration `q`, only the hand comes near a disc at `p`:
+    /// every link but the last keeps `clear` from it, and the last either does
+    /// too or is nearest to it at its end (the hand points at the disc). The
+    /// hand itself is always near a held disc, whatever the link thickness.
+    pub fn hand_alone_near(&self, q: &[f64], p: [f64; 2], clear: f64) -> bool {
+        let near = self.link_nearest(q, p);
+        let (last, rest) = near.split_last().expect("an arm has links");
+        rest.iter().all(|&(d, _)| d > clear) && (last.0 > clear || last.1 >= 1.0)
     }
 
     /// Where a pushed disc of radius `r` rests ahead of the manipulator centre.
@@ -419,7 +438,7 @@ impl WorldSpec {
             let tip = self.arm.tip(&q);
             let reached =
                 ((tip[0] - behind[0]).powi(2) + (tip[1] - behind[1]).powi(2)).sqrt() < 1e-3;
-            if reached && self.arm.link_clearance(&q, o) > clear {
+            if reached && self.arm.hand_alone_near(&q, o, clear) {
                 best = q;
                 break;
             }

@@ -1,7 +1,7 @@
 //! The simulated worlds: physics against MuJoCo's Python bindings, the
 //! completion measures, the shifts, the demonstrators and rendering.
 
-use o2a_envs::demo::{DemoStyle, run_demo};
+use o2a_envs::demo::{DemoStyle, GOOD_ENOUGH, Plan, plan_for, run_demo};
 use o2a_envs::world::{ClutterKind, Shape};
 use o2a_envs::{Env, Shift, Task, WorldSpec};
 
@@ -313,29 +313,77 @@ fn scripted_demonstrators_complete_their_tasks() {
 
 #[test]
 fn reach_push_demonstrator_reaches_then_pushes() {
-    // The hand turns to face the goal while pushing, so the disc stays in
-    // the gripper: >= 0.9 under I and the appearance shifts. Known gap (issue
-    // note): with the 4-joint arm of M it reaches about 0.8.
-    for shift in [Shift::I, Shift::V, Shift::Obj, Shift::ObjV, Shift::BG] {
+    // Under I and the appearance shifts the scripted plan (the hand turns to
+    // face the goal while pushing) already reaches 0.9 and is kept as is;
+    // under M (4-joint arm, paddle), L-L and L-R it does not (0.80, 0.45 and
+    // 0.83, measured), and the plan search must lift it to 0.9.
+    for shift in Shift::ALL {
         let mut env = Env::new(WorldSpec::new(Task::ReachPush).with_shift(shift)).unwrap();
-        let c = run_demo(
-            &mut env,
-            DemoStyle::default(),
-            Task::ReachPush.episode_len_steps(),
-            |_| Ok(()),
-        )
-        .unwrap();
-        assert!(c >= 0.9, "{shift:?}: {c}");
+        let len = Task::ReachPush.episode_len_steps();
+        let scripted = Plan::scripted(Task::ReachPush, &env.spec.arm);
+        let (plan, rehearsed) = plan_for(&env, 0, len).unwrap();
+        let c = run_demo(&mut env, DemoStyle::default(), len, |_| Ok(())).unwrap();
+        assert!(c >= GOOD_ENOUGH, "{shift:?}: {c}");
+        // The demonstration is the rehearsal, replayed: same world, same plan.
+        assert_eq!(c, rehearsed, "{shift:?}");
+        let plain = DemoStyle {
+            plan_search: false,
+            ..Default::default()
+        };
+        let c0 = run_demo(&mut env, plain, len, |_| Ok(())).unwrap();
+        if matches!(shift, Shift::M | Shift::LL | Shift::LR) {
+            assert!(
+                c0 < GOOD_ENOUGH,
+                "{shift:?}: the scripted plan now suffices ({c0})"
+            );
+            assert_ne!(plan, scripted);
+        } else {
+            assert_eq!(plan, scripted, "{shift:?}: a good scripted plan is kept");
+            assert_eq!(c, c0);
+        }
     }
-    let mut env = Env::new(WorldSpec::new(Task::ReachPush).with_shift(Shift::M)).unwrap();
-    let c = run_demo(
-        &mut env,
-        DemoStyle::default(),
-        Task::ReachPush.episode_len_steps(),
-        |_| Ok(()),
-    )
-    .unwrap();
-    assert!(c > 0.75, "M: {c}");
+}
+
+#[test]
+fn plan_search_is_deterministic_and_partial_plans_are_graded() {
+    let env = Env::new(WorldSpec::new(Task::ReachPush).with_shift(Shift::LL)).unwrap();
+    let len = Task::ReachPush.episode_len_steps();
+    assert_eq!(
+        plan_for(&env, 0, len).unwrap(),
+        plan_for(&env, 0, len).unwrap()
+    );
+    // Partial demonstrations of a searched plan still give graded completion.
+    let mut env = env;
+    let mut last = -1.0;
+    for extent in [0.2, 0.5, 1.0] {
+        let style = DemoStyle {
+            extent,
+            ..Default::default()
+        };
+        let c = run_demo(&mut env, style, len, |_| Ok(())).unwrap();
+        assert!(c > last + 0.05, "extent {extent} gave {c} after {last}");
+        last = c;
+    }
+}
+
+#[test]
+fn thick_links_still_hold_the_disc_in_the_hand() {
+    // Shift M's sweep thickens the links (ranges::LINK_RADIUS). The hand is
+    // always near the disc it holds, so the start configuration must not be
+    // rejected for it: before this was fixed, a 3-joint arm with links of
+    // radius >= 0.04 started on another IK branch and pushed 0.17.
+    for d in [0.25, 0.4] {
+        let spec = WorldSpec::new(Task::Push).with_shift_degree(Shift::M, d);
+        assert!(spec.arm.radius >= 0.04 && spec.arm.n_joints() == 3);
+        let thin = WorldSpec::new(Task::Push);
+        assert_eq!(
+            spec.arm.init_q, thin.arm.init_q,
+            "same IK branch as the thin arm"
+        );
+        let mut env = Env::new(spec).unwrap();
+        let c = run_demo(&mut env, DemoStyle::default(), 160, |_| Ok(())).unwrap();
+        assert!(c >= GOOD_ENOUGH, "degree {d}: {c}");
+    }
 }
 
 #[test]
