@@ -409,6 +409,12 @@ pub struct RawPretrain {
     pub network: Option<String>,
     /// `network: frame_cnn` only.
     pub frame_cnn: Option<RawPretrainFrames>,
+    /// The `meta.tsv` column whose value is the training label (default
+    /// `class`). Values made of `+`-joined parts (the generic set's
+    /// `shapes`, e.g. `box+sphere`) are compared as unordered sets. An
+    /// appearance label such as `shapes` trains Baseline-1's frame CNN as a
+    /// recognition network, as ImageNet trained VGG16.
+    pub label: Option<String>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -447,6 +453,8 @@ pub struct PretrainSpec {
     pub lr: f64,
     pub dropout: f64,
     pub network: PretrainNetwork,
+    /// The `meta.tsv` column giving the label (`class` by default).
+    pub label: String,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -905,6 +913,31 @@ impl Resolver<'_> {
         }
     }
 
+    /// A path written at `field`, resolved against the folder of the file
+    /// that writes it (an `extends:` base's paths stay relative to the
+    /// base); a `--set` value or an unlocated field resolves against the
+    /// main file's folder. Absolute paths stay as they are.
+    fn path(&self, field: &str, p: &str) -> PathBuf {
+        let p = PathBuf::from(p);
+        if p.is_absolute() {
+            return p;
+        }
+        let segs: Vec<&str> = field.split('.').collect();
+        let from_set = self
+            .sets
+            .iter()
+            .any(|s| s.split_once('=').is_some_and(|(k, _)| k == field));
+        let file = if from_set {
+            self.main
+        } else {
+            self.files
+                .iter()
+                .find(|f| locate(&f.text, &segs).is_some())
+                .map_or(self.main, |f| f.path.as_path())
+        };
+        file.parent().unwrap_or(Path::new(".")).join(p)
+    }
+
     fn invalid(&self, field: &str, message: impl Into<String>) -> ConfigError {
         ConfigError::Invalid {
             field: field.to_string(),
@@ -942,11 +975,6 @@ fn resolve(
     sets: &[String],
 ) -> Result<Experiment, ConfigError> {
     let r = Resolver { files, main, sets };
-    let base_dir = main.parent().unwrap_or(Path::new("."));
-    let rel = |p: &str| -> PathBuf {
-        let p = PathBuf::from(p);
-        if p.is_absolute() { p } else { base_dir.join(p) }
-    };
     let stem = main
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -1006,7 +1034,7 @@ fn resolve(
             }
             DataSpec {
                 source,
-                path: data.path.as_deref().map(rel),
+                path: data.path.as_deref().map(|p| r.path("data.path", p)),
                 classes,
                 vectors: None,
                 labels: None,
@@ -1037,7 +1065,7 @@ fn resolve(
             }
             DataSpec {
                 source,
-                path: data.path.as_deref().map(rel),
+                path: data.path.as_deref().map(|p| r.path("data.path", p)),
                 classes,
                 vectors: None,
                 labels: None,
@@ -1058,8 +1086,8 @@ fn resolve(
                 source,
                 path: None,
                 classes,
-                vectors: Some(rel(&vectors)),
-                labels: Some(rel(&labels)),
+                vectors: Some(r.path("data.vectors", &vectors)),
+                labels: Some(r.path("data.labels", &labels)),
                 split: None,
             }
         }
@@ -1073,14 +1101,14 @@ fn resolve(
             ));
         }
         (DataSource::Npy, None) => None,
-        (DataSource::Simulator, x) => x.map(|x| resolve_extractor(&r, x, &rel)).transpose()?,
+        (DataSource::Simulator, x) => x.map(|x| resolve_extractor(&r, x)).transpose()?,
         (_, None) => {
             return Err(r.missing(
                 "extractor",
                 "add an `extractor:` section (arch, weights, layers)",
             ));
         }
-        (_, Some(x)) => Some(resolve_extractor(&r, x, &rel)?),
+        (_, Some(x)) => Some(resolve_extractor(&r, x)?),
     };
 
     let pretrain = match (kind, raw.pretrain) {
@@ -1164,6 +1192,22 @@ fn resolve(
                 lr,
                 dropout,
                 network,
+                label: {
+                    let l = p.label.clone().unwrap_or_else(|| "class".into());
+                    if l.is_empty() || l.contains(char::is_whitespace) {
+                        return Err(r.invalid(
+                            "pretrain.label",
+                            format!("'{l}': name a meta.tsv column, e.g. class or shapes"),
+                        ));
+                    }
+                    if l != "class" && source == DataSource::Ucf101 {
+                        return Err(r.invalid(
+                            "pretrain.label",
+                            "UCF101 has class labels only: remove it or set `class`",
+                        ));
+                    }
+                    l
+                },
             })
         }
         (_, Some(_)) => {
@@ -1181,7 +1225,6 @@ fn resolve(
             sim.unwrap_or_default(),
             raw.ddpg.unwrap_or_default(),
             extractor.is_some(),
-            &rel,
         )?),
         (_, Some(_)) => {
             return Err(r.invalid(
@@ -1271,9 +1314,12 @@ fn resolve(
                 }
                 f
             },
-            supplementary: a.supplementary.as_deref().map(rel),
+            supplementary: a
+                .supplementary
+                .as_deref()
+                .map(|p| r.path("analysis.supplementary", p)),
             checkpoints: match (a.checkpoints.as_deref(), wants_checkpoints) {
-                (Some(c), true) => Some(rel(c)),
+                (Some(c), true) => Some(r.path("analysis.checkpoints", c)),
                 (None, true) => {
                     return Err(r.missing(
                         "analysis.checkpoints",
@@ -1300,7 +1346,6 @@ fn resolve_sim(
     x: RawSim,
     d: RawDdpg,
     has_extractor: bool,
-    rel: &dyn Fn(&str) -> PathBuf,
 ) -> Result<SimSpec, ConfigError> {
     let task = x
         .task
@@ -1333,7 +1378,7 @@ fn resolve_sim(
     };
     let demo = match x.demo.as_deref() {
         None | Some("simulator") => DemoSource::Simulator,
-        Some(p) => DemoSource::Path(rel(p)),
+        Some(p) => DemoSource::Path(r.path("sim.demo", p)),
     };
     let names: Vec<String> = SimMethod::NAMES.iter().map(|s| s.to_string()).collect();
     let method_strs = x.methods.unwrap_or_else(|| {
@@ -1376,7 +1421,9 @@ fn resolve_sim(
         None | Some("random") => WeightsSpec::Random {
             seed: fc.weights_seed.unwrap_or(0),
         },
-        Some(p) => WeightsSpec::File { path: rel(p) },
+        Some(p) => WeightsSpec::File {
+            path: r.path("sim.frame_cnn.weights", p),
+        },
     };
     let positive =
         |field: &str, v: Option<f64>, default: f64, hi: f64| -> Result<f64, ConfigError> {
@@ -1478,11 +1525,7 @@ fn resolve_sim(
     })
 }
 
-fn resolve_extractor(
-    r: &Resolver<'_>,
-    x: RawExtractor,
-    rel: &dyn Fn(&str) -> PathBuf,
-) -> Result<ExtractorSpec, ConfigError> {
+fn resolve_extractor(r: &Resolver<'_>, x: RawExtractor) -> Result<ExtractorSpec, ConfigError> {
     let weights = match x.weights.as_deref() {
         None => {
             return Err(r.missing(
@@ -1500,7 +1543,9 @@ fn resolve_extractor(
                     "only applies to `weights: random`; remove it",
                 ));
             }
-            WeightsSpec::File { path: rel(p) }
+            WeightsSpec::File {
+                path: r.path("extractor.weights", p),
+            }
         }
     };
     let layer_strs = x.layers.unwrap_or_else(|| vec!["pool5".into()]);

@@ -267,4 +267,78 @@ fn pretrain_network_and_its_settings_are_checked() {
         msg.contains("pretrain.frame_cnn") && msg.contains("only for"),
         "{msg}"
     );
+    // The label column: `class` by default, any meta.tsv column by name.
+    let p = write(tmp.path(), "pl.yaml", &format!("{PT}  label: shapes\n"));
+    assert_eq!(
+        load_experiment(&p, &[]).unwrap().pretrain.unwrap().label,
+        "shapes"
+    );
+    let p = write(tmp.path(), "pd.yaml", PT);
+    assert_eq!(
+        load_experiment(&p, &[]).unwrap().pretrain.unwrap().label,
+        "class"
+    );
+    let msg = err_of(&format!("{PT}  label: \"two words\"\n"));
+    assert!(
+        msg.contains("pretrain.label") && msg.contains("meta.tsv column"),
+        "{msg}"
+    );
+    let ucf = PT.replace("generic_actions", "ucf101");
+    let msg = err_of(&format!("{ucf}  label: shapes\n"));
+    assert!(
+        msg.contains("pretrain.label") && msg.contains("UCF101"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn paths_resolve_against_the_file_that_writes_them() {
+    // A weights path written in a base (experiments/base/sim.yaml) must mean
+    // the same file for every experiment extending it, wherever it lives
+    // (experiments/, experiments/nightly/).
+    let tmp = tempfile::tempdir().unwrap();
+    fs::create_dir_all(tmp.path().join("base")).unwrap();
+    fs::create_dir_all(tmp.path().join("nightly")).unwrap();
+    write(
+        &tmp.path().join("base"),
+        "b.yaml",
+        &GOOD.replace("weights: random", "weights: ../w/c3d.safetensors"),
+    );
+    let top = write(tmp.path(), "top.yaml", "extends: base/b.yaml\nname: top\n");
+    let deep = write(
+        &tmp.path().join("nightly"),
+        "deep.yaml",
+        "extends: ../base/b.yaml\nname: deep\n",
+    );
+    fs::create_dir_all(tmp.path().join("w")).unwrap();
+    let want = write(&tmp.path().join("w"), "c3d.safetensors", "")
+        .canonicalize()
+        .unwrap();
+    for f in [&top, &deep] {
+        let e = load_experiment(f, &[]).unwrap();
+        let WeightsSpec::File { path } = e.extractor.unwrap().weights else {
+            panic!("{f:?}: not a weights file");
+        };
+        assert_eq!(path.canonicalize().unwrap(), want, "{f:?}: {path:?}");
+    }
+    // Overridden in the child: relative to the child; from --set: to the main file.
+    let over = write(
+        &tmp.path().join("nightly"),
+        "over.yaml",
+        "extends: ../base/b.yaml\nname: over\nextractor:\n  weights: mine.safetensors\n",
+    );
+    let e = load_experiment(&over, &[]).unwrap();
+    assert_eq!(
+        e.extractor.unwrap().weights,
+        WeightsSpec::File {
+            path: tmp.path().join("nightly").join("mine.safetensors")
+        }
+    );
+    let e = load_experiment(&top, &["extractor.weights=x.safetensors".into()]).unwrap();
+    assert_eq!(
+        e.extractor.unwrap().weights,
+        WeightsSpec::File {
+            path: tmp.path().join("x.safetensors")
+        }
+    );
 }

@@ -19,6 +19,7 @@ use candle_core::{DType, Device, Module, Tensor};
 use candle_nn::{Conv2d, Conv2dConfig, VarBuilder};
 use image::RgbImage;
 
+use crate::conv3d::{Conv3d, Conv3dConfig};
 use crate::preprocess::{resize_bilinear, sample_indices};
 
 /// VGG16's conv widths per block (configuration "D").
@@ -155,13 +156,39 @@ impl FrameCnn {
         )
     }
 
-    /// `[b, 3, s, s]` -> `[b, feature_len]`.
+    /// `[b, 3, s, s]` -> `[b, feature_len]`, through candle's conv2d.
     pub fn forward(&self, x: &Tensor) -> candle_core::Result<Tensor> {
+        self.trunk(x, |conv, x| conv.forward(x))
+    }
+
+    /// The same function as [`Self::forward`] (equal up to float rounding),
+    /// for training: each 3x3 convolution runs as this crate's [`Conv3d`]
+    /// with a 1x3x3 kernel, whose backward (col2im) is many times faster than
+    /// candle's CPU conv2d backward. Inference keeps candle's conv2d, so the
+    /// committed Baseline-1 features stay bit-identical.
+    pub fn forward_train(&self, x: &Tensor) -> candle_core::Result<Tensor> {
+        self.trunk(x, |conv, x| {
+            let w = conv.weight();
+            let (o, i, kh, kw) = w.dims4()?;
+            let c3 = Conv3d::new(
+                w.reshape((o, i, 1, kh, kw))?,
+                conv.bias().cloned(),
+                Conv3dConfig { padding: (0, 1, 1) },
+            );
+            c3.forward(&x.unsqueeze(2)?)?.squeeze(2)
+        })
+    }
+
+    fn trunk(
+        &self,
+        x: &Tensor,
+        conv: impl Fn(&Conv2d, &Tensor) -> candle_core::Result<Tensor>,
+    ) -> candle_core::Result<Tensor> {
         let mut x = x.clone();
         let mut i = 0;
         for block in VGG16_BLOCKS {
             for _ in 0..block.len() {
-                x = self.convs[i].forward(&x)?.relu()?;
+                x = conv(&self.convs[i], &x)?.relu()?;
                 i += 1;
             }
             x = x.max_pool2d(2)?;
@@ -289,6 +316,49 @@ mod tests {
             .map(|s| s.iter().product::<usize>())
             .sum();
         assert_eq!(n, 14_714_688);
+    }
+
+    #[test]
+    fn training_forward_equals_inference_forward_and_its_gradients() {
+        // forward_train (Conv3d with 1x3x3 kernels) must compute forward's
+        // function, and backpropagate the gradients candle's own conv2d does.
+        let cfg = VggConfig {
+            width_div: 16,
+            size: 64,
+            frames: 2,
+        };
+        let dev = Device::Cpu;
+        let varmap = candle_nn::VarMap::new();
+        let vb = VarBuilder::from_varmap(&varmap, DType::F32, &dev);
+        let net = FrameCnn::new(cfg, vb, &dev).unwrap();
+        let x = Tensor::randn(0f32, 1.0, (3, 3, 64, 64), &dev).unwrap();
+        let a = net.forward(&x).unwrap();
+        let b = net.forward_train(&x).unwrap();
+        let diff = (&a - &b).unwrap().abs().unwrap().max_all().unwrap();
+        let scale = a
+            .abs()
+            .unwrap()
+            .max_all()
+            .unwrap()
+            .to_scalar::<f32>()
+            .unwrap();
+        assert!(scale > 0.0);
+        assert!(diff.to_scalar::<f32>().unwrap() <= 1e-4 * scale, "{diff}");
+        let ga = a.sqr().unwrap().sum_all().unwrap().backward().unwrap();
+        let gb = b.sqr().unwrap().sum_all().unwrap().backward().unwrap();
+        for var in varmap.all_vars() {
+            let (da, db) = (ga.get(&var).unwrap(), gb.get(&var).unwrap());
+            let d = (da - db).unwrap().abs().unwrap().max_all().unwrap();
+            let m = da
+                .abs()
+                .unwrap()
+                .max_all()
+                .unwrap()
+                .to_scalar::<f32>()
+                .unwrap();
+            assert!(m > 0.0);
+            assert!(d.to_scalar::<f32>().unwrap() <= 1e-3 * m, "{d} of {m}");
+        }
     }
 
     #[test]

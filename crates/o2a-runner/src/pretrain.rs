@@ -37,8 +37,25 @@ fn input_err(path: &Path, message: impl Into<String>) -> RunError {
     }
 }
 
-/// The (class, clip, split) rows and classes of a generated set's `meta.tsv`.
-fn read_split(root: &Path) -> Result<(Vec<(String, String, String)>, Vec<String>), RunError> {
+/// One training clip: its folder `<class>/<clip>`, split and label.
+struct Row {
+    class: String,
+    clip: String,
+    split: String,
+    label: String,
+}
+
+/// A label value: `+`-joined parts (the generic set's `shapes`) as an
+/// unordered set, so `sphere+box` and `box+sphere` are one label.
+fn label_value(v: &str) -> String {
+    let mut parts: Vec<&str> = v.split('+').collect();
+    parts.sort_unstable();
+    parts.join("+")
+}
+
+/// The rows of a generated set's `meta.tsv`, labelled by column `label`,
+/// and the labels in order of first appearance.
+fn read_split(root: &Path, label: &str) -> Result<(Vec<Row>, Vec<String>), RunError> {
     let p = root.join("meta.tsv");
     let meta = o2a_data::dataset::read_meta(root)?;
     if meta.is_empty() {
@@ -57,17 +74,39 @@ fn read_split(root: &Path) -> Result<(Vec<(String, String, String)>, Vec<String>
                 format!("line {}: expected class, clip, split (train|test)", i + 2),
             ));
         }
-        if !classes.contains(&r.class) {
-            classes.push(r.class.clone());
+        let value = if label == "class" {
+            r.class.clone()
+        } else {
+            match r.fields.get(label) {
+                Some(v) if !v.is_empty() => label_value(v),
+                _ => {
+                    return Err(input_err(
+                        &p,
+                        format!(
+                            "line {}: no value in column '{label}' (pretrain.label); \
+                             use class or a column of this file",
+                            i + 2
+                        ),
+                    ));
+                }
+            }
+        };
+        if !classes.contains(&value) {
+            classes.push(value.clone());
         }
-        rows.push((r.class, r.video, split));
+        rows.push(Row {
+            class: r.class,
+            clip: r.video,
+            split,
+            label: value,
+        });
     }
     Ok((rows, classes))
 }
 
 fn load_set(
     root: &Path,
-    rows: &[&(String, String, String)],
+    rows: &[&Row],
     classes: &[String],
     pre: &Preprocess,
     progress: &dyn Progress,
@@ -78,8 +117,8 @@ fn load_set(
         pixels: Vec::with_capacity(rows.len()),
         labels: Vec::with_capacity(rows.len()),
     };
-    for (class, clip, _) in rows {
-        let c = o2a_data::read_frame_folder(&root.join(class).join(clip))?;
+    for row in rows {
+        let c = o2a_data::read_frame_folder(&root.join(&row.class).join(&row.clip))?;
         let t = clip_to_tensor(&c, pre, &Device::Cpu)?;
         let v = t.flatten_all()?.to_vec1::<f32>()?;
         set.pixels.push(
@@ -88,7 +127,7 @@ fn load_set(
                 .collect(),
         );
         set.labels
-            .push(classes.iter().position(|c| c == class).unwrap_or(0) as u32);
+            .push(classes.iter().position(|c| *c == row.label).unwrap_or(0) as u32);
         progress.inc();
     }
     progress.finish();
@@ -184,7 +223,7 @@ impl Net {
         match self {
             Net::C3d(n) => n.logits(x, masks),
             Net::Frames { cnn, head, frames } => {
-                let f = cnn.forward(x)?;
+                let f = cnn.forward_train(x)?;
                 let (bt, w) = f.dims2()?;
                 let mut m = f.reshape((bt / frames, *frames, w))?.mean(1)?;
                 // One dropout layer: the loop draws two masks for C3D's fc6
@@ -312,21 +351,16 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         let (items, classes) = o2a_data::ucf101::read_split(&root, split)?;
         let rows = items
             .into_iter()
-            .map(|i| {
-                (
-                    i.class,
-                    i.clip,
-                    if i.train {
-                        "train".to_string()
-                    } else {
-                        "test".to_string()
-                    },
-                )
+            .map(|i| Row {
+                label: i.class.clone(),
+                class: i.class,
+                clip: i.clip,
+                split: if i.train { "train" } else { "test" }.to_string(),
             })
             .collect();
         (root.join("UCF-101"), (rows, classes))
     } else {
-        let split = read_split(&root)?;
+        let split = read_split(&root, &spec.label)?;
         (root, split)
     };
     if classes.len() != cfg.num_classes {
@@ -381,8 +415,8 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             (n, m)
         }
     };
-    let train_rows: Vec<_> = rows.iter().filter(|r| r.2 == "train").collect();
-    let test_rows: Vec<_> = rows.iter().filter(|r| r.2 == "test").collect();
+    let train_rows: Vec<_> = rows.iter().filter(|r| r.split == "train").collect();
+    let test_rows: Vec<_> = rows.iter().filter(|r| r.split == "test").collect();
     let train = load_set(
         &root,
         &train_rows,
@@ -631,4 +665,45 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         resumed: opened == Opened::Resumed,
         table_md: md,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_come_from_the_named_column_as_unordered_sets() {
+        let tmp = tempfile::tempdir().unwrap();
+        std::fs::write(
+            tmp.path().join("meta.tsv"),
+            "class\tclip\tsplit\tshapes\n\
+             bounce\tb0\ttrain\tbox\n\
+             spin\ts0\ttest\tsphere+box\n\
+             bounce\tb1\ttrain\tbox+sphere\n\
+             spin\ts1\ttrain\tsphere\n",
+        )
+        .unwrap();
+        let (rows, labels) = read_split(tmp.path(), "shapes").unwrap();
+        assert_eq!(labels, ["box", "box+sphere", "sphere"]);
+        let got: Vec<(&str, &str, &str)> = rows
+            .iter()
+            .map(|r| (r.class.as_str(), r.clip.as_str(), r.label.as_str()))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                ("bounce", "b0", "box"),
+                ("spin", "s0", "box+sphere"),
+                ("bounce", "b1", "box+sphere"),
+                ("spin", "s1", "sphere"),
+            ]
+        );
+        let (_, classes) = read_split(tmp.path(), "class").unwrap();
+        assert_eq!(classes, ["bounce", "spin"]);
+        let err = read_split(tmp.path(), "colour").err().unwrap().to_string();
+        assert!(
+            err.contains("colour") && err.contains("pretrain.label"),
+            "{err}"
+        );
+    }
 }
