@@ -82,6 +82,57 @@ fn sim_identity(config: &str) -> Option<(String, String)> {
     Some((task?, shift?))
 }
 
+/// Baseline-1's frame-CNN weights in a sim run's resolved config: `None`
+/// for seeded random weights, else the weights file's name.
+fn frame_cnn_weights(config: &str) -> Option<String> {
+    let mut lines = config.lines().skip_while(|l| l.trim() != "frame_cnn:");
+    lines.next()?;
+    for l in lines.take(4) {
+        let t = l.trim();
+        if t == "kind: random" {
+            return None;
+        }
+        if let Some(p) = t.strip_prefix("path: ") {
+            let p = p.trim_matches('\'');
+            return Some(
+                Path::new(p)
+                    .file_name()
+                    .map_or(p.to_string(), |f| f.to_string_lossy().into_owned()),
+            );
+        }
+    }
+    None
+}
+
+/// The report's paragraph on which Baseline-1 network each sim run used.
+fn baseline1_note(runs: &[(String, Option<String>)]) -> String {
+    let (trained, random): (Vec<_>, Vec<_>) = runs.iter().partition(|(_, w)| w.is_some());
+    let names = |v: &[&(String, Option<String>)]| {
+        v.iter()
+            .map(|(n, _)| format!("`{n}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut s = String::from("**Baseline-1.** No ImageNet VGG16 weights can be had here. ");
+    if !trained.is_empty() {
+        let files: std::collections::BTreeSet<&str> =
+            trained.iter().filter_map(|(_, w)| w.as_deref()).collect();
+        s.push_str(&format!(
+            "Runs {} use the frame CNN this project trained on frames of the generic action set to recognise the actors' shapes ({}; [pretrain_frame_cnn_shapes](pretrain_frame_cnn_shapes.md)), its stand-in. ",
+            names(&trained),
+            files.into_iter().collect::<Vec<_>>().join(", ")
+        ));
+    }
+    if !random.is_empty() {
+        s.push_str(&format!(
+            "Runs {} ran before that network existed and use seeded random weights of the same VGG16 trunk.",
+            names(&random)
+        ));
+    }
+    s.push_str("\n\n");
+    s
+}
+
 fn metric(rows: &[MetricRow], variant: &str, name: &str) -> Option<f64> {
     rows.iter()
         .find(|r| r.variant == variant && r.metric == name)
@@ -212,6 +263,8 @@ pub fn generate(
     let mut analyses: Vec<(String, PathBuf, String)> = Vec::new();
     let mut graded: Vec<(String, Vec<MetricRow>, String)> = Vec::new();
     let mut anova_claims: Vec<(String, String)> = Vec::new();
+    // (run, Baseline-1 weights file) of every run that configures Baseline-1.
+    let mut b1_runs: Vec<(String, Option<String>)> = Vec::new();
     for dir in compare::run_dirs(results)? {
         let name = dir
             .parent()
@@ -223,6 +276,10 @@ pub fn generate(
         }
         let table_md = std::fs::read_to_string(dir.join("table.md")).unwrap_or_default();
         let rows_here = read_metrics_csv(&dir.join("metrics.csv"))?;
+        let config_text = std::fs::read_to_string(dir.join("config.yaml")).unwrap_or_default();
+        if config_text.contains("baseline_1") && config_text.contains("frame_cnn:") {
+            b1_runs.push((name.clone(), frame_cnn_weights(&config_text)));
+        }
         if rows_here
             .iter()
             .any(|r| r.variant == "clips" && r.metric == "completion")
@@ -256,6 +313,9 @@ pub fn generate(
          (seeded); `thesis-demos` are the thesis's real demonstration videos. UCF101, LMD, MIME and the UR5 robot are not available here.\n\n",
     );
     readme.push_str(&extractor_note(results)?);
+    if !b1_runs.is_empty() {
+        readme.push_str(&baseline1_note(&b1_runs));
+    }
 
     // Chapter 3 tables, as the analysis runs wrote them.
     if !analyses.is_empty() {
@@ -850,4 +910,32 @@ pub fn generate(
     write(&p, &readme)?;
     written.files.push(p);
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn baseline1_weights_are_read_from_the_run_config() {
+        let random = "sim:\n  frame_cnn:\n    weights:\n      kind: random\n      seed: 0\n    width_div: 8\n";
+        let file = "sim:\n  frame_cnn:\n    weights:\n      kind: file\n      path: experiments/base/../../weights/vgg_cpu_shapes.safetensors\n    width_div: 8\n";
+        assert_eq!(frame_cnn_weights(random), None);
+        assert_eq!(
+            frame_cnn_weights(file).as_deref(),
+            Some("vgg_cpu_shapes.safetensors")
+        );
+        let note = baseline1_note(&[
+            (
+                "sim_reach_I".into(),
+                Some("vgg_cpu_shapes.safetensors".into()),
+            ),
+            ("sim_push_V".into(), None),
+        ]);
+        assert!(
+            note.contains("Runs `sim_reach_I` use the frame CNN"),
+            "{note}"
+        );
+        assert!(note.contains("Runs `sim_push_V` ran before"), "{note}");
+    }
 }
