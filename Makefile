@@ -94,10 +94,12 @@ nightly-baseline: $(O2A)
 ## Pre-train the CPU-profile extractor on the generic action set (He init,
 ## input normalisation, 8 epochs: under 30 min on an idle 2-core machine) and
 ## install its weights, config and checksum under weights/; then the
-## NN:MIME stand-in on the narrow manipulation set (about 4 min).
+## NN:MIME stand-in on the narrow manipulation set (about 4 min); then
+## Baseline-1's frame CNN on the generic set's frames (actor shapes, about 20 min).
 pretrain: $(O2A)
 	$(O2A) pretrain experiments/pretrain_cpu_generic.yaml --install weights/c3d_cpu_generic20.safetensors
 	$(O2A) pretrain experiments/pretrain_cpu_narrow.yaml --install weights/c3d_cpu_narrow8.safetensors
+	$(O2A) pretrain experiments/pretrain_frame_cnn_shapes.yaml --install weights/vgg_cpu_shapes.safetensors
 
 ## Stand-in datasets.
 data: $(O2A)

@@ -9,10 +9,11 @@ description: |
   motion while appearance is drawn independently of the class, so what a
   frame-averaged network can learn is limited: the positions its features
   average over. Measured 2026-12-13: test accuracy 4.5% after epoch 1
-  (chance 5%; about 14 min for that epoch beside another job), so no weights
-  from it are committed and Baseline-1 keeps seeded random weights by
-  default. On the narrow set (whose classes differ in where the arm goes)
-  the same network reached 25% after one epoch (chance 12.5%).
+  (chance 5%; about 14 min for that epoch beside another job, with candle's
+  conv2d backward), so no weights from it are committed. Baseline-1's
+  default is trained on the same frames with an appearance label instead:
+  pretrain_frame_cnn_shapes.yaml. On the narrow set (whose classes differ in
+  where the arm goes) this network reached 25% after one epoch (chance 12.5%).
 produces: ["Baseline-1 frame CNN (stand-in for ImageNet VGG16)"]
 kind: pretrain
 seed: 0

@@ -25,7 +25,13 @@ sim:
   threads: 2
   methods: [o2a_pool5, o2a_fc6, baseline_1, baseline_2, oracle]
   frame_cnn:
-    weights: random   # VGG16 ImageNet weights (torchvision naming) where a user has them
+    # Baseline-1 (§4.3.3). The thesis used ImageNet VGG16 (torchvision
+    # naming loads where a user has it); the default is this project's
+    # stand-in, VGG16's trunk at widths /8 trained on frames of the generic
+    # action set to recognise the actors' shapes (make pretrain;
+    # experiments/pretrain_frame_cnn_shapes.yaml). `random` gives seeded
+    # random weights. The path is relative to this file.
+    weights: ../../weights/vgg_cpu_shapes.safetensors
     width_div: 8
     size: 112
 ddpg:               # Table 4.4

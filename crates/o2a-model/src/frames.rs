@@ -5,9 +5,12 @@
 //!   five 2x2 max pools). At 112x112 its output is 512 x 3 x 3 = 4608 values,
 //!   the thesis's 4608-d state (Table 4.4). Weights load from safetensors in
 //!   torchvision naming (`features.0.weight` ... `features.28.bias`) where a
-//!   user has the ImageNet weights; by default the network has seeded
-//!   Glorot-uniform weights (no ImageNet weights can be had here; the report
-//!   says so). `width_div` narrows every layer for CPU runs.
+//!   user has the ImageNet weights. None can be had here, so the project's
+//!   default (experiments/base/sim.yaml) is its own stand-in, trained on
+//!   frames of the generic action set to recognise the actors' shapes
+//!   (`experiments/pretrain_frame_cnn_shapes.yaml`); [`FrameCnn::random`]
+//!   gives seeded Glorot-uniform weights. `width_div` narrows every layer
+//!   for CPU runs.
 //! - Baseline-2: HOG (Dalal & Triggs) through `imageproc::hog`: 9 unsigned
 //!   orientations, 8x8-pixel cells, 2x2-cell blocks with stride 1, L2 block
 //!   normalisation, on the grey frame resized to `size` x `size`.
