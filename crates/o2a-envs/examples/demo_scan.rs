@@ -15,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let p0 = Plan::scripted(task, &env.spec.arm);
             let scripted = run_plan(&mut env, plain, &p0, len, |_| Ok(()))?;
             let t = std::time::Instant::now();
-            let (plan, searched) = plan_for(&env, 0, len)?;
+            let (plan, searched) = plan_for(&env, &DemoStyle::default(), len)?;
             println!(
                 "{:>10} {:>4}: scripted {scripted:.3} planned {searched:.3} ({:.2} s) {plan:?}",
                 task.name(),

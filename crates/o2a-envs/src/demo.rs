@@ -287,8 +287,9 @@ const SEARCH_CANDIDATES: usize = 96;
 /// Local refinement steps after the random candidates.
 const REFINE_STEPS: usize = 64;
 
-/// The plan for the world of `env` and an episode of `len_steps`: the
-/// scripted plan if a clean rehearsal of it reaches [`GOOD_ENOUGH`], else the
+/// The plan for the world of `env`, an episode of `len_steps` and the reset
+/// seed and gains of `style`: the scripted plan if a clean rehearsal of it
+/// (no noise, whole extent) reaches [`GOOD_ENOUGH`], else the
 /// best of a seeded random search around it (the scripted plan included),
 /// each candidate rehearsed on a copy of the world from the same reset. Needs
 /// no randomness beyond a fixed seed, so a world gets the same plan every time.
@@ -297,14 +298,15 @@ const REFINE_STEPS: usize = 64;
 /// L-R) or changes the arm (M: 4 joints, a paddle that releases the disc),
 /// no single hand-set timing suits every world; rehearsing candidates in the
 /// simulator is a planner that needs no per-shift special cases.
-pub fn plan_for(env: &Env, seed: u64, len_steps: usize) -> Result<(Plan, f64), EnvError> {
+pub fn plan_for(env: &Env, style: &DemoStyle, len_steps: usize) -> Result<(Plan, f64), EnvError> {
     let scripted = Plan::scripted(env.spec.task, &env.spec.arm);
     let mut world = Env::new(env.spec.clone())?;
     world.reset_noise = env.reset_noise;
     let clean = DemoStyle {
-        seed,
+        extent: 1.0,
+        torque_noise: 0.0,
         plan_search: false,
-        ..Default::default()
+        ..*style
     };
     let mut rehearse = |plan: &Plan| run_plan(&mut world, clean, plan, len_steps, |_| Ok(()));
     let first = rehearse(&scripted)?;
@@ -413,7 +415,7 @@ pub fn run_demo(
     on_step: impl FnMut(&mut Env) -> Result<(), EnvError>,
 ) -> Result<f64, EnvError> {
     let plan = if style.plan_search {
-        plan_for(env, style.seed, len_steps)?.0
+        plan_for(env, &style, len_steps)?.0
     } else {
         Plan::scripted(env.spec.task, &env.spec.arm)
     };

@@ -321,7 +321,7 @@ fn reach_push_demonstrator_reaches_then_pushes() {
         let mut env = Env::new(WorldSpec::new(Task::ReachPush).with_shift(shift)).unwrap();
         let len = Task::ReachPush.episode_len_steps();
         let scripted = Plan::scripted(Task::ReachPush, &env.spec.arm);
-        let (plan, rehearsed) = plan_for(&env, 0, len).unwrap();
+        let (plan, rehearsed) = plan_for(&env, &DemoStyle::default(), len).unwrap();
         let c = run_demo(&mut env, DemoStyle::default(), len, |_| Ok(())).unwrap();
         assert!(c >= GOOD_ENOUGH, "{shift:?}: {c}");
         // The demonstration is the rehearsal, replayed: same world, same plan.
@@ -349,8 +349,8 @@ fn plan_search_is_deterministic_and_partial_plans_are_graded() {
     let env = Env::new(WorldSpec::new(Task::ReachPush).with_shift(Shift::LL)).unwrap();
     let len = Task::ReachPush.episode_len_steps();
     assert_eq!(
-        plan_for(&env, 0, len).unwrap(),
-        plan_for(&env, 0, len).unwrap()
+        plan_for(&env, &DemoStyle::default(), len).unwrap(),
+        plan_for(&env, &DemoStyle::default(), len).unwrap()
     );
     // Partial demonstrations of a searched plan still give graded completion.
     let mut env = env;
