@@ -11,6 +11,7 @@ data:
   classes: []
   vectors: null
   labels: null
+  split: null
 extractor:
   arch: c3d
   profile: cpu
@@ -22,6 +23,8 @@ extractor:
   size: null
   layers:
   - - pool5
+  mean: null
+  scale: null
 analysis:
   metrics:
   - ari
@@ -32,6 +35,14 @@ analysis:
     tol: 0.0001
   clustering_seeds: 5
   pca_variance: 0.7
+  anova_fractions:
+  - 0.2
+  - 0.4
+  - 0.6
+  - 0.8
+  - 1.0
+  supplementary: null
+  checkpoints: null
 pretrain: null
 sim:
   task: reach
@@ -57,8 +68,8 @@ sim:
   - Oracle
   frame_cnn:
     weights:
-      kind: random
-      seed: 0
+      kind: file
+      path: experiments/base/../../weights/vgg_cpu_shapes.safetensors
     width_div: 8
     size: 112
   ddpg:
@@ -76,3 +87,9 @@ sim:
     noise_decay_episodes: 20.0
     noise_final: 0.1
     updates_per_step: 1
+  extents:
+  - 0.2
+  - 0.4
+  - 0.6
+  - 0.8
+  - 1.0
