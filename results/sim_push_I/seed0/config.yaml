@@ -23,6 +23,8 @@ extractor:
   size: null
   layers:
   - - pool5
+  mean: null
+  scale: null
 analysis:
   metrics:
   - ari
@@ -40,6 +42,7 @@ analysis:
   - 0.8
   - 1.0
   supplementary: null
+  checkpoints: null
 pretrain: null
 sim:
   task: push
@@ -65,8 +68,8 @@ sim:
   - Oracle
   frame_cnn:
     weights:
-      kind: random
-      seed: 0
+      kind: file
+      path: experiments/base/../../weights/vgg_cpu_shapes.safetensors
     width_div: 8
     size: 112
   ddpg:
