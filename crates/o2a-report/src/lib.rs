@@ -105,7 +105,9 @@ fn frame_cnn_weights(config: &str) -> Option<String> {
 }
 
 /// The report's paragraph on which Baseline-1 network each sim run used.
-fn baseline1_note(runs: &[(String, Option<String>)]) -> String {
+/// `accuracy`: the frame CNN's final test accuracy, where its pre-training
+/// run is in `results/`.
+fn baseline1_note(runs: &[(String, Option<String>)], accuracy: Option<f64>) -> String {
     let (trained, random): (Vec<_>, Vec<_>) = runs.iter().partition(|(_, w)| w.is_some());
     let names = |v: &[&(String, Option<String>)]| {
         v.iter()
@@ -118,9 +120,13 @@ fn baseline1_note(runs: &[(String, Option<String>)]) -> String {
         let files: std::collections::BTreeSet<&str> =
             trained.iter().filter_map(|(_, w)| w.as_deref()).collect();
         s.push_str(&format!(
-            "Runs {} use the frame CNN this project trained on frames of the generic action set to recognise the actors' shapes ({}; [pretrain_frame_cnn_shapes](pretrain_frame_cnn_shapes.md)), its stand-in. ",
+            "Runs {} use the frame CNN this project trained on frames of the generic action set to recognise the actors' shapes ({}; [pretrain_frame_cnn_shapes](pretrain_frame_cnn_shapes.md)), its stand-in{}. ",
             names(&trained),
-            files.into_iter().collect::<Vec<_>>().join(", ")
+            files.into_iter().collect::<Vec<_>>().join(", "),
+            accuracy.map_or(String::new(), |a| format!(
+                ": a weak one, {:.1}% test accuracy on 14 shape labels",
+                100.0 * a
+            ))
         ));
     }
     if !random.is_empty() {
@@ -277,7 +283,8 @@ pub fn generate(
         let table_md = std::fs::read_to_string(dir.join("table.md")).unwrap_or_default();
         let rows_here = read_metrics_csv(&dir.join("metrics.csv"))?;
         let config_text = std::fs::read_to_string(dir.join("config.yaml")).unwrap_or_default();
-        if config_text.contains("baseline_1") && config_text.contains("frame_cnn:") {
+        // The resolved config lists methods as `- Baseline1`.
+        if config_text.contains("- Baseline1") && config_text.contains("frame_cnn:") {
             b1_runs.push((name.clone(), frame_cnn_weights(&config_text)));
         }
         if rows_here
@@ -314,7 +321,17 @@ pub fn generate(
     );
     readme.push_str(&extractor_note(results)?);
     if !b1_runs.is_empty() {
-        readme.push_str(&baseline1_note(&b1_runs));
+        let m = results.join("pretrain_frame_cnn_shapes/seed0/metrics.csv");
+        let accuracy = if m.is_file() {
+            read_metrics_csv(&m)?
+                .into_iter()
+                .filter(|r| r.metric == "eval/test_accuracy")
+                .max_by_key(|r| r.step)
+                .map(|r| r.value)
+        } else {
+            None
+        };
+        readme.push_str(&baseline1_note(&b1_runs, accuracy));
     }
 
     // Chapter 3 tables, as the analysis runs wrote them.
@@ -925,13 +942,17 @@ mod tests {
             frame_cnn_weights(file).as_deref(),
             Some("vgg_cpu_shapes.safetensors")
         );
-        let note = baseline1_note(&[
-            (
-                "sim_reach_I".into(),
-                Some("vgg_cpu_shapes.safetensors".into()),
-            ),
-            ("sim_push_V".into(), None),
-        ]);
+        let note = baseline1_note(
+            &[
+                (
+                    "sim_reach_I".into(),
+                    Some("vgg_cpu_shapes.safetensors".into()),
+                ),
+                ("sim_push_V".into(), None),
+            ],
+            Some(0.28),
+        );
+        assert!(note.contains("28.0% test accuracy"), "{note}");
         assert!(
             note.contains("Runs `sim_reach_I` use the frame CNN"),
             "{note}"

@@ -68,8 +68,8 @@ sim:
   - Oracle
   frame_cnn:
     weights:
-      kind: random
-      seed: 0
+      kind: file
+      path: experiments/base/../../weights/vgg_cpu_shapes.safetensors
     width_div: 8
     size: 112
   ddpg:
