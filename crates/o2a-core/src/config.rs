@@ -889,22 +889,31 @@ struct Resolver<'a> {
 }
 
 impl Resolver<'_> {
-    fn at(&self, field: &str) -> Location {
+    /// The first file (the main one, then its base) that writes `field`,
+    /// and where.
+    fn written_in(&self, field: &str) -> Option<(&Path, LineCol)> {
         let segs: Vec<&str> = field.split('.').collect();
-        for f in self.files {
-            if let Some(lc) = locate(&f.text, &segs) {
-                return Location {
-                    file: f.path.clone(),
-                    line_col: Some(lc),
-                };
-            }
-        }
-        let from_set = self
-            .sets
+        self.files
             .iter()
-            .any(|s| s.split_once('=').is_some_and(|(k, _)| k == field));
+            .find_map(|f| locate(&f.text, &segs).map(|lc| (f.path.as_path(), lc)))
+    }
+
+    /// Whether a `--set` gives `field`.
+    fn from_set(&self, field: &str) -> bool {
+        self.sets
+            .iter()
+            .any(|s| s.split_once('=').is_some_and(|(k, _)| k == field))
+    }
+
+    fn at(&self, field: &str) -> Location {
+        if let Some((file, lc)) = self.written_in(field) {
+            return Location {
+                file: file.to_path_buf(),
+                line_col: Some(lc),
+            };
+        }
         Location {
-            file: if from_set {
+            file: if self.from_set(field) {
                 PathBuf::from(format!("--set {field}"))
             } else {
                 self.main.to_path_buf()
@@ -922,18 +931,9 @@ impl Resolver<'_> {
         if p.is_absolute() {
             return p;
         }
-        let segs: Vec<&str> = field.split('.').collect();
-        let from_set = self
-            .sets
-            .iter()
-            .any(|s| s.split_once('=').is_some_and(|(k, _)| k == field));
-        let file = if from_set {
-            self.main
-        } else {
-            self.files
-                .iter()
-                .find(|f| locate(&f.text, &segs).is_some())
-                .map_or(self.main, |f| f.path.as_path())
+        let file = match self.written_in(field) {
+            Some((file, _)) if !self.from_set(field) => file,
+            _ => self.main,
         };
         file.parent().unwrap_or(Path::new(".")).join(p)
     }
@@ -1185,6 +1185,19 @@ fn resolve(
                     ));
                 }
             };
+            let label = p.label.clone().unwrap_or_else(|| "class".into());
+            if label.is_empty() || label.contains(char::is_whitespace) {
+                return Err(r.invalid(
+                    "pretrain.label",
+                    format!("'{label}': name a meta.tsv column, e.g. class or shapes"),
+                ));
+            }
+            if label != "class" && source == DataSource::Ucf101 {
+                return Err(r.invalid(
+                    "pretrain.label",
+                    "UCF101 has class labels only: remove it or set `class`",
+                ));
+            }
             Some(PretrainSpec {
                 init,
                 epochs: r.range("pretrain.epochs", p.epochs.unwrap_or(10), 1, 10_000)?,
@@ -1192,22 +1205,7 @@ fn resolve(
                 lr,
                 dropout,
                 network,
-                label: {
-                    let l = p.label.clone().unwrap_or_else(|| "class".into());
-                    if l.is_empty() || l.contains(char::is_whitespace) {
-                        return Err(r.invalid(
-                            "pretrain.label",
-                            format!("'{l}': name a meta.tsv column, e.g. class or shapes"),
-                        ));
-                    }
-                    if l != "class" && source == DataSource::Ucf101 {
-                        return Err(r.invalid(
-                            "pretrain.label",
-                            "UCF101 has class labels only: remove it or set `class`",
-                        ));
-                    }
-                    l
-                },
+                label,
             })
         }
         (_, Some(_)) => {

@@ -238,9 +238,7 @@ impl Plan {
         // slowly onto it so it arrives nearly at rest. (Reach-push: the disc
         // lies on the way from the start to the goal, WorldSpec::new.)
         let goal = self.aim_point(goal, object0);
-        let d = [goal[0] - object0[0], goal[1] - object0[1]];
-        let n = (d[0] * d[0] + d[1] * d[1]).sqrt().max(1e-9);
-        let u = [d[0] / n, d[1] / n];
+        let u = direction(object0, goal);
         let h = -hold;
         let along = |p: [f64; 2], s: f64| [p[0] + s * u[0], p[1] + s * u[1]];
         let behind = along(object0, h);
@@ -260,18 +258,22 @@ impl Plan {
         ]);
         wps
     }
-}
 
-impl Plan {
     /// The point the push aims at: the goal, shifted sideways by `aim`.
     fn aim_point(&self, goal: [f64; 2], object0: [f64; 2]) -> [f64; 2] {
         if self.aim == 0.0 {
             return goal;
         }
-        let d = [goal[0] - object0[0], goal[1] - object0[1]];
-        let n = (d[0] * d[0] + d[1] * d[1]).sqrt().max(1e-9);
-        [goal[0] - self.aim * d[1] / n, goal[1] + self.aim * d[0] / n]
+        let u = direction(object0, goal);
+        [goal[0] - self.aim * u[1], goal[1] + self.aim * u[0]]
     }
+}
+
+/// The unit vector from `a` towards `b` (zero where they coincide).
+fn direction(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let n = (d[0] * d[0] + d[1] * d[1]).sqrt().max(1e-9);
+    [d[0] / n, d[1] / n]
 }
 
 /// Reach-push: fraction of the episode spent reaching the disc.
@@ -451,9 +453,8 @@ pub fn run_plan(
         let mut target = reference(&wps, f, style.extent);
         if task != Task::Reach && f > plan.push_from {
             // Steer sideways to keep the disc centred in the V while pushing.
-            let d = [aim[0] - obs.object[0], aim[1] - obs.object[1]];
-            let n = (d[0] * d[0] + d[1] * d[1]).sqrt().max(1e-9);
-            let perp = [-d[1] / n, d[0] / n];
+            let u = direction(obs.object, aim);
+            let perp = [-u[1], u[0]];
             let lateral =
                 (obs.object[0] - obs.tip[0]) * perp[0] + (obs.object[1] - obs.tip[1]) * perp[1];
             if lateral.abs() < 0.3 {

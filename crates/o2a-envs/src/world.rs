@@ -230,15 +230,6 @@ impl ArmSpec {
         }
     }
 
-    /// Smallest distance from point `p` to the links' centre lines (the
-    /// hand excluded).
-    pub fn link_clearance(&self, q: &[f64], p: [f64; 2]) -> f64 {
-        self.link_nearest(q, p)
-            .into_iter()
-            .map(|(d, _)| d)
-            .fold(f64::INFINITY, f64::min)
-    }
-
     /// For each link, the distance from `p` to its axis and where along the
     /// link (0 = its joint, 1 = its end) the nearest point lies.
     pub fn link_nearest(&self, q: &[f64], p: [f64; 2]) -> Vec<(f64, f64)> {

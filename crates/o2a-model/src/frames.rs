@@ -337,30 +337,24 @@ mod tests {
         let x = Tensor::randn(0f32, 1.0, (3, 3, 64, 64), &dev).unwrap();
         let a = net.forward(&x).unwrap();
         let b = net.forward_train(&x).unwrap();
-        let diff = (&a - &b).unwrap().abs().unwrap().max_all().unwrap();
-        let scale = a
-            .abs()
-            .unwrap()
-            .max_all()
-            .unwrap()
-            .to_scalar::<f32>()
-            .unwrap();
-        assert!(scale > 0.0);
-        assert!(diff.to_scalar::<f32>().unwrap() <= 1e-4 * scale, "{diff}");
-        let ga = a.sqr().unwrap().sum_all().unwrap().backward().unwrap();
-        let gb = b.sqr().unwrap().sum_all().unwrap().backward().unwrap();
-        for var in varmap.all_vars() {
-            let (da, db) = (ga.get(&var).unwrap(), gb.get(&var).unwrap());
-            let d = (da - db).unwrap().abs().unwrap().max_all().unwrap();
-            let m = da
-                .abs()
+        let max_abs = |t: &Tensor| -> f32 {
+            t.abs()
                 .unwrap()
                 .max_all()
                 .unwrap()
                 .to_scalar::<f32>()
-                .unwrap();
+                .unwrap()
+        };
+        let (diff, scale) = (max_abs(&(&a - &b).unwrap()), max_abs(&a));
+        assert!(scale > 0.0);
+        assert!(diff <= 1e-4 * scale, "{diff} of {scale}");
+        let ga = a.sqr().unwrap().sum_all().unwrap().backward().unwrap();
+        let gb = b.sqr().unwrap().sum_all().unwrap().backward().unwrap();
+        for var in varmap.all_vars() {
+            let (da, db) = (ga.get(&var).unwrap(), gb.get(&var).unwrap());
+            let (d, m) = (max_abs(&(da - db).unwrap()), max_abs(da));
             assert!(m > 0.0);
-            assert!(d.to_scalar::<f32>().unwrap() <= 1e-3 * m, "{d} of {m}");
+            assert!(d <= 1e-3 * m, "{d} of {m}");
         }
     }
 
