@@ -81,10 +81,14 @@ diff = float(np.abs(theirs - ours).max())
 scale = float(np.abs(ours).max())
 print(f"pool5: max |onnxruntime - o2a| = {diff:.3e} (max |pool5| = {scale:.3e})")
 secs = timed(sess, {"x": x})
-rows.append(f"onnxruntime-{ort.__version__},{profile},clip_pool5,{list(x.shape)},{secs:.6f},{repeats},{os.cpu_count()}")
+# The shape is written as AxBxC so every row splits on commas into the same
+# fields (an earlier version wrote "[1, 3, ...]" here and the ratio line below
+# read the shape's second number as the time).
+shape = "x".join(str(v) for v in x.shape)
+rows.append(f"onnxruntime-{ort.__version__},{profile},clip_pool5,{shape},{secs:.6f},{repeats},{os.cpu_count()}")
 with open(csv_path, "a") as f:
     for r in rows:
-        f.write(r.replace("[", "").replace("]", "").replace(", ", "x") + "\n")
+        f.write(r + "\n")
 ours_rows = {l.split(",")[2]: float(l.split(",")[4]) for l in open(csv_path).read().splitlines()[1:] if l.startswith("o2a")}
 for r in rows:
     case, s = r.split(",")[2], float(r.split(",")[4])

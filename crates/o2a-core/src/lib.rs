@@ -5,7 +5,9 @@
 
 pub mod atomic;
 pub mod config;
+pub mod installed;
 pub mod locate;
 pub mod results;
 
 pub use config::{Experiment, load_experiment};
+pub use installed::installed_weights;

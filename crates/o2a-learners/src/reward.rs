@@ -15,7 +15,7 @@ use candle_core::Device;
 use image::RgbImage;
 use o2a_data::Clip;
 use o2a_model::frames::{FrameCnn, HogConfig};
-use o2a_model::{C3d, Preprocess, Tap, clip_to_tensor};
+use o2a_model::{ActionNet, Preprocess, Tap, clip_to_tensor};
 
 use crate::LearnError;
 
@@ -26,15 +26,15 @@ pub trait ClipEncoder {
     fn encode(&self, frames: &[RgbImage]) -> Result<Vec<f32>, LearnError>;
 }
 
-/// C3D action vectors (O2A, Baseline-R).
-pub struct C3dEncoder {
-    pub model: C3d,
+/// Action vectors of a 3D CNN, C3D or I3D (O2A, Baseline-R).
+pub struct ActionNetEncoder {
+    pub model: ActionNet,
     pub taps: Vec<Tap>,
     pub preprocess: Preprocess,
     pub device: Device,
 }
 
-impl ClipEncoder for C3dEncoder {
+impl ClipEncoder for ActionNetEncoder {
     fn frames(&self) -> usize {
         self.preprocess.frames
     }

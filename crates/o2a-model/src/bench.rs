@@ -1,12 +1,17 @@
-//! Timings of the extractor (each conv3d layer shape and the whole clip),
-//! for `o2a bench c3d` (results/bench/c3d.csv); the onnxruntime peer is
-//! measured by scripts/bench_onnx.py on the same weights and input.
+//! Timings of the extractors, with their onnxruntime peers measured on the
+//! same weights and input:
+//! - `o2a bench c3d` (results/bench/c3d.csv): each conv3d layer shape and the
+//!   whole clip; peer scripts/bench_onnx.py.
+//! - `o2a bench i3d` (results/bench/i3d.csv): each block of the Kinetics-400
+//!   I3D and the whole clip to mixed_5c and to the logits; peer
+//!   scripts/bench_onnx_i3d.py.
 
 use std::time::Instant;
 
 use candle_core::{Device, Module, Tensor};
 
 use crate::c3d::{C3d, C3dConfig, CONV_NAMES, Tap};
+use crate::i3d::I3d;
 use crate::conv3d::{Conv3d, Conv3dConfig};
 
 /// One measurement.
@@ -85,6 +90,36 @@ pub fn time_c3d(net: &C3d, x: &Tensor, repeats: usize) -> candle_core::Result<Ve
                 .map(|d| d.to_string())
                 .collect::<Vec<_>>()
                 .join("x"),
+            median_secs: secs,
+            repeats,
+        });
+    }
+    Ok(out)
+}
+
+/// Times each block of `net` (median over `repeats` forwards after a
+/// warm-up), then the whole clip to mixed_5c and to the logits.
+pub fn time_i3d(net: &I3d, x: &Tensor, repeats: usize) -> candle_core::Result<Vec<Timing>> {
+    let shape = |d: &[usize]| d.iter().map(|v| v.to_string()).collect::<Vec<_>>().join("x");
+    net.forward_timed(x)?; // warm-up
+    let mut runs = Vec::with_capacity(repeats);
+    for _ in 0..repeats {
+        runs.push(net.forward_timed(x)?);
+    }
+    let mut out = Vec::new();
+    for (i, (name, dims, _)) in runs[0].iter().enumerate() {
+        out.push(Timing {
+            case: name.clone(),
+            shape: shape(dims),
+            median_secs: median(runs.iter().map(|r| r[i].2).collect()),
+            repeats,
+        });
+    }
+    for (name, tap) in [("clip_mixed_5c", Tap::Mixed5c), ("clip_logits", Tap::Logits)] {
+        let secs = time(repeats, || net.forward_taps(x, &[tap]).map(|_| ()))?;
+        out.push(Timing {
+            case: name.to_string(),
+            shape: shape(x.dims()),
             median_secs: secs,
             repeats,
         });

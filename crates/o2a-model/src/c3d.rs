@@ -108,11 +108,13 @@ impl C3dConfig {
         self.channels[7] * t * h * w
     }
 
-    pub fn tap_len(&self, tap: Tap) -> usize {
+    /// A tap's width; `None` for taps of another architecture.
+    pub fn tap_len(&self, tap: Tap) -> Option<usize> {
         match tap {
-            Tap::Pool5 => self.pool5_len(),
-            Tap::Fc6 | Tap::Fc7 => self.fc,
-            Tap::Fc8 => self.num_classes,
+            Tap::Pool5 => Some(self.pool5_len()),
+            Tap::Fc6 | Tap::Fc7 => Some(self.fc),
+            Tap::Fc8 => Some(self.num_classes),
+            Tap::Mixed4f | Tap::Mixed5c | Tap::Logits => None,
         }
     }
 
@@ -272,6 +274,9 @@ impl C3d {
         let Some(deepest) = taps.iter().max().copied() else {
             return Ok(out);
         };
+        if let Some(t) = taps.iter().find(|t| self.config.tap_len(**t).is_none()) {
+            candle_core::bail!("C3D has no tap {} (pool5, fc6, fc7, fc8)", t.name());
+        }
         let pool5 = self.features(x)?;
         if taps.contains(&Tap::Pool5) {
             out.insert(Tap::Pool5, pool5.clone());

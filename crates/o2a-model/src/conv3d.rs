@@ -10,18 +10,64 @@ use candle_core::{CpuStorage, CustomOp1, DType, Layout, Module, Shape, Tensor};
 use candle_nn::VarBuilder;
 use rayon::prelude::*;
 
-/// Kernel, padding; stride is 1 (all C3D convolutions, Table 3.2).
+/// Padding and stride of a 3D convolution (the kernel comes from the weight).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Conv3dConfig {
-    /// (t, h, w) zero padding on both sides.
+    /// (t, h, w) zero padding before (and, unless `padding_after` is set, after).
     pub padding: (usize, usize, usize),
+    /// (t, h, w) zero padding after, where it differs from `padding`
+    /// (TensorFlow's "SAME", which I3D uses, pads one more after than before
+    /// when the total is odd).
+    pub padding_after: Option<(usize, usize, usize)>,
+    /// (t, h, w) stride.
+    pub stride: (usize, usize, usize),
 }
 
 impl Default for Conv3dConfig {
     /// Table 3.2: 3x3x3 kernels, stride 1, padding 1 ("same").
     fn default() -> Self {
-        Conv3dConfig { padding: (1, 1, 1) }
+        Conv3dConfig::padded((1, 1, 1))
     }
+}
+
+impl Conv3dConfig {
+    /// Stride 1, the same zero padding on both sides of each axis.
+    pub fn padded(padding: (usize, usize, usize)) -> Self {
+        Conv3dConfig {
+            padding,
+            padding_after: None,
+            stride: (1, 1, 1),
+        }
+    }
+
+    /// TensorFlow's "SAME" padding for a `kernel` and `stride` on an input of
+    /// `(t, h, w)`: output `ceil(n / s)`, total padding `max((out - 1) s + k - n, 0)`,
+    /// `floor(total / 2)` before and the rest after.
+    pub fn tf_same(
+        kernel: (usize, usize, usize),
+        stride: (usize, usize, usize),
+        input: (usize, usize, usize),
+    ) -> Self {
+        let (bt, at) = tf_same_pad(kernel.0, stride.0, input.0);
+        let (bh, ah) = tf_same_pad(kernel.1, stride.1, input.1);
+        let (bw, aw) = tf_same_pad(kernel.2, stride.2, input.2);
+        Conv3dConfig {
+            padding: (bt, bh, bw),
+            padding_after: Some((at, ah, aw)),
+            stride,
+        }
+    }
+
+    fn after(&self) -> (usize, usize, usize) {
+        self.padding_after.unwrap_or(self.padding)
+    }
+}
+
+/// (before, after) padding of TensorFlow's "SAME" for one axis.
+pub fn tf_same_pad(k: usize, s: usize, n: usize) -> (usize, usize) {
+    let out = n.div_ceil(s);
+    let total = ((out.max(1) - 1) * s + k).saturating_sub(n);
+    (total / 2, total - total / 2)
 }
 
 /// A 3D convolution layer: weight `[out, in, kt, kh, kw]` (PyTorch/c3d-pytorch layout), bias `[out]`.
@@ -56,6 +102,8 @@ impl Module for Conv3d {
         let op = Im2Col3d {
             kernel: (kt, kh, kw),
             padding: self.config.padding,
+            padding_after: self.config.after(),
+            stride: self.config.stride,
         };
         let col = x.contiguous()?.apply_op1(op)?; // [b, ci*kt*kh*kw, t'*h'*w']
         let (to, ho, wo) = op.out_dims(x.dims5()?);
@@ -92,12 +140,16 @@ pub fn conv3d(
     Ok(Conv3d::new(weight, Some(bias), config))
 }
 
-/// im2col for 3D, stride 1: `[b, c, t, h, w]` -> `[b, c*kt*kh*kw, t'*h'*w']`,
-/// rows ordered (c, kt, kh, kw) to match the weight layout.
+/// im2col for 3D: `[b, c, t, h, w]` -> `[b, c*kt*kh*kw, t'*h'*w']`, rows
+/// ordered (c, kt, kh, kw) to match the weight layout.
 #[derive(Debug, Clone, Copy)]
 pub struct Im2Col3d {
     pub kernel: (usize, usize, usize),
+    /// Zero padding before each axis.
     pub padding: (usize, usize, usize),
+    /// Zero padding after each axis.
+    pub padding_after: (usize, usize, usize),
+    pub stride: (usize, usize, usize),
 }
 
 impl Im2Col3d {
@@ -107,32 +159,40 @@ impl Im2Col3d {
     ) -> (usize, usize, usize) {
         let (kt, kh, kw) = self.kernel;
         let (pt, ph, pw) = self.padding;
+        let (qt, qh, qw) = self.padding_after;
+        let (st, sh, sw) = self.stride;
+        let out = |n: usize, k: usize, s: usize| match n.checked_sub(k) {
+            Some(r) => r / s + 1,
+            None => 0,
+        };
         (
-            (t + 2 * pt + 1).saturating_sub(kt),
-            (h + 2 * ph + 1).saturating_sub(kh),
-            (w + 2 * pw + 1).saturating_sub(kw),
+            out(t + pt + qt, kt, st),
+            out(h + ph + qh, kh, sh),
+            out(w + pw + qw, kw, sw),
         )
     }
 }
 
-/// Source index for output index `o` at kernel tap `k` with padding `p`, if inside `n`.
+/// Source index for output index `o` at kernel tap `k` with stride `s` and
+/// padding `p`, if inside `n`.
 #[inline]
-fn src(o: usize, k: usize, p: usize, n: usize) -> Option<usize> {
-    (o + k).checked_sub(p).filter(|&i| i < n)
+fn src(o: usize, k: usize, s: usize, p: usize, n: usize) -> Option<usize> {
+    (o * s + k).checked_sub(p).filter(|&i| i < n)
 }
 
-/// Range of output columns `ow` whose source `ow + kw - pw` lies in `0..w`.
+/// Range of output columns `ow` whose source `ow * s + kw - pw` lies in `0..w`.
 #[inline]
-fn valid_cols(wo: usize, w: usize, kw: usize, pw: usize) -> (usize, usize) {
-    let lo = pw.saturating_sub(kw);
-    let hi = (w + pw).saturating_sub(kw).min(wo);
+fn valid_cols(wo: usize, w: usize, kw: usize, s: usize, pw: usize) -> (usize, usize) {
+    let lo = pw.saturating_sub(kw).div_ceil(s);
+    let hi = (w + pw).saturating_sub(kw).div_ceil(s).min(wo);
     (lo.min(hi), hi)
 }
 
 /// Visits the valid spans of one (batch, channel) slice's im2col block
 /// `[kt*kh*kw, t'*h'*w']`: `f(col, src, len)` says columns `col..col+len` of
-/// the block read input elements `src..src+len` of the slice. Columns not
-/// visited read zero padding. im2col and its adjoint col2im share this walk.
+/// the block read input elements `src, src+sw, ..` (`len` of them, `sw` the
+/// width stride) of the slice. Columns not visited read zero padding. im2col
+/// and its adjoint col2im share this walk.
 fn for_each_span(
     dims: (usize, usize, usize, usize, usize),
     op: &Im2Col3d,
@@ -141,22 +201,25 @@ fn for_each_span(
     let (_b, _c, t, h, w) = dims;
     let (kt, kh, kw) = op.kernel;
     let (pt, ph, pw) = op.padding;
+    let (st, sh, sw) = op.stride;
     let (to, ho, wo) = op.out_dims(dims);
     let n = to * ho * wo;
     for a in 0..kt {
         for bb in 0..kh {
             for cc in 0..kw {
                 let row = ((a * kh + bb) * kw + cc) * n;
-                let (lo, hi) = valid_cols(wo, w, cc, pw);
+                let (lo, hi) = valid_cols(wo, w, cc, sw, pw);
                 if hi <= lo {
                     continue;
                 }
                 for ot in 0..to {
                     for oh in 0..ho {
-                        if let (Some(it), Some(ih)) = (src(ot, a, pt, t), src(oh, bb, ph, h)) {
+                        if let (Some(it), Some(ih)) =
+                            (src(ot, a, st, pt, t), src(oh, bb, sh, ph, h))
+                        {
                             f(
                                 row + (ot * ho + oh) * wo + lo,
-                                (it * h + ih) * w + lo + cc - pw,
+                                (it * h + ih) * w + lo * sw + cc - pw,
                                 hi - lo,
                             );
                         }
@@ -179,12 +242,22 @@ fn im2col_f32(
     let (to, ho, wo) = op.out_dims(dims);
     let block = kt * kh * kw * to * ho * wo;
     let vol = t * h * w;
+    let sw = op.stride.2;
     out.par_chunks_mut(block)
         .enumerate()
         .for_each(|(bc, chunk)| {
             let s = &x[bc * vol..(bc + 1) * vol];
             for_each_span(dims, op, |col, src, len| {
-                chunk[col..col + len].copy_from_slice(&s[src..src + len])
+                if sw == 1 {
+                    chunk[col..col + len].copy_from_slice(&s[src..src + len])
+                } else {
+                    for (o, i) in chunk[col..col + len]
+                        .iter_mut()
+                        .zip(s[src..].iter().step_by(sw))
+                    {
+                        *o = *i;
+                    }
+                }
             });
         });
 }
@@ -202,10 +275,11 @@ fn col2im_f32(
     let (to, ho, wo) = op.out_dims(dims);
     let block = kt * kh * kw * to * ho * wo;
     let vol = t * h * w;
+    let sw = op.stride.2;
     out.par_chunks_mut(vol).enumerate().for_each(|(bc, g)| {
         let chunk = &col[bc * block..(bc + 1) * block];
         for_each_span(dims, op, |c, src, len| {
-            for (gi, ci) in g[src..src + len].iter_mut().zip(&chunk[c..c + len]) {
+            for (gi, ci) in g[src..].iter_mut().step_by(sw).zip(&chunk[c..c + len]) {
                 *gi += ci;
             }
         });
@@ -314,16 +388,17 @@ mod tests {
     }
 
     /// Direct (naive) 3D convolution, the definition: an independent check.
-    fn naive(x: &Tensor, w: &Tensor, b: &Tensor, p: (usize, usize, usize)) -> Vec<f32> {
+    fn naive(x: &Tensor, w: &Tensor, b: &Tensor, cfg: Conv3dConfig) -> Vec<f32> {
         let (bn, c, t, h, ww) = x.dims5().unwrap();
         let (o, _, kt, kh, kw) = w.dims5().unwrap();
         let xv = x.flatten_all().unwrap().to_vec1::<f32>().unwrap();
         let wv = w.flatten_all().unwrap().to_vec1::<f32>().unwrap();
         let bv = b.to_vec1::<f32>().unwrap();
+        let (p, q, st) = (cfg.padding, cfg.after(), cfg.stride);
         let (to, ho, wo) = (
-            t + 2 * p.0 + 1 - kt,
-            h + 2 * p.1 + 1 - kh,
-            ww + 2 * p.2 + 1 - kw,
+            (t + p.0 + q.0 - kt) / st.0 + 1,
+            (h + p.1 + q.1 - kh) / st.1 + 1,
+            (ww + p.2 + q.2 - kw) / st.2 + 1,
         );
         let mut out = vec![];
         for bi in 0..bn {
@@ -336,7 +411,7 @@ mod tests {
                                 for a in 0..kt {
                                     for bb in 0..kh {
                                         for cc in 0..kw {
-                                            let (it, ih, iw) = (ot + a, oh + bb, ow + cc);
+                                            let (it, ih, iw) = (ot * st.0 + a, oh * st.1 + bb, ow * st.2 + cc);
                                             if it < p.0 || ih < p.1 || iw < p.2 {
                                                 continue;
                                             }
@@ -378,15 +453,27 @@ mod tests {
 
     #[test]
     fn matches_the_naive_definition() {
+        let strided = |p, q, s| Conv3dConfig {
+            padding: p,
+            padding_after: Some(q),
+            stride: s,
+        };
         for (p, shape) in [
-            ((1, 1, 1), [2, 3, 4, 5, 6]),
-            ((0, 1, 2), [1, 2, 3, 4, 4]),
-            ((0, 0, 0), [1, 1, 3, 3, 3]),
+            (Conv3dConfig::padded((1, 1, 1)), [2, 3, 4, 5, 6]),
+            (Conv3dConfig::padded((0, 1, 2)), [1, 2, 3, 4, 4]),
+            (Conv3dConfig::padded((0, 0, 0)), [1, 1, 3, 3, 3]),
+            // I3D's stem: stride 2 everywhere, TF "SAME" (one more after).
+            (strided((1, 1, 0), (1, 2, 1), (2, 2, 2)), [1, 2, 5, 7, 6]),
+            (strided((0, 2, 1), (1, 0, 2), (1, 3, 2)), [2, 1, 4, 9, 8]),
+            (
+                Conv3dConfig::tf_same((3, 3, 3), (2, 2, 2), (6, 7, 9)),
+                [1, 2, 6, 7, 9],
+            ),
         ] {
             let x = seq(&shape, 0.1);
             let w = seq(&[4, shape[1], 3, 3, 3], 0.05);
             let b = seq(&[4], 0.3);
-            let conv = Conv3d::new(w.clone(), Some(b.clone()), Conv3dConfig { padding: p });
+            let conv = Conv3d::new(w.clone(), Some(b.clone()), p);
             let got = conv
                 .forward(&x)
                 .unwrap()
@@ -395,7 +482,7 @@ mod tests {
                 .to_vec1::<f32>()
                 .unwrap();
             let want = naive(&x, &w, &b, p);
-            assert_eq!(got.len(), want.len());
+            assert_eq!(got.len(), want.len(), "{p:?}");
             for (g, w) in got.iter().zip(&want) {
                 assert!((g - w).abs() < 1e-4, "{g} vs {w} (padding {p:?})");
             }
@@ -443,6 +530,18 @@ mod tests {
         }
     }
     const SCIPY: [f32; 4] = [5.5, 0.4, -26.9, 123.0];
+
+    #[test]
+    fn tf_same_padding_hand_worked() {
+        // TF: out = ceil(n / s), total = (out - 1) s + k - n, floor half before.
+        assert_eq!(tf_same_pad(7, 2, 224), (2, 3)); // 111*2+7-224 = 5
+        assert_eq!(tf_same_pad(7, 2, 16), (2, 3)); // 7*2+7-16 = 5
+        assert_eq!(tf_same_pad(3, 2, 112), (0, 1)); // 55*2+3-112 = 1
+        assert_eq!(tf_same_pad(3, 1, 28), (1, 1));
+        assert_eq!(tf_same_pad(1, 1, 28), (0, 0));
+        assert_eq!(tf_same_pad(2, 2, 14), (0, 0));
+        assert_eq!(tf_same_pad(2, 2, 3), (0, 1));
+    }
 
     /// Central finite differences of a scalar loss against autograd through
     /// im2col/col2im, for the input, the weight and the bias.

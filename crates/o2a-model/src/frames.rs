@@ -176,7 +176,7 @@ impl FrameCnn {
             let c3 = Conv3d::new(
                 w.reshape((o, i, 1, kh, kw))?,
                 conv.bias().cloned(),
-                Conv3dConfig { padding: (0, 1, 1) },
+                Conv3dConfig::padded((0, 1, 1)),
             );
             c3.forward(&x.unsqueeze(2)?)?.squeeze(2)
         })

@@ -9,9 +9,12 @@
 pub mod bench;
 pub mod c3d;
 pub mod conv3d;
+pub mod extractor;
 pub mod frames;
+pub mod i3d;
 pub mod init;
 mod legacy_pth;
+pub mod numpy_pickle;
 pub mod optim;
 pub mod pool3d;
 pub mod preprocess;
@@ -19,6 +22,8 @@ pub mod weights;
 
 pub use c3d::{C3d, C3dConfig, Tap};
 pub use conv3d::{Conv3d, Conv3dConfig, conv3d};
+pub use extractor::ActionNet;
+pub use i3d::{I3d, I3dConfig};
 pub use preprocess::{Preprocess, clip_to_tensor};
 
 #[derive(Debug, thiserror::Error)]

@@ -23,7 +23,12 @@ fn werr(path: &Path, message: impl Into<String>) -> ModelError {
 /// `.pth`/`.pt`/`.pickle`/`.pkl` (PyTorch).
 pub fn read_tensors(path: &Path, device: &Device) -> Result<HashMap<String, Tensor>> {
     if !path.is_file() {
-        return Err(werr(path, "file not found"));
+        let hint = if path.file_name().and_then(|n| n.to_str()) == Some(crate::i3d::INSTALLED_FILE) {
+            ": the Kinetics-400 I3D is installed by `make setup` (scripts/setup)"
+        } else {
+            ""
+        };
+        return Err(werr(path, format!("file not found{hint}")));
     }
     let ext = path
         .extension()
@@ -299,6 +304,19 @@ pub fn preprocess_for(
     mean: Option<[f32; 3]>,
     scale: Option<f32>,
 ) -> Result<crate::Preprocess> {
+    preprocess_with(weights, (config.frames, config.size), mean, scale, (None, 255.0))
+}
+
+/// [`preprocess_for`] for any network's `(frames, size)`, with the
+/// normalisation `fallback` used where neither the config nor the weights
+/// file gives one (the thesis's: no mean, scale 255; I3D's: 127.5, 127.5).
+pub fn preprocess_with(
+    weights: Option<&Path>,
+    (frames, size): (usize, usize),
+    mean: Option<[f32; 3]>,
+    scale: Option<f32>,
+    fallback: (Option<[f32; 3]>, f32),
+) -> Result<crate::Preprocess> {
     let (fm, fs) = match weights {
         Some(p) => normalisation_metadata(p, &read_metadata(p)?)?,
         None => (None, None),
@@ -313,11 +331,17 @@ pub fn preprocess_for(
     {
         tracing::warn!(weights = %p.display(), config = a, file = b, "extractor.scale differs from the scale the weights were trained with");
     }
+    let from_file = fm.is_some() || fs.is_some();
+    let (mean, scale) = if mean.is_none() && scale.is_none() && !from_file {
+        fallback
+    } else {
+        (mean.or(fm), scale.or(fs).unwrap_or(255.0))
+    };
     Ok(crate::Preprocess {
-        frames: config.frames,
-        size: config.size,
-        mean: mean.or(fm),
-        scale: scale.or(fs).unwrap_or(255.0),
+        frames,
+        size,
+        mean,
+        scale,
         ..Default::default()
     })
 }

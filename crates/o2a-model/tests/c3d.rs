@@ -56,11 +56,11 @@ fn taps_have_their_widths_and_agree_with_each_other() {
     let vb = init::random_var_builder(&cfg, 3, &Device::Cpu).unwrap();
     let net = C3d::new(cfg.clone(), vb).unwrap();
     let x = Tensor::rand(0f32, 1.0, (2, 3, 16, 32, 32), &Device::Cpu).unwrap();
-    let all = net.forward_taps(&x, &Tap::ALL).unwrap();
+    let all = net.forward_taps(&x, &Tap::C3D).unwrap();
     // pool5: 8 channels x 1 x ((32/16 + 1)/2 = 1) x 1
     assert_eq!(cfg.pool5_len(), 8);
-    for t in Tap::ALL {
-        assert_eq!(all[&t].dims(), &[2, cfg.tap_len(t)], "{t:?}");
+    for t in Tap::C3D {
+        assert_eq!(all[&t].dims(), &[2, cfg.tap_len(t).unwrap()], "{t:?}");
     }
     // Asking for pool5 only computes just that and gives the same numbers.
     let p5 = net.forward_taps(&x, &[Tap::Pool5]).unwrap();

@@ -12,8 +12,8 @@ use o2a_analysis::anova::{anova_f, top_features};
 use o2a_analysis::{KMeans, Keep, Pca, adjusted_rand_index, class_cosine_similarity, mean_std};
 use o2a_core::config::{DataSource, Experiment, Metric, Profile, Tap, WeightsSpec, layer_name};
 use o2a_core::results::{MetricRow, Opened, RunDir};
-use o2a_model::c3d::{C3d, C3dConfig};
-use o2a_model::{Preprocess, clip_to_tensor, init, weights};
+use o2a_model::c3d::C3dConfig;
+use o2a_model::{ActionNet, Preprocess, clip_to_tensor};
 
 use crate::{Progress, RunError, RunOutcome, npy, thesis};
 
@@ -59,19 +59,20 @@ pub fn preprocess(exp: &Experiment, cfg: &C3dConfig) -> Result<Preprocess, RunEr
     )?)
 }
 
-/// Builds the extractor an experiment names.
-pub fn build_extractor(exp: &Experiment, device: &Device) -> Result<(C3d, bool), RunError> {
-    let (Some(x), Some(cfg)) = (exp.extractor.as_ref(), c3d_config(exp)) else {
+/// Builds the extractor an experiment names, with its preprocessing and
+/// whether its weights are random (Baseline-R).
+pub fn build_extractor(
+    exp: &Experiment,
+    device: &Device,
+) -> Result<(ActionNet, Preprocess, bool), RunError> {
+    let Some(x) = exp.extractor.as_ref() else {
         return Err(RunError::Input {
             path: exp.source_file.clone(),
             message: "the experiment has no extractor section".into(),
         });
     };
-    let (vb, random) = match &x.weights {
-        WeightsSpec::Random { seed } => (init::random_var_builder(&cfg, *seed, device)?, true),
-        WeightsSpec::File { path } => (weights::load_var_builder(path, &cfg, device)?, false),
-    };
-    Ok((C3d::new(cfg, vb)?, random))
+    let (net, pre) = o2a_model::extractor::build(x, None, device)?;
+    Ok((net, pre, matches!(x.weights, WeightsSpec::Random { .. })))
 }
 
 /// The checkpoint unit of one video's vector under one set of weights.
@@ -126,13 +127,20 @@ fn extract(
         message: "missing extractor".into(),
     })?;
     let device = Device::Cpu;
-    let (net, random_weights) = build_extractor(exp, &device)?;
+    let (net, pre, random_weights) = build_extractor(exp, &device)?;
     let mut taps: Vec<Tap> = spec.layers.iter().flatten().copied().collect();
     taps.sort();
     taps.dedup();
-    let widths: Vec<usize> = taps.iter().map(|t| net.config.tap_len(*t)).collect();
+    let widths: Vec<usize> = taps
+        .iter()
+        .map(|t| {
+            net.tap_len(*t).ok_or_else(|| RunError::Input {
+                path: exp.source_file.clone(),
+                message: format!("extractor.layers: {:?} has no tap {}", net.arch(), t.name()),
+            })
+        })
+        .collect::<Result<_, _>>()?;
     let total: usize = widths.iter().sum();
-    let pre = preprocess(exp, &net.config)?;
 
     progress.start("extracting action vectors", videos.len() as u64);
     let mut rows: Vec<Vec<f32>> = Vec::with_capacity(videos.len());

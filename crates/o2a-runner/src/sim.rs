@@ -29,9 +29,9 @@ use o2a_learners::ddpg::DdpgConfig;
 use o2a_learners::protocol::{
     EpisodeRecord, Learner, RunSettings, RunState, StateKind, stream_seed,
 };
-use o2a_learners::reward::{C3dEncoder, ClipEncoder, OracleReward, PerceptualReward, Reward};
+use o2a_learners::reward::{ActionNetEncoder, ClipEncoder, OracleReward, PerceptualReward, Reward};
 use o2a_model::frames::{FrameCnn, HogConfig, VggConfig};
-use o2a_model::{C3d, init};
+use o2a_model::ActionNet;
 use serde::{Deserialize, Serialize};
 
 use crate::{Progress, RunError, RunOutcome};
@@ -100,17 +100,20 @@ fn frame_cnn(s: &SimSpec, device: &Device) -> Result<FrameCnn, RunError> {
 
 /// The experiment's extractor for O2A; for Baseline-R its architecture with
 /// seeded random weights (the extractor's own seed when it is random, else 0).
-fn c3d(exp: &Experiment, random: bool, device: &Device) -> Result<C3d, RunError> {
-    match (&exp.extractor, random) {
-        (Some(x), true) if matches!(x.weights, WeightsSpec::File { .. }) => {
-            let cfg = crate::analysis::c3d_config(exp).expect("extractor present");
-            Ok(C3d::new(
-                cfg.clone(),
-                init::random_var_builder(&cfg, 0, device)?,
-            )?)
-        }
-        _ => Ok(crate::analysis::build_extractor(exp, device)?.0),
-    }
+fn action_net(
+    exp: &Experiment,
+    random: bool,
+    device: &Device,
+) -> Result<(ActionNet, o2a_model::Preprocess), RunError> {
+    let x = exp.extractor.as_ref().ok_or_else(|| RunError::Input {
+        path: exp.source_file.clone(),
+        message: "the experiment has no extractor section".into(),
+    })?;
+    let seed = match (&x.weights, random) {
+        (WeightsSpec::File { .. }, true) => Some(0),
+        _ => None,
+    };
+    Ok(o2a_model::extractor::build(x, seed, device)?)
 }
 
 /// The encoder a method scores clips with (`None` for the oracle).
@@ -122,9 +125,9 @@ pub(crate) fn encoder(
     let s = exp.sim.as_ref().expect("sim spec");
     Ok(match m {
         SimMethod::O2a(taps) | SimMethod::BaselineR(taps) => {
-            let model = c3d(exp, matches!(m, SimMethod::BaselineR(_)), device)?;
-            let preprocess = crate::analysis::preprocess(exp, &model.config)?;
-            Some(Box::new(C3dEncoder {
+            let (model, preprocess) =
+                action_net(exp, matches!(m, SimMethod::BaselineR(_)), device)?;
+            Some(Box::new(ActionNetEncoder {
                 model,
                 taps: taps.clone(),
                 preprocess,

@@ -1,0 +1,113 @@
+//! The action-vector extractor an experiment names (`extractor:` in its
+//! file): C3D (Table 3.2) or the Kinetics-400 I3D, with its weights and its
+//! preprocessing, behind one interface.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use candle_core::{Device, Tensor};
+use o2a_core::config::{Arch, ExtractorSpec, Profile, Tap, WeightsSpec};
+
+use crate::{C3d, C3dConfig, I3d, I3dConfig, Preprocess, Result, i3d, init, weights};
+
+/// A network turning a preprocessed clip `[b, 3, t, h, w]` into taps.
+#[derive(Debug, Clone)]
+pub enum ActionNet {
+    C3d(C3d),
+    I3d(I3d),
+}
+
+impl ActionNet {
+    pub fn arch(&self) -> Arch {
+        match self {
+            ActionNet::C3d(_) => Arch::C3d,
+            ActionNet::I3d(_) => Arch::I3d,
+        }
+    }
+
+    /// A tap's width; `None` where the network has no such tap.
+    pub fn tap_len(&self, tap: Tap) -> Option<usize> {
+        match self {
+            ActionNet::C3d(n) => n.config.tap_len(tap),
+            ActionNet::I3d(n) => n.config.tap_len(tap),
+        }
+    }
+
+    pub fn forward_taps(
+        &self,
+        x: &Tensor,
+        taps: &[Tap],
+    ) -> candle_core::Result<BTreeMap<Tap, Tensor>> {
+        match self {
+            ActionNet::C3d(n) => n.forward_taps(x, taps),
+            ActionNet::I3d(n) => n.forward_taps(x, taps),
+        }
+    }
+
+    /// Taps concatenated in the order given.
+    pub fn action_vector(&self, x: &Tensor, taps: &[Tap]) -> candle_core::Result<Tensor> {
+        match self {
+            ActionNet::C3d(n) => n.action_vector(x, taps),
+            ActionNet::I3d(n) => n.action_vector(x, taps),
+        }
+    }
+}
+
+/// The network of `spec` with its preprocessing. `random_seed` replaces the
+/// weights with seeded random ones of the same architecture (Baseline-R).
+pub fn build(
+    spec: &ExtractorSpec,
+    random_seed: Option<u64>,
+    device: &Device,
+) -> Result<(ActionNet, Preprocess)> {
+    let weights = match random_seed {
+        Some(seed) => WeightsSpec::Random { seed },
+        None => spec.weights.clone(),
+    };
+    let file = match &weights {
+        WeightsSpec::File { path } => Some(path.as_path()),
+        WeightsSpec::Random { .. } => None,
+    };
+    match spec.arch {
+        Arch::C3d => {
+            let mut cfg = match spec.profile {
+                Profile::Paper => C3dConfig::paper(spec.num_classes),
+                Profile::Cpu => C3dConfig::cpu(spec.num_classes),
+            };
+            cfg.frames = spec.frames;
+            if let Some(size) = spec.size {
+                cfg.size = size;
+            }
+            let vb = match &weights {
+                WeightsSpec::Random { seed } => init::random_var_builder(&cfg, *seed, device)?,
+                WeightsSpec::File { path } => weights::load_var_builder(path, &cfg, device)?,
+            };
+            let pre = weights::preprocess_for(file, &cfg, spec.mean, spec.scale)?;
+            Ok((ActionNet::C3d(C3d::new(cfg, vb)?), pre))
+        }
+        Arch::I3d => {
+            let cfg = I3dConfig {
+                frames: spec.frames,
+                size: spec.size.unwrap_or(224),
+                num_classes: spec.num_classes,
+            };
+            let pre = i3d_preprocess(file, &cfg, spec.mean, spec.scale)?;
+            let net = match &weights {
+                WeightsSpec::Random { seed } => I3d::random(cfg, *seed, device)?,
+                WeightsSpec::File { path } => I3d::load(cfg, path, device)?,
+            };
+            Ok((ActionNet::I3d(net), pre))
+        }
+    }
+}
+
+/// I3D's preprocessing: explicit values, else the file's, else `x / 127.5 - 1`.
+pub fn i3d_preprocess(
+    file: Option<&Path>,
+    cfg: &I3dConfig,
+    mean: Option<[f32; 3]>,
+    scale: Option<f32>,
+) -> Result<Preprocess> {
+    let (m, s) = i3d::NORMALISATION;
+    weights::preprocess_with(file, (cfg.frames, cfg.size), mean, scale, (Some(m), s))
+}
