@@ -37,6 +37,23 @@ pub enum ResultsError {
     ConfigChanged { dir: PathBuf },
     #[error("{path} is corrupt ({message}); delete it to recompute that part")]
     Corrupt { path: PathBuf, message: String },
+    #[error(
+        "{dir} holds an interrupted run whose {what} changed since it started ({changes}); its saved results would be stale: rerun with --force to start afresh, or restore the {what}"
+    )]
+    InputsChanged {
+        dir: PathBuf,
+        what: &'static str,
+        changes: String,
+    },
+}
+
+/// What a run's results depend on besides its configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Inputs {
+    /// The dataset's items (`dataset_checksums`).
+    Dataset,
+    /// Weights files (`weights_sha256`).
+    Weights,
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ResultsError + '_ {
@@ -79,6 +96,9 @@ pub struct RunMeta {
     pub dataset_checksums: BTreeMap<String, String>,
     /// sha256 of the resolved configuration, to refuse resuming a changed run.
     pub config_sha256: String,
+    /// Weights file -> sha256 of its bytes (runs before this field: empty).
+    #[serde(default)]
+    pub weights_sha256: BTreeMap<String, String>,
 }
 
 /// An open run directory.
@@ -178,10 +198,49 @@ impl RunDir {
                 resumed: 0,
                 dataset_checksums: BTreeMap::new(),
                 config_sha256,
+                weights_sha256: BTreeMap::new(),
             },
         };
         run.write_meta()?;
         Ok((run, Opened::Fresh))
+    }
+
+    /// Records the checksums of a run's inputs, or, when the run already
+    /// recorded them (a resumed run), refuses if any changed, appeared or
+    /// disappeared: results saved from the old inputs would otherwise be
+    /// reused and the record would name the new ones.
+    pub fn check_and_record(
+        &mut self,
+        which: Inputs,
+        now: BTreeMap<String, String>,
+    ) -> Result<(), ResultsError> {
+        let (recorded, what) = match which {
+            Inputs::Dataset => (&mut self.meta.dataset_checksums, "data"),
+            Inputs::Weights => (&mut self.meta.weights_sha256, "weights"),
+        };
+        if !recorded.is_empty() && *recorded != now {
+            let short = |s: &str| s.chars().take(12).collect::<String>();
+            let mut changes = Vec::new();
+            for (k, v) in recorded.iter() {
+                match now.get(k) {
+                    None => changes.push(format!("{k} removed")),
+                    Some(n) if n != v => {
+                        changes.push(format!("{k}: sha256 {} -> {}", short(v), short(n)))
+                    }
+                    Some(_) => {}
+                }
+            }
+            for k in now.keys().filter(|k| !recorded.contains_key(*k)) {
+                changes.push(format!("{k} added"));
+            }
+            return Err(ResultsError::InputsChanged {
+                dir: self.dir.clone(),
+                what,
+                changes: changes.join("; "),
+            });
+        }
+        *recorded = now;
+        self.write_meta()
     }
 
     pub fn write_meta(&self) -> Result<(), ResultsError> {
@@ -268,6 +327,7 @@ mod tests {
         let dir = tmp.path().join("exp/seed0");
         let (run, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
         assert_eq!(how, Opened::Fresh);
+        assert!(run.meta.weights_sha256.is_empty());
         run.save_checkpoint("unit-1", b"done").unwrap();
         drop(run); // killed here
 
@@ -319,5 +379,43 @@ mod tests {
             fs::read_to_string(&p).unwrap(),
             "experiment,variant,seed,step,metric,value\ne,v,1,2,m,0.5\n"
         );
+    }
+
+    #[test]
+    fn a_resume_refuses_changed_inputs() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("exp/seed0");
+        let m = |pairs: &[(&str, &str)]| -> BTreeMap<String, String> {
+            pairs.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect()
+        };
+        {
+            let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+            run.check_and_record(Inputs::Dataset, m(&[("reach/a", "aaaa"), ("push/b", "bbbb")]))
+                .unwrap();
+            run.check_and_record(Inputs::Weights, m(&[("w.safetensors", "1111")])).unwrap();
+        } // killed before finishing
+        let (mut run, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+        assert_eq!(how, Opened::Resumed);
+        // Unchanged inputs resume.
+        run.check_and_record(Inputs::Dataset, m(&[("reach/a", "aaaa"), ("push/b", "bbbb")]))
+            .unwrap();
+        let e = run
+            .check_and_record(Inputs::Dataset, m(&[("reach/a", "cccc"), ("push/c", "dddd")]))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("data changed"), "{e}");
+        assert!(e.contains("reach/a: sha256 aaaa -> cccc"), "{e}");
+        assert!(e.contains("push/b removed") && e.contains("push/c added"), "{e}");
+        assert!(e.contains("--force"), "{e}");
+        let e = run
+            .check_and_record(Inputs::Weights, m(&[("w.safetensors", "2222")]))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("weights changed"), "{e}");
+        // The record still names what the run started with.
+        let meta: RunMeta =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+        assert_eq!(meta.dataset_checksums["reach/a"], "aaaa");
+        assert_eq!(meta.weights_sha256["w.safetensors"], "1111");
     }
 }

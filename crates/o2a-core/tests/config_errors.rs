@@ -342,3 +342,41 @@ fn paths_resolve_against_the_file_that_writes_them() {
         }
     );
 }
+
+const I3D: &str = "\
+name: t36_i3d
+kind: analysis
+data:
+  source: thesis_demos
+  classes: [reach, push]
+extractor:
+  arch: i3d
+";
+
+#[test]
+fn i3d_defaults_and_its_taps() {
+    use o2a_core::config::{Arch, ExtractorSpec};
+    let tmp = tempfile::tempdir().unwrap();
+    let p = write(tmp.path(), "t.yaml", I3D);
+    let e = load_experiment(&p, &[]).unwrap();
+    let x = e.extractor.clone().unwrap();
+    assert_eq!(x.arch, Arch::I3d);
+    assert_eq!(x.layers, vec![vec![Tap::Mixed5c]]);
+    assert_eq!((x.frames, x.num_classes), (16, 400));
+    let WeightsSpec::File { path } = &x.weights else {
+        panic!("{:?}", x.weights)
+    };
+    assert!(path.ends_with("vendor/weights/i3d_kinetics400.safetensors"), "{}", path.display());
+    assert!(x.describe().contains("Kinetics-400"), "{}", x.describe());
+    // The report reads the extractor back from the resolved config.
+    assert_eq!(ExtractorSpec::of_resolved_yaml(&e.to_yaml()), Some(x));
+
+    let msg = err_of(&format!("{I3D}  layers: [mixed_5c, pool5]\n"));
+    assert!(msg.contains("extractor.layers.1"), "{msg}");
+    assert!(msg.contains("'pool5' is not a tap of i3d; use mixed_4f, mixed_5c, logits"), "{msg}");
+    let msg = err_of(&format!("{I3D}  frames: 8\n"));
+    assert!(msg.contains("extractor.frames"), "{msg}");
+    // C3D keeps its own taps.
+    let msg = err_of(&GOOD.replace("[pool5, pool5+fc6]", "[mixed_5c]"));
+    assert!(msg.contains("'mixed_5c' is not a tap of c3d"), "{msg}");
+}

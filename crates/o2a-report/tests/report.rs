@@ -21,6 +21,7 @@ fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
         resumed: 0,
         dataset_checksums: BTreeMap::new(),
         config_sha256: "0".into(),
+        weights_sha256: Default::default(),
     };
     std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
     std::fs::write(
@@ -91,6 +92,7 @@ fn fake_analysis_run(root: &Path) {
         resumed: 0,
         dataset_checksums: BTreeMap::new(),
         config_sha256: "0".into(),
+        weights_sha256: Default::default(),
     };
     std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
     std::fs::write(dir.join("table.md"), "# table_x\n| Layer | ARI |\n").unwrap();

@@ -11,7 +11,7 @@ use ndarray::{Array2, Axis};
 use o2a_analysis::anova::{anova_f, top_features};
 use o2a_analysis::{KMeans, Keep, Pca, adjusted_rand_index, class_cosine_similarity, mean_std};
 use o2a_core::config::{DataSource, Experiment, Metric, Profile, Tap, WeightsSpec, layer_name};
-use o2a_core::results::{MetricRow, Opened, RunDir};
+use o2a_core::results::{Inputs, MetricRow, Opened, RunDir};
 use o2a_model::c3d::C3dConfig;
 use o2a_model::{ActionNet, Preprocess, clip_to_tensor};
 
@@ -116,16 +116,19 @@ fn extract(
         c.dedup();
         c.into_iter().map(|(_, n)| n).collect()
     };
+    let mut checksums = std::collections::BTreeMap::new();
     for v in &videos {
-        let sha = o2a_data::dataset::video_sha256(&v.path)?;
-        run.meta.dataset_checksums.insert(v.id.clone(), sha);
+        checksums.insert(v.id.clone(), o2a_data::dataset::video_sha256(&v.path)?);
     }
-    run.write_meta()?;
-
+    // A resumed run must see the data and weights it started with: its saved
+    // vectors came from them.
+    run.check_and_record(Inputs::Dataset, checksums)?;
     let spec = exp.extractor.as_ref().ok_or_else(|| RunError::Input {
         path: exp.source_file.clone(),
         message: "missing extractor".into(),
     })?;
+    run.check_and_record(Inputs::Weights, crate::weights_checksums(&[&spec.weights])?)?;
+    run.write_meta()?;
     let device = Device::Cpu;
     let (net, pre, random_weights) = build_extractor(exp, &device)?;
     let mut taps: Vec<Tap> = spec.layers.iter().flatten().copied().collect();
@@ -604,6 +607,9 @@ pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
         let _ = writeln!(s, "{}\n", exp.description.trim());
     }
     let _ = writeln!(s, "Data: {}.\n", v.data_note);
+    if let Some(x) = &exp.extractor {
+        let _ = writeln!(s, "Extractor: {}.\n", x.describe());
+    }
     if exp.analysis.metrics.contains(&Metric::Ari) {
         let k = exp.analysis.kmeans.k.unwrap_or(v.classes.len());
         let _ = writeln!(

@@ -138,3 +138,20 @@ pub fn experiment_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     v.sort();
     Ok(v)
 }
+
+/// sha256 of each weights file among `specs` (random weights have none), by path.
+pub fn weights_checksums(
+    specs: &[&o2a_core::config::WeightsSpec],
+) -> Result<std::collections::BTreeMap<String, String>, RunError> {
+    let mut out = std::collections::BTreeMap::new();
+    for spec in specs {
+        if let o2a_core::config::WeightsSpec::File { path } = spec {
+            let bytes = std::fs::read(path).map_err(|e| RunError::Input {
+                path: path.clone(),
+                message: format!("cannot read the weights file ({e})"),
+            })?;
+            out.insert(path.display().to_string(), o2a_core::results::sha256_hex(&bytes));
+        }
+    }
+    Ok(out)
+}

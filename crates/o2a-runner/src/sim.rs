@@ -337,12 +337,22 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     })?;
     let (mut rd, opened) = crate::open_run(exp, dir)?;
     let (demo, demo_completion) = demonstration(exp)?;
+    // A resumed run must see the demonstration and weights it started with.
     if let DemoSource::Path(p) = &s.demo {
-        rd.meta
-            .dataset_checksums
-            .insert(p.display().to_string(), o2a_data::dataset::video_sha256(p)?);
-        rd.write_meta()?;
+        let demo_sha = o2a_data::dataset::video_sha256(p)?;
+        rd.check_and_record(
+            o2a_core::results::Inputs::Dataset,
+            [(p.display().to_string(), demo_sha)].into(),
+        )?;
     }
+    let mut weights = vec![&s.frame_cnn.weights];
+    if let Some(x) = &exp.extractor {
+        weights.push(&x.weights);
+    }
+    rd.check_and_record(
+        o2a_core::results::Inputs::Weights,
+        crate::weights_checksums(&weights)?,
+    )?;
     let units: Vec<(SimMethod, usize)> = s
         .methods
         .iter()
@@ -528,14 +538,7 @@ fn table(exp: &Experiment, sums: &[MethodSummary], demo_completion: Option<f64>)
         _ => String::new(),
     });
     if let Some(x) = &exp.extractor {
-        t.push_str(&format!(
-            "O2A extractor: C3D {:?} profile, weights {}.\n",
-            x.profile,
-            match &x.weights {
-                WeightsSpec::Random { seed } => format!("random (seed {seed}; no pre-trained CPU-profile weights yet, so O2A here equals Baseline-R)"),
-                WeightsSpec::File { path } => path.display().to_string(),
-            }
-        ));
+        t.push_str(&format!("O2A extractor: {}.\n", x.describe()));
     }
     t.push_str("\n| method | task completion (Fig 4.7: best episode of each top run) | kept actor without noise | Pearson r(reward, oracle) | thesis Pearson (Table 4.5) |\n|---|---|---|---|---|\n");
     for m in sums {

@@ -1017,7 +1017,7 @@ fn bench_c3d(profile: &str, repeats: usize, out: &Path, export: &Path) -> Result
 }
 
 fn bench_i3d(weights: Option<PathBuf>, repeats: usize, out: &Path, export: &Path) -> Result<ExitCode> {
-    use candle_core::{Device, Tensor};
+    use candle_core::Device;
     use o2a_model::i3d;
     let dev = Device::Cpu;
     let path = weights.unwrap_or_else(|| o2a_core::installed_weights(i3d::INSTALLED_FILE));

@@ -1,0 +1,71 @@
+//! A resumed run refuses data or weights that changed since it started
+//! (issue: a rerun after editing `reach/human_0deg` reused the old vectors and
+//! recorded the new checksums).
+
+use std::path::Path;
+
+use o2a_core::load_experiment;
+use o2a_runner::{NoProgress, RunOptions};
+
+fn write_clip(dir: &Path, shade: u8) {
+    std::fs::create_dir_all(dir).unwrap();
+    for f in 0..16u32 {
+        let img = image::RgbImage::from_fn(32, 32, |x, y| {
+            image::Rgb([shade, (x * 7 + f * 3) as u8, (y * 5) as u8])
+        });
+        img.save(dir.join(format!("{f:03}.png"))).unwrap();
+    }
+}
+
+/// Marks a finished run as interrupted after its extraction (what a kill
+/// between the vectors and the tables leaves).
+fn interrupt(run: &Path) {
+    let p = run.join("run.json");
+    let text = std::fs::read_to_string(&p).unwrap();
+    let text = text.replace("\"status\": \"complete\"", "\"status\": \"running\"");
+    assert!(text.contains("\"running\""));
+    std::fs::write(p, text).unwrap();
+}
+
+#[test]
+fn a_resume_refuses_changed_frames() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = tmp.path().join("data");
+    for (class, shade) in [("reach", 20u8), ("push", 220u8)] {
+        for v in 0..2 {
+            write_clip(&data.join(class).join(format!("v{v}")), shade + v * 10);
+        }
+    }
+    let f = tmp.path().join("a.yaml");
+    std::fs::write(
+        &f,
+        format!(
+            "name: a\nkind: analysis\nseed: 0\ndata:\n  source: frame_folders\n  path: {}\n  classes: [reach, push]\n\
+             extractor:\n  profile: cpu\n  weights: random\n  size: 32\nanalysis:\n  metrics: [ari]\n  clustering_seeds: 2\n",
+            data.display()
+        ),
+    )
+    .unwrap();
+    let exp = load_experiment(&f, &[]).unwrap();
+    let opts = RunOptions {
+        results_root: tmp.path().join("results"),
+    };
+    let done = o2a_runner::run(&exp, &opts, &NoProgress).unwrap();
+    let before = std::fs::read_to_string(done.dir.join("run.json")).unwrap();
+
+    // Unchanged data: the interrupted run resumes and finishes.
+    interrupt(&done.dir);
+    let again = o2a_runner::run(&exp, &opts, &NoProgress).unwrap();
+    assert!(again.resumed);
+
+    // Changed frames: refused, naming the video, and the record is untouched.
+    interrupt(&done.dir);
+    write_clip(&data.join("reach/v0"), 99);
+    let e = format!("{:#}", o2a_runner::run(&exp, &opts, &NoProgress).unwrap_err());
+    assert!(e.contains("data changed"), "{e}");
+    assert!(e.contains("reach/v0: sha256"), "{e}");
+    assert!(e.contains("--force"), "{e}");
+    let after = std::fs::read_to_string(done.dir.join("run.json")).unwrap();
+    let sums = |t: &str| -> serde_json::Value { serde_json::from_str::<serde_json::Value>(t).unwrap()["dataset_checksums"].clone() };
+    assert_eq!(sums(&before), sums(&after));
+}
