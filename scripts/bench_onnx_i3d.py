@@ -120,11 +120,14 @@ def timed(sess, feed):
 
 
 impl = f"onnxruntime-{ort.__version__}"
-ours_rows = {}
+ours_rows = {}  # case -> (shape, o2a-candle seconds)
+ours_all = []  # (impl, case, seconds) of every o2a row
 for line in open(csv_path).read().splitlines()[1:]:
     f = line.split(",")
     if f[0].startswith("o2a"):
-        ours_rows[f[2]] = (f[3], float(f[4]))
+        ours_all.append((f[0], f[2], float(f[4])))
+        if f[0] == "o2a-candle":
+            ours_rows[f[2]] = (f[3], float(f[4]))
 
 rows = []
 for b in BLOCKS:
@@ -151,7 +154,8 @@ with open(csv_path, "a") as f:
     for case, shp, secs in rows:
         f.write(f"{impl},kinetics400,{case},{shp},{secs:.6f},{repeats},{os.cpu_count()}\n")
 for case, shp, secs in rows:
-    o = ours_rows.get(case, (None, float("nan")))[1]
-    print(f"{case:<16} onnxruntime {secs:8.4f} s   o2a {o:8.4f} s   ratio o2a/ort {o / secs:5.2f}")
+    for impl_, c, o in ours_all:
+        if c == case:
+            print(f"{case:<16} onnxruntime {secs:8.4f} s   {impl_:<16} {o:8.4f} s   ratio o2a/ort {o / secs:5.2f}")
 if not ok:
     sys.exit("o2a and onnxruntime disagree on the same input")

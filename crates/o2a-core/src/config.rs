@@ -164,6 +164,30 @@ pub fn default_tap(arch: Arch) -> Tap {
     }
 }
 
+/// Arithmetic of the extractor's convolutions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Precision {
+    /// The reproduction default.
+    #[default]
+    F32,
+    /// bf16 inputs and weights, f32 accumulation (oneDNN only; AMX where the CPU has it).
+    Bf16,
+}
+
+/// Which library runs the extractor's convolutions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Backend {
+    /// oneDNN where this build has it, else candle.
+    #[default]
+    Auto,
+    /// candle (im2col + gemm), everywhere.
+    Candle,
+    /// oneDNN (Debian's libdnnl 2.6); an error where the build lacks it.
+    Onednn,
+}
+
 /// Width/input profile of the extractor.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -517,6 +541,10 @@ pub struct RawExtractor {
     pub mean: Option<[f32; 3]>,
     /// Pixels are divided by this (default 255: values in [0, 1]).
     pub scale: Option<f32>,
+    /// `auto` (oneDNN where built, else candle), `candle` or `onednn`.
+    pub backend: Option<Backend>,
+    /// `f32` (default, for reproduction) or `bf16` (oneDNN).
+    pub precision: Option<Precision>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -598,6 +626,10 @@ pub struct ExtractorSpec {
     /// it), else no mean and scale 255.
     pub mean: Option<[f32; 3]>,
     pub scale: Option<f32>,
+    #[serde(default)]
+    pub backend: Backend,
+    #[serde(default)]
+    pub precision: Precision,
 }
 
 impl ExtractorSpec {
@@ -649,7 +681,10 @@ impl ExtractorSpec {
                     .unwrap_or_else(|| path.display().to_string())
             ),
         };
-        format!("{net}, {weights}")
+        match self.precision {
+            Precision::F32 => format!("{net}, {weights}"),
+            Precision::Bf16 => format!("{net}, {weights}, bf16 arithmetic"),
+        }
     }
 }
 
@@ -1764,6 +1799,16 @@ fn resolve_extractor(r: &Resolver<'_>, x: RawExtractor) -> Result<ExtractorSpec,
                 ));
             }
             v => v,
+        },
+        backend: x.backend.unwrap_or_default(),
+        precision: match (x.precision.unwrap_or_default(), x.backend) {
+            (Precision::Bf16, Some(Backend::Candle)) => {
+                return Err(r.invalid(
+                    "extractor.precision",
+                    "bf16 runs on oneDNN only; use backend: auto or onednn, or precision: f32",
+                ));
+            }
+            (p, _) => p,
         },
     })
 }

@@ -126,3 +126,9 @@ pub fn time_i3d(net: &I3d, x: &Tensor, repeats: usize) -> candle_core::Result<Ve
     }
     Ok(out)
 }
+
+/// The whole clip to the logits, `repeats` times (median after a warm-up
+/// that also builds any oneDNN primitives).
+pub fn time_clip(net: &I3d, x: &Tensor, tap: Tap, repeats: usize) -> candle_core::Result<f64> {
+    time(repeats, || net.forward_taps(x, &[tap]).map(|_| ()))
+}

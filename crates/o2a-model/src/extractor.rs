@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use candle_core::{Device, Tensor};
-use o2a_core::config::{Arch, ExtractorSpec, Profile, Tap, WeightsSpec};
+use o2a_core::config::{Arch, Backend, ExtractorSpec, Precision, Profile, Tap, WeightsSpec};
 
 use crate::{C3d, C3dConfig, I3d, I3dConfig, Preprocess, Result, i3d, init, weights};
 
@@ -96,9 +96,25 @@ pub fn build(
                 WeightsSpec::Random { seed } => I3d::random(cfg, *seed, device)?,
                 WeightsSpec::File { path } => I3d::load(cfg, path, device)?,
             };
+            let net = net.with_onednn(onednn(spec)?)?;
             Ok((ActionNet::I3d(net), pre))
         }
     }
+}
+
+/// The oneDNN precision `spec` asks for (`None`: candle).
+fn onednn(spec: &ExtractorSpec) -> Result<Option<Precision>> {
+    Ok(match (spec.backend, spec.precision) {
+        (Backend::Candle, Precision::F32) => None,
+        (Backend::Onednn, p) => Some(p),
+        (Backend::Auto, p) if crate::dnnl::available() => Some(p),
+        (Backend::Auto, Precision::F32) => None,
+        (_, Precision::Bf16) => {
+            return Err(crate::ModelError::Config(
+                "extractor.precision: bf16 needs the oneDNN backend, which this build lacks (install libdnnl-dev: `make setup`)".into(),
+            ));
+        }
+    })
 }
 
 /// I3D's preprocessing: explicit values, else the file's, else `x / 127.5 - 1`.

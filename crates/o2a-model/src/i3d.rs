@@ -26,10 +26,12 @@
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
+use std::sync::{Arc, Mutex};
 
 use candle_core::{DType, Device, Module, Tensor};
 
-use crate::conv3d::{Conv3d, Conv3dConfig};
+use crate::conv3d::{Conv3d, Conv3dConfig, tf_same_pad};
+use crate::dnnl::{ConvShape, DnnlConv, DnnlMaxPool, Precision};
 use crate::pool3d::max_pool3d_same;
 use crate::{ModelError, Result, Tap};
 
@@ -315,6 +317,80 @@ pub struct I3d {
     conv2c: Unit,
     mixed: Vec<Mixed>,
     logits: Unit,
+    /// oneDNN, at this precision, or candle (`None`).
+    onednn: Option<Precision>,
+    /// oneDNN primitives per input shape, built on first use.
+    plans: Arc<Mutex<HashMap<[usize; 5], Arc<Plan>>>>,
+}
+
+/// The oneDNN primitives of one input shape, in graph order.
+#[derive(Debug)]
+struct Plan {
+    stem: DnnlConv,
+    /// MaxPool3d_2a, MaxPool3d_3a, MaxPool3d_4a, MaxPool3d_5a.
+    pools: [DnnlMaxPool; 4],
+    conv2b: DnnlConv,
+    conv2c: DnnlConv,
+    /// Per mixed module: fused 1x1s, Branch_1 3x3, Branch_2 3x3, Branch_3 1x1.
+    mixed: Vec<[DnnlConv; 4]>,
+    /// Per mixed module: Branch_3's 3x3x3 max pool.
+    branch_pools: Vec<DnnlMaxPool>,
+}
+
+/// An NDHWC activation and its `[n, c, t, h, w]` dims.
+struct Act {
+    v: Vec<f32>,
+    d: [usize; 5],
+}
+
+impl Act {
+    /// Channels `from..from + len` as their own contiguous activation.
+    fn channels(&self, from: usize, len: usize) -> Act {
+        let c = self.d[1];
+        let mut v = Vec::with_capacity(self.v.len() / c * len);
+        for px in self.v.chunks_exact(c) {
+            v.extend_from_slice(&px[from..from + len]);
+        }
+        Act {
+            v,
+            d: [self.d[0], len, self.d[2], self.d[3], self.d[4]],
+        }
+    }
+
+    /// The mean over time and space per channel: `[n, c]`.
+    fn mean(&self, device: &Device) -> candle_core::Result<Tensor> {
+        let [n, c, t, h, w] = self.d;
+        let vol = t * h * w;
+        let mut out = vec![0f32; n * c];
+        for b in 0..n {
+            let mut acc = vec![0f64; c];
+            for px in self.v[b * vol * c..(b + 1) * vol * c].chunks_exact(c) {
+                for (a, v) in acc.iter_mut().zip(px) {
+                    *a += *v as f64;
+                }
+            }
+            for (o, a) in out[b * c..(b + 1) * c].iter_mut().zip(&acc) {
+                *o = (*a / vol as f64) as f32;
+            }
+        }
+        Tensor::from_vec(out, (n, c), device)
+    }
+}
+
+/// Concatenates NDHWC activations along the channels.
+fn concat(parts: &[&Act]) -> Act {
+    let c: usize = parts.iter().map(|p| p.d[1]).sum();
+    let px = parts[0].v.len() / parts[0].d[1];
+    let mut v = Vec::with_capacity(px * c);
+    for i in 0..px {
+        for p in parts {
+            let pc = p.d[1];
+            v.extend_from_slice(&p.v[i * pc..(i + 1) * pc]);
+        }
+    }
+    let mut d = parts[0].d;
+    d[1] = c;
+    Act { v, d }
 }
 
 fn werr(path: &Path, message: impl Into<String>) -> ModelError {
@@ -426,7 +502,199 @@ impl I3d {
             logits: get("Logits/Conv3d_0c_1x1")?,
             mixed,
             config,
+            onednn: crate::dnnl::available().then_some(Precision::F32),
+            plans: Arc::new(Mutex::new(HashMap::new())),
         })
+    }
+
+    /// Runs the convolutions on oneDNN at `precision` (`Some`) or on candle
+    /// (`None`); an error where this build has no oneDNN.
+    pub fn with_onednn(mut self, precision: Option<Precision>) -> Result<Self> {
+        if precision.is_some() && !crate::dnnl::available() {
+            return Err(ModelError::Config(
+                "extractor.backend: onednn, but this build has no oneDNN (install libdnnl-dev: `make setup`, then rebuild)".into(),
+            ));
+        }
+        self.onednn = precision;
+        self.plans = Arc::new(Mutex::new(HashMap::new()));
+        Ok(self)
+    }
+
+    /// `Some(precision)` when the convolutions run on oneDNN.
+    pub fn onednn(&self) -> Option<Precision> {
+        self.onednn
+    }
+
+    /// The oneDNN primitives for input `dims`, created once per shape.
+    fn plan(&self, dims: [usize; 5], precision: Precision) -> candle_core::Result<Arc<Plan>> {
+        let mut plans = self
+            .plans
+            .lock()
+            .map_err(|_| candle_core::Error::Msg("oneDNN plan cache poisoned".into()))?;
+        if let Some(p) = plans.get(&dims) {
+            return Ok(p.clone());
+        }
+        let conv = |u: &Unit, d: [usize; 5]| -> candle_core::Result<(DnnlConv, [usize; 5])> {
+            let (k, st) = (u.kernel, u.stride);
+            let pads: Vec<(usize, usize)> = (0..3).map(|i| tf_same_pad(k, st, d[2 + i])).collect();
+            let shape = ConvShape {
+                src: d,
+                out_channels: u.conv.weight().dim(0)?,
+                kernel: [k; 3],
+                stride: [st; 3],
+                pad_before: [pads[0].0, pads[1].0, pads[2].0],
+                pad_after: [pads[0].1, pads[1].1, pads[2].1],
+                relu: true,
+                precision,
+            };
+            let w = u.conv.weight().flatten_all()?.to_vec1::<f32>()?;
+            let b = match u.conv.bias() {
+                Some(b) => b.to_vec1::<f32>()?,
+                None => vec![0.0; shape.out_channels],
+            };
+            let c = DnnlConv::new(shape, &w, &b).map_err(candle_core::Error::Msg)?;
+            let out = c.dst_dims;
+            Ok((c, out))
+        };
+        let pool = |d: [usize; 5], k: [usize; 3], st: [usize; 3]| -> candle_core::Result<DnnlMaxPool> {
+            let pads: Vec<(usize, usize)> = (0..3).map(|i| tf_same_pad(k[i], st[i], d[2 + i])).collect();
+            DnnlMaxPool::new(
+                d,
+                k,
+                st,
+                [pads[0].0, pads[1].0, pads[2].0],
+                [pads[0].1, pads[1].1, pads[2].1],
+            )
+            .map_err(candle_core::Error::Msg)
+        };
+        let (stem, d) = conv(&self.stem, dims)?;
+        let p2a = pool(d, [1, 3, 3], [1, 2, 2])?;
+        let (conv2b, d) = conv(&self.conv2b, p2a.dst_dims)?;
+        let (conv2c, d) = conv(&self.conv2c, d)?;
+        let p3a = pool(d, [1, 3, 3], [1, 2, 2])?;
+        let mut d = p3a.dst_dims;
+        let (mut mixed, mut branch_pools, mut later) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, m) in self.mixed.iter().enumerate() {
+            if i == 2 {
+                later.push(pool(d, [3, 3, 3], [2, 2, 2])?);
+                d = later[0].dst_dims;
+            }
+            if i == 7 {
+                later.push(pool(d, [2, 2, 2], [2, 2, 2])?);
+                d = later[1].dst_dims;
+            }
+            let w = &m.widths;
+            let (fused, _) = conv(&m.fused, d)?;
+            let (b1, _) = conv(&m.b1, [d[0], w[1], d[2], d[3], d[4]])?;
+            let (b2, _) = conv(&m.b2, [d[0], w[3], d[2], d[3], d[4]])?;
+            branch_pools.push(pool(d, [3, 3, 3], [1, 1, 1])?);
+            let (b3, _) = conv(&m.b3, d)?;
+            d[1] = mixed_out(w);
+            mixed.push([fused, b1, b2, b3]);
+        }
+        let [p4a, p5a]: [DnnlMaxPool; 2] = later
+            .try_into()
+            .map_err(|_| candle_core::Error::Msg("I3D plan: pools 4a and 5a".into()))?;
+        let plan = Arc::new(Plan {
+            stem,
+            pools: [p2a, p3a, p4a, p5a],
+            conv2b,
+            conv2c,
+            mixed,
+            branch_pools,
+        });
+        plans.insert(dims, plan.clone());
+        Ok(plan)
+    }
+
+    /// The oneDNN forward: activations stay channels-last from the input's
+    /// one reorder to the taps.
+    fn forward_onednn(
+        &self,
+        x: &Tensor,
+        taps: &[Tap],
+        precision: Precision,
+    ) -> candle_core::Result<BTreeMap<Tap, Tensor>> {
+        let (n, c, t, h, w) = x.dims5()?;
+        let dims = [n, c, t, h, w];
+        let plan = self.plan(dims, precision)?;
+        let dev = x.device();
+        let run = |conv: &DnnlConv, a: &Act| -> candle_core::Result<Act> {
+            let mut v = vec![0f32; conv.dst_dims.iter().product()];
+            conv.run(&a.v, &mut v).map_err(candle_core::Error::Msg)?;
+            Ok(Act { v, d: conv.dst_dims })
+        };
+        let pool = |p: &DnnlMaxPool, a: &Act| -> candle_core::Result<Act> {
+            let mut v = vec![0f32; p.dst_dims.iter().product()];
+            p.run(&a.v, &mut v).map_err(candle_core::Error::Msg)?;
+            Ok(Act { v, d: p.dst_dims })
+        };
+        let deepest = taps.iter().max().copied().unwrap_or(Tap::Mixed4f);
+        let mut out = BTreeMap::new();
+        let a = Act {
+            v: crate::dnnl::to_ndhwc(&x.flatten_all()?.to_vec1::<f32>()?, dims),
+            d: dims,
+        };
+        let a = pool(&plan.pools[0], &run(&plan.stem, &a)?)?;
+        let a = run(&plan.conv2b, &a)?;
+        let mut a = pool(&plan.pools[1], &run(&plan.conv2c, &a)?)?;
+        for (i, (m, convs)) in self.mixed.iter().zip(&plan.mixed).enumerate() {
+            if i == 2 {
+                a = pool(&plan.pools[2], &a)?;
+            }
+            if i == 7 {
+                if taps.contains(&Tap::Mixed4f) {
+                    out.insert(Tap::Mixed4f, a.mean(dev)?);
+                }
+                if deepest == Tap::Mixed4f {
+                    return Ok(out);
+                }
+                a = pool(&plan.pools[3], &a)?;
+            }
+            let w = &m.widths;
+            let f = run(&convs[0], &a)?;
+            let b0 = f.channels(0, w[0]);
+            let b1 = run(&convs[1], &f.channels(w[0], w[1]))?;
+            let b2 = run(&convs[2], &f.channels(w[0] + w[1], w[3]))?;
+            let b3 = run(&convs[3], &pool(&plan.branch_pools[i], &a)?)?;
+            a = concat(&[&b0, &b1, &b2, &b3]);
+        }
+        if taps.contains(&Tap::Mixed5c) {
+            out.insert(Tap::Mixed5c, a.mean(dev)?);
+        }
+        if deepest == Tap::Mixed5c {
+            return Ok(out);
+        }
+        // The logits from the NCDHW view of Mixed_5c, as the candle path does.
+        let [n5, c5, t5, h5, w5] = a.d;
+        let mut nc = vec![0f32; a.v.len()];
+        let vol = t5 * h5 * w5;
+        for b in 0..n5 {
+            for p in 0..vol {
+                for ch in 0..c5 {
+                    nc[(b * c5 + ch) * vol + p] = a.v[(b * vol + p) * c5 + ch];
+                }
+            }
+        }
+        let x5 = Tensor::from_vec(nc, (n5, c5, t5, h5, w5), dev)?;
+        out.insert(Tap::Logits, self.logits_of(&x5)?);
+        Ok(out)
+    }
+
+    /// Logits from Mixed_5c `[b, c, t, 7, 7]`: average pool (2, 7, 7) VALID,
+    /// stride 1, then the 1x1 conv with bias, squeezed, averaged over time.
+    fn logits_of(&self, x: &Tensor) -> candle_core::Result<Tensor> {
+        let (b, c, t5, h5, w5) = x.dims5()?;
+        if t5 < 2 || h5 != 7 || w5 != 7 {
+            candle_core::bail!(
+                "the logits need Mixed_5c of at least 2 x 7 x 7 (16+ frames at 224 x 224, at least {MIN_FRAMES} frames); got {t5} x {h5} x {w5}"
+            );
+        }
+        let s = x.flatten_from(3)?.mean(3)?; // [b, c, t5]: the 7x7 mean
+        let pooled = ((s.narrow(2, 0, t5 - 1)? + s.narrow(2, 1, t5 - 1)?)? * 0.5)?;
+        let pooled = pooled.reshape((b, c, t5 - 1, 1, 1))?;
+        let logits = self.logits.forward(&pooled, false)?; // [b, 400, t5-1, 1, 1]
+        logits.flatten_from(2)?.mean(2)
     }
 
     /// One forward returning the requested taps (`[b, width]` each).
@@ -450,6 +718,9 @@ impl I3d {
             );
         }
         let _ = (h, w);
+        if let Some(p) = self.onednn {
+            return self.forward_onednn(x, taps, p);
+        }
         let x = self.stem.forward(x, true)?;
         let x = max_pool3d_same(&x, (1, 3, 3), (1, 2, 2))?;
         let x = self.conv2b.forward(&x, true)?;
@@ -476,19 +747,7 @@ impl I3d {
         if deepest == Tap::Mixed5c {
             return Ok(out);
         }
-        // Logits: average pool (2, 7, 7) VALID, stride 1, then the 1x1 conv
-        // with bias, squeezed spatially, averaged over time.
-        let (b, c, t5, h5, w5) = x.dims5()?;
-        if t5 < 2 || h5 != 7 || w5 != 7 {
-            candle_core::bail!(
-                "the logits need Mixed_5c of at least 2 x 7 x 7 (16+ frames at 224 x 224, at least {MIN_FRAMES} frames); got {t5} x {h5} x {w5}"
-            );
-        }
-        let s = x.flatten_from(3)?.mean(3)?; // [b, c, t5]: the 7x7 mean
-        let pooled = ((s.narrow(2, 0, t5 - 1)? + s.narrow(2, 1, t5 - 1)?)? * 0.5)?;
-        let pooled = pooled.reshape((b, c, t5 - 1, 1, 1))?;
-        let logits = self.logits.forward(&pooled, false)?; // [b, 400, t5-1, 1, 1]
-        out.insert(Tap::Logits, logits.flatten_from(2)?.mean(2)?);
+        out.insert(Tap::Logits, self.logits_of(&x)?);
         Ok(out)
     }
 

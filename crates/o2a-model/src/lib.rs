@@ -9,6 +9,7 @@
 pub mod bench;
 pub mod c3d;
 pub mod conv3d;
+pub mod dnnl;
 pub mod extractor;
 pub mod frames;
 pub mod i3d;

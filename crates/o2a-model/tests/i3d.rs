@@ -6,6 +6,7 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 
 use candle_core::{Device, Tensor};
+use o2a_model::dnnl::Precision;
 use o2a_model::i3d::{self, I3d, I3dConfig};
 use o2a_model::{ModelError, Tap};
 
@@ -17,6 +18,20 @@ fn installed() -> PathBuf {
         p.display()
     );
     p
+}
+
+/// oneDNN is part of every build made after `make setup` (libdnnl-dev);
+/// `O2A_NO_DNNL=1` builds without it on purpose.
+fn onednn_required() -> bool {
+    if std::env::var_os("O2A_NO_DNNL").is_some() {
+        eprintln!("O2A_NO_DNNL set: the oneDNN backend is not tested");
+        return false;
+    }
+    assert!(
+        o2a_model::dnnl::available(),
+        "this build has no oneDNN: install libdnnl-dev (`make setup`) and rebuild, or set O2A_NO_DNNL=1"
+    );
+    true
 }
 
 /// The inputs of `pattern()` in scripts/make_i3d_fixtures.py, as `[1, 3, t, 224, 224]`.
@@ -73,14 +88,27 @@ fn matches_the_flax_reference() {
         };
         let net = I3d::load(cfg, &path, &Device::Cpu).unwrap();
         let x = pattern(kind, frames);
-        let out = net.forward_taps(&x, &Tap::I3D).unwrap();
-        for (tap, key) in [(Tap::Mixed4f, "mixed_4f"), (Tap::Mixed5c, "mixed_5c"), (Tap::Logits, "logits")] {
-            let want: Vec<f64> = case[key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
-            let got = out[&tap].flatten_all().unwrap().to_vec1::<f32>().unwrap();
-            let e = rel_err(&got, &want);
-            eprintln!("{kind} ({frames} frames) {key}: max relative error {e:.2e}");
-            assert!(e <= 1e-4, "{kind} {key}: relative error {e:.3e} > 1e-4");
+        // candle and oneDNN f32 to 1e-4; oneDNN bf16 (8-bit mantissas through
+        // 57 convolutions) to 2e-2: measured 6e-3 (mixed_4f) to 1.1e-2 (logits).
+        let mut backends = vec![(None, 1e-4)];
+        if onednn_required() {
+            backends.push((Some(Precision::F32), 1e-4));
+            backends.push((Some(Precision::Bf16), 2e-2));
         }
+        let mut out = None;
+        for (backend, tol) in backends {
+            let net = net.clone().with_onednn(backend).unwrap();
+            let o = net.forward_taps(&x, &Tap::I3D).unwrap();
+            for (tap, key) in [(Tap::Mixed4f, "mixed_4f"), (Tap::Mixed5c, "mixed_5c"), (Tap::Logits, "logits")] {
+                let want: Vec<f64> = case[key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+                let got = o[&tap].flatten_all().unwrap().to_vec1::<f32>().unwrap();
+                let e = rel_err(&got, &want);
+                eprintln!("{kind} ({frames} frames) {key} {backend:?}: max relative error {e:.2e}");
+                assert!(e <= tol, "{kind} {key} {backend:?}: relative error {e:.3e} > {tol:e}");
+            }
+            out.get_or_insert(o);
+        }
+        let out = out.unwrap();
         // The same top-5 Kinetics classes as the reference.
         let logits = out[&Tap::Logits].flatten_all().unwrap().to_vec1::<f32>().unwrap();
         let mut order: Vec<usize> = (0..logits.len()).collect();
@@ -97,7 +125,17 @@ fn computes_nothing_past_the_deepest_tap_and_concatenates_in_order() {
         size: 64,
         ..Default::default()
     };
-    let net = I3d::random(cfg, 3, &Device::Cpu).unwrap();
+    let candle = I3d::random(cfg, 3, &Device::Cpu).unwrap().with_onednn(None).unwrap();
+    let mut nets = vec![candle.clone()];
+    if onednn_required() {
+        nets.push(candle.clone().with_onednn(Some(Precision::F32)).unwrap());
+    }
+    for net in nets {
+        nothing_past_the_deepest_tap(&net);
+    }
+}
+
+fn nothing_past_the_deepest_tap(net: &I3d) {
     let n = 2 * 3 * i3d::MIN_FRAMES * 64 * 64;
     let v: Vec<f32> = (0..n).map(|i| ((i * 7919 % 255) as f32) / 127.5 - 1.0).collect();
     let x = Tensor::from_vec(v, (2, 3, i3d::MIN_FRAMES, 64, 64), &Device::Cpu).unwrap();

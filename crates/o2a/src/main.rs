@@ -124,6 +124,12 @@ enum Command {
         /// N_f, frames sampled uniformly over each video (default 16).
         #[arg(long, default_value_t = 16)]
         frames: usize,
+        /// auto (oneDNN where built, else candle), candle or onednn.
+        #[arg(long, value_enum, default_value = "auto")]
+        backend: BackendArg,
+        /// f32 or bf16 (oneDNN).
+        #[arg(long, value_enum, default_value = "f32")]
+        precision: PrecisionArg,
         /// Video folders (one row each).
         #[arg(long = "video", required = true)]
         videos: Vec<PathBuf>,
@@ -729,6 +735,8 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             profile,
             classes,
             frames,
+            backend,
+            precision,
             videos,
             layer,
             out,
@@ -742,6 +750,8 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
                 profile: &profile,
                 classes,
                 frames,
+                backend: backend.into(),
+                precision: precision.into(),
             },
             &videos,
             layer.as_deref(),
@@ -1038,7 +1048,8 @@ fn bench_i3d(weights: Option<PathBuf>, repeats: usize, out: &Path, export: &Path
         let v: Vec<f32> = outs[&tap].flatten_all()?.to_vec1()?;
         o2a_runner::npy::write_array(&export.join(file), &[1, v.len()], &v)?;
     }
-    let rows = o2a_model::bench::time_i3d(&net, &x, repeats)?;
+    let candle = net.clone().with_onednn(None)?;
+    let rows = o2a_model::bench::time_i3d(&candle, &x, repeats)?;
     let threads = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
@@ -1048,7 +1059,27 @@ fn bench_i3d(weights: Option<PathBuf>, repeats: usize, out: &Path, export: &Path
             "o2a-candle,kinetics400,{},{},{:.6},{},{threads}\n",
             r.case, r.shape, r.median_secs, r.repeats
         ));
-        println!("{:<16} {:<22} {:>9.4} s", r.case, r.shape, r.median_secs);
+        println!("{:<16} {:<22} {:>9.4} s  candle", r.case, r.shape, r.median_secs);
+    }
+    if o2a_model::dnnl::available() {
+        use o2a_model::dnnl::Precision;
+        let want = candle.forward_taps(&x, &[Tap::Logits])?[&Tap::Logits]
+            .flatten_all()?
+            .to_vec1::<f32>()?;
+        for (p, label) in [(Precision::F32, "o2a-onednn-f32"), (Precision::Bf16, "o2a-onednn-bf16")] {
+            let n = net.clone().with_onednn(Some(p))?;
+            let got = n.forward_taps(&x, &[Tap::Logits])?[&Tap::Logits].flatten_all()?.to_vec1::<f32>()?;
+            let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
+            let err = got.iter().zip(&want).fold(0f32, |m, (a, b)| m.max((a - b).abs())) / scale;
+            for (case, tap) in [("clip_mixed_5c", Tap::Mixed5c), ("clip_logits", Tap::Logits)] {
+                let secs = o2a_model::bench::time_clip(&n, &x, tap, repeats)?;
+                let shape = dims.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("x");
+                csv.push_str(&format!(
+                    "{label},kinetics400,{case},{shape},{secs:.6},{repeats},{threads}\n"
+                ));
+                println!("{case:<16} {shape:<22} {secs:>9.4} s  {label} (logits vs candle: {err:.1e} relative)");
+            }
+        }
     }
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir)?;
@@ -1375,6 +1406,38 @@ fn analyze(
     Ok(ExitCode::SUCCESS)
 }
 
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum BackendArg {
+    Auto,
+    Candle,
+    Onednn,
+}
+
+impl From<BackendArg> for o2a_core::config::Backend {
+    fn from(b: BackendArg) -> Self {
+        match b {
+            BackendArg::Auto => Self::Auto,
+            BackendArg::Candle => Self::Candle,
+            BackendArg::Onednn => Self::Onednn,
+        }
+    }
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum PrecisionArg {
+    F32,
+    Bf16,
+}
+
+impl From<PrecisionArg> for o2a_core::config::Precision {
+    fn from(p: PrecisionArg) -> Self {
+        match p {
+            PrecisionArg::F32 => Self::F32,
+            PrecisionArg::Bf16 => Self::Bf16,
+        }
+    }
+}
+
 struct ExtractArgs<'a> {
     arch: &'a str,
     weights: Option<&'a str>,
@@ -1382,6 +1445,8 @@ struct ExtractArgs<'a> {
     profile: &'a str,
     classes: Option<usize>,
     frames: usize,
+    backend: o2a_core::config::Backend,
+    precision: o2a_core::config::Precision,
 }
 
 fn extract(
@@ -1448,6 +1513,8 @@ fn extract(
         layers: vec![taps.clone()],
         mean,
         scale,
+        backend: a.backend,
+        precision: a.precision,
     };
     let device = Device::Cpu;
     let (net, pre) = o2a_model::extractor::build(&spec, None, &device)?;

@@ -1,0 +1,193 @@
+// A C ABI over the few oneDNN 2.6 calls o2a uses: a forward-inference 3D
+// convolution on channels-last (NDHWC) f32 activations, with bias and an
+// optional fused ReLU, computing in f32 or bf16 (AMX where the CPU has it),
+// and 3D max pooling on the same layout.
+//
+// Why a shim and not direct FFI from Rust: oneDNN 2.6's C API passes
+// `dnnl_memory_desc_t` by value, a ~1 KB struct with unions whose layout Rust
+// would have to mirror exactly; here the C++ API keeps it on this side, and
+// Rust sees opaque handles (src/dnnl.rs). Built by build.rs when Debian's
+// libdnnl-dev (2.6.3) is installed; linked with -ldnnl (OpenMP threads).
+#include <oneapi/dnnl/dnnl.hpp>
+
+#include <cstdint>
+#include <cstring>
+#include <mutex>
+#include <string>
+
+using namespace dnnl;
+
+namespace {
+
+engine& cpu() {
+    static engine e(engine::kind::cpu, 0);
+    return e;
+}
+
+void set_err(char* err, size_t n, const std::string& msg) {
+    if (err && n) {
+        std::strncpy(err, msg.c_str(), n - 1);
+        err[n - 1] = 0;
+    }
+}
+
+}  // namespace
+
+struct o2a_dnnl_conv {
+    convolution_forward prim;
+    memory::desc src_user;  // f32 ndhwc, as the caller holds it
+    memory::desc src;       // what the primitive reads (f32 or bf16 ndhwc)
+    memory::desc dst;       // f32 ndhwc
+    memory weights;         // reordered once into the primitive's layout
+    memory bias;
+    bool bf16;
+    std::string impl;
+    std::mutex mu;  // one execution at a time per primitive
+};
+
+extern "C" {
+
+// dims: src n, c, d, h, w; kernel, stride, pad_l, pad_r: d, h, w.
+// weights: [oc, ic, kd, kh, kw] f32 (PyTorch layout); bias: [oc] f32.
+o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const int64_t* kernel,
+                                    const int64_t* stride, const int64_t* pad_l,
+                                    const int64_t* pad_r, const float* w, const float* b,
+                                    int relu, int bf16, char* err, size_t errlen) {
+    try {
+        memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
+        memory::dims dst = {src_dims[0], oc, 0, 0, 0};
+        for (int i = 0; i < 3; i++) {
+            int64_t span = src_dims[2 + i] + pad_l[i] + pad_r[i] - kernel[i];
+            if (span < 0 || stride[i] <= 0) {
+                set_err(err, errlen, "input smaller than the kernel, or a zero stride");
+                return nullptr;
+            }
+            dst[2 + i] = span / stride[i] + 1;
+        }
+        memory::dims wdims = {oc, src_dims[1], kernel[0], kernel[1], kernel[2]};
+        auto f32 = memory::data_type::f32;
+        auto dt = bf16 ? memory::data_type::bf16 : f32;
+        auto src_md = memory::desc(src, dt, memory::format_tag::ndhwc);
+        auto dst_md = memory::desc(dst, f32, memory::format_tag::ndhwc);
+        auto w_any = memory::desc(wdims, dt, memory::format_tag::any);
+        auto b_md = memory::desc({oc}, f32, memory::format_tag::x);
+        convolution_forward::desc d(prop_kind::forward_inference, algorithm::convolution_direct,
+                                    src_md, w_any, b_md, dst_md,
+                                    {stride[0], stride[1], stride[2]},
+                                    {pad_l[0], pad_l[1], pad_l[2]},
+                                    {pad_r[0], pad_r[1], pad_r[2]});
+        post_ops po;
+        if (relu) po.append_eltwise(1.f, algorithm::eltwise_relu, 0.f, 0.f);
+        primitive_attr attr;
+        attr.set_post_ops(po);
+        convolution_forward::primitive_desc pd(d, attr, cpu());
+        auto c = new o2a_dnnl_conv{convolution_forward(pd),
+                                   memory::desc(src, f32, memory::format_tag::ndhwc),
+                                   src_md,
+                                   dst_md,
+                                   memory(pd.weights_desc(), cpu()),
+                                   memory(b_md, cpu()),
+                                   bf16 != 0,
+                                   pd.impl_info_str(),
+                                   {}};
+        memory wuser({wdims, f32, memory::format_tag::oidhw}, cpu(), const_cast<float*>(w));
+        stream s(cpu());
+        reorder(wuser, c->weights).execute(s, wuser, c->weights);
+        s.wait();
+        std::memcpy(c->bias.get_data_handle(), b, sizeof(float) * oc);
+        return c;
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return nullptr;
+    }
+}
+
+// src: f32 ndhwc of the dims given at creation; dst: f32 ndhwc of the output.
+int o2a_dnnl_conv_exec(o2a_dnnl_conv* c, const float* src, float* dst, char* err, size_t errlen) {
+    try {
+        std::lock_guard<std::mutex> lock(c->mu);
+        stream s(cpu());
+        memory user(c->src_user, cpu(), const_cast<float*>(src));
+        memory out(c->dst, cpu(), dst);
+        if (c->bf16) {
+            memory half(c->src, cpu());
+            reorder(user, half).execute(s, user, half);
+            c->prim.execute(s, {{DNNL_ARG_SRC, half},
+                                {DNNL_ARG_WEIGHTS, c->weights},
+                                {DNNL_ARG_BIAS, c->bias},
+                                {DNNL_ARG_DST, out}});
+        } else {
+            c->prim.execute(s, {{DNNL_ARG_SRC, user},
+                                {DNNL_ARG_WEIGHTS, c->weights},
+                                {DNNL_ARG_BIAS, c->bias},
+                                {DNNL_ARG_DST, out}});
+        }
+        s.wait();
+        return 0;
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return 1;
+    }
+}
+
+struct o2a_dnnl_pool {
+    pooling_forward prim;
+    memory::desc src;
+    memory::desc dst;
+    std::mutex mu;
+};
+
+// Max pooling on f32 NDHWC; padded cells never win (TF "SAME" semantics).
+// dims: src n, c, d, h, w; kernel, stride, pad_l, pad_r: d, h, w.
+o2a_dnnl_pool* o2a_dnnl_pool_create(const int64_t* src_dims, const int64_t* kernel,
+                                    const int64_t* stride, const int64_t* pad_l,
+                                    const int64_t* pad_r, char* err, size_t errlen) {
+    try {
+        memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
+        memory::dims dst = {src_dims[0], src_dims[1], 0, 0, 0};
+        for (int i = 0; i < 3; i++) {
+            int64_t span = src_dims[2 + i] + pad_l[i] + pad_r[i] - kernel[i];
+            if (span < 0 || stride[i] <= 0) {
+                set_err(err, errlen, "input smaller than the window, or a zero stride");
+                return nullptr;
+            }
+            dst[2 + i] = span / stride[i] + 1;
+        }
+        auto f32 = memory::data_type::f32;
+        auto src_md = memory::desc(src, f32, memory::format_tag::ndhwc);
+        auto dst_md = memory::desc(dst, f32, memory::format_tag::ndhwc);
+        pooling_forward::desc d(prop_kind::forward_inference, algorithm::pooling_max, src_md,
+                                dst_md, {stride[0], stride[1], stride[2]},
+                                {kernel[0], kernel[1], kernel[2]}, {pad_l[0], pad_l[1], pad_l[2]},
+                                {pad_r[0], pad_r[1], pad_r[2]});
+        pooling_forward::primitive_desc pd(d, cpu());
+        return new o2a_dnnl_pool{pooling_forward(pd), src_md, dst_md, {}};
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return nullptr;
+    }
+}
+
+int o2a_dnnl_pool_exec(o2a_dnnl_pool* p, const float* src, float* dst, char* err, size_t errlen) {
+    try {
+        std::lock_guard<std::mutex> lock(p->mu);
+        stream s(cpu());
+        memory in(p->src, cpu(), const_cast<float*>(src));
+        memory out(p->dst, cpu(), dst);
+        p->prim.execute(s, {{DNNL_ARG_SRC, in}, {DNNL_ARG_DST, out}});
+        s.wait();
+        return 0;
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return 1;
+    }
+}
+
+void o2a_dnnl_pool_destroy(o2a_dnnl_pool* p) { delete p; }
+
+// The implementation oneDNN chose, e.g. "brgconv:avx512_core_amx_bf16".
+const char* o2a_dnnl_conv_impl(const o2a_dnnl_conv* c) { return c->impl.c_str(); }
+
+void o2a_dnnl_conv_destroy(o2a_dnnl_conv* c) { delete c; }
+
+}  // extern "C"

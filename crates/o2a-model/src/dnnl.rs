@@ -1,0 +1,503 @@
+//! oneDNN convolutions (Debian's libdnnl 2.6.3) through the C shim in
+//! `dnnl/shim.cpp`: a safe handle per convolution shape, weights reordered
+//! once into the layout the library picks, activations channels-last
+//! (NDHWC) f32, computing in f32 or bf16 (AMX tiles where the CPU has them).
+//! Without libdnnl-dev at build time [`available`] is false and
+//! [`DnnlConv::new`] says so; callers then use candle.
+
+pub use o2a_core::config::Precision;
+
+/// One convolution: fixed input dims, weights and bias, optional ReLU.
+pub struct DnnlConv {
+    #[cfg(o2a_dnnl)]
+    ptr: std::ptr::NonNull<ffi::Conv>,
+    /// `[n, c, d, h, w]` of the input.
+    pub src_dims: [usize; 5],
+    /// `[n, oc, d, h, w]` of the output.
+    pub dst_dims: [usize; 5],
+}
+
+/// Whether this build has the oneDNN backend.
+pub fn available() -> bool {
+    cfg!(o2a_dnnl)
+}
+
+/// Shape and options of a convolution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct ConvShape {
+    pub src: [usize; 5],
+    pub out_channels: usize,
+    pub kernel: [usize; 3],
+    pub stride: [usize; 3],
+    pub pad_before: [usize; 3],
+    pub pad_after: [usize; 3],
+    pub relu: bool,
+    pub precision: Precision,
+}
+
+impl ConvShape {
+    pub fn dst(&self) -> [usize; 5] {
+        let mut d = [self.src[0], self.out_channels, 0, 0, 0];
+        for i in 0..3 {
+            let span = (self.src[2 + i] + self.pad_before[i] + self.pad_after[i])
+                .saturating_sub(self.kernel[i]);
+            d[2 + i] = span / self.stride[i].max(1) + 1;
+        }
+        d
+    }
+}
+
+#[cfg(o2a_dnnl)]
+mod ffi {
+    use std::os::raw::{c_char, c_int};
+
+    #[repr(C)]
+    pub struct Conv {
+        _private: [u8; 0],
+    }
+
+    #[repr(C)]
+    pub struct Pool {
+        _private: [u8; 0],
+    }
+
+    unsafe extern "C" {
+        pub fn o2a_dnnl_conv_create(
+            src_dims: *const i64,
+            oc: i64,
+            kernel: *const i64,
+            stride: *const i64,
+            pad_l: *const i64,
+            pad_r: *const i64,
+            w: *const f32,
+            b: *const f32,
+            relu: c_int,
+            bf16: c_int,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> *mut Conv;
+        pub fn o2a_dnnl_conv_exec(
+            c: *mut Conv,
+            src: *const f32,
+            dst: *mut f32,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> c_int;
+        pub fn o2a_dnnl_conv_impl(c: *const Conv) -> *const c_char;
+        pub fn o2a_dnnl_conv_destroy(c: *mut Conv);
+        pub fn o2a_dnnl_pool_create(
+            src_dims: *const i64,
+            kernel: *const i64,
+            stride: *const i64,
+            pad_l: *const i64,
+            pad_r: *const i64,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> *mut Pool;
+        pub fn o2a_dnnl_pool_exec(
+            p: *mut Pool,
+            src: *const f32,
+            dst: *mut f32,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> c_int;
+        pub fn o2a_dnnl_pool_destroy(p: *mut Pool);
+    }
+}
+
+#[cfg(o2a_dnnl)]
+fn message(buf: &[u8]) -> String {
+    let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
+    String::from_utf8_lossy(&buf[..end]).into_owned()
+}
+
+impl DnnlConv {
+    /// `weights` `[oc, ic, kd, kh, kw]` (PyTorch layout), `bias` `[oc]`.
+    pub fn new(shape: ConvShape, weights: &[f32], bias: &[f32]) -> Result<Self, String> {
+        let ic = shape.src[1];
+        let want = shape.out_channels * ic * shape.kernel.iter().product::<usize>();
+        if weights.len() != want || bias.len() != shape.out_channels {
+            return Err(format!(
+                "oneDNN conv: {} weights and {} biases for {want} and {}",
+                weights.len(),
+                bias.len(),
+                shape.out_channels
+            ));
+        }
+        #[cfg(o2a_dnnl)]
+        {
+            let i = |v: &[usize]| v.iter().map(|&x| x as i64).collect::<Vec<i64>>();
+            let mut err = vec![0u8; 512];
+            // SAFETY: every pointer refers to a live buffer of the length the
+            // shim reads (5 dims, 3 per kernel/stride/pads, the checked
+            // weights and bias); the shim copies what it keeps.
+            let ptr = unsafe {
+                ffi::o2a_dnnl_conv_create(
+                    i(&shape.src).as_ptr(),
+                    shape.out_channels as i64,
+                    i(&shape.kernel).as_ptr(),
+                    i(&shape.stride).as_ptr(),
+                    i(&shape.pad_before).as_ptr(),
+                    i(&shape.pad_after).as_ptr(),
+                    weights.as_ptr(),
+                    bias.as_ptr(),
+                    shape.relu as i32,
+                    (shape.precision == Precision::Bf16) as i32,
+                    err.as_mut_ptr().cast(),
+                    err.len(),
+                )
+            };
+            match std::ptr::NonNull::new(ptr) {
+                Some(ptr) => Ok(DnnlConv {
+                    ptr,
+                    src_dims: shape.src,
+                    dst_dims: shape.dst(),
+                }),
+                None => Err(format!("oneDNN conv {shape:?}: {}", message(&err))),
+            }
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            let _ = shape;
+            Err("this build has no oneDNN backend (install libdnnl-dev: `make setup`)".into())
+        }
+    }
+
+    /// Runs on `src` (f32 NDHWC, `src_dims`) into `dst` (f32 NDHWC, `dst_dims`).
+    pub fn run(&self, src: &[f32], dst: &mut [f32]) -> Result<(), String> {
+        let (ns, nd) = (
+            self.src_dims.iter().product::<usize>(),
+            self.dst_dims.iter().product::<usize>(),
+        );
+        if src.len() != ns || dst.len() != nd {
+            return Err(format!(
+                "oneDNN conv: buffers of {} and {} for {:?} -> {:?}",
+                src.len(),
+                dst.len(),
+                self.src_dims,
+                self.dst_dims
+            ));
+        }
+        #[cfg(o2a_dnnl)]
+        {
+            let mut err = vec![0u8; 512];
+            // SAFETY: the handle is live (owned by self); src and dst hold
+            // exactly the elements of the dims the primitive was created for.
+            let rc = unsafe {
+                ffi::o2a_dnnl_conv_exec(
+                    self.ptr.as_ptr(),
+                    src.as_ptr(),
+                    dst.as_mut_ptr(),
+                    err.as_mut_ptr().cast(),
+                    err.len(),
+                )
+            };
+            if rc == 0 { Ok(()) } else { Err(message(&err)) }
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            Err("this build has no oneDNN backend".into())
+        }
+    }
+
+    /// The implementation oneDNN chose (e.g. `brgconv:avx512_core_amx_bf16`).
+    pub fn implementation(&self) -> String {
+        #[cfg(o2a_dnnl)]
+        {
+            // SAFETY: the handle is live; the shim returns a NUL-terminated
+            // string owned by the handle, copied here.
+            unsafe {
+                std::ffi::CStr::from_ptr(ffi::o2a_dnnl_conv_impl(self.ptr.as_ptr()))
+                    .to_string_lossy()
+                    .into_owned()
+            }
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            String::new()
+        }
+    }
+}
+
+#[cfg(o2a_dnnl)]
+impl Drop for DnnlConv {
+    fn drop(&mut self) {
+        // SAFETY: created by o2a_dnnl_conv_create, destroyed once here.
+        unsafe { ffi::o2a_dnnl_conv_destroy(self.ptr.as_ptr()) }
+    }
+}
+
+// SAFETY: the shim serialises executions of one primitive with a mutex and
+// oneDNN primitives and memories may be used from any thread.
+unsafe impl Send for DnnlConv {}
+unsafe impl Sync for DnnlConv {}
+
+impl std::fmt::Debug for DnnlConv {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DnnlConv")
+            .field("src_dims", &self.src_dims)
+            .field("dst_dims", &self.dst_dims)
+            .finish()
+    }
+}
+
+/// Max pooling on f32 NDHWC with explicit padding, where padded cells never
+/// win (TensorFlow's "SAME" with [`crate::conv3d::tf_same_pad`]).
+pub struct DnnlMaxPool {
+    #[cfg(o2a_dnnl)]
+    ptr: std::ptr::NonNull<ffi::Pool>,
+    pub src_dims: [usize; 5],
+    pub dst_dims: [usize; 5],
+}
+
+impl DnnlMaxPool {
+    pub fn new(
+        src: [usize; 5],
+        kernel: [usize; 3],
+        stride: [usize; 3],
+        pad_before: [usize; 3],
+        pad_after: [usize; 3],
+    ) -> Result<Self, String> {
+        let shape = ConvShape {
+            src,
+            out_channels: src[1],
+            kernel,
+            stride,
+            pad_before,
+            pad_after,
+            relu: false,
+            precision: Precision::F32,
+        };
+        #[cfg(o2a_dnnl)]
+        {
+            let i = |v: &[usize]| v.iter().map(|&x| x as i64).collect::<Vec<i64>>();
+            let mut err = vec![0u8; 512];
+            // SAFETY: each pointer refers to a live array of the length the
+            // shim reads (5 dims, 3 per window/stride/pads).
+            let ptr = unsafe {
+                ffi::o2a_dnnl_pool_create(
+                    i(&src).as_ptr(),
+                    i(&kernel).as_ptr(),
+                    i(&stride).as_ptr(),
+                    i(&pad_before).as_ptr(),
+                    i(&pad_after).as_ptr(),
+                    err.as_mut_ptr().cast(),
+                    err.len(),
+                )
+            };
+            match std::ptr::NonNull::new(ptr) {
+                Some(ptr) => Ok(DnnlMaxPool {
+                    ptr,
+                    src_dims: src,
+                    dst_dims: shape.dst(),
+                }),
+                None => Err(format!("oneDNN max pool {shape:?}: {}", message(&err))),
+            }
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            let _ = shape;
+            Err("this build has no oneDNN backend (install libdnnl-dev: `make setup`)".into())
+        }
+    }
+
+    /// Runs on `src` (f32 NDHWC, `src_dims`) into `dst` (f32 NDHWC, `dst_dims`).
+    pub fn run(&self, src: &[f32], dst: &mut [f32]) -> Result<(), String> {
+        if src.len() != self.src_dims.iter().product::<usize>()
+            || dst.len() != self.dst_dims.iter().product::<usize>()
+        {
+            return Err(format!(
+                "oneDNN max pool: buffers of {} and {} for {:?} -> {:?}",
+                src.len(),
+                dst.len(),
+                self.src_dims,
+                self.dst_dims
+            ));
+        }
+        #[cfg(o2a_dnnl)]
+        {
+            let mut err = vec![0u8; 512];
+            // SAFETY: the handle is live; the buffers hold exactly the
+            // elements of the dims the primitive was created for.
+            let rc = unsafe {
+                ffi::o2a_dnnl_pool_exec(
+                    self.ptr.as_ptr(),
+                    src.as_ptr(),
+                    dst.as_mut_ptr(),
+                    err.as_mut_ptr().cast(),
+                    err.len(),
+                )
+            };
+            if rc == 0 { Ok(()) } else { Err(message(&err)) }
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            Err("this build has no oneDNN backend".into())
+        }
+    }
+}
+
+#[cfg(o2a_dnnl)]
+impl Drop for DnnlMaxPool {
+    fn drop(&mut self) {
+        // SAFETY: created by o2a_dnnl_pool_create, destroyed once here.
+        unsafe { ffi::o2a_dnnl_pool_destroy(self.ptr.as_ptr()) }
+    }
+}
+
+// SAFETY: as for DnnlConv: the shim serialises executions per primitive.
+unsafe impl Send for DnnlMaxPool {}
+unsafe impl Sync for DnnlMaxPool {}
+
+impl std::fmt::Debug for DnnlMaxPool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DnnlMaxPool")
+            .field("src_dims", &self.src_dims)
+            .field("dst_dims", &self.dst_dims)
+            .finish()
+    }
+}
+
+/// `[n, c, d, h, w]` (NCDHW) -> NDHWC.
+pub fn to_ndhwc(x: &[f32], [n, c, d, h, w]: [usize; 5]) -> Vec<f32> {
+    let vol = d * h * w;
+    let mut out = vec![0f32; x.len()];
+    for b in 0..n {
+        let (src, dst) = (&x[b * c * vol..(b + 1) * c * vol], &mut out[b * c * vol..(b + 1) * c * vol]);
+        for ch in 0..c {
+            for p in 0..vol {
+                dst[p * c + ch] = src[ch * vol + p];
+            }
+        }
+    }
+    out
+}
+
+#[cfg(all(test, o2a_dnnl))]
+mod tests {
+    use super::*;
+    use crate::conv3d::{Conv3d, Conv3dConfig};
+    use candle_core::{Device, Module, Tensor};
+
+    fn seq(n: usize, k: usize, scale: f32) -> Vec<f32> {
+        (0..n).map(|i| (((i * k) % 23) as f32 - 11.0) * scale).collect()
+    }
+
+    /// oneDNN against the candle im2col convolution (itself checked against
+    /// the naive definition in conv3d.rs), f32 and bf16, strided and padded
+    /// asymmetrically as I3D's stem is.
+    #[test]
+    fn matches_candle_conv3d() {
+        for (src, oc, k, s, pl, pr) in [
+            ([1, 3, 9, 17, 15], 8, [7, 7, 7], [2, 2, 2], [2, 2, 2], [3, 3, 3]),
+            ([2, 16, 4, 6, 5], 24, [3, 3, 3], [1, 1, 1], [1, 1, 1], [1, 1, 1]),
+            ([1, 32, 3, 5, 5], 16, [1, 1, 1], [1, 1, 1], [0, 0, 0], [0, 0, 0]),
+        ] {
+            let [n, c, d, h, w] = src;
+            let x = seq(n * c * d * h * w, 7, 0.05);
+            let wt = seq(oc * c * k.iter().product::<usize>(), 5, 0.02);
+            let b = seq(oc, 3, 0.1);
+            let dev = Device::Cpu;
+            let conv = Conv3d::new(
+                Tensor::from_vec(wt.clone(), (oc, c, k[0], k[1], k[2]), &dev).unwrap(),
+                Some(Tensor::from_vec(b.clone(), oc, &dev).unwrap()),
+                Conv3dConfig {
+                    padding: (pl[0], pl[1], pl[2]),
+                    padding_after: Some((pr[0], pr[1], pr[2])),
+                    stride: (s[0], s[1], s[2]),
+                },
+            );
+            let want = conv
+                .forward(&Tensor::from_vec(x.clone(), (n, c, d, h, w), &dev).unwrap())
+                .unwrap()
+                .relu()
+                .unwrap();
+            let dims: Vec<usize> = want.dims().to_vec();
+            let want = to_ndhwc(
+                &want.flatten_all().unwrap().to_vec1::<f32>().unwrap(),
+                [dims[0], dims[1], dims[2], dims[3], dims[4]],
+            );
+            let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
+            for (precision, tol) in [(Precision::F32, 1e-5), (Precision::Bf16, 2e-2)] {
+                let shape = ConvShape {
+                    src,
+                    out_channels: oc,
+                    kernel: k,
+                    stride: s,
+                    pad_before: pl,
+                    pad_after: pr,
+                    relu: true,
+                    precision,
+                };
+                let conv = DnnlConv::new(shape, &wt, &b).unwrap();
+                assert_eq!(conv.dst_dims.to_vec(), dims);
+                let mut got = vec![0f32; want.len()];
+                conv.run(&to_ndhwc(&x, src), &mut got).unwrap();
+                let err = got
+                    .iter()
+                    .zip(&want)
+                    .fold(0f32, |m, (g, w)| m.max((g - w).abs()))
+                    / scale;
+                assert!(
+                    err <= tol,
+                    "{precision:?} {src:?} k{k:?}: relative error {err:.2e} ({})",
+                    conv.implementation()
+                );
+            }
+        }
+    }
+
+    /// oneDNN max pooling against `max_pool3d_same` (checked against the
+    /// definition in pool3d.rs), with TF "SAME" padding.
+    #[test]
+    fn max_pool_matches_the_same_padding_pool() {
+        use crate::conv3d::tf_same_pad;
+        for (src, k, st) in [
+            ([1, 5, 4, 7, 6], [1, 3, 3], [1, 2, 2]),
+            ([2, 3, 5, 5, 5], [3, 3, 3], [2, 2, 2]),
+            ([1, 4, 3, 4, 5], [3, 3, 3], [1, 1, 1]),
+            ([1, 2, 3, 3, 3], [2, 2, 2], [2, 2, 2]),
+        ] {
+            let [n, c, d, h, w] = src;
+            let x: Vec<f32> = seq(n * c * d * h * w, 11, 0.3); // negatives too
+            let t = Tensor::from_vec(x.clone(), (n, c, d, h, w), &Device::Cpu).unwrap();
+            let want = crate::pool3d::max_pool3d_same(&t, (k[0], k[1], k[2]), (st[0], st[1], st[2])).unwrap();
+            let wd: Vec<usize> = want.dims().to_vec();
+            let want = to_ndhwc(
+                &want.flatten_all().unwrap().to_vec1::<f32>().unwrap(),
+                [wd[0], wd[1], wd[2], wd[3], wd[4]],
+            );
+            let pads: Vec<(usize, usize)> = (0..3).map(|i| tf_same_pad(k[i], st[i], src[2 + i])).collect();
+            let p = DnnlMaxPool::new(
+                src,
+                k,
+                st,
+                [pads[0].0, pads[1].0, pads[2].0],
+                [pads[0].1, pads[1].1, pads[2].1],
+            )
+            .unwrap();
+            assert_eq!(p.dst_dims.to_vec(), wd);
+            let mut got = vec![0f32; want.len()];
+            p.run(&to_ndhwc(&x, src), &mut got).unwrap();
+            assert_eq!(got, want, "{src:?} {k:?} {st:?}");
+        }
+    }
+
+    #[test]
+    fn wrong_buffers_are_errors_not_crashes() {
+        let shape = ConvShape {
+            src: [1, 2, 3, 3, 3],
+            out_channels: 2,
+            kernel: [3, 3, 3],
+            stride: [1, 1, 1],
+            pad_before: [1, 1, 1],
+            pad_after: [1, 1, 1],
+            relu: false,
+            precision: Precision::F32,
+        };
+        assert!(DnnlConv::new(shape, &[0.0; 5], &[0.0; 2]).is_err());
+        let conv = DnnlConv::new(shape, &[0.0; 108], &[0.0; 2]).unwrap();
+        let mut out = vec![0f32; 54];
+        assert!(conv.run(&[0.0; 10], &mut out).unwrap_err().contains("buffers"));
+    }
+}
