@@ -116,10 +116,13 @@ list: $(O2A)
 bench: $(O2A)
 	$(O2A) bench c3d --profile paper --repeats 5
 	python3 scripts/bench_onnx.py target/bench-c3d results/bench/c3d.csv 5
+	$(O2A) bench i3d --repeats 5
+	python3 scripts/bench_onnx_i3d.py target/bench-i3d results/bench/i3d.csv 5
 	$(O2A) bench env --task push --shift I
 	$(O2A) env xml --task push --shift I > target/bench-env.xml
 	python3 scripts/bench_mujoco_py.py target/bench-env.xml results/bench/env.csv 2000 push I
 	$(O2A) bench ddpg
+	python3 scripts/bench_table.py results/bench
 
 clean:
 	$(CARGO) clean

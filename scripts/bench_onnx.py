@@ -89,9 +89,12 @@ rows.append(f"onnxruntime-{ort.__version__},{profile},clip_pool5,{shape},{secs:.
 with open(csv_path, "a") as f:
     for r in rows:
         f.write(r + "\n")
-ours_rows = {l.split(",")[2]: float(l.split(",")[4]) for l in open(csv_path).read().splitlines()[1:] if l.startswith("o2a")}
+ours_rows = [l.split(",") for l in open(csv_path).read().splitlines()[1:] if l.startswith("o2a")]
 for r in rows:
     case, s = r.split(",")[2], float(r.split(",")[4])
-    print(f"{case:<12} onnxruntime {s:8.4f} s   o2a {ours_rows.get(case, float('nan')):8.4f} s   ratio o2a/ort {ours_rows.get(case, float('nan')) / s:5.2f}")
+    for f in ours_rows:
+        if f[2] == case:
+            o = float(f[4])
+            print(f"{case:<12} onnxruntime {s:8.4f} s   {f[0]:<16} {o:8.4f} s   ratio o2a/ort {o / s:5.2f}")
 if diff > 1e-3 * max(scale, 1.0):
     sys.exit(f"pool5 differs from onnxruntime by {diff}")

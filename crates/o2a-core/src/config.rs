@@ -1118,14 +1118,17 @@ fn resolve(
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
     let name = raw.name.unwrap_or(stem);
+    // One path component inside the results root: no separators, and no
+    // leading '.', which also rules out "." and "..".
     if name.is_empty()
+        || name.starts_with('.')
         || !name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
     {
         return Err(r.invalid(
             "name",
-            format!("'{name}' must be non-empty and use only letters, digits, '_', '-', '.' (it names the results folder)"),
+            format!("'{name}' must be non-empty, not start with '.', and use only letters, digits, '_', '-', '.' (it names the results folder)"),
         ));
     }
     let kind = raw

@@ -206,9 +206,12 @@ impl RunDir {
     }
 
     /// Records the checksums of a run's inputs, or, when the run already
-    /// recorded them (a resumed run), refuses if any changed, appeared or
-    /// disappeared: results saved from the old inputs would otherwise be
-    /// reused and the record would name the new ones.
+    /// recorded them (a resumed run), refuses if any changed: results saved
+    /// from the old inputs would otherwise be reused and the record would
+    /// name the new ones. The dataset must match exactly (an item appearing
+    /// or disappearing changes the result); weights files accumulate, since
+    /// one run may use several (`checkpoint_ari` reads each checkpoint), and
+    /// a file recorded before must keep its checksum.
     pub fn check_and_record(
         &mut self,
         which: Inputs,
@@ -218,20 +221,29 @@ impl RunDir {
             Inputs::Dataset => (&mut self.meta.dataset_checksums, "data"),
             Inputs::Weights => (&mut self.meta.weights_sha256, "weights"),
         };
-        if !recorded.is_empty() && *recorded != now {
+        let changed = match which {
+            Inputs::Dataset => !recorded.is_empty() && *recorded != now,
+            Inputs::Weights => now
+                .iter()
+                .any(|(k, v)| recorded.get(k).is_some_and(|r| r != v)),
+        };
+        if changed {
             let short = |s: &str| s.chars().take(12).collect::<String>();
             let mut changes = Vec::new();
             for (k, v) in recorded.iter() {
                 match now.get(k) {
-                    None => changes.push(format!("{k} removed")),
+                    None if which == Inputs::Dataset => changes.push(format!("{k} removed")),
+                    None => {}
                     Some(n) if n != v => {
                         changes.push(format!("{k}: sha256 {} -> {}", short(v), short(n)))
                     }
                     Some(_) => {}
                 }
             }
-            for k in now.keys().filter(|k| !recorded.contains_key(*k)) {
-                changes.push(format!("{k} added"));
+            if which == Inputs::Dataset {
+                for k in now.keys().filter(|k| !recorded.contains_key(*k)) {
+                    changes.push(format!("{k} added"));
+                }
             }
             return Err(ResultsError::InputsChanged {
                 dir: self.dir.clone(),
@@ -239,7 +251,10 @@ impl RunDir {
                 changes: changes.join("; "),
             });
         }
-        *recorded = now;
+        match which {
+            Inputs::Dataset => *recorded = now,
+            Inputs::Weights => recorded.extend(now),
+        }
         self.write_meta()
     }
 
@@ -412,10 +427,15 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("weights changed"), "{e}");
+        assert!(e.contains("w.safetensors: sha256 1111 -> 2222"), "{e}");
+        // Another weights file (a checkpoint) is added to the record.
+        run.check_and_record(Inputs::Weights, m(&[("epoch_001.safetensors", "3333")])).unwrap();
+        assert_eq!(run.meta.weights_sha256.len(), 2);
         // The record still names what the run started with.
         let meta: RunMeta =
             serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
         assert_eq!(meta.dataset_checksums["reach/a"], "aaaa");
         assert_eq!(meta.weights_sha256["w.safetensors"], "1111");
+        assert_eq!(meta.weights_sha256["epoch_001.safetensors"], "3333");
     }
 }

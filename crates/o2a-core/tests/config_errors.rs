@@ -380,3 +380,13 @@ fn i3d_defaults_and_its_taps() {
     let msg = err_of(&GOOD.replace("[pool5, pool5+fc6]", "[mixed_5c]"));
     assert!(msg.contains("'mixed_5c' is not a tap of c3d"), "{msg}");
 }
+
+/// `name: ".."` wrote `<out>/../seed0` (and `--force` deleted it).
+#[test]
+fn a_name_must_stay_inside_the_results_folder() {
+    for bad in ["..", ".", "a/b", "../x", ".hidden"] {
+        let msg = err_of(&GOOD.replace("name: t36", &format!("name: '{bad}'")));
+        assert!(msg.contains("invalid value for 'name'") || msg.contains("'name'"), "{bad}: {msg}");
+        assert!(msg.contains("results folder"), "{bad}: {msg}");
+    }
+}

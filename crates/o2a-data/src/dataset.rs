@@ -111,6 +111,7 @@ pub fn list_labelled(root: &Path, classes: &[String]) -> Result<Vec<LabelledVide
                 present: present.join(", "),
             });
         }
+        let before = out.len();
         for v in sorted_entries(&dir)? {
             if v.is_dir() || crate::search::is_video_file(&v) {
                 let name = v
@@ -126,6 +127,10 @@ pub fn list_labelled(root: &Path, classes: &[String]) -> Result<Vec<LabelledVide
                     path: v,
                 });
             }
+        }
+        // An empty class would silently change K and the ARI.
+        if out.len() == before {
+            return Err(DataError::EmptyClass { dir });
         }
     }
     Ok(out)
@@ -148,6 +153,21 @@ pub fn video_sha256(path: &Path) -> Result<String, DataError> {
 
 #[cfg(test)]
 mod tests {
+
+    /// An empty class folder is an error naming it (it used to be dropped,
+    /// leaving K-means with one class and an ARI of 1).
+    #[test]
+    fn an_empty_class_folder_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path().join("reach").join("v0");
+        std::fs::create_dir_all(&d).unwrap();
+        image::RgbImage::new(2, 2).save(d.join("000.png")).unwrap();
+        std::fs::create_dir_all(dir.path().join("push")).unwrap();
+        let e = super::list_labelled(dir.path(), &["reach".into(), "push".into()])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("push: the class folder holds no videos"), "{e}");
+    }
 
     #[test]
     fn meta_tsv_rows_reach_the_videos() {

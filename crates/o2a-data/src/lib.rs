@@ -59,6 +59,10 @@ pub enum DataError {
         class: String,
         present: String,
     },
+    #[error(
+        "{dir}: the class folder holds no videos (frame folders or video files); add its videos or drop the class from data.classes"
+    )]
+    EmptyClass { dir: std::path::PathBuf },
 }
 
 /// The entries of `dir` (unsorted), with errors naming the folder.

@@ -40,6 +40,8 @@ struct o2a_dnnl_conv {
     memory::desc dst;       // f32 ndhwc
     memory weights;         // reordered once into the primitive's layout
     memory bias;
+    memory half;            // bf16 copy of the input, allocated once (bf16 only)
+    memory scratch;         // this primitive's own scratchpad (see below)
     bool bf16;
     std::string impl;
     std::mutex mu;  // one execution at a time per primitive
@@ -80,6 +82,11 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
         if (relu) po.append_eltwise(1.f, algorithm::eltwise_relu, 0.f, 0.f);
         primitive_attr attr;
         attr.set_post_ops(po);
+        // oneDNN built without concurrent execution (Debian's) shares one
+        // library scratchpad between all primitives; two threads running
+        // convolutions (two rewards at once) would overwrite each other's.
+        // Each primitive gets its own instead.
+        attr.set_scratchpad_mode(scratchpad_mode::user);
         convolution_forward::primitive_desc pd(d, attr, cpu());
         auto c = new o2a_dnnl_conv{convolution_forward(pd),
                                    memory::desc(src, f32, memory::format_tag::ndhwc),
@@ -87,6 +94,8 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
                                    dst_md,
                                    memory(pd.weights_desc(), cpu()),
                                    memory(b_md, cpu()),
+                                   bf16 ? memory(src_md, cpu()) : memory(),
+                                   memory(pd.scratchpad_desc(), cpu()),
                                    bf16 != 0,
                                    pd.impl_info_str(),
                                    {}};
@@ -110,17 +119,18 @@ int o2a_dnnl_conv_exec(o2a_dnnl_conv* c, const float* src, float* dst, char* err
         memory user(c->src_user, cpu(), const_cast<float*>(src));
         memory out(c->dst, cpu(), dst);
         if (c->bf16) {
-            memory half(c->src, cpu());
-            reorder(user, half).execute(s, user, half);
-            c->prim.execute(s, {{DNNL_ARG_SRC, half},
+            reorder(user, c->half).execute(s, user, c->half);
+            c->prim.execute(s, {{DNNL_ARG_SRC, c->half},
                                 {DNNL_ARG_WEIGHTS, c->weights},
                                 {DNNL_ARG_BIAS, c->bias},
-                                {DNNL_ARG_DST, out}});
+                                {DNNL_ARG_DST, out},
+                                {DNNL_ARG_SCRATCHPAD, c->scratch}});
         } else {
             c->prim.execute(s, {{DNNL_ARG_SRC, user},
                                 {DNNL_ARG_WEIGHTS, c->weights},
                                 {DNNL_ARG_BIAS, c->bias},
-                                {DNNL_ARG_DST, out}});
+                                {DNNL_ARG_DST, out},
+                                {DNNL_ARG_SCRATCHPAD, c->scratch}});
         }
         s.wait();
         return 0;
@@ -134,6 +144,7 @@ struct o2a_dnnl_pool {
     pooling_forward prim;
     memory::desc src;
     memory::desc dst;
+    memory scratch;
     std::mutex mu;
 };
 
@@ -160,8 +171,11 @@ o2a_dnnl_pool* o2a_dnnl_pool_create(const int64_t* src_dims, const int64_t* kern
                                 dst_md, {stride[0], stride[1], stride[2]},
                                 {kernel[0], kernel[1], kernel[2]}, {pad_l[0], pad_l[1], pad_l[2]},
                                 {pad_r[0], pad_r[1], pad_r[2]});
-        pooling_forward::primitive_desc pd(d, cpu());
-        return new o2a_dnnl_pool{pooling_forward(pd), src_md, dst_md, {}};
+        primitive_attr attr;
+        attr.set_scratchpad_mode(scratchpad_mode::user);  // as for convolutions
+        pooling_forward::primitive_desc pd(d, attr, cpu());
+        return new o2a_dnnl_pool{pooling_forward(pd), src_md, dst_md,
+                                 memory(pd.scratchpad_desc(), cpu()), {}};
     } catch (const std::exception& e) {
         set_err(err, errlen, e.what());
         return nullptr;
@@ -174,7 +188,7 @@ int o2a_dnnl_pool_exec(o2a_dnnl_pool* p, const float* src, float* dst, char* err
         stream s(cpu());
         memory in(p->src, cpu(), const_cast<float*>(src));
         memory out(p->dst, cpu(), dst);
-        p->prim.execute(s, {{DNNL_ARG_SRC, in}, {DNNL_ARG_DST, out}});
+        p->prim.execute(s, {{DNNL_ARG_SRC, in}, {DNNL_ARG_DST, out}, {DNNL_ARG_SCRATCHPAD, p->scratch}});
         s.wait();
         return 0;
     } catch (const std::exception& e) {

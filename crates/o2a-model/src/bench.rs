@@ -132,3 +132,9 @@ pub fn time_i3d(net: &I3d, x: &Tensor, repeats: usize) -> candle_core::Result<Ve
 pub fn time_clip(net: &I3d, x: &Tensor, tap: Tap, repeats: usize) -> candle_core::Result<f64> {
     time(repeats, || net.forward_taps(x, &[tap]).map(|_| ()))
 }
+
+/// A C3D clip to `tap`, `repeats` times (median after a warm-up that also
+/// builds any oneDNN primitives).
+pub fn time_taps(net: &C3d, x: &Tensor, tap: Tap, repeats: usize) -> candle_core::Result<f64> {
+    time(repeats, || net.forward_taps(x, &[tap]).map(|_| ()))
+}

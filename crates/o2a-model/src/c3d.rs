@@ -15,12 +15,14 @@
 //! and to Keras's symmetric ZeroPadding3D followed by a floor pool: the
 //! trailing padded row is never reached by a window.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
+use std::sync::{Arc, Mutex};
 
 use candle_core::{Module, Tensor};
 use candle_nn::{Linear, VarBuilder};
 
 use crate::conv3d::{Conv3d, Conv3dConfig, conv3d};
+use crate::dnnl::{Act, ConvShape, DnnlConv, DnnlMaxPool, Precision};
 use crate::pool3d::{MaxPool3d, max_pool3d};
 
 pub use o2a_core::config::Tap;
@@ -207,6 +209,19 @@ pub struct C3d {
     fc6: Linear,
     fc7: Linear,
     fc8: Linear,
+    /// Inference convolutions and pools on oneDNN at this precision
+    /// (`None`: candle; training always runs on candle).
+    onednn: Option<Precision>,
+    /// oneDNN primitives per input shape, built on first use.
+    plans: Arc<Mutex<HashMap<[usize; 5], Arc<Plan>>>>,
+}
+
+/// The oneDNN primitives of one input shape: eight convolutions with fused
+/// bias and ReLU, five pools.
+#[derive(Debug)]
+struct Plan {
+    convs: Vec<DnnlConv>,
+    pools: Vec<DnnlMaxPool>,
 }
 
 impl C3d {
@@ -242,7 +257,95 @@ impl C3d {
             fc6,
             fc7,
             fc8,
+            onednn: crate::dnnl::available().then_some(Precision::F32),
+            plans: Arc::new(Mutex::new(HashMap::new())),
         })
+    }
+
+    /// Runs inference convolutions and pools on oneDNN at `precision`
+    /// (`Some`) or on candle (`None`); an error where this build has no oneDNN.
+    pub fn with_onednn(mut self, precision: Option<Precision>) -> crate::Result<Self> {
+        if precision.is_some() && !crate::dnnl::available() {
+            return Err(crate::ModelError::Config(
+                "extractor.backend: onednn, but this build has no oneDNN (install libdnnl-dev: `make setup`, then rebuild)".into(),
+            ));
+        }
+        self.onednn = precision;
+        self.plans = Arc::new(Mutex::new(HashMap::new()));
+        Ok(self)
+    }
+
+    /// The windows of pool1..pool5 (kernel = stride), and pool5's leading
+    /// one-pixel pad (module doc).
+    const POOLS: [[usize; 3]; 5] = [[1, 2, 2], [2, 2, 2], [2, 2, 2], [2, 2, 2], [2, 2, 2]];
+
+    fn plan(&self, dims: [usize; 5], precision: Precision) -> candle_core::Result<Arc<Plan>> {
+        let mut plans = self
+            .plans
+            .lock()
+            .map_err(|_| candle_core::Error::Msg("oneDNN plan cache poisoned".into()))?;
+        if let Some(p) = plans.get(&dims) {
+            return Ok(p.clone());
+        }
+        let msg = candle_core::Error::Msg;
+        let (mut convs, mut pools) = (Vec::new(), Vec::new());
+        let mut d = dims;
+        for (i, c) in self.convs.iter().enumerate() {
+            let shape = ConvShape {
+                src: d,
+                out_channels: c.weight().dim(0)?,
+                kernel: [3, 3, 3],
+                stride: [1, 1, 1],
+                pad_before: [1, 1, 1],
+                pad_after: [1, 1, 1],
+                relu: true,
+                precision,
+            };
+            let w = c.weight().flatten_all()?.to_vec1::<f32>()?;
+            let b = match c.bias() {
+                Some(b) => b.to_vec1::<f32>()?,
+                None => vec![0.0; shape.out_channels],
+            };
+            let conv = DnnlConv::new(shape, &w, &b).map_err(msg)?;
+            d = conv.dst_dims;
+            convs.push(conv);
+            // pools follow conv1, conv2, conv3b, conv4b, conv5b
+            let p = match i {
+                0 => 0,
+                1 => 1,
+                3 => 2,
+                5 => 3,
+                7 => 4,
+                _ => continue,
+            };
+            let k = Self::POOLS[p];
+            let lead = if p == 4 { [0, 1, 1] } else { [0, 0, 0] };
+            let pool = DnnlMaxPool::new(d, k, k, lead, [0, 0, 0]).map_err(msg)?;
+            d = pool.dst_dims;
+            pools.push(pool);
+        }
+        let plan = Arc::new(Plan { convs, pools });
+        plans.insert(dims, plan.clone());
+        Ok(plan)
+    }
+
+    /// pool5 on oneDNN: channels-last from the input's one reorder, back to
+    /// NCDHW before the flatten so fc6 sees c3d-pytorch's order.
+    fn features_onednn(&self, x: &Tensor, precision: Precision) -> candle_core::Result<Tensor> {
+        let (n, c, t, h, w) = x.dims5()?;
+        let plan = self.plan([n, c, t, h, w], precision)?;
+        let mut a = Act::from_tensor(x)?;
+        let mut pools = plan.pools.iter();
+        for (i, conv) in plan.convs.iter().enumerate() {
+            a = a.conv(conv)?;
+            if matches!(i, 0 | 1 | 3 | 5 | 7) {
+                let p = pools
+                    .next()
+                    .ok_or_else(|| candle_core::Error::Msg("C3D plan: missing pool".into()))?;
+                a = a.pool(p)?;
+            }
+        }
+        a.to_tensor(x.device())?.flatten_from(1)
     }
 
     /// `x`: `[b, 3, 16, 112, 112]` -> pool5 `[b, 8192]` (paper profile).
@@ -277,7 +380,10 @@ impl C3d {
         if let Some(t) = taps.iter().find(|t| self.config.tap_len(**t).is_none()) {
             candle_core::bail!("C3D has no tap {} (pool5, fc6, fc7, fc8)", t.name());
         }
-        let pool5 = self.features(x)?;
+        let pool5 = match self.onednn {
+            Some(p) => self.features_onednn(x, p)?,
+            None => self.features(x)?,
+        };
         if taps.contains(&Tap::Pool5) {
             out.insert(Tap::Pool5, pool5.clone());
         }

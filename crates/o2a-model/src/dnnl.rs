@@ -5,6 +5,7 @@
 //! Without libdnnl-dev at build time [`available`] is false and
 //! [`DnnlConv::new`] says so; callers then use candle.
 
+use candle_core::{Device, Tensor};
 pub use o2a_core::config::Precision;
 
 /// One convolution: fixed input dims, weights and bias, optional ReLU.
@@ -358,6 +359,102 @@ impl std::fmt::Debug for DnnlMaxPool {
     }
 }
 
+/// An NDHWC activation and its `[n, c, t, h, w]` dims, as the networks'
+/// oneDNN paths pass them between primitives.
+pub struct Act {
+    pub v: Vec<f32>,
+    pub d: [usize; 5],
+}
+
+impl Act {
+    /// From an NCDHW tensor (the one reorder at a network's input).
+    pub fn from_tensor(x: &Tensor) -> candle_core::Result<Act> {
+        let (n, c, t, h, w) = x.dims5()?;
+        let d = [n, c, t, h, w];
+        Ok(Act {
+            v: to_ndhwc(&x.flatten_all()?.to_vec1::<f32>()?, d),
+            d,
+        })
+    }
+
+    /// Back to an NCDHW tensor.
+    pub fn to_tensor(&self, device: &Device) -> candle_core::Result<Tensor> {
+        let [n, c, t, h, w] = self.d;
+        let vol = t * h * w;
+        let mut nc = vec![0f32; self.v.len()];
+        for b in 0..n {
+            for p in 0..vol {
+                for ch in 0..c {
+                    nc[(b * c + ch) * vol + p] = self.v[(b * vol + p) * c + ch];
+                }
+            }
+        }
+        Tensor::from_vec(nc, (n, c, t, h, w), device)
+    }
+
+    /// This activation through a convolution.
+    pub fn conv(&self, conv: &DnnlConv) -> candle_core::Result<Act> {
+        let mut v = vec![0f32; conv.dst_dims.iter().product()];
+        conv.run(&self.v, &mut v).map_err(candle_core::Error::Msg)?;
+        Ok(Act { v, d: conv.dst_dims })
+    }
+
+    /// This activation through a max pool.
+    pub fn pool(&self, p: &DnnlMaxPool) -> candle_core::Result<Act> {
+        let mut v = vec![0f32; p.dst_dims.iter().product()];
+        p.run(&self.v, &mut v).map_err(candle_core::Error::Msg)?;
+        Ok(Act { v, d: p.dst_dims })
+    }
+
+    /// Channels `from..from + len` as their own contiguous activation.
+    pub fn channels(&self, from: usize, len: usize) -> Act {
+        let c = self.d[1];
+        let mut v = Vec::with_capacity(self.v.len() / c * len);
+        for px in self.v.chunks_exact(c) {
+            v.extend_from_slice(&px[from..from + len]);
+        }
+        Act {
+            v,
+            d: [self.d[0], len, self.d[2], self.d[3], self.d[4]],
+        }
+    }
+
+    /// The mean over time and space per channel: `[n, c]`.
+    pub fn mean(&self, device: &Device) -> candle_core::Result<Tensor> {
+        let [n, c, t, h, w] = self.d;
+        let vol = t * h * w;
+        let mut out = vec![0f32; n * c];
+        for b in 0..n {
+            let mut acc = vec![0f64; c];
+            for px in self.v[b * vol * c..(b + 1) * vol * c].chunks_exact(c) {
+                for (a, v) in acc.iter_mut().zip(px) {
+                    *a += *v as f64;
+                }
+            }
+            for (o, a) in out[b * c..(b + 1) * c].iter_mut().zip(&acc) {
+                *o = (*a / vol as f64) as f32;
+            }
+        }
+        Tensor::from_vec(out, (n, c), device)
+    }
+}
+
+/// Concatenates NDHWC activations along the channels.
+pub fn concat(parts: &[&Act]) -> Act {
+    let c: usize = parts.iter().map(|p| p.d[1]).sum();
+    let px = parts[0].v.len() / parts[0].d[1];
+    let mut v = Vec::with_capacity(px * c);
+    for i in 0..px {
+        for p in parts {
+            let pc = p.d[1];
+            v.extend_from_slice(&p.v[i * pc..(i + 1) * pc]);
+        }
+    }
+    let mut d = parts[0].d;
+    d[1] = c;
+    Act { v, d }
+}
+
 /// `[n, c, d, h, w]` (NCDHW) -> NDHWC.
 pub fn to_ndhwc(x: &[f32], [n, c, d, h, w]: [usize; 5]) -> Vec<f32> {
     let vol = d * h * w;
@@ -377,7 +474,7 @@ pub fn to_ndhwc(x: &[f32], [n, c, d, h, w]: [usize; 5]) -> Vec<f32> {
 mod tests {
     use super::*;
     use crate::conv3d::{Conv3d, Conv3dConfig};
-    use candle_core::{Device, Module, Tensor};
+    use candle_core::Module;
 
     fn seq(n: usize, k: usize, scale: f32) -> Vec<f32> {
         (0..n).map(|i| (((i * k) % 23) as f32 - 11.0) * scale).collect()
@@ -481,6 +578,55 @@ mod tests {
             p.run(&to_ndhwc(&x, src), &mut got).unwrap();
             assert_eq!(got, want, "{src:?} {k:?} {st:?}");
         }
+    }
+
+    /// Two threads running different convolutions at once get the results
+    /// each gets alone (Debian's oneDNN shares one scratchpad between
+    /// primitives unless each brings its own).
+    #[test]
+    fn concurrent_convolutions_do_not_interfere() {
+        let shapes = [
+            ([1, 64, 8, 28, 28], 96, Precision::Bf16),
+            ([1, 96, 4, 14, 14], 128, Precision::Bf16),
+            ([1, 64, 8, 28, 28], 64, Precision::F32),
+        ];
+        let convs: Vec<(DnnlConv, Vec<f32>)> = shapes
+            .iter()
+            .map(|&(src, oc, precision)| {
+                let shape = ConvShape {
+                    src,
+                    out_channels: oc,
+                    kernel: [3, 3, 3],
+                    stride: [1, 1, 1],
+                    pad_before: [1, 1, 1],
+                    pad_after: [1, 1, 1],
+                    relu: true,
+                    precision,
+                };
+                let c = DnnlConv::new(shape, &seq(oc * src[1] * 27, 5, 0.02), &seq(oc, 3, 0.1)).unwrap();
+                let x = seq(src.iter().product(), 7, 0.05);
+                (c, x)
+            })
+            .collect();
+        let alone: Vec<Vec<f32>> = convs
+            .iter()
+            .map(|(c, x)| {
+                let mut y = vec![0f32; c.dst_dims.iter().product()];
+                c.run(x, &mut y).unwrap();
+                y
+            })
+            .collect();
+        std::thread::scope(|s| {
+            for ((c, x), want) in convs.iter().zip(&alone) {
+                s.spawn(move || {
+                    for _ in 0..20 {
+                        let mut y = vec![0f32; c.dst_dims.iter().product()];
+                        c.run(x, &mut y).unwrap();
+                        assert_eq!(&y, want);
+                    }
+                });
+            }
+        });
     }
 
     #[test]

@@ -83,7 +83,8 @@ pub fn build(
                 WeightsSpec::File { path } => weights::load_var_builder(path, &cfg, device)?,
             };
             let pre = weights::preprocess_for(file, &cfg, spec.mean, spec.scale)?;
-            Ok((ActionNet::C3d(C3d::new(cfg, vb)?), pre))
+            let net = C3d::new(cfg, vb)?.with_onednn(onednn(spec)?)?;
+            Ok((ActionNet::C3d(net), pre))
         }
         Arch::I3d => {
             let cfg = I3dConfig {

@@ -31,7 +31,7 @@ use std::sync::{Arc, Mutex};
 use candle_core::{DType, Device, Module, Tensor};
 
 use crate::conv3d::{Conv3d, Conv3dConfig, tf_same_pad};
-use crate::dnnl::{ConvShape, DnnlConv, DnnlMaxPool, Precision};
+use crate::dnnl::{Act, ConvShape, DnnlConv, DnnlMaxPool, Precision, concat};
 use crate::pool3d::max_pool3d_same;
 use crate::{ModelError, Result, Tap};
 
@@ -337,62 +337,6 @@ struct Plan {
     branch_pools: Vec<DnnlMaxPool>,
 }
 
-/// An NDHWC activation and its `[n, c, t, h, w]` dims.
-struct Act {
-    v: Vec<f32>,
-    d: [usize; 5],
-}
-
-impl Act {
-    /// Channels `from..from + len` as their own contiguous activation.
-    fn channels(&self, from: usize, len: usize) -> Act {
-        let c = self.d[1];
-        let mut v = Vec::with_capacity(self.v.len() / c * len);
-        for px in self.v.chunks_exact(c) {
-            v.extend_from_slice(&px[from..from + len]);
-        }
-        Act {
-            v,
-            d: [self.d[0], len, self.d[2], self.d[3], self.d[4]],
-        }
-    }
-
-    /// The mean over time and space per channel: `[n, c]`.
-    fn mean(&self, device: &Device) -> candle_core::Result<Tensor> {
-        let [n, c, t, h, w] = self.d;
-        let vol = t * h * w;
-        let mut out = vec![0f32; n * c];
-        for b in 0..n {
-            let mut acc = vec![0f64; c];
-            for px in self.v[b * vol * c..(b + 1) * vol * c].chunks_exact(c) {
-                for (a, v) in acc.iter_mut().zip(px) {
-                    *a += *v as f64;
-                }
-            }
-            for (o, a) in out[b * c..(b + 1) * c].iter_mut().zip(&acc) {
-                *o = (*a / vol as f64) as f32;
-            }
-        }
-        Tensor::from_vec(out, (n, c), device)
-    }
-}
-
-/// Concatenates NDHWC activations along the channels.
-fn concat(parts: &[&Act]) -> Act {
-    let c: usize = parts.iter().map(|p| p.d[1]).sum();
-    let px = parts[0].v.len() / parts[0].d[1];
-    let mut v = Vec::with_capacity(px * c);
-    for i in 0..px {
-        for p in parts {
-            let pc = p.d[1];
-            v.extend_from_slice(&p.v[i * pc..(i + 1) * pc]);
-        }
-    }
-    let mut d = parts[0].d;
-    d[1] = c;
-    Act { v, d }
-}
-
 fn werr(path: &Path, message: impl Into<String>) -> ModelError {
     ModelError::Weights {
         path: path.to_path_buf(),
@@ -619,22 +563,11 @@ impl I3d {
         let dims = [n, c, t, h, w];
         let plan = self.plan(dims, precision)?;
         let dev = x.device();
-        let run = |conv: &DnnlConv, a: &Act| -> candle_core::Result<Act> {
-            let mut v = vec![0f32; conv.dst_dims.iter().product()];
-            conv.run(&a.v, &mut v).map_err(candle_core::Error::Msg)?;
-            Ok(Act { v, d: conv.dst_dims })
-        };
-        let pool = |p: &DnnlMaxPool, a: &Act| -> candle_core::Result<Act> {
-            let mut v = vec![0f32; p.dst_dims.iter().product()];
-            p.run(&a.v, &mut v).map_err(candle_core::Error::Msg)?;
-            Ok(Act { v, d: p.dst_dims })
-        };
+        let run = |c: &DnnlConv, a: &Act| a.conv(c);
+        let pool = |p: &DnnlMaxPool, a: &Act| a.pool(p);
         let deepest = taps.iter().max().copied().unwrap_or(Tap::Mixed4f);
         let mut out = BTreeMap::new();
-        let a = Act {
-            v: crate::dnnl::to_ndhwc(&x.flatten_all()?.to_vec1::<f32>()?, dims),
-            d: dims,
-        };
+        let a = Act::from_tensor(x)?;
         let a = pool(&plan.pools[0], &run(&plan.stem, &a)?)?;
         let a = run(&plan.conv2b, &a)?;
         let mut a = pool(&plan.pools[1], &run(&plan.conv2c, &a)?)?;
@@ -666,18 +599,7 @@ impl I3d {
             return Ok(out);
         }
         // The logits from the NCDHW view of Mixed_5c, as the candle path does.
-        let [n5, c5, t5, h5, w5] = a.d;
-        let mut nc = vec![0f32; a.v.len()];
-        let vol = t5 * h5 * w5;
-        for b in 0..n5 {
-            for p in 0..vol {
-                for ch in 0..c5 {
-                    nc[(b * c5 + ch) * vol + p] = a.v[(b * vol + p) * c5 + ch];
-                }
-            }
-        }
-        let x5 = Tensor::from_vec(nc, (n5, c5, t5, h5, w5), dev)?;
-        out.insert(Tap::Logits, self.logits_of(&x5)?);
+        out.insert(Tap::Logits, self.logits_of(&a.to_tensor(dev)?)?);
         Ok(out)
     }
 

@@ -244,6 +244,18 @@ fn load_npy(exp: &Experiment, run: &mut RunDir) -> Result<Vectors, RunError> {
     };
     let m = npy::read_matrix(&vp)?;
     let (labels, classes) = npy::read_labels(&lp, &exp.data.classes)?;
+    let mut distinct = labels.clone();
+    distinct.sort();
+    distinct.dedup();
+    if distinct.len() < 2 {
+        return Err(RunError::Input {
+            path: lp.clone(),
+            message: format!(
+                "the labels name {} class(es); clustering by task needs at least 2 (K-means with K=1 gives an ARI of 1 by construction)",
+                distinct.len()
+            ),
+        });
+    }
     if labels.len() != m.nrows() {
         return Err(RunError::Input {
             path: lp.clone(),

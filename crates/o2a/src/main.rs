@@ -600,6 +600,18 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
                     );
                     return Ok(ExitCode::SUCCESS);
                 }
+                // Never delete outside the results root.
+                let inside = dir.starts_with(&opts.results_root)
+                    && dir
+                        .components()
+                        .all(|c| !matches!(c, std::path::Component::ParentDir));
+                if !inside {
+                    bail!(
+                        "refusing to delete {}: it is not inside the results root {}",
+                        dir.display(),
+                        opts.results_root.display()
+                    );
+                }
                 std::fs::remove_dir_all(&dir)
                     .with_context(|| format!("removing {}", dir.display()))?;
             }
@@ -983,7 +995,7 @@ fn bench_c3d(profile: &str, repeats: usize, out: &Path, export: &Path) -> Result
     std::fs::create_dir_all(export)?;
     o2a_model::weights::save_safetensors(&export.join("weights.safetensors"), &tensors)?;
     let vb = candle_nn::VarBuilder::from_tensors(tensors, candle_core::DType::F32, &dev);
-    let net = o2a_model::C3d::new(cfg.clone(), vb)?;
+    let net = o2a_model::C3d::new(cfg.clone(), vb)?.with_onednn(None)?;
     // A fixed input: a real demonstration if one is on the search path, else noise.
     let x = match o2a_data::find_data("thesis-demos") {
         Ok(root) => {
@@ -1011,7 +1023,22 @@ fn bench_c3d(profile: &str, repeats: usize, out: &Path, export: &Path) -> Result
             "o2a-candle,{profile},{},{},{:.6},{},{threads}\n",
             r.case, r.shape, r.median_secs, r.repeats
         ));
-        println!("{:<12} {:<26} {:>9.4} s", r.case, r.shape, r.median_secs);
+        println!("{:<12} {:<26} {:>9.4} s  candle", r.case, r.shape, r.median_secs);
+    }
+    if o2a_model::dnnl::available() {
+        use o2a_model::dnnl::Precision;
+        let shape = dims.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("x");
+        for (p, label) in [(Precision::F32, "o2a-onednn-f32"), (Precision::Bf16, "o2a-onednn-bf16")] {
+            let n = net.clone().with_onednn(Some(p))?;
+            let got = n.action_vector(&x, &[Tap::Pool5])?.flatten_all()?.to_vec1::<f32>()?;
+            let scale = pool5.iter().fold(0f32, |m, v| m.max(v.abs()));
+            let err = got.iter().zip(&pool5).fold(0f32, |m, (a, b)| m.max((a - b).abs())) / scale;
+            for (case, tap) in [("clip_pool5", Tap::Pool5), ("clip_fc6", Tap::Fc6)] {
+                let secs = o2a_model::bench::time_taps(&n, &x, tap, repeats)?;
+                csv.push_str(&format!("{label},{profile},{case},{shape},{secs:.6},{repeats},{threads}\n"));
+                println!("{case:<12} {shape:<26} {secs:>9.4} s  {label} (pool5 vs candle: {err:.1e} relative)");
+            }
+        }
     }
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir)?;
