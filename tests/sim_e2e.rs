@@ -35,7 +35,7 @@ sim:
   render_size: 48
   threads: THREADS
   methods: [o2a_pool5, o2a_fc6, baseline_1, baseline_2, oracle]
-  frame_cnn: {weights: random, width_div: 16, size: 64}
+  frame_cnn: {arch: vgg, weights: random, width_div: 16, size: 64}
 ddpg: {hidden: [16, 12], batch_size: 8, buffer_size: 100}
 "#;
 

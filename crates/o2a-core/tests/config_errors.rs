@@ -390,3 +390,32 @@ fn a_name_must_stay_inside_the_results_folder() {
         assert!(msg.contains("results folder"), "{bad}: {msg}");
     }
 }
+
+const SIM: &str = "\
+name: s
+kind: sim
+sim:
+  task: reach
+  shift: V
+  methods: [baseline_1, oracle]
+";
+
+#[test]
+fn baseline1_defaults_to_the_imagenet_efficientnet() {
+    use o2a_core::config::FrameArch;
+    let tmp = tempfile::tempdir().unwrap();
+    let e = load_experiment(&write(tmp.path(), "s.yaml", SIM), &[]).unwrap();
+    let fc = e.sim.unwrap().frame_cnn;
+    assert_eq!(fc.arch, FrameArch::EfficientnetLite0);
+    let WeightsSpec::File { path } = &fc.weights else { panic!("{:?}", fc.weights) };
+    assert!(path.ends_with("vendor/weights/efficientnet_lite0.safetensors"), "{}", path.display());
+    // VGG settings on EfficientNet, and random EfficientNet weights, are errors.
+    let msg = err_of(&format!("{SIM}  frame_cnn:\n    width_div: 8\n"));
+    assert!(msg.contains("width_div and size apply to arch: vgg"), "{msg}");
+    let msg = err_of(&format!("{SIM}  frame_cnn:\n    weights: random\n"));
+    assert!(msg.contains("random weights are for arch: vgg"), "{msg}");
+    // The stand-in by name.
+    let vgg = format!("{SIM}  frame_cnn:\n    arch: vgg\n    weights: random\n");
+    let e = load_experiment(&write(tmp.path(), "v.yaml", &vgg), &[]).unwrap();
+    assert_eq!(e.sim.unwrap().frame_cnn.arch, FrameArch::Vgg);
+}

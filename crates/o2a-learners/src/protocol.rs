@@ -11,7 +11,7 @@
 
 use image::RgbImage;
 use o2a_envs::{Env, Task};
-use o2a_model::frames::FrameCnn;
+use o2a_model::frames::FrameNet;
 use o2a_model::preprocess::sample_indices;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -27,9 +27,9 @@ pub enum StateKind<'a> {
     /// Joint angles and velocities, the object's position, and the episode's
     /// elapsed fraction t/T (the sparse reward arrives at t = T).
     Proprio,
-    /// The current frame's features from a frame CNN (the thesis used VGG16's
-    /// 4608-d conv features), plus t/T.
-    Image(&'a FrameCnn),
+    /// The current frame's features from a frame network (the thesis used
+    /// VGG16's 4608-d conv features; EfficientNet-Lite0 gives 1280), plus t/T.
+    Image(&'a FrameNet),
 }
 
 /// One episode's outcome.
@@ -108,8 +108,8 @@ impl<'a> Learner<'a> {
             StateKind::Image(cnn) => {
                 let f = self.env.render(
                     &self.env.spec.camera.clone(),
-                    cnn.config.size,
-                    cnn.config.size,
+                    cnn.input_size(),
+                    cnn.input_size(),
                 )?;
                 cnn.frame_features(&[&f])?.remove(0)
             }

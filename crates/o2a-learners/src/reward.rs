@@ -14,7 +14,7 @@
 use candle_core::Device;
 use image::RgbImage;
 use o2a_data::Clip;
-use o2a_model::frames::{FrameCnn, HogConfig};
+use o2a_model::frames::{FrameNet, HogConfig};
 use o2a_model::{ActionNet, Preprocess, Tap, clip_to_tensor};
 
 use crate::LearnError;
@@ -53,9 +53,9 @@ impl ClipEncoder for ActionNetEncoder {
     }
 }
 
-impl ClipEncoder for FrameCnn {
+impl ClipEncoder for FrameNet {
     fn frames(&self) -> usize {
-        self.config.frames
+        FrameNet::frames(self)
     }
 
     fn encode(&self, frames: &[RgbImage]) -> Result<Vec<f32>, LearnError> {

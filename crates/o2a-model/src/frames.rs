@@ -232,6 +232,51 @@ impl FrameCnn {
     }
 }
 
+/// The frame network of Baseline-1 (features averaged over the clip's
+/// frames, §4.3.3) and of the image state (the current frame's features,
+/// Table 4.4).
+pub enum FrameNet {
+    /// VGG16's conv trunk (the thesis's architecture; here at reduced widths).
+    Vgg(FrameCnn),
+    /// EfficientNet-Lite0 pre-trained on ImageNet (1280-d pooled features).
+    EfficientNet(crate::efficientnet::EfficientNetLite0),
+}
+
+impl FrameNet {
+    /// N_f, the frames a clip vector averages.
+    pub fn frames(&self) -> usize {
+        match self {
+            FrameNet::Vgg(c) => c.config.frames,
+            FrameNet::EfficientNet(_) => 16,
+        }
+    }
+
+    /// The side frames are rendered at for this network.
+    pub fn input_size(&self) -> usize {
+        match self {
+            FrameNet::Vgg(c) => c.config.size,
+            FrameNet::EfficientNet(_) => crate::efficientnet::SIZE,
+        }
+    }
+
+    /// Features of each frame.
+    pub fn frame_features(&self, frames: &[&RgbImage]) -> candle_core::Result<Vec<Vec<f32>>> {
+        match self {
+            FrameNet::Vgg(c) => c.frame_features(frames),
+            FrameNet::EfficientNet(e) => e.frame_features(frames),
+        }
+    }
+
+    /// Baseline-1's clip vector: the mean over N_f uniformly sampled frames.
+    pub fn clip_vector(&self, frames: &[RgbImage]) -> candle_core::Result<Vec<f32>> {
+        let picked: Vec<&RgbImage> = sample_indices(frames.len(), self.frames())
+            .into_iter()
+            .map(|i| &frames[i])
+            .collect();
+        Ok(mean_rows(&self.frame_features(&picked)?))
+    }
+}
+
 /// The mean of equally long rows.
 pub fn mean_rows(rows: &[Vec<f32>]) -> Vec<f32> {
     let Some(first) = rows.first() else {

@@ -104,6 +104,8 @@ fn tensor_ref(name: &str, o: Object) -> R<Option<TensorRef>> {
             "FloatStorage" => DType::F32,
             "DoubleStorage" => DType::F64,
             "HalfStorage" => DType::F16,
+            // BatchNorm's `num_batches_tracked` counters (read as f32)
+            "LongStorage" => DType::I64,
             other => return Err(format!("{name}: unsupported storage type {other}")),
         },
         other => return Err(format!("{name}: storage type {other:?}")),
@@ -131,6 +133,10 @@ fn to_f32(dtype: DType, raw: &[u8]) -> Vec<f32> {
         DType::F16 => raw
             .chunks_exact(2)
             .map(|b| half::f16::from_le_bytes([b[0], b[1]]).to_f32())
+            .collect(),
+        DType::I64 => raw
+            .chunks_exact(8)
+            .map(|b| i64::from_le_bytes(b.try_into().unwrap_or([0; 8])) as f32)
             .collect(),
         _ => raw
             .chunks_exact(4)

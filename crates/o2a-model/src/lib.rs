@@ -1,15 +1,20 @@
-//! The action-vector extractor (thesis §3.3): a 3D CNN (C3D, Table 3.2) that
-//! turns a 16-frame, 112x112 clip into pool5 (8192-d) / fc6 / fc7 (4096-d) /
-//! fc8 (NC) features.
+//! The action-vector extractors (thesis §3.3): 3D CNNs that turn a clip into
+//! action vectors: C3D (Table 3.2; 16x112x112 -> pool5 8192-d / fc6 / fc7
+//! 4096-d / fc8 NC) and the Kinetics-400 I3D (16x224x224 -> mixed_4f 832 /
+//! mixed_5c 1024 / logits 400).
 //!
 //! candle 0.11 has no Conv3d or MaxPool3d; [`conv3d`] and [`pool3d`] add them in
 //! candle's layer style (config + struct + `impl Module` + constructor taking a
-//! `VarBuilder`), differentiable for training.
+//! `VarBuilder`), differentiable for training. [`i3d`] is the Kinetics-400
+//! I3D, [`extractor`] picks C3D or I3D for an experiment, [`dnnl`] runs their
+//! inference convolutions on oneDNN, [`efficientnet`] is the ImageNet frame
+//! network of Baseline-1.
 
 pub mod bench;
 pub mod c3d;
 pub mod conv3d;
 pub mod dnnl;
+pub mod efficientnet;
 pub mod extractor;
 pub mod frames;
 pub mod i3d;

@@ -21,7 +21,9 @@ use std::sync::mpsc;
 use candle_core::Device;
 use o2a_analysis::stats::{mean_std, pearson};
 use o2a_core::Experiment;
-use o2a_core::config::{DemoSource, RewardMode, SimMethod, SimSpec, StateMode, WeightsSpec};
+use o2a_core::config::{
+    DemoSource, FrameArch, RewardMode, SimMethod, SimSpec, StateMode, WeightsSpec,
+};
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
 use o2a_envs::{Env, Shift, Task, WorldSpec};
@@ -30,7 +32,8 @@ use o2a_learners::protocol::{
     EpisodeRecord, Learner, RunSettings, RunState, StateKind, stream_seed,
 };
 use o2a_learners::reward::{ActionNetEncoder, ClipEncoder, OracleReward, PerceptualReward, Reward};
-use o2a_model::frames::{FrameCnn, HogConfig, VggConfig};
+use o2a_model::efficientnet::EfficientNetLite0;
+use o2a_model::frames::{FrameCnn, FrameNet, HogConfig, VggConfig};
 use o2a_model::ActionNet;
 use serde::{Deserialize, Serialize};
 
@@ -86,15 +89,29 @@ fn ddpg_config(s: &SimSpec) -> Result<DdpgConfig, RunError> {
         .build()?)
 }
 
-fn frame_cnn(s: &SimSpec, device: &Device) -> Result<FrameCnn, RunError> {
-    let cfg = VggConfig {
-        width_div: s.frame_cnn.width_div,
-        size: s.frame_cnn.size,
-        frames: 16,
-    };
-    Ok(match &s.frame_cnn.weights {
-        WeightsSpec::Random { seed } => FrameCnn::random(cfg, *seed, device)?,
-        WeightsSpec::File { path } => FrameCnn::load(cfg, path, device)?,
+fn frame_cnn(s: &SimSpec, device: &Device) -> Result<FrameNet, RunError> {
+    let spec = &s.frame_cnn;
+    Ok(match (spec.arch, &spec.weights) {
+        (FrameArch::EfficientnetLite0, WeightsSpec::File { path }) => {
+            FrameNet::EfficientNet(EfficientNetLite0::load(path, device)?)
+        }
+        (FrameArch::EfficientnetLite0, WeightsSpec::Random { .. }) => {
+            return Err(RunError::Input {
+                path: PathBuf::from("sim.frame_cnn"),
+                message: "EfficientNet-Lite0 takes its ImageNet weights, not random ones".into(),
+            });
+        }
+        (FrameArch::Vgg, w) => {
+            let cfg = VggConfig {
+                width_div: spec.width_div,
+                size: spec.size,
+                frames: 16,
+            };
+            FrameNet::Vgg(match w {
+                WeightsSpec::Random { seed } => FrameCnn::random(cfg, *seed, device)?,
+                WeightsSpec::File { path } => FrameCnn::load(cfg, path, device)?,
+            })
+        }
     })
 }
 
