@@ -8,11 +8,14 @@ its pool5 output equals o2a's, and appends its rows to the CSV.
     o2a bench c3d --profile paper          # writes target/bench-c3d/ and results/bench/c3d.csv
     python3 scripts/bench_onnx.py target/bench-c3d results/bench/c3d.csv [repeats]
 """
-import os, sys, time
+import os, sys
 import numpy as np
 import onnx
 from onnx import helper, TensorProto, numpy_helper
 import onnxruntime as ort
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ort_peer import session, timed  # noqa: E402
 from safetensors.numpy import load_file
 
 export, csv_path = sys.argv[1], sys.argv[2]
@@ -23,18 +26,7 @@ ours = np.load(os.path.join(export, "pool5.npy"))
 CONVS = ["conv1", "conv2", "conv3a", "conv3b", "conv4a", "conv4b", "conv5a", "conv5b"]
 POOLS = {"conv1": [1, 2, 2], "conv2": [2, 2, 2], "conv3b": [2, 2, 2], "conv4b": [2, 2, 2]}
 
-def session(model):
-    so = ort.SessionOptions()
-    so.intra_op_num_threads = os.cpu_count() or 1
-    so.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
-    return ort.InferenceSession(model.SerializeToString(), so, providers=["CPUExecutionProvider"])
 
-def timed(sess, feed):
-    sess.run(None, feed)
-    ts = []
-    for _ in range(repeats):
-        t = time.perf_counter(); sess.run(None, feed); ts.append(time.perf_counter() - t)
-    return float(np.median(ts))
 
 def c3d_graph():
     nodes, inits, prev = [], [], "x"
@@ -73,14 +65,14 @@ for line in open(csv_path).read().splitlines()[1:]:
     if f[0] == "o2a-candle" and f[2].startswith("conv"):
         c, t, h, w = map(int, f[3].split("->")[0].split("x"))
         o = int(f[3].split("->")[1])
-        secs = timed(session(conv_graph(c, t, h, w, o)), {"x": np.random.rand(1, c, t, h, w).astype(np.float32)})
+        secs = timed(session(conv_graph(c, t, h, w, o)), {"x": np.random.rand(1, c, t, h, w).astype(np.float32)}, repeats)
         rows.append(f"onnxruntime-{ort.__version__},{profile},{f[2]},{f[3]},{secs:.6f},{repeats},{os.cpu_count()}")
 sess = session(c3d_graph())
 theirs = sess.run(None, {"x": x})[0]
 diff = float(np.abs(theirs - ours).max())
 scale = float(np.abs(ours).max())
 print(f"pool5: max |onnxruntime - o2a| = {diff:.3e} (max |pool5| = {scale:.3e})")
-secs = timed(sess, {"x": x})
+secs = timed(sess, {"x": x}, repeats)
 # The shape is written as AxBxC so every row splits on commas into the same
 # fields (an earlier version wrote "[1, 3, ...]" here and the ratio line below
 # read the shape's second number as the time).

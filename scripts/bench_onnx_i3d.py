@@ -11,11 +11,13 @@ the whole clip, and appends its rows to the CSV.
 """
 import os
 import sys
-import time
 
 import numpy as np
 import onnx
 import onnxruntime as ort
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ort_peer import session, timed  # noqa: E402
 from onnx import TensorProto, helper, numpy_helper
 from safetensors.numpy import load_file
 
@@ -102,21 +104,8 @@ def whole(final):
     return g.model(list(x.shape), outs)
 
 
-def session(model):
-    so = ort.SessionOptions()
-    so.intra_op_num_threads = os.cpu_count() or 1
-    so.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
-    return ort.InferenceSession(model.SerializeToString(), so, providers=["CPUExecutionProvider"])
 
 
-def timed(sess, feed):
-    sess.run(None, feed)
-    ts = []
-    for _ in range(repeats):
-        t = time.perf_counter()
-        sess.run(None, feed)
-        ts.append(time.perf_counter() - t)
-    return float(np.median(ts))
 
 
 impl = f"onnxruntime-{ort.__version__}"
@@ -136,7 +125,7 @@ for b in BLOCKS:
     out = g.block("x", b)
     sess = session(g.model(shape, [out]))
     feed = {"x": np.random.default_rng(0).uniform(0, 1, shape).astype(np.float32)}
-    rows.append((b, ours_rows[b][0], timed(sess, feed)))
+    rows.append((b, ours_rows[b][0], timed(sess, feed, repeats)))
 
 sess = session(whole("logits"))
 m5, lg = sess.run(None, {"x": x})
@@ -147,8 +136,8 @@ for name, theirs in [("mixed_5c", m5), ("logits", lg)]:
     print(f"{name}: max |onnxruntime - o2a| / max |o2a| = {diff / scale:.2e}")
     ok &= diff <= 1e-4 * scale
 shape = "x".join(str(v) for v in x.shape)
-rows.append(("clip_logits", shape, timed(sess, {"x": x})))
-rows.append(("clip_mixed_5c", shape, timed(session(whole("mixed_5c")), {"x": x})))
+rows.append(("clip_logits", shape, timed(sess, {"x": x}, repeats)))
+rows.append(("clip_mixed_5c", shape, timed(session(whole("mixed_5c")), {"x": x}, repeats)))
 
 with open(csv_path, "a") as f:
     for case, shp, secs in rows:

@@ -42,3 +42,5 @@ for x in env:
         s = float(x["us_per_env_step"])
         p = peer.get(x["case"])
         print(f"| simulator, {x['case']} ({x['task']} {x['shift']}) | {x['impl']} | {s / 1e6:.6f} | {p / 1e6:.6f} (MuJoCo Python) | {s / p:.2f} |")
+for x in rows("ddpg.csv"):
+    print(f"| DDPG / rewards, {x['case']} | o2a | {float(x['ms']) / 1e3:.4f} | — (no peer) | — |")

@@ -12,6 +12,7 @@ use candle_core::{Device, Module, Tensor};
 
 use crate::c3d::{C3d, C3dConfig, CONV_NAMES, Tap};
 use crate::i3d::I3d;
+use crate::ActionNet;
 use crate::conv3d::{Conv3d, Conv3dConfig};
 
 /// One measurement.
@@ -127,14 +128,45 @@ pub fn time_i3d(net: &I3d, x: &Tensor, repeats: usize) -> candle_core::Result<Ve
     Ok(out)
 }
 
-/// The whole clip to the logits, `repeats` times (median after a warm-up
-/// that also builds any oneDNN primitives).
-pub fn time_clip(net: &I3d, x: &Tensor, tap: Tap, repeats: usize) -> candle_core::Result<f64> {
-    time(repeats, || net.forward_taps(x, &[tap]).map(|_| ()))
-}
 
-/// A C3D clip to `tap`, `repeats` times (median after a warm-up that also
-/// builds any oneDNN primitives).
-pub fn time_taps(net: &C3d, x: &Tensor, tap: Tap, repeats: usize) -> candle_core::Result<f64> {
-    time(repeats, || net.forward_taps(x, &[tap]).map(|_| ()))
+/// One row per (oneDNN precision, case): the whole clip to each `cases`
+/// tap on oneDNN f32 and bf16, with the relative difference of `check`
+/// from candle's on the same input (`max |a - b| / max |b|`). Empty where
+/// this build has no oneDNN.
+pub fn time_onednn(
+    net: &ActionNet,
+    x: &Tensor,
+    check: Tap,
+    cases: &[(&str, Tap)],
+    repeats: usize,
+) -> crate::Result<Vec<(&'static str, Timing, f32)>> {
+    use crate::dnnl::Precision;
+    if !crate::dnnl::available() {
+        return Ok(vec![]);
+    }
+    let want = net.clone().with_onednn(None)?.forward_taps(x, &[check])?[&check]
+        .flatten_all()?
+        .to_vec1::<f32>()?;
+    let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
+    let shape = x.dims().iter().map(|d| d.to_string()).collect::<Vec<_>>().join("x");
+    let mut out = Vec::new();
+    for (p, label) in [(Precision::F32, "o2a-onednn-f32"), (Precision::Bf16, "o2a-onednn-bf16")] {
+        let n = net.clone().with_onednn(Some(p))?;
+        let got = n.forward_taps(x, &[check])?[&check].flatten_all()?.to_vec1::<f32>()?;
+        let err = got.iter().zip(&want).fold(0f32, |m, (a, b)| m.max((a - b).abs())) / scale;
+        for (case, tap) in cases {
+            let secs = time(repeats, || n.forward_taps(x, &[*tap]).map(|_| ()))?;
+            out.push((
+                label,
+                Timing {
+                    case: case.to_string(),
+                    shape: shape.clone(),
+                    median_secs: secs,
+                    repeats,
+                },
+                err,
+            ));
+        }
+    }
+    Ok(out)
 }

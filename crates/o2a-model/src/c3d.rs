@@ -15,14 +15,14 @@
 //! and to Keras's symmetric ZeroPadding3D followed by a floor pool: the
 //! trailing padded row is never reached by a window.
 
-use std::collections::{BTreeMap, HashMap};
-use std::sync::{Arc, Mutex};
+use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use candle_core::{Module, Tensor};
 use candle_nn::{Linear, VarBuilder};
 
 use crate::conv3d::{Conv3d, Conv3dConfig, conv3d};
-use crate::dnnl::{Act, ConvShape, DnnlConv, DnnlMaxPool, Precision};
+use crate::dnnl::{Act, Backend, ConvShape, DnnlConv, DnnlMaxPool, Precision};
 use crate::pool3d::{MaxPool3d, max_pool3d};
 
 pub use o2a_core::config::Tap;
@@ -209,11 +209,9 @@ pub struct C3d {
     fc6: Linear,
     fc7: Linear,
     fc8: Linear,
-    /// Inference convolutions and pools on oneDNN at this precision
-    /// (`None`: candle; training always runs on candle).
-    onednn: Option<Precision>,
-    /// oneDNN primitives per input shape, built on first use.
-    plans: Arc<Mutex<HashMap<[usize; 5], Arc<Plan>>>>,
+    /// Inference convolutions and pools on oneDNN at a precision, or on
+    /// candle (training always runs on candle).
+    backend: Backend<Plan>,
 }
 
 /// The oneDNN primitives of one input shape: eight convolutions with fused
@@ -257,21 +255,14 @@ impl C3d {
             fc6,
             fc7,
             fc8,
-            onednn: crate::dnnl::available().then_some(Precision::F32),
-            plans: Arc::new(Mutex::new(HashMap::new())),
+            backend: Backend::default(),
         })
     }
 
     /// Runs inference convolutions and pools on oneDNN at `precision`
     /// (`Some`) or on candle (`None`); an error where this build has no oneDNN.
     pub fn with_onednn(mut self, precision: Option<Precision>) -> crate::Result<Self> {
-        if precision.is_some() && !crate::dnnl::available() {
-            return Err(crate::ModelError::Config(
-                "extractor.backend: onednn, but this build has no oneDNN (install libdnnl-dev: `make setup`, then rebuild)".into(),
-            ));
-        }
-        self.onednn = precision;
-        self.plans = Arc::new(Mutex::new(HashMap::new()));
+        self.backend = Backend::with(precision)?;
         Ok(self)
     }
 
@@ -280,13 +271,10 @@ impl C3d {
     const POOLS: [[usize; 3]; 5] = [[1, 2, 2], [2, 2, 2], [2, 2, 2], [2, 2, 2], [2, 2, 2]];
 
     fn plan(&self, dims: [usize; 5], precision: Precision) -> candle_core::Result<Arc<Plan>> {
-        let mut plans = self
-            .plans
-            .lock()
-            .map_err(|_| candle_core::Error::Msg("oneDNN plan cache poisoned".into()))?;
-        if let Some(p) = plans.get(&dims) {
-            return Ok(p.clone());
-        }
+        self.backend.plans.get_or_build(dims, || self.build_plan(dims, precision))
+    }
+
+    fn build_plan(&self, dims: [usize; 5], precision: Precision) -> candle_core::Result<Plan> {
         let msg = candle_core::Error::Msg;
         let (mut convs, mut pools) = (Vec::new(), Vec::new());
         let mut d = dims;
@@ -324,9 +312,7 @@ impl C3d {
             d = pool.dst_dims;
             pools.push(pool);
         }
-        let plan = Arc::new(Plan { convs, pools });
-        plans.insert(dims, plan.clone());
-        Ok(plan)
+        Ok(Plan { convs, pools })
     }
 
     /// pool5 on oneDNN: channels-last from the input's one reorder, back to
@@ -380,7 +366,7 @@ impl C3d {
         if let Some(t) = taps.iter().find(|t| self.config.tap_len(**t).is_none()) {
             candle_core::bail!("C3D has no tap {} (pool5, fc6, fc7, fc8)", t.name());
         }
-        let pool5 = match self.onednn {
+        let pool5 = match self.backend.onednn {
             Some(p) => self.features_onednn(x, p)?,
             None => self.features(x)?,
         };

@@ -23,6 +23,84 @@ pub fn available() -> bool {
     cfg!(o2a_dnnl)
 }
 
+/// `precision` when this build can honour it (`None`, candle, always can).
+pub fn require(precision: Option<Precision>) -> crate::Result<Option<Precision>> {
+    if precision.is_some() && !available() {
+        return Err(crate::ModelError::Config(
+            "extractor.backend: onednn, but this build has no oneDNN (install libdnnl-dev: `make setup`, then rebuild)".into(),
+        ));
+    }
+    Ok(precision)
+}
+
+/// A network's backend: oneDNN at a precision (`Some`) or candle, and its
+/// oneDNN primitives per input shape.
+#[derive(Debug)]
+pub struct Backend<P> {
+    pub onednn: Option<Precision>,
+    pub plans: std::sync::Arc<PlanCache<P>>,
+}
+
+impl<P> Clone for Backend<P> {
+    fn clone(&self) -> Self {
+        Backend {
+            onednn: self.onednn,
+            plans: self.plans.clone(),
+        }
+    }
+}
+
+impl<P> Default for Backend<P> {
+    /// oneDNN f32 where this build has it, else candle.
+    fn default() -> Self {
+        Backend {
+            onednn: available().then_some(Precision::F32),
+            plans: Default::default(),
+        }
+    }
+}
+
+impl<P> Backend<P> {
+    /// oneDNN at `precision` (`Some`) or candle (`None`), with fresh
+    /// primitives; an error where this build has no oneDNN.
+    pub fn with(precision: Option<Precision>) -> crate::Result<Self> {
+        Ok(Backend {
+            onednn: require(precision)?,
+            plans: Default::default(),
+        })
+    }
+}
+
+/// oneDNN primitives of a network, built once per input shape `[n, c, t, h, w]`.
+#[derive(Debug)]
+pub struct PlanCache<P>(std::sync::Mutex<std::collections::HashMap<[usize; 5], std::sync::Arc<P>>>);
+
+impl<P> Default for PlanCache<P> {
+    fn default() -> Self {
+        PlanCache(Default::default())
+    }
+}
+
+impl<P> PlanCache<P> {
+    /// The plan for `dims`, built by `build` on first use.
+    pub fn get_or_build(
+        &self,
+        dims: [usize; 5],
+        build: impl FnOnce() -> candle_core::Result<P>,
+    ) -> candle_core::Result<std::sync::Arc<P>> {
+        let mut plans = self
+            .0
+            .lock()
+            .map_err(|_| candle_core::Error::Msg("oneDNN plan cache poisoned".into()))?;
+        if let Some(p) = plans.get(&dims) {
+            return Ok(p.clone());
+        }
+        let p = std::sync::Arc::new(build()?);
+        plans.insert(dims, p.clone());
+        Ok(p)
+    }
+}
+
 /// Shape and options of a convolution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct ConvShape {
@@ -106,6 +184,33 @@ mod ffi {
     }
 }
 
+/// The buffers hold exactly the elements of the primitive's dims.
+fn check_buffers(
+    what: &str,
+    src_dims: [usize; 5],
+    dst_dims: [usize; 5],
+    src: &[f32],
+    dst: &[f32],
+) -> Result<(), String> {
+    if src.len() != src_dims.iter().product::<usize>() || dst.len() != dst_dims.iter().product::<usize>() {
+        return Err(format!(
+            "oneDNN {what}: buffers of {} and {} for {src_dims:?} -> {dst_dims:?}",
+            src.len(),
+            dst.len()
+        ));
+    }
+    Ok(())
+}
+
+/// Runs a shim call that reports failure as non-zero with a message in the
+/// buffer it is given.
+#[cfg(o2a_dnnl)]
+fn with_err(f: impl FnOnce(*mut std::os::raw::c_char, usize) -> std::os::raw::c_int) -> Result<(), String> {
+    let mut err = vec![0u8; 512];
+    let rc = f(err.as_mut_ptr().cast(), err.len());
+    if rc == 0 { Ok(()) } else { Err(message(&err)) }
+}
+
 #[cfg(o2a_dnnl)]
 fn message(buf: &[u8]) -> String {
     let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
@@ -166,34 +271,14 @@ impl DnnlConv {
 
     /// Runs on `src` (f32 NDHWC, `src_dims`) into `dst` (f32 NDHWC, `dst_dims`).
     pub fn run(&self, src: &[f32], dst: &mut [f32]) -> Result<(), String> {
-        let (ns, nd) = (
-            self.src_dims.iter().product::<usize>(),
-            self.dst_dims.iter().product::<usize>(),
-        );
-        if src.len() != ns || dst.len() != nd {
-            return Err(format!(
-                "oneDNN conv: buffers of {} and {} for {:?} -> {:?}",
-                src.len(),
-                dst.len(),
-                self.src_dims,
-                self.dst_dims
-            ));
-        }
+        check_buffers("conv", self.src_dims, self.dst_dims, src, dst)?;
         #[cfg(o2a_dnnl)]
         {
-            let mut err = vec![0u8; 512];
             // SAFETY: the handle is live (owned by self); src and dst hold
             // exactly the elements of the dims the primitive was created for.
-            let rc = unsafe {
-                ffi::o2a_dnnl_conv_exec(
-                    self.ptr.as_ptr(),
-                    src.as_ptr(),
-                    dst.as_mut_ptr(),
-                    err.as_mut_ptr().cast(),
-                    err.len(),
-                )
-            };
-            if rc == 0 { Ok(()) } else { Err(message(&err)) }
+            with_err(|err, len| unsafe {
+                ffi::o2a_dnnl_conv_exec(self.ptr.as_ptr(), src.as_ptr(), dst.as_mut_ptr(), err, len)
+            })
         }
         #[cfg(not(o2a_dnnl))]
         {
@@ -304,32 +389,14 @@ impl DnnlMaxPool {
 
     /// Runs on `src` (f32 NDHWC, `src_dims`) into `dst` (f32 NDHWC, `dst_dims`).
     pub fn run(&self, src: &[f32], dst: &mut [f32]) -> Result<(), String> {
-        if src.len() != self.src_dims.iter().product::<usize>()
-            || dst.len() != self.dst_dims.iter().product::<usize>()
-        {
-            return Err(format!(
-                "oneDNN max pool: buffers of {} and {} for {:?} -> {:?}",
-                src.len(),
-                dst.len(),
-                self.src_dims,
-                self.dst_dims
-            ));
-        }
+        check_buffers("max pool", self.src_dims, self.dst_dims, src, dst)?;
         #[cfg(o2a_dnnl)]
         {
-            let mut err = vec![0u8; 512];
             // SAFETY: the handle is live; the buffers hold exactly the
             // elements of the dims the primitive was created for.
-            let rc = unsafe {
-                ffi::o2a_dnnl_pool_exec(
-                    self.ptr.as_ptr(),
-                    src.as_ptr(),
-                    dst.as_mut_ptr(),
-                    err.as_mut_ptr().cast(),
-                    err.len(),
-                )
-            };
-            if rc == 0 { Ok(()) } else { Err(message(&err)) }
+            with_err(|err, len| unsafe {
+                ffi::o2a_dnnl_pool_exec(self.ptr.as_ptr(), src.as_ptr(), dst.as_mut_ptr(), err, len)
+            })
         }
         #[cfg(not(o2a_dnnl))]
         {

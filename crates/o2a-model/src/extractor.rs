@@ -51,6 +51,28 @@ impl ActionNet {
             ActionNet::I3d(n) => n.action_vector(x, taps),
         }
     }
+
+    /// The same network with its inference convolutions on oneDNN at
+    /// `precision` (`Some`) or on candle (`None`).
+    pub fn with_onednn(self, precision: Option<Precision>) -> Result<ActionNet> {
+        Ok(match self {
+            ActionNet::C3d(n) => ActionNet::C3d(n.with_onednn(precision)?),
+            ActionNet::I3d(n) => ActionNet::I3d(n.with_onednn(precision)?),
+        })
+    }
+}
+
+/// C3D's layer widths and input for `spec` (its profile, frames, size).
+pub fn c3d_config(spec: &ExtractorSpec) -> C3dConfig {
+    let mut cfg = match spec.profile {
+        Profile::Paper => C3dConfig::paper(spec.num_classes),
+        Profile::Cpu => C3dConfig::cpu(spec.num_classes),
+    };
+    cfg.frames = spec.frames;
+    if let Some(size) = spec.size {
+        cfg.size = size;
+    }
+    cfg
 }
 
 /// The network of `spec` with its preprocessing. `random_seed` replaces the
@@ -70,14 +92,7 @@ pub fn build(
     };
     match spec.arch {
         Arch::C3d => {
-            let mut cfg = match spec.profile {
-                Profile::Paper => C3dConfig::paper(spec.num_classes),
-                Profile::Cpu => C3dConfig::cpu(spec.num_classes),
-            };
-            cfg.frames = spec.frames;
-            if let Some(size) = spec.size {
-                cfg.size = size;
-            }
+            let cfg = c3d_config(spec);
             let vb = match &weights {
                 WeightsSpec::Random { seed } => init::random_var_builder(&cfg, *seed, device)?,
                 WeightsSpec::File { path } => weights::load_var_builder(path, &cfg, device)?,

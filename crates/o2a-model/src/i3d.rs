@@ -26,12 +26,12 @@
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use candle_core::{DType, Device, Module, Tensor};
 
 use crate::conv3d::{Conv3d, Conv3dConfig, tf_same_pad};
-use crate::dnnl::{Act, ConvShape, DnnlConv, DnnlMaxPool, Precision, concat};
+use crate::dnnl::{Act, Backend, ConvShape, DnnlConv, DnnlMaxPool, Precision, concat};
 use crate::pool3d::max_pool3d_same;
 use crate::{ModelError, Result, Tap};
 
@@ -317,10 +317,8 @@ pub struct I3d {
     conv2c: Unit,
     mixed: Vec<Mixed>,
     logits: Unit,
-    /// oneDNN, at this precision, or candle (`None`).
-    onednn: Option<Precision>,
-    /// oneDNN primitives per input shape, built on first use.
-    plans: Arc<Mutex<HashMap<[usize; 5], Arc<Plan>>>>,
+    /// oneDNN at a precision, or candle.
+    backend: Backend<Plan>,
 }
 
 /// The oneDNN primitives of one input shape, in graph order.
@@ -446,38 +444,28 @@ impl I3d {
             logits: get("Logits/Conv3d_0c_1x1")?,
             mixed,
             config,
-            onednn: crate::dnnl::available().then_some(Precision::F32),
-            plans: Arc::new(Mutex::new(HashMap::new())),
+            backend: Backend::default(),
         })
     }
 
     /// Runs the convolutions on oneDNN at `precision` (`Some`) or on candle
     /// (`None`); an error where this build has no oneDNN.
-    pub fn with_onednn(mut self, precision: Option<Precision>) -> Result<Self> {
-        if precision.is_some() && !crate::dnnl::available() {
-            return Err(ModelError::Config(
-                "extractor.backend: onednn, but this build has no oneDNN (install libdnnl-dev: `make setup`, then rebuild)".into(),
-            ));
-        }
-        self.onednn = precision;
-        self.plans = Arc::new(Mutex::new(HashMap::new()));
+    pub fn with_onednn(mut self, precision: Option<Precision>) -> crate::Result<Self> {
+        self.backend = Backend::with(precision)?;
         Ok(self)
     }
 
     /// `Some(precision)` when the convolutions run on oneDNN.
     pub fn onednn(&self) -> Option<Precision> {
-        self.onednn
+        self.backend.onednn
     }
 
     /// The oneDNN primitives for input `dims`, created once per shape.
     fn plan(&self, dims: [usize; 5], precision: Precision) -> candle_core::Result<Arc<Plan>> {
-        let mut plans = self
-            .plans
-            .lock()
-            .map_err(|_| candle_core::Error::Msg("oneDNN plan cache poisoned".into()))?;
-        if let Some(p) = plans.get(&dims) {
-            return Ok(p.clone());
-        }
+        self.backend.plans.get_or_build(dims, || self.build_plan(dims, precision))
+    }
+
+    fn build_plan(&self, dims: [usize; 5], precision: Precision) -> candle_core::Result<Plan> {
         let conv = |u: &Unit, d: [usize; 5]| -> candle_core::Result<(DnnlConv, [usize; 5])> {
             let (k, st) = (u.kernel, u.stride);
             let pads: Vec<(usize, usize)> = (0..3).map(|i| tf_same_pad(k, st, d[2 + i])).collect();
@@ -539,16 +527,14 @@ impl I3d {
         let [p4a, p5a]: [DnnlMaxPool; 2] = later
             .try_into()
             .map_err(|_| candle_core::Error::Msg("I3D plan: pools 4a and 5a".into()))?;
-        let plan = Arc::new(Plan {
+        Ok(Plan {
             stem,
             pools: [p2a, p3a, p4a, p5a],
             conv2b,
             conv2c,
             mixed,
             branch_pools,
-        });
-        plans.insert(dims, plan.clone());
-        Ok(plan)
+        })
     }
 
     /// The oneDNN forward: activations stay channels-last from the input's
@@ -640,7 +626,7 @@ impl I3d {
             );
         }
         let _ = (h, w);
-        if let Some(p) = self.onednn {
+        if let Some(p) = self.backend.onednn {
             return self.forward_onednn(x, taps, p);
         }
         let x = self.stem.forward(x, true)?;

@@ -10,7 +10,7 @@ use ndarray::{Array2, Axis};
 
 use o2a_analysis::anova::{anova_f, top_features};
 use o2a_analysis::{KMeans, Keep, Pca, adjusted_rand_index, class_cosine_similarity, mean_std};
-use o2a_core::config::{DataSource, Experiment, Metric, Profile, Tap, WeightsSpec, layer_name};
+use o2a_core::config::{DataSource, Experiment, Metric, Tap, WeightsSpec, layer_name};
 use o2a_core::results::{Inputs, MetricRow, Opened, RunDir};
 use o2a_model::c3d::C3dConfig;
 use o2a_model::{ActionNet, Preprocess, clip_to_tensor};
@@ -31,16 +31,7 @@ pub struct Vectors {
 }
 
 pub fn c3d_config(exp: &Experiment) -> Option<C3dConfig> {
-    let x = exp.extractor.as_ref()?;
-    let mut cfg = match x.profile {
-        Profile::Paper => C3dConfig::paper(x.num_classes),
-        Profile::Cpu => C3dConfig::cpu(x.num_classes),
-    };
-    cfg.frames = x.frames;
-    if let Some(size) = x.size {
-        cfg.size = size;
-    }
-    Some(cfg)
+    exp.extractor.as_ref().map(o2a_model::extractor::c3d_config)
 }
 
 /// The preprocessing of an experiment's extractor (Fig 3.5): `extractor.mean`

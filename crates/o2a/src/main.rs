@@ -1030,7 +1030,12 @@ fn bench_c3d(profile: &str, repeats: usize, out: &Path, export: &Path) -> Result
     let x = match o2a_data::find_data("thesis-demos") {
         Ok(root) => {
             let clip = o2a_data::read_frame_folder(&root.join("push/gripper_0deg"))?;
-            o2a_model::clip_to_tensor(&clip, &o2a_model::Preprocess::default(), &dev)?
+            let pre = o2a_model::Preprocess {
+                frames: cfg.frames,
+                size: cfg.size,
+                ..Default::default()
+            };
+            o2a_model::clip_to_tensor(&clip, &pre, &dev)?
                 .unsqueeze(0)?
         }
         Err(_) => Tensor::rand(0f32, 1.0, (1, 3, cfg.frames, cfg.size, cfg.size), &dev)?,
@@ -1055,27 +1060,42 @@ fn bench_c3d(profile: &str, repeats: usize, out: &Path, export: &Path) -> Result
         ));
         println!("{:<12} {:<26} {:>9.4} s  candle", r.case, r.shape, r.median_secs);
     }
-    if o2a_model::dnnl::available() {
-        use o2a_model::dnnl::Precision;
-        let shape = dims.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("x");
-        for (p, label) in [(Precision::F32, "o2a-onednn-f32"), (Precision::Bf16, "o2a-onednn-bf16")] {
-            let n = net.clone().with_onednn(Some(p))?;
-            let got = n.action_vector(&x, &[Tap::Pool5])?.flatten_all()?.to_vec1::<f32>()?;
-            let scale = pool5.iter().fold(0f32, |m, v| m.max(v.abs()));
-            let err = got.iter().zip(&pool5).fold(0f32, |m, (a, b)| m.max((a - b).abs())) / scale;
-            for (case, tap) in [("clip_pool5", Tap::Pool5), ("clip_fc6", Tap::Fc6)] {
-                let secs = o2a_model::bench::time_taps(&n, &x, tap, repeats)?;
-                csv.push_str(&format!("{label},{profile},{case},{shape},{secs:.6},{repeats},{threads}\n"));
-                println!("{case:<12} {shape:<26} {secs:>9.4} s  {label} (pool5 vs candle: {err:.1e} relative)");
-            }
-        }
+    let onednn = o2a_model::bench::time_onednn(
+        &o2a_model::ActionNet::C3d(net),
+        &x,
+        Tap::Pool5,
+        &[("clip_pool5", Tap::Pool5), ("clip_fc6", Tap::Fc6)],
+        repeats,
+    )?;
+    finish_bench(&mut csv, profile, threads, onednn, out, "bench_onnx.py", export)
+}
+
+/// Appends the oneDNN rows, writes the CSV atomically and names the peer.
+fn finish_bench(
+    csv: &mut String,
+    profile: &str,
+    threads: usize,
+    onednn: Vec<(&str, o2a_model::bench::Timing, f32)>,
+    out: &Path,
+    peer: &str,
+    export: &Path,
+) -> Result<ExitCode> {
+    for (label, r, err) in onednn {
+        csv.push_str(&format!(
+            "{label},{profile},{},{},{:.6},{},{threads}\n",
+            r.case, r.shape, r.median_secs, r.repeats
+        ));
+        println!(
+            "{:<16} {:<22} {:>9.4} s  {label} ({err:.1e} of candle)",
+            r.case, r.shape, r.median_secs
+        );
     }
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir)?;
     }
     o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
     println!(
-        "wrote {} (peer: python3 scripts/bench_onnx.py {} {})",
+        "wrote {} (peer: python3 scripts/{peer} {} {})",
         out.display(),
         export.display(),
         out.display()
@@ -1118,37 +1138,14 @@ fn bench_i3d(weights: Option<PathBuf>, repeats: usize, out: &Path, export: &Path
         ));
         println!("{:<16} {:<22} {:>9.4} s  candle", r.case, r.shape, r.median_secs);
     }
-    if o2a_model::dnnl::available() {
-        use o2a_model::dnnl::Precision;
-        let want = candle.forward_taps(&x, &[Tap::Logits])?[&Tap::Logits]
-            .flatten_all()?
-            .to_vec1::<f32>()?;
-        for (p, label) in [(Precision::F32, "o2a-onednn-f32"), (Precision::Bf16, "o2a-onednn-bf16")] {
-            let n = net.clone().with_onednn(Some(p))?;
-            let got = n.forward_taps(&x, &[Tap::Logits])?[&Tap::Logits].flatten_all()?.to_vec1::<f32>()?;
-            let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
-            let err = got.iter().zip(&want).fold(0f32, |m, (a, b)| m.max((a - b).abs())) / scale;
-            for (case, tap) in [("clip_mixed_5c", Tap::Mixed5c), ("clip_logits", Tap::Logits)] {
-                let secs = o2a_model::bench::time_clip(&n, &x, tap, repeats)?;
-                let shape = dims.iter().map(|d| d.to_string()).collect::<Vec<_>>().join("x");
-                csv.push_str(&format!(
-                    "{label},kinetics400,{case},{shape},{secs:.6},{repeats},{threads}\n"
-                ));
-                println!("{case:<16} {shape:<22} {secs:>9.4} s  {label} (logits vs candle: {err:.1e} relative)");
-            }
-        }
-    }
-    if let Some(dir) = out.parent() {
-        std::fs::create_dir_all(dir)?;
-    }
-    o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
-    println!(
-        "wrote {} (peer: python3 scripts/bench_onnx_i3d.py {} {})",
-        out.display(),
-        export.display(),
-        out.display()
-    );
-    Ok(ExitCode::SUCCESS)
+    let onednn = o2a_model::bench::time_onednn(
+        &o2a_model::ActionNet::I3d(net),
+        &x,
+        Tap::Logits,
+        &[("clip_mixed_5c", Tap::Mixed5c), ("clip_logits", Tap::Logits)],
+        repeats,
+    )?;
+    finish_bench(&mut csv, "kinetics400", threads, onednn, out, "bench_onnx_i3d.py", export)
 }
 
 fn data_command(cmd: DataCommand) -> Result<ExitCode> {
