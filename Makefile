@@ -20,7 +20,7 @@ $(O2A): $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.lock
 ## one demonstration under a viewpoint shift (a reduced protocol: 2 runs).
 demo: $(O2A)
 	$(O2A) env demo --task push --shift I --out results/demo/push_I_frames
-	$(O2A) run experiments/baseline_r_thesis_demos.yaml
+	$(O2A) run experiments/baseline_r_thesis_demos.yaml --out results/demo
 	$(O2A) run experiments/sim_reach_V.yaml --set sim.runs=2 --out results/demo
 
 ## Chapter 3 on SynthLMD (stand-in) and on the real demonstrations: ARI per

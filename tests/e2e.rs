@@ -123,6 +123,16 @@ fn tiny_experiment_runs_resumes_and_reproduces() {
     // A finished run is not overwritten.
     let again = run_ok(o2a().args(["run", "--out"]).arg(&out).arg(&file));
     assert!(again.contains("already complete"), "{again}");
+    // ... nor shown for another configuration (it exited 0 with the old table).
+    let changed = o2a()
+        .args(["run", "--set", "analysis.clustering_seeds=2", "--out"])
+        .arg(&out)
+        .arg(&file)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&changed.stderr);
+    assert!(!changed.status.success(), "{err}");
+    assert!(err.contains("finished run of a different configuration") && err.contains("+   clustering_seeds: 2"), "{err}");
 
     // Simulate a kill after two videos: status back to running, later
     // checkpoints and the final files gone. The rerun resumes and gives the

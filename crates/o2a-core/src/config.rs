@@ -1033,6 +1033,11 @@ fn apply_set(root: &mut yaml_serde::Value, arg: &str) -> Result<(), ConfigError>
     if keys.iter().any(|k| k.is_empty()) {
         return Err(err(format!("empty segment in key path '{key}'")));
     }
+    if val.trim().is_empty() {
+        return Err(err(format!(
+            "empty value for '{key}'; give one (e.g. {key}=3), or {key}=null to drop the key"
+        )));
+    }
     let value: Value =
         yaml_serde::from_str(val).map_err(|e| err(format!("value is not YAML: {e}")))?;
     if matches!(root, Value::Null) {
@@ -1084,6 +1089,13 @@ impl Resolver<'_> {
     }
 
     fn at(&self, field: &str) -> Location {
+        // A `--set` overrides the files, so its value is the one at fault.
+        if self.from_set(field) {
+            return Location {
+                file: PathBuf::from(format!("--set {field}")),
+                line_col: None,
+            };
+        }
         if let Some((file, lc)) = self.written_in(field) {
             return Location {
                 file: file.to_path_buf(),

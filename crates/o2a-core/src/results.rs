@@ -32,11 +32,19 @@ pub enum ResultsError {
     )]
     AlreadyComplete { dir: PathBuf },
     #[error(
-        "{dir} holds an interrupted run with a different configuration; delete the folder or pass --out to start afresh"
+        "{dir} holds an interrupted run with a different configuration; delete the folder or pass --out to start afresh. Resolved config, recorded (-) vs now (+):\n{diff}"
     )]
-    ConfigChanged { dir: PathBuf },
+    ConfigChanged { dir: PathBuf, diff: String },
+    #[error(
+        "{dir} holds a finished run of a different configuration; its table is not this one's. Pass --force to rerun it, or --out to write elsewhere. Resolved config, recorded (-) vs now (+):\n{diff}"
+    )]
+    FinishedWithOtherConfig { dir: PathBuf, diff: String },
     #[error("{path} is corrupt ({message}); delete it to recompute that part")]
     Corrupt { path: PathBuf, message: String },
+    #[error(
+        "{dir} is being written by another o2a ({holder}); wait for it to finish, or stop it first (a lock left by a killed run is taken over automatically)"
+    )]
+    Locked { dir: PathBuf, holder: String },
     #[error(
         "{dir} holds an interrupted run whose {what} changed since it started ({changes}); its saved results would be stale: rerun with --force to start afresh, or restore the {what}"
     )]
@@ -106,6 +114,72 @@ pub struct RunMeta {
 pub struct RunDir {
     pub dir: PathBuf,
     pub meta: RunMeta,
+    /// This process's `.lock` in `dir`, removed when the run is dropped.
+    _lock: RunLock,
+}
+
+/// An exclusive claim on a run folder: `.lock` holding the writer's pid,
+/// host and start time, created with `create_new` so two writers cannot
+/// both hold it. A lock whose process is gone (same host, no `/proc/PID`)
+/// is stale and taken over.
+#[derive(Debug)]
+struct RunLock {
+    path: PathBuf,
+}
+
+fn host_name() -> String {
+    fs::read_to_string("/proc/sys/kernel/hostname")
+        .map(|s| s.trim().to_string())
+        .unwrap_or_else(|_| "unknown".into())
+}
+
+impl RunLock {
+    fn take(dir: &Path) -> Result<RunLock, ResultsError> {
+        fs::create_dir_all(dir).map_err(io_err(dir))?;
+        let path = dir.join(".lock");
+        let me = format!("pid {} host {} since {}\n", std::process::id(), host_name(), now_rfc3339());
+        for _ in 0..2 {
+            match fs::OpenOptions::new().write(true).create_new(true).open(&path) {
+                Ok(mut f) => {
+                    use std::io::Write as _;
+                    f.write_all(me.as_bytes()).map_err(io_err(&path))?;
+                    return Ok(RunLock { path });
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+                    let holder = fs::read_to_string(&path).unwrap_or_default();
+                    let mut words = holder.split_whitespace();
+                    let pid = words.nth(1).and_then(|p| p.parse::<u32>().ok());
+                    let host = words.nth(1).map(str::to_string);
+                    let alive = match (pid, host) {
+                        (Some(pid), Some(h)) if h == host_name() => {
+                            Path::new(&format!("/proc/{pid}")).exists()
+                        }
+                        // another host (a shared filesystem) or an unreadable lock: assume live
+                        _ => true,
+                    };
+                    if alive {
+                        return Err(ResultsError::Locked {
+                            dir: dir.to_path_buf(),
+                            holder: holder.trim().to_string(),
+                        });
+                    }
+                    tracing::warn!(dir = %dir.display(), holder = holder.trim(), "taking over a stale run lock");
+                    fs::remove_file(&path).map_err(io_err(&path))?;
+                }
+                Err(e) => return Err(io_err(&path)(e)),
+            }
+        }
+        Err(ResultsError::Locked {
+            dir: dir.to_path_buf(),
+            holder: "another writer took it while a stale lock was cleared".into(),
+        })
+    }
+}
+
+impl Drop for RunLock {
+    fn drop(&mut self) {
+        let _ = fs::remove_file(&self.path);
+    }
 }
 
 /// How `open` found the directory.
@@ -113,6 +187,67 @@ pub struct RunDir {
 pub enum Opened {
     Fresh,
     Resumed,
+}
+
+/// The lines of `a` and `b` that differ, as `- old` / `+ new` (a line
+/// diff by longest common subsequence; at most 40 lines shown).
+pub fn line_diff(a: &str, b: &str) -> String {
+    let (x, y): (Vec<&str>, Vec<&str>) = (a.lines().collect(), b.lines().collect());
+    let (n, m) = (x.len(), y.len());
+    let mut lcs = vec![vec![0u32; m + 1]; n + 1];
+    for i in (0..n).rev() {
+        for j in (0..m).rev() {
+            lcs[i][j] = if x[i] == y[j] {
+                lcs[i + 1][j + 1] + 1
+            } else {
+                lcs[i + 1][j].max(lcs[i][j + 1])
+            };
+        }
+    }
+    let (mut i, mut j, mut out) = (0, 0, Vec::new());
+    while i < n || j < m {
+        if i < n && j < m && x[i] == y[j] {
+            i += 1;
+            j += 1;
+        } else if i < n && (j == m || lcs[i + 1][j] >= lcs[i][j + 1]) {
+            out.push(format!("- {}", x[i]));
+            i += 1;
+        } else {
+            out.push(format!("+ {}", y[j]));
+            j += 1;
+        }
+    }
+    let more = out.len().saturating_sub(40);
+    out.truncate(40);
+    if more > 0 {
+        out.push(format!("({more} more lines)"));
+    }
+    out.join("\n")
+}
+
+/// The diff of a run folder's recorded `config.yaml` against `config_yaml`.
+fn recorded_diff(dir: &Path, config_yaml: &str) -> String {
+    let old = fs::read_to_string(dir.join("config.yaml")).unwrap_or_default();
+    line_diff(&old, config_yaml)
+}
+
+/// For a finished run in `dir`: refuses when it was run with another
+/// resolved configuration than `config_yaml` (a finished folder is shown,
+/// not rerun, so its table must be this configuration's).
+pub fn check_finished_config(dir: &Path, config_yaml: &str) -> Result<(), ResultsError> {
+    let meta_path = dir.join("run.json");
+    let text = fs::read_to_string(&meta_path).map_err(io_err(&meta_path))?;
+    let meta: RunMeta = serde_json::from_str(&text).map_err(|e| ResultsError::Corrupt {
+        path: meta_path.clone(),
+        message: e.to_string(),
+    })?;
+    if meta.config_sha256 != sha256_hex(config_yaml.as_bytes()) {
+        return Err(ResultsError::FinishedWithOtherConfig {
+            dir: dir.to_path_buf(),
+            diff: recorded_diff(dir, config_yaml),
+        });
+    }
+    Ok(())
 }
 
 pub fn sha256_hex(bytes: &[u8]) -> String {
@@ -156,6 +291,7 @@ impl RunDir {
     ) -> Result<(RunDir, Opened), ResultsError> {
         let config_sha256 = sha256_hex(config_yaml.as_bytes());
         let meta_path = dir.join("run.json");
+        let lock = RunLock::take(dir)?;
         if meta_path.exists() {
             let text = fs::read_to_string(&meta_path).map_err(io_err(&meta_path))?;
             let mut meta: RunMeta =
@@ -171,12 +307,14 @@ impl RunDir {
             if meta.config_sha256 != config_sha256 {
                 return Err(ResultsError::ConfigChanged {
                     dir: dir.to_path_buf(),
+                    diff: recorded_diff(dir, config_yaml),
                 });
             }
             meta.resumed += 1;
             let run = RunDir {
                 dir: dir.to_path_buf(),
                 meta,
+                _lock: lock,
             };
             run.write_meta()?;
             tracing::info!(dir = %dir.display(), "resuming interrupted run");
@@ -200,6 +338,7 @@ impl RunDir {
                 config_sha256,
                 weights_sha256: BTreeMap::new(),
             },
+            _lock: lock,
         };
         run.write_meta()?;
         Ok((run, Opened::Fresh))
@@ -367,6 +506,7 @@ mod tests {
         }];
         run.finish(&rows).unwrap();
         assert_eq!(read_metrics_csv(&dir.join("metrics.csv")).unwrap(), rows);
+        drop(run);
         let err = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap_err();
         assert!(
             err.to_string().contains("already holds a finished run"),
@@ -394,6 +534,64 @@ mod tests {
             fs::read_to_string(&p).unwrap(),
             "experiment,variant,seed,step,metric,value\ne,v,1,2,m,0.5\n"
         );
+    }
+
+    /// A second writer of a live run folder is refused (it used to treat the
+    /// live run as interrupted and redo its work); a killed writer's lock is
+    /// taken over.
+    #[test]
+    fn a_live_run_folder_is_locked() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("exp/seed0");
+        let (first, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+        let e = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap_err().to_string();
+        assert!(e.contains("being written by another o2a"), "{e}");
+        assert!(e.contains(&format!("pid {}", std::process::id())), "{e}");
+        drop(first);
+        assert!(!dir.join(".lock").exists());
+        // a stale lock: a pid that cannot exist on this host
+        std::fs::write(dir.join(".lock"), format!("pid 4294967 host {} since x\n", host_name())).unwrap();
+        let (_again, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+        assert_eq!(how, Opened::Resumed);
+    }
+
+    /// Checkpoints (run states, metrics) go through serde_json; a resumed
+    /// run must read back exactly what it wrote (without serde_json's
+    /// `float_roundtrip` feature, -0.9840412802847753 came back ...752).
+    #[test]
+    fn json_floats_round_trip_bit_identically() {
+        let mut v = vec![-0.9840412802847753f64];
+        let mut x = 0.123456789f64;
+        for _ in 0..10_000 {
+            x = (x * 3.9 * (1.0 - x)).fract(); // a logistic map: varied mantissas
+            v.push(x - 0.5);
+        }
+        let text = serde_json::to_string(&v).unwrap();
+        let back: Vec<f64> = serde_json::from_str(&text).unwrap();
+        for (a, b) in v.iter().zip(&back) {
+            assert_eq!(a.to_bits(), b.to_bits(), "{a} came back {b}");
+        }
+    }
+
+    #[test]
+    fn line_diff_shows_changed_lines_only() {
+        let d = line_diff("a: 1\nb: 2\nc: 3\n", "a: 1\nb: 5\nc: 3\nd: 4\n");
+        assert_eq!(d, "- b: 2\n+ b: 5\n+ d: 4");
+    }
+
+    /// A finished run shown for a changed config would print another
+    /// config's table (the run used to exit 0 with the old table).
+    #[test]
+    fn a_finished_run_of_another_config_is_refused() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("exp/seed0");
+        let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\nb: 2\n").unwrap();
+        run.finish(&[]).unwrap();
+        check_finished_config(&dir, "a: 1\nb: 2\n").unwrap();
+        let e = check_finished_config(&dir, "a: 1\nb: 3\n").unwrap_err().to_string();
+        assert!(e.contains("finished run of a different configuration"), "{e}");
+        assert!(e.contains("- b: 2\n+ b: 3"), "{e}");
+        assert!(e.contains("--force"), "{e}");
     }
 
     #[test]

@@ -419,3 +419,16 @@ fn baseline1_defaults_to_the_imagenet_efficientnet() {
     let e = load_experiment(&write(tmp.path(), "v.yaml", &vgg), &[]).unwrap();
     assert_eq!(e.sim.unwrap().frame_cnn.arch, FrameArch::Vgg);
 }
+
+/// `--set` values are blamed on `--set`, not on the file line they override,
+/// and an empty one is an error (it silently kept the file's value).
+#[test]
+fn set_errors_point_at_the_set() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = write(tmp.path(), "t.yaml", GOOD);
+    let e = load_experiment(&p, &["analysis.kmeans.tol=-1".into()]).unwrap_err().to_string();
+    assert!(e.contains("--set analysis.kmeans.tol"), "{e}");
+    assert!(!e.contains("t.yaml:"), "{e}");
+    let e = load_experiment(&p, &["analysis.kmeans.n_init=".into()]).unwrap_err().to_string();
+    assert!(e.contains("empty value for 'analysis.kmeans.n_init'"), "{e}");
+}

@@ -601,6 +601,7 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             let dir = o2a_runner::run_dir(&exp, &opts);
             if o2a_runner::is_complete(&dir) {
                 if !force {
+                    o2a_core::results::check_finished_config(&dir, &exp.to_yaml())?;
                     let table = std::fs::read_to_string(dir.join("table.md")).unwrap_or_default();
                     println!("{table}");
                     println!(
