@@ -51,10 +51,14 @@ extern "C" {
 
 // dims: src n, c, d, h, w; kernel, stride, pad_l, pad_r: d, h, w.
 // weights: [oc, ic, kd, kh, kw] f32 (PyTorch layout); bias: [oc] f32.
+// groups: 1, or the channel count for a depthwise convolution (weights then
+// [oc, ic/groups, kd, kh, kw] as PyTorch stores them). act: 0 none, 1 ReLU,
+// 2 ReLU6 (clip to [0, 6]).
 o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const int64_t* kernel,
                                     const int64_t* stride, const int64_t* pad_l,
                                     const int64_t* pad_r, const float* w, const float* b,
-                                    int relu, int bf16, char* err, size_t errlen) {
+                                    int act, int64_t groups, int bf16, char* err,
+                                    size_t errlen) {
     try {
         memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
         memory::dims dst = {src_dims[0], oc, 0, 0, 0};
@@ -66,20 +70,40 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
             }
             dst[2 + i] = span / stride[i] + 1;
         }
-        memory::dims wdims = {oc, src_dims[1], kernel[0], kernel[1], kernel[2]};
+        if (groups < 1 || src_dims[1] % groups != 0 || oc % groups != 0) {
+            set_err(err, errlen, "channels not divisible by the groups");
+            return nullptr;
+        }
+        // A 3D convolution over a single frame with a single-frame kernel is
+        // a 2D one: described as 2D, oneDNN picks its 2D kernels (its
+        // depthwise ones among them). The memory layouts are the same bytes.
+        bool flat = src_dims[2] == 1 && kernel[0] == 1 && stride[0] == 1 && pad_l[0] == 0 &&
+                    pad_r[0] == 0;
+        auto spatial = [&](const memory::dims& d5) {
+            return flat ? memory::dims{d5[0], d5[1], d5[3], d5[4]} : d5;
+        };
+        memory::dims k = flat ? memory::dims{kernel[1], kernel[2]}
+                              : memory::dims{kernel[0], kernel[1], kernel[2]};
+        memory::dims wdims = groups == 1 ? memory::dims{oc, src_dims[1]}
+                                         : memory::dims{groups, oc / groups, src_dims[1] / groups};
+        wdims.insert(wdims.end(), k.begin(), k.end());
+        auto wtag = groups == 1 ? (flat ? memory::format_tag::oihw : memory::format_tag::oidhw)
+                                : (flat ? memory::format_tag::goihw : memory::format_tag::goidhw);
+        auto act_tag = flat ? memory::format_tag::nhwc : memory::format_tag::ndhwc;
         auto f32 = memory::data_type::f32;
         auto dt = bf16 ? memory::data_type::bf16 : f32;
-        auto src_md = memory::desc(src, dt, memory::format_tag::ndhwc);
-        auto dst_md = memory::desc(dst, f32, memory::format_tag::ndhwc);
+        auto src_md = memory::desc(spatial(src), dt, act_tag);
+        auto dst_md = memory::desc(spatial(dst), f32, act_tag);
         auto w_any = memory::desc(wdims, dt, memory::format_tag::any);
         auto b_md = memory::desc({oc}, f32, memory::format_tag::x);
+        auto v = [&](const int64_t* a) {
+            return flat ? memory::dims{a[1], a[2]} : memory::dims{a[0], a[1], a[2]};
+        };
         convolution_forward::desc d(prop_kind::forward_inference, algorithm::convolution_direct,
-                                    src_md, w_any, b_md, dst_md,
-                                    {stride[0], stride[1], stride[2]},
-                                    {pad_l[0], pad_l[1], pad_l[2]},
-                                    {pad_r[0], pad_r[1], pad_r[2]});
+                                    src_md, w_any, b_md, dst_md, v(stride), v(pad_l), v(pad_r));
         post_ops po;
-        if (relu) po.append_eltwise(1.f, algorithm::eltwise_relu, 0.f, 0.f);
+        if (act == 1) po.append_eltwise(1.f, algorithm::eltwise_relu, 0.f, 0.f);
+        if (act == 2) po.append_eltwise(1.f, algorithm::eltwise_clip, 0.f, 6.f);
         primitive_attr attr;
         attr.set_post_ops(po);
         // oneDNN built without concurrent execution (Debian's) shares one
@@ -89,7 +113,7 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
         attr.set_scratchpad_mode(scratchpad_mode::user);
         convolution_forward::primitive_desc pd(d, attr, cpu());
         auto c = new o2a_dnnl_conv{convolution_forward(pd),
-                                   memory::desc(src, f32, memory::format_tag::ndhwc),
+                                   memory::desc(spatial(src), f32, act_tag),
                                    src_md,
                                    dst_md,
                                    memory(pd.weights_desc(), cpu()),
@@ -99,7 +123,7 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
                                    bf16 != 0,
                                    pd.impl_info_str(),
                                    {}};
-        memory wuser({wdims, f32, memory::format_tag::oidhw}, cpu(), const_cast<float*>(w));
+        memory wuser({wdims, f32, wtag}, cpu(), const_cast<float*>(w));
         stream s(cpu());
         reorder(wuser, c->weights).execute(s, wuser, c->weights);
         s.wait();

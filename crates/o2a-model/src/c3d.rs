@@ -22,7 +22,7 @@ use candle_core::{Module, Tensor};
 use candle_nn::{Linear, VarBuilder};
 
 use crate::conv3d::{Conv3d, Conv3dConfig, conv3d};
-use crate::dnnl::{Act, Backend, ConvShape, DnnlConv, DnnlMaxPool, Precision};
+use crate::dnnl::{Act, Activation, Backend, ConvShape, DnnlConv, DnnlMaxPool, Precision};
 use crate::pool3d::{MaxPool3d, max_pool3d};
 
 pub use o2a_core::config::Tap;
@@ -286,7 +286,8 @@ impl C3d {
                 stride: [1, 1, 1],
                 pad_before: [1, 1, 1],
                 pad_after: [1, 1, 1],
-                relu: true,
+                act: Activation::Relu,
+                groups: 1,
                 precision,
             };
             let w = c.weight().flatten_all()?.to_vec1::<f32>()?;

@@ -110,8 +110,19 @@ pub struct ConvShape {
     pub stride: [usize; 3],
     pub pad_before: [usize; 3],
     pub pad_after: [usize; 3],
-    pub relu: bool,
+    pub act: Activation,
+    /// 1, or the channel count for a depthwise convolution.
+    pub groups: usize,
     pub precision: Precision,
+}
+
+/// The activation fused after a convolution's bias.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Activation {
+    None,
+    Relu,
+    /// min(max(x, 0), 6) (MobileNet / EfficientNet-Lite).
+    Relu6,
 }
 
 impl ConvShape {
@@ -150,7 +161,8 @@ mod ffi {
             pad_r: *const i64,
             w: *const f32,
             b: *const f32,
-            relu: c_int,
+            act: c_int,
+            groups: i64,
             bf16: c_int,
             err: *mut c_char,
             errlen: usize,
@@ -220,7 +232,7 @@ fn message(buf: &[u8]) -> String {
 impl DnnlConv {
     /// `weights` `[oc, ic, kd, kh, kw]` (PyTorch layout), `bias` `[oc]`.
     pub fn new(shape: ConvShape, weights: &[f32], bias: &[f32]) -> Result<Self, String> {
-        let ic = shape.src[1];
+        let ic = shape.src[1] / shape.groups.max(1);
         let want = shape.out_channels * ic * shape.kernel.iter().product::<usize>();
         if weights.len() != want || bias.len() != shape.out_channels {
             return Err(format!(
@@ -247,7 +259,12 @@ impl DnnlConv {
                     i(&shape.pad_after).as_ptr(),
                     weights.as_ptr(),
                     bias.as_ptr(),
-                    shape.relu as i32,
+                    match shape.act {
+                        Activation::None => 0,
+                        Activation::Relu => 1,
+                        Activation::Relu6 => 2,
+                    },
+                    shape.groups as i64,
                     (shape.precision == Precision::Bf16) as i32,
                     err.as_mut_ptr().cast(),
                     err.len(),
@@ -351,7 +368,8 @@ impl DnnlMaxPool {
             stride,
             pad_before,
             pad_after,
-            relu: false,
+            act: Activation::None,
+            groups: 1,
             precision: Precision::F32,
         };
         #[cfg(o2a_dnnl)]
@@ -590,7 +608,8 @@ mod tests {
                     stride: s,
                     pad_before: pl,
                     pad_after: pr,
-                    relu: true,
+                    act: Activation::Relu,
+                    groups: 1,
                     precision,
                 };
                 let conv = DnnlConv::new(shape, &wt, &b).unwrap();
@@ -667,7 +686,8 @@ mod tests {
                     stride: [1, 1, 1],
                     pad_before: [1, 1, 1],
                     pad_after: [1, 1, 1],
-                    relu: true,
+                    act: Activation::Relu,
+                    groups: 1,
                     precision,
                 };
                 let c = DnnlConv::new(shape, &seq(oc * src[1] * 27, 5, 0.02), &seq(oc, 3, 0.1)).unwrap();
@@ -705,7 +725,8 @@ mod tests {
             stride: [1, 1, 1],
             pad_before: [1, 1, 1],
             pad_after: [1, 1, 1],
-            relu: false,
+            act: Activation::None,
+            groups: 1,
             precision: Precision::F32,
         };
         assert!(DnnlConv::new(shape, &[0.0; 5], &[0.0; 2]).is_err());

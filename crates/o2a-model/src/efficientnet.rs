@@ -31,6 +31,7 @@ use candle_core::{DType, Device, Tensor};
 use image::RgbImage;
 
 use crate::conv3d::tf_same_pad;
+use crate::dnnl::{Act, Activation, Backend, ConvShape, DnnlConv, Precision};
 use crate::preprocess::resize_bilinear;
 use crate::{ModelError, Result};
 
@@ -220,6 +221,44 @@ pub struct EfficientNetLite0 {
     fc_weight: Tensor,
     fc_bias: Tensor,
     device: Device,
+    /// oneDNN (where built) or candle.
+    backend: Backend<Plan>,
+}
+
+/// oneDNN primitives for one input shape, in graph order.
+#[derive(Debug)]
+struct Plan {
+    stem: DnnlConv,
+    /// Per block: expand (if any), depthwise, project.
+    blocks: Vec<(Option<DnnlConv>, DnnlConv, DnnlConv)>,
+    head: DnnlConv,
+}
+
+impl Conv {
+    /// This convolution on oneDNN for an NDHWC input of `src` dims
+    /// (`[n, c, 1, h, w]`).
+    fn onednn(&self, src: [usize; 5], act: Activation, precision: Precision) -> candle_core::Result<DnnlConv> {
+        let k = self.weight.dim(2)?;
+        let (pt, pb) = tf_same_pad(k, self.stride, src[3]);
+        let (pl, pr) = tf_same_pad(k, self.stride, src[4]);
+        let shape = ConvShape {
+            src,
+            out_channels: self.weight.dim(0)?,
+            kernel: [1, k, k],
+            stride: [1, self.stride, self.stride],
+            pad_before: [0, pt, pl],
+            pad_after: [0, pb, pr],
+            act,
+            groups: self.groups,
+            precision,
+        };
+        DnnlConv::new(
+            shape,
+            &self.weight.flatten_all()?.to_vec1::<f32>()?,
+            &self.bias.to_vec1::<f32>()?,
+        )
+        .map_err(candle_core::Error::Msg)
+    }
 }
 
 fn werr(path: &Path, message: impl Into<String>) -> ModelError {
@@ -297,11 +336,68 @@ impl EfficientNetLite0 {
             fc_weight: t["_fc.weight"].clone(),
             fc_bias: t["_fc.bias"].clone(),
             device: device.clone(),
+            backend: Backend::default(),
         })
+    }
+
+    /// Convolutions on oneDNN at `precision` (`Some`) or on candle (`None`).
+    pub fn with_onednn(mut self, precision: Option<Precision>) -> Result<Self> {
+        self.backend = Backend::with(precision)?;
+        Ok(self)
+    }
+
+    fn build_plan(&self, dims: [usize; 5], p: Precision) -> candle_core::Result<Plan> {
+        let stem = self.stem.onednn(dims, Activation::Relu6, p)?;
+        let mut d = stem.dst_dims;
+        let mut blocks = Vec::new();
+        for b in &self.blocks {
+            let expand = match &b.expand {
+                Some(e) => {
+                    let c = e.onednn(d, Activation::Relu6, p)?;
+                    d = c.dst_dims;
+                    Some(c)
+                }
+                None => None,
+            };
+            let dw = b.depthwise.onednn(d, Activation::Relu6, p)?;
+            let project = b.project.onednn(dw.dst_dims, Activation::None, p)?;
+            d = project.dst_dims;
+            blocks.push((expand, dw, project));
+        }
+        let head = self.head.onednn(d, Activation::Relu6, p)?;
+        Ok(Plan { stem, blocks, head })
+    }
+
+    /// The pooled features on oneDNN, channels-last throughout.
+    fn features_onednn(&self, x: &Tensor, p: Precision) -> candle_core::Result<Tensor> {
+        let x = x.unsqueeze(2)?; // [n, 3, 1, h, w]
+        let (n, c, t, h, w) = x.dims5()?;
+        let plan = self
+            .backend
+            .plans
+            .get_or_build([n, c, t, h, w], || self.build_plan([n, c, t, h, w], p))?;
+        let mut a = Act::from_tensor(&x)?.conv(&plan.stem)?;
+        for (blk, (expand, dw, project)) in self.blocks.iter().zip(&plan.blocks) {
+            let y = match expand {
+                Some(e) => a.conv(e)?,
+                None => Act { v: a.v.clone(), d: a.d },
+            };
+            let mut y = y.conv(dw)?.conv(project)?;
+            if blk.skip {
+                for (o, i) in y.v.iter_mut().zip(&a.v) {
+                    *o += i;
+                }
+            }
+            a = y;
+        }
+        a.conv(&plan.head)?.mean(&self.device)
     }
 
     /// `[n, 3, 224, 224]` (normalised) -> the pooled head features `[n, 1280]`.
     pub fn features(&self, x: &Tensor) -> candle_core::Result<Tensor> {
+        if let Some(p) = self.backend.onednn {
+            return self.features_onednn(x, p);
+        }
         let mut x = self.stem.forward(x, true)?;
         for b in &self.blocks {
             let mut y = match &b.expand {

@@ -31,7 +31,7 @@ use std::sync::Arc;
 use candle_core::{DType, Device, Module, Tensor};
 
 use crate::conv3d::{Conv3d, Conv3dConfig, tf_same_pad};
-use crate::dnnl::{Act, Backend, ConvShape, DnnlConv, DnnlMaxPool, Precision, concat};
+use crate::dnnl::{Act, Activation, Backend, ConvShape, DnnlConv, DnnlMaxPool, Precision, concat};
 use crate::pool3d::max_pool3d_same;
 use crate::{ModelError, Result, Tap};
 
@@ -476,7 +476,8 @@ impl I3d {
                 stride: [st; 3],
                 pad_before: [pads[0].0, pads[1].0, pads[2].0],
                 pad_after: [pads[0].1, pads[1].1, pads[2].1],
-                relu: true,
+                act: Activation::Relu,
+                groups: 1,
                 precision,
             };
             let w = u.conv.weight().flatten_all()?.to_vec1::<f32>()?;

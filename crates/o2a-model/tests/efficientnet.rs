@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 
 use candle_core::{Device, Tensor};
+use o2a_model::dnnl::Precision;
 use o2a_model::efficientnet::{self, EfficientNetLite0};
 
 fn installed(name: &str) -> PathBuf {
@@ -45,18 +46,37 @@ fn rel_err(got: &[f32], want: &[f64]) -> f64 {
 fn matches_the_onnxruntime_reference() {
     let golden: serde_json::Value =
         serde_json::from_str(include_str!("fixtures/efficientnet_golden.json")).unwrap();
-    let net = EfficientNetLite0::load(&installed(efficientnet::INSTALLED_FILE), &Device::Cpu).unwrap();
-    for case in golden["cases"].as_array().unwrap() {
-        let kind = case["pattern"].as_str().unwrap();
-        let f = net.features(&pattern(kind)).unwrap();
-        let l = net.logits(&f).unwrap();
-        for (key, got) in [("features", f), ("logits", l)] {
-            let want: Vec<f64> = case[key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
-            let e = rel_err(&got.flatten_all().unwrap().to_vec1::<f32>().unwrap(), &want);
-            eprintln!("{kind} {key}: max relative error {e:.2e}");
-            assert!(e <= 1e-4, "{kind} {key}: {e:.3e} > 1e-4");
+    let loaded = EfficientNetLite0::load(&installed(efficientnet::INSTALLED_FILE), &Device::Cpu).unwrap();
+    // candle and oneDNN f32 to 1e-4. (bf16 is not offered for this network:
+    // measured 1.1e-1 relative on the features, its folded BatchNorm scales
+    // and depthwise sums lose too much in 8-bit mantissas.)
+    let mut backends = vec![(None, 1e-4)];
+    if onednn_required() {
+        backends.push((Some(Precision::F32), 1e-4));
+    }
+    for (backend, tol) in backends {
+        let net = loaded.clone().with_onednn(backend).unwrap();
+        for case in golden["cases"].as_array().unwrap() {
+            let kind = case["pattern"].as_str().unwrap();
+            let f = net.features(&pattern(kind)).unwrap();
+            let l = net.logits(&f).unwrap();
+            for (key, got) in [("features", f), ("logits", l)] {
+                let want: Vec<f64> = case[key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+                let e = rel_err(&got.flatten_all().unwrap().to_vec1::<f32>().unwrap(), &want);
+                eprintln!("{kind} {key} {backend:?}: max relative error {e:.2e}");
+                assert!(e <= tol, "{kind} {key} {backend:?}: {e:.3e} > {tol:e}");
+            }
         }
     }
+}
+
+/// oneDNN is in every build after `make setup`; `O2A_NO_DNNL=1` opts out.
+fn onednn_required() -> bool {
+    if std::env::var_os("O2A_NO_DNNL").is_some() {
+        return false;
+    }
+    assert!(o2a_model::dnnl::available(), "no oneDNN in this build: `make setup`, or O2A_NO_DNNL=1");
+    true
 }
 
 /// The top ImageNet class of each photograph is one a person would name:

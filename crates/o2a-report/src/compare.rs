@@ -33,7 +33,10 @@ pub struct Baseline {
 pub enum Verdict {
     Pass,
     Regression,
+    /// In the baseline, not measured now.
     Missing,
+    /// Measured now, not in the baseline (write a new baseline on purpose).
+    NotInBaseline,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -106,10 +109,13 @@ pub fn aggregate(rows: &[MetricRow]) -> BTreeMap<String, f64> {
         .collect()
 }
 
-/// Compares `now` with `base`; a metric missing now is a failure too.
+/// Compares `now` with `base`; a metric missing now is a failure too, and so
+/// is one measured now that the baseline does not hold (it used to be
+/// ignored silently).
 pub fn compare(now: &[MetricRow], base: &Baseline) -> Vec<CompareRow> {
     let agg = aggregate(now);
-    base.metrics
+    let mut rows: Vec<CompareRow> = base
+        .metrics
         .iter()
         .map(|m| {
             let k = key(&m.experiment, &m.variant, &m.metric);
@@ -127,7 +133,20 @@ pub fn compare(now: &[MetricRow], base: &Baseline) -> Vec<CompareRow> {
                 verdict,
             }
         })
-        .collect()
+        .collect();
+    let known: std::collections::BTreeSet<String> = rows.iter().map(|r| r.key.clone()).collect();
+    for (k, v) in &agg {
+        if !known.contains(k) {
+            rows.push(CompareRow {
+                key: k.clone(),
+                baseline: f64::NAN,
+                now: Some(*v),
+                tolerance: f64::NAN,
+                verdict: Verdict::NotInBaseline,
+            });
+        }
+    }
+    rows
 }
 
 /// The default tolerance of a metric: `abs + rel * |value|` for the
@@ -180,10 +199,28 @@ pub fn read_baseline(path: &Path) -> Result<Baseline, ReportError> {
         path: path.to_path_buf(),
         source,
     })?;
-    serde_json::from_str(&text).map_err(|e| ReportError::Format {
+    let b: Baseline = serde_json::from_str(&text).map_err(|e| ReportError::Format {
         path: path.to_path_buf(),
         message: format!("{e} (a baseline is JSON with machine, date, commit and metrics [experiment, variant, metric, value, tolerance])"),
-    })
+    })?;
+    let bad = |message: String| ReportError::Format {
+        path: path.to_path_buf(),
+        message,
+    };
+    if b.metrics.is_empty() {
+        return Err(bad("the baseline holds no metrics; write one with `o2a nightly --update-baseline`".into()));
+    }
+    if let Some(m) = b
+        .metrics
+        .iter()
+        .find(|m| !(m.tolerance.is_finite() && m.tolerance >= 0.0 && m.value.is_finite()))
+    {
+        return Err(bad(format!(
+            "metric {}/{}/{}: value {} and tolerance {} must be finite, the tolerance not negative",
+            m.experiment, m.variant, m.metric, m.value, m.tolerance
+        )));
+    }
+    Ok(b)
 }
 
 pub fn write_baseline(path: &Path, b: &Baseline) -> Result<(), ReportError> {
@@ -211,6 +248,7 @@ pub fn render(rows: &[CompareRow]) -> String {
                 Verdict::Pass => "ok",
                 Verdict::Regression => "REGRESSION",
                 Verdict::Missing => "MISSING",
+                Verdict::NotInBaseline => "NOT IN BASELINE",
             }
         ));
     }
@@ -259,5 +297,23 @@ mod tests {
         // a metric that disappeared fails
         let c = compare(&[row("ari", 0, 0.6)], &base);
         assert_eq!(c[1].verdict, Verdict::Missing);
+        // and one the baseline does not know is listed, not ignored
+        let c = compare(&[row("ari", 0, 0.6), row("rho", 0, 0.9), row("new", 0, 1.0)], &base);
+        assert_eq!(c.len(), 3);
+        assert_eq!(c[2].verdict, Verdict::NotInBaseline);
+    }
+
+    #[test]
+    fn empty_or_negative_tolerance_baselines_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("b.json");
+        std::fs::write(&p, r#"{"machine":"m","date":"d","commit":"c","metrics":[]}"#).unwrap();
+        assert!(read_baseline(&p).unwrap_err().to_string().contains("holds no metrics"));
+        std::fs::write(
+            &p,
+            r#"{"machine":"m","date":"d","commit":"c","metrics":[{"experiment":"e","variant":"v","metric":"ari","value":0.5,"tolerance":-0.1}]}"#,
+        )
+        .unwrap();
+        assert!(read_baseline(&p).unwrap_err().to_string().contains("tolerance not negative"));
     }
 }

@@ -553,6 +553,13 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
         }
         Command::Compare { results, baseline } => compare_and_print(&results, &baseline),
         Command::Nightly {
+            abs_tolerance,
+            rel_tolerance,
+            ..
+        } if !(abs_tolerance >= 0.0 && rel_tolerance >= 0.0) => bail!(
+            "--abs-tolerance {abs_tolerance} / --rel-tolerance {rel_tolerance}: tolerances must be non-negative numbers"
+        ),
+        Command::Nightly {
             dir,
             out,
             baseline,
@@ -749,7 +756,15 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
             k,
             seeds,
             out,
-        } => analyze(&vectors, &labels, k, seeds, out),
+        } => {
+            if seeds == 0 {
+                bail!("--seeds 0: the ARI is averaged over clustering seeds; give at least 1");
+            }
+            if k == Some(0) || k == Some(1) {
+                bail!("--k {}: clustering by task needs at least 2 clusters", k.unwrap_or(0));
+            }
+            analyze(&vectors, &labels, k, seeds, out)
+        }
         Command::Extract {
             arch,
             weights,
@@ -840,6 +855,9 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
                     profile,
                 },
         } => {
+            if classes == Some(0) {
+                bail!("--classes 0: a network needs at least one class");
+            }
             match parse_arch(&arch)? {
                 Arch::C3d => {
                     let classes = classes.unwrap_or(101);
