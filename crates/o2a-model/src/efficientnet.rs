@@ -19,10 +19,11 @@
 //! depthwise kxk -> ReLU6 -> project 1x1 (linear), plus the input when the
 //! stride is 1 and the widths agree.
 //!
-//! Input: RGB `(x - 127) / 128` at 224x224, the Lite models' normalisation
-//! in TensorFlow's `efficientnet_lite_builder.py` (`MEAN_RGB = 127`,
-//! `STDDEV_RGB = 128`); tests/efficientnet.rs checks it against ImageNet's
-//! mean/std on real photographs.
+//! Input: RGB `(x - 127) / 128` at 224x224, the normalisation of the
+//! TensorFlow Lite models (neither package documents one). It was chosen
+//! over ImageNet's mean/std on three photographs with the onnxruntime
+//! reference (`scripts/make_efficientnet_fixtures.py` prints both): the same
+//! top classes, more confident with it (espresso 0.957 against 0.843).
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;

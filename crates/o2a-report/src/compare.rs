@@ -109,9 +109,9 @@ pub fn aggregate(rows: &[MetricRow]) -> BTreeMap<String, f64> {
         .collect()
 }
 
-/// Compares `now` with `base`; a metric missing now is a failure too, and so
-/// is one measured now that the baseline does not hold (it used to be
-/// ignored silently).
+/// Compares `now` with `base`; a metric missing now is a failure too; one
+/// measured now that the baseline does not hold is listed as such (it used
+/// to be dropped silently), not compared.
 pub fn compare(now: &[MetricRow], base: &Baseline) -> Vec<CompareRow> {
     let agg = aggregate(now);
     let mut rows: Vec<CompareRow> = base

@@ -476,15 +476,25 @@ fn compare_and_print(results: &Path, baseline: &Path) -> Result<ExitCode> {
         base.commit
     );
     print!("{}", o2a_report::compare::render(&rows));
+    use o2a_report::compare::Verdict;
     let bad = rows
         .iter()
-        .filter(|r| r.verdict != o2a_report::compare::Verdict::Pass)
+        .filter(|r| matches!(r.verdict, Verdict::Regression | Verdict::Missing))
         .count();
+    let unknown = rows
+        .iter()
+        .filter(|r| r.verdict == Verdict::NotInBaseline)
+        .count();
+    if unknown > 0 {
+        println!(
+            "\n{unknown} metrics measured now are not in the baseline (listed above; not compared: `--update-baseline` adds them)"
+        );
+    }
     if bad > 0 {
         println!("\n{bad} of {} metrics regressed or are missing", rows.len());
         Ok(ExitCode::from(1))
     } else {
-        println!("\nall {} metrics within tolerance", rows.len());
+        println!("\nall {} baseline metrics within tolerance", rows.len() - unknown);
         Ok(ExitCode::SUCCESS)
     }
 }
