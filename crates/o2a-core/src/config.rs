@@ -673,6 +673,27 @@ pub struct ExtractorSpec {
 }
 
 impl ExtractorSpec {
+    /// The installed Kinetics-400 I3D with its defaults (16 frames at
+    /// 224x224), on `like`'s backend and precision: what an I3D method of a
+    /// sim file whose extractor is C3D scores clips with.
+    pub fn kinetics_i3d(like: Option<&ExtractorSpec>) -> ExtractorSpec {
+        ExtractorSpec {
+            arch: Arch::I3d,
+            profile: Profile::Paper,
+            weights: WeightsSpec::File {
+                path: crate::installed_weights(I3D_INSTALLED_FILE),
+            },
+            num_classes: 400,
+            frames: 16,
+            size: None,
+            layers: vec![vec![default_tap(Arch::I3d)]],
+            mean: None,
+            scale: None,
+            backend: like.map(|x| x.backend).unwrap_or_default(),
+            precision: like.map(|x| x.precision).unwrap_or_default(),
+        }
+    }
+
     /// The extractor of a run's resolved `config.yaml` (what
     /// [`Experiment::to_yaml`] wrote); `None` where it has none or the file
     /// is not a resolved config.
@@ -775,6 +796,14 @@ impl Tap {
             Tap::Mixed4f => "mixed_4f",
             Tap::Mixed5c => "mixed_5c",
             Tap::Logits => "logits",
+        }
+    }
+
+    /// The architecture this tap belongs to.
+    pub fn arch(self) -> Arch {
+        match self {
+            Tap::Pool5 | Tap::Fc6 | Tap::Fc7 | Tap::Fc8 => Arch::C3d,
+            Tap::Mixed4f | Tap::Mixed5c | Tap::Logits => Arch::I3d,
         }
     }
 
@@ -1597,6 +1626,17 @@ fn resolve_sim(
             )
         })?;
         let method = match (method, extractor_arch) {
+            // I3D taps need no section: the installed Kinetics-400 I3D scores them.
+            (SimMethod::O2a(t) | SimMethod::BaselineR(t), _)
+                if t.iter().all(|t| t.arch() == Arch::I3d)
+                    && extractor_arch != Some(Arch::I3d) =>
+            {
+                if m.starts_with("baseline_r") {
+                    SimMethod::BaselineR(t)
+                } else {
+                    SimMethod::O2a(t)
+                }
+            }
             (SimMethod::O2a(_) | SimMethod::BaselineR(_), None) => {
                 return Err(r.missing(
                     "extractor",

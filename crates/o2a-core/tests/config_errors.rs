@@ -432,3 +432,23 @@ fn set_errors_point_at_the_set() {
     let e = load_experiment(&p, &["analysis.kmeans.n_init=".into()]).unwrap_err().to_string();
     assert!(e.contains("empty value for 'analysis.kmeans.n_init'"), "{e}");
 }
+
+/// I3D methods may sit beside a C3D extractor (the installed Kinetics-400
+/// I3D scores them), so one sim file compares the two networks; C3D taps
+/// with an I3D extractor stay an error (no default C3D weights).
+#[test]
+fn i3d_methods_beside_a_c3d_extractor() {
+    use o2a_core::config::{Arch, ExtractorSpec, SimMethod};
+    let tmp = tempfile::tempdir().unwrap();
+    let text = format!(
+        "{}extractor:\n  weights: random\n  profile: cpu\n",
+        SIM.replace("[baseline_1, oracle]", "[o2a_pool5, o2a_mixed_5c, baseline_r_mixed_5c, oracle]")
+    );
+    let e = load_experiment(&write(tmp.path(), "m.yaml", &text), &[]).unwrap();
+    let m = &e.sim.as_ref().unwrap().methods;
+    assert_eq!(m[1], SimMethod::O2a(vec![Tap::Mixed5c]));
+    assert_eq!(m[2], SimMethod::BaselineR(vec![Tap::Mixed5c]));
+    assert_eq!(ExtractorSpec::kinetics_i3d(e.extractor.as_ref()).arch, Arch::I3d);
+    let bad = format!("{}extractor:\n  arch: i3d\n", SIM.replace("[baseline_1, oracle]", "[o2a_pool5]"));
+    assert!(err_of(&bad).contains("does not have"), "{}", err_of(&bad));
+}

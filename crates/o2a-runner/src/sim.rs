@@ -115,22 +115,34 @@ fn frame_cnn(s: &SimSpec, device: &Device) -> Result<FrameNet, RunError> {
     })
 }
 
-/// The experiment's extractor for O2A; for Baseline-R its architecture with
-/// seeded random weights (the extractor's own seed when it is random, else 0).
+/// The network a method's taps belong to: the experiment's extractor, or,
+/// for I3D taps beside a C3D extractor, the installed Kinetics-400 I3D; for
+/// Baseline-R its architecture with seeded random weights (the extractor's
+/// own seed when it is random, else 0).
 fn action_net(
     exp: &Experiment,
+    taps: &[o2a_core::config::Tap],
     random: bool,
     device: &Device,
 ) -> Result<(ActionNet, o2a_model::Preprocess), RunError> {
-    let x = exp.extractor.as_ref().ok_or_else(|| RunError::Input {
-        path: exp.source_file.clone(),
-        message: "the experiment has no extractor section".into(),
-    })?;
+    let arch = taps.first().map(|t| t.arch());
+    let x = match &exp.extractor {
+        Some(x) if Some(x.arch) == arch => x.clone(),
+        other if arch == Some(o2a_core::config::Arch::I3d) => {
+            o2a_core::config::ExtractorSpec::kinetics_i3d(other.as_ref())
+        }
+        _ => {
+            return Err(RunError::Input {
+                path: exp.source_file.clone(),
+                message: "the experiment has no extractor section for these taps".into(),
+            });
+        }
+    };
     let seed = match (&x.weights, random) {
         (WeightsSpec::File { .. }, true) => Some(0),
         _ => None,
     };
-    Ok(o2a_model::extractor::build(x, seed, device)?)
+    Ok(o2a_model::extractor::build(&x, seed, device)?)
 }
 
 /// The encoder a method scores clips with (`None` for the oracle).
@@ -143,7 +155,7 @@ pub(crate) fn encoder(
     Ok(match m {
         SimMethod::O2a(taps) | SimMethod::BaselineR(taps) => {
             let (model, preprocess) =
-                action_net(exp, matches!(m, SimMethod::BaselineR(_)), device)?;
+                action_net(exp, taps, matches!(m, SimMethod::BaselineR(_)), device)?;
             Some(Box::new(ActionNetEncoder {
                 model,
                 taps: taps.clone(),
@@ -362,9 +374,17 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             [(p.display().to_string(), demo_sha)].into(),
         )?;
     }
+    let kinetics = o2a_core::config::ExtractorSpec::kinetics_i3d(exp.extractor.as_ref());
     let mut weights = vec![&s.frame_cnn.weights];
     if let Some(x) = &exp.extractor {
         weights.push(&x.weights);
+    }
+    if s.methods.iter().any(|m| {
+        matches!(m, SimMethod::O2a(t) | SimMethod::BaselineR(t)
+            if t.iter().all(|t| t.arch() == o2a_core::config::Arch::I3d))
+    }) && exp.extractor.as_ref().map(|x| x.arch) != Some(o2a_core::config::Arch::I3d)
+    {
+        weights.push(&kinetics.weights);
     }
     rd.check_and_record(
         o2a_core::results::Inputs::Weights,
@@ -556,6 +576,19 @@ fn table(exp: &Experiment, sums: &[MethodSummary], demo_completion: Option<f64>)
     });
     if let Some(x) = &exp.extractor {
         t.push_str(&format!("O2A extractor: {}.\n", x.describe()));
+    }
+    let foreign_i3d = s.methods.iter().any(|m| match m {
+        SimMethod::O2a(t) | SimMethod::BaselineR(t) => {
+            t.iter().all(|t| t.arch() == o2a_core::config::Arch::I3d)
+                && exp.extractor.as_ref().map(|x| x.arch) != Some(o2a_core::config::Arch::I3d)
+        }
+        _ => false,
+    });
+    if foreign_i3d {
+        t.push_str(&format!(
+            "I3D methods (mixed_4f, mixed_5c, logits): {}.\n",
+            o2a_core::config::ExtractorSpec::kinetics_i3d(exp.extractor.as_ref()).describe()
+        ));
     }
     t.push_str("\n| method | task completion (Fig 4.7: best episode of each top run) | kept actor without noise | Pearson r(reward, oracle) | thesis Pearson (Table 4.5) |\n|---|---|---|---|---|\n");
     for m in sums {
