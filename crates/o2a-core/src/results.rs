@@ -87,6 +87,8 @@ pub struct MetricRow {
 pub enum RunStatus {
     Running,
     Complete,
+    /// Stopped by an error (recorded in `error`); resumed like an interrupted run.
+    Failed,
 }
 
 /// `run.json`.
@@ -107,6 +109,9 @@ pub struct RunMeta {
     /// Weights file -> sha256 of its bytes (runs before this field: empty).
     #[serde(default)]
     pub weights_sha256: BTreeMap<String, String>,
+    /// Why a failed run stopped.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
 }
 
 /// An open run directory.
@@ -231,6 +236,47 @@ fn recorded_diff(dir: &Path, config_yaml: &str) -> String {
     line_diff(&old, config_yaml)
 }
 
+/// Temporary files a killed writer left (`.NAME.tmp-PID`, see
+/// [`crate::atomic`]) in the run folder and its checkpoints; the caller holds
+/// the folder's lock, so no live writer owns them.
+fn remove_stale_temporaries(dir: &Path) {
+    for d in [dir.to_path_buf(), dir.join("checkpoints")] {
+        let Ok(entries) = fs::read_dir(&d) else { continue };
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') && name.contains(".tmp-") {
+                tracing::info!(file = %e.path().display(), "removing a killed run's temporary file");
+                let _ = fs::remove_file(e.path());
+            }
+        }
+    }
+}
+
+/// Records that the run in `dir` stopped with `error` (status `failed`),
+/// unless it finished; a later run resumes it.
+pub fn mark_failed(dir: &Path, error: &str) -> Result<(), ResultsError> {
+    let path = dir.join("run.json");
+    let Ok(text) = fs::read_to_string(&path) else {
+        return Ok(());
+    };
+    let mut meta: RunMeta = serde_json::from_str(&text).map_err(|e| ResultsError::Corrupt {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    if meta.status == RunStatus::Complete {
+        return Ok(());
+    }
+    meta.status = RunStatus::Failed;
+    meta.error = Some(error.to_string());
+    meta.finished = Some(now_rfc3339());
+    let mut text = serde_json::to_string_pretty(&meta).map_err(|e| ResultsError::Corrupt {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    text.push('\n');
+    write_atomic(&path, text.as_bytes()).map_err(io_err(&path))
+}
+
 /// For a finished run in `dir`: refuses when it was run with another
 /// resolved configuration than `config_yaml` (a finished folder is shown,
 /// not rerun, so its table must be this configuration's).
@@ -311,6 +357,9 @@ impl RunDir {
                 });
             }
             meta.resumed += 1;
+            meta.status = RunStatus::Running;
+            meta.error = None;
+            remove_stale_temporaries(dir);
             let run = RunDir {
                 dir: dir.to_path_buf(),
                 meta,
@@ -337,6 +386,7 @@ impl RunDir {
                 dataset_checksums: BTreeMap::new(),
                 config_sha256,
                 weights_sha256: BTreeMap::new(),
+                error: None,
             },
             _lock: lock,
         };

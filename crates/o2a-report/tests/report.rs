@@ -22,6 +22,7 @@ fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
         dataset_checksums: BTreeMap::new(),
         config_sha256: "0".into(),
         weights_sha256: Default::default(),
+        error: None,
     };
     std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
     std::fs::write(
@@ -93,6 +94,7 @@ fn fake_analysis_run(root: &Path) {
         dataset_checksums: BTreeMap::new(),
         config_sha256: "0".into(),
         weights_sha256: Default::default(),
+        error: None,
     };
     std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
     std::fs::write(dir.join("table.md"), "# table_x\n| Layer | ARI |\n").unwrap();

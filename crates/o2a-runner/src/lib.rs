@@ -81,12 +81,32 @@ pub fn run(
     opts: &RunOptions,
     progress: &dyn Progress,
 ) -> Result<RunOutcome, RunError> {
-    match exp.kind {
-        ExperimentKind::Analysis => analysis::run(exp, &run_dir(exp, opts), progress),
-        ExperimentKind::Pretrain => pretrain::run(exp, &run_dir(exp, opts), progress),
-        ExperimentKind::Sim => sim::run(exp, &run_dir(exp, opts), progress),
-        ExperimentKind::Graded => graded::run(exp, &run_dir(exp, opts), progress),
+    let dir = run_dir(exp, opts);
+    let result = match exp.kind {
+        ExperimentKind::Analysis => analysis::run(exp, &dir, progress),
+        ExperimentKind::Pretrain => pretrain::run(exp, &dir, progress),
+        ExperimentKind::Sim => sim::run(exp, &dir, progress),
+        ExperimentKind::Graded => graded::run(exp, &dir, progress),
+    };
+    // A run this process opened and that stopped on an error says so in
+    // its run.json (it said "running" forever). Errors raised before the
+    // folder was ours (another writer, another config) leave it alone.
+    if let Err(e) = &result {
+        use o2a_core::results::ResultsError as R;
+        let not_ours = matches!(
+            e,
+            RunError::Results(
+                R::Locked { .. }
+                    | R::AlreadyComplete { .. }
+                    | R::ConfigChanged { .. }
+                    | R::FinishedWithOtherConfig { .. }
+            )
+        );
+        if !not_ours && let Err(m) = o2a_core::results::mark_failed(&dir, &e.to_string()) {
+            tracing::warn!(dir = %dir.display(), error = %m, "could not record the failure");
+        }
     }
+    result
 }
 
 /// A metrics row of `exp` at step 0.

@@ -69,3 +69,49 @@ fn a_resume_refuses_changed_frames() {
     let sums = |t: &str| -> serde_json::Value { serde_json::from_str::<serde_json::Value>(t).unwrap()["dataset_checksums"].clone() };
     assert_eq!(sums(&before), sums(&after));
 }
+
+/// A run that stops on an error records it (run.json said "running"
+/// forever); the next run clears a killed writer's temporary files before
+/// it checks its inputs.
+#[test]
+fn a_failed_run_says_so_and_a_rerun_clears_its_temporaries() {
+    let tmp = tempfile::tempdir().unwrap();
+    let data = tmp.path().join("data");
+    for (class, shade) in [("reach", 20u8), ("push", 220u8)] {
+        for v in 0..2 {
+            write_clip(&data.join(class).join(format!("v{v}")), shade + v * 10);
+        }
+    }
+    // a frame that is not a PNG: extraction fails on push/v1
+    std::fs::write(data.join("push/v1/005.png"), b"not a png").unwrap();
+    let f = tmp.path().join("a.yaml");
+    std::fs::write(
+        &f,
+        format!(
+            "name: a\nkind: analysis\nseed: 0\ndata:\n  source: frame_folders\n  path: {}\n  classes: [reach, push]\n\
+             extractor:\n  profile: cpu\n  weights: random\n  size: 32\nanalysis:\n  metrics: [ari]\n  clustering_seeds: 2\n",
+            data.display()
+        ),
+    )
+    .unwrap();
+    let exp = load_experiment(&f, &[]).unwrap();
+    let opts = RunOptions {
+        results_root: tmp.path().join("results"),
+    };
+    let e = format!("{:#}", o2a_runner::run(&exp, &opts, &NoProgress).unwrap_err());
+    let dir = tmp.path().join("results/a/seed0");
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    assert_eq!(meta["status"], "failed", "{meta}");
+    assert!(meta["error"].as_str().unwrap().contains("005.png"), "{meta} / {e}");
+    // the frame is fixed, and a killed writer's temporary is left behind
+    write_clip(&data.join("push/v1"), 230);
+    let stale = dir.join("checkpoints/.vec.f32.tmp-999999");
+    std::fs::write(&stale, b"half").unwrap();
+    let r = o2a_runner::run(&exp, &opts, &NoProgress);
+    // the dataset checksums were recorded before the failure, so the fixed
+    // frame is a changed input: refused, naming it
+    let msg = format!("{:#}", r.unwrap_err());
+    assert!(msg.contains("push/v1"), "{msg}");
+    assert!(!stale.exists(), "the stale temporary was not removed");
+}
