@@ -27,8 +27,8 @@ fn interrupt(run: &Path) {
     std::fs::write(p, text).unwrap();
 }
 
-#[test]
-fn a_resume_refuses_changed_frames() {
+/// Two classes of two generated 16-frame clips each.
+fn dataset() -> (tempfile::TempDir, std::path::PathBuf) {
     let tmp = tempfile::tempdir().unwrap();
     let data = tmp.path().join("data");
     for (class, shade) in [("reach", 20u8), ("push", 220u8)] {
@@ -36,7 +36,12 @@ fn a_resume_refuses_changed_frames() {
             write_clip(&data.join(class).join(format!("v{v}")), shade + v * 10);
         }
     }
-    let f = tmp.path().join("a.yaml");
+    (tmp, data)
+}
+
+/// A CPU-profile analysis of `data`, results under `dir/results`.
+fn experiment(dir: &Path, data: &Path) -> (o2a_core::Experiment, RunOptions) {
+    let f = dir.join("a.yaml");
     std::fs::write(
         &f,
         format!(
@@ -46,10 +51,16 @@ fn a_resume_refuses_changed_frames() {
         ),
     )
     .unwrap();
-    let exp = load_experiment(&f, &[]).unwrap();
     let opts = RunOptions {
-        results_root: tmp.path().join("results"),
+        results_root: dir.join("results"),
     };
+    (load_experiment(&f, &[]).unwrap(), opts)
+}
+
+#[test]
+fn a_resume_refuses_changed_frames() {
+    let (tmp, data) = dataset();
+    let (exp, opts) = experiment(tmp.path(), &data);
     let done = o2a_runner::run(&exp, &opts, &NoProgress).unwrap();
     let before = std::fs::read_to_string(done.dir.join("run.json")).unwrap();
 
@@ -75,29 +86,10 @@ fn a_resume_refuses_changed_frames() {
 /// it checks its inputs.
 #[test]
 fn a_failed_run_says_so_and_a_rerun_clears_its_temporaries() {
-    let tmp = tempfile::tempdir().unwrap();
-    let data = tmp.path().join("data");
-    for (class, shade) in [("reach", 20u8), ("push", 220u8)] {
-        for v in 0..2 {
-            write_clip(&data.join(class).join(format!("v{v}")), shade + v * 10);
-        }
-    }
+    let (tmp, data) = dataset();
     // a frame that is not a PNG: extraction fails on push/v1
     std::fs::write(data.join("push/v1/005.png"), b"not a png").unwrap();
-    let f = tmp.path().join("a.yaml");
-    std::fs::write(
-        &f,
-        format!(
-            "name: a\nkind: analysis\nseed: 0\ndata:\n  source: frame_folders\n  path: {}\n  classes: [reach, push]\n\
-             extractor:\n  profile: cpu\n  weights: random\n  size: 32\nanalysis:\n  metrics: [ari]\n  clustering_seeds: 2\n",
-            data.display()
-        ),
-    )
-    .unwrap();
-    let exp = load_experiment(&f, &[]).unwrap();
-    let opts = RunOptions {
-        results_root: tmp.path().join("results"),
-    };
+    let (exp, opts) = experiment(tmp.path(), &data);
     let e = format!("{:#}", o2a_runner::run(&exp, &opts, &NoProgress).unwrap_err());
     let dir = tmp.path().join("results/a/seed0");
     let meta: serde_json::Value =
