@@ -1882,12 +1882,14 @@ fn resolve_extractor(r: &Resolver<'_>, x: RawExtractor) -> Result<ExtractorSpec,
             1,
             100_000,
         )?,
-        // C3D halves time four times; I3D needs 9 (o2a-model's i3d::MIN_FRAMES).
+        // C3D halves time four times (16, as o2a-model's C3dConfig::validate
+        // checks); I3D needs 9 (o2a-model's i3d::MIN_FRAMES). Checked here so
+        // `o2a validate` catches it, not the run.
         frames: r.range(
             "extractor.frames",
             x.frames.unwrap_or(16),
             match arch {
-                Arch::C3d => 8,
+                Arch::C3d => 16,
                 Arch::I3d => 9,
             },
             64,

@@ -452,3 +452,11 @@ fn i3d_methods_beside_a_c3d_extractor() {
     let bad = format!("{}extractor:\n  arch: i3d\n", SIM.replace("[baseline_1, oracle]", "[o2a_pool5]"));
     assert!(err_of(&bad).contains("does not have"), "{}", err_of(&bad));
 }
+
+/// `extractor.frames: 8` passed validation and failed at run time (C3D
+/// halves time four times).
+#[test]
+fn too_few_c3d_frames_fail_validation() {
+    let msg = err_of(&GOOD.replace("  weights: random\n", "  weights: random\n  frames: 8\n"));
+    assert!(msg.contains("extractor.frames") && msg.contains("16"), "{msg}");
+}
