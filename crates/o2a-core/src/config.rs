@@ -1024,9 +1024,25 @@ pub fn load_experiment(path: &Path, sets: &[String]) -> Result<Experiment, Confi
     }
     let raw: RawExperiment = serde_path_to_error::deserialize(merged).map_err(|e| {
         let field = e.path().to_string();
-        ConfigError::Set {
-            arg: sets.join(" "),
-            message: format!("field '{field}': {}", e.inner()),
+        // `a.b[0]` as the dotted path the locator and `--set` use (`a.b.0`).
+        let dotted = field.replace('[', ".").replace(']', "");
+        let by_set = sets.iter().any(|s| {
+            s.split_once('=')
+                .is_some_and(|(k, _)| dotted == k || dotted.starts_with(&format!("{k}.")))
+        });
+        if by_set {
+            ConfigError::Set {
+                arg: sets.join(" "),
+                message: format!("field '{field}': {}", e.inner()),
+            }
+        } else {
+            // The files wrote it (merged with their base): say which, and where.
+            Resolver {
+                files: &files,
+                main: path,
+                sets,
+            }
+            .invalid(&dotted, e.inner().to_string())
         }
     })?;
     resolve(raw, path, &files, sets)

@@ -460,3 +460,13 @@ fn too_few_c3d_frames_fail_validation() {
     let msg = err_of(&GOOD.replace("  weights: random\n", "  weights: random\n  frames: 8\n"));
     assert!(msg.contains("extractor.frames") && msg.contains("16"), "{msg}");
 }
+
+/// A value the files give that fails to deserialise after merging is blamed
+/// on the file, not on `--set` (found by config_fuzz: `classes: [&each]`).
+#[test]
+fn merged_type_errors_name_the_file() {
+    let msg = err_of(&GOOD.replace("[reach, push]", "[&each, push]"));
+    assert!(msg.contains("sim_reach_V.yaml"), "{msg}");
+    assert!(msg.contains("data.classes.0"), "{msg}");
+    assert!(!msg.contains("--set"), "{msg}");
+}

@@ -6,7 +6,14 @@ use proptest::prelude::*;
 const GOOD: &str = "name: t\nkind: analysis\nseed: 3\ndata:\n  source: thesis_demos\n  classes: [reach, push]\nextractor:\n  weights: random\n  layers: [pool5, pool5+fc6]\nanalysis:\n  metrics: [ari, cosine]\n  kmeans:\n    n_init: 10\n";
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 2048,
+        // fixed: the same cases on every run and machine (tests must not
+        // pass or fail by chance); failures print the input, none persisted
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261215),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn loader_survives_arbitrary_text(text in "\\PC{0,300}") {

@@ -12,7 +12,14 @@ fn good() -> Vec<u8> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        // fixed: the same cases on every run and machine (tests must not
+        // pass or fail by chance); failures print the input, none persisted
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261215),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn npy_reader_survives_corruption(
