@@ -132,7 +132,11 @@ fn tiny_experiment_runs_resumes_and_reproduces() {
         .unwrap();
     let err = String::from_utf8_lossy(&changed.stderr);
     assert!(!changed.status.success(), "{err}");
-    assert!(err.contains("finished run of a different configuration") && err.contains("+   clustering_seeds: 2"), "{err}");
+    assert!(
+        err.contains("finished run of a different configuration")
+            && err.contains("+   clustering_seeds: 2"),
+        "{err}"
+    );
 
     // Simulate a kill after two videos: status back to running, later
     // checkpoints and the final files gone. The rerun resumes and gives the

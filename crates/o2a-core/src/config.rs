@@ -1644,8 +1644,7 @@ fn resolve_sim(
         let method = match (method, extractor_arch) {
             // I3D taps need no section: the installed Kinetics-400 I3D scores them.
             (SimMethod::O2a(t) | SimMethod::BaselineR(t), _)
-                if t.iter().all(|t| t.arch() == Arch::I3d)
-                    && extractor_arch != Some(Arch::I3d) =>
+                if t.iter().all(|t| t.arch() == Arch::I3d) && extractor_arch != Some(Arch::I3d) =>
             {
                 if m.starts_with("baseline_r") {
                     SimMethod::BaselineR(t)

@@ -142,9 +142,18 @@ impl RunLock {
     fn take(dir: &Path) -> Result<RunLock, ResultsError> {
         fs::create_dir_all(dir).map_err(io_err(dir))?;
         let path = dir.join(".lock");
-        let me = format!("pid {} host {} since {}\n", std::process::id(), host_name(), now_rfc3339());
+        let me = format!(
+            "pid {} host {} since {}\n",
+            std::process::id(),
+            host_name(),
+            now_rfc3339()
+        );
         for _ in 0..2 {
-            match fs::OpenOptions::new().write(true).create_new(true).open(&path) {
+            match fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&path)
+            {
                 Ok(mut f) => {
                     use std::io::Write as _;
                     f.write_all(me.as_bytes()).map_err(io_err(&path))?;
@@ -241,7 +250,9 @@ fn recorded_diff(dir: &Path, config_yaml: &str) -> String {
 /// the folder's lock, so no live writer owns them.
 fn remove_stale_temporaries(dir: &Path) {
     for d in [dir.to_path_buf(), dir.join("checkpoints")] {
-        let Ok(entries) = fs::read_dir(&d) else { continue };
+        let Ok(entries) = fs::read_dir(&d) else {
+            continue;
+        };
         for e in entries.flatten() {
             let name = e.file_name().to_string_lossy().into_owned();
             if name.starts_with('.') && name.contains(".tmp-") {
@@ -594,13 +605,19 @@ mod tests {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("exp/seed0");
         let (first, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
-        let e = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap_err().to_string();
+        let e = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("being written by another o2a"), "{e}");
         assert!(e.contains(&format!("pid {}", std::process::id())), "{e}");
         drop(first);
         assert!(!dir.join(".lock").exists());
         // a stale lock: a pid that cannot exist on this host
-        std::fs::write(dir.join(".lock"), format!("pid 4294967 host {} since x\n", host_name())).unwrap();
+        std::fs::write(
+            dir.join(".lock"),
+            format!("pid 4294967 host {} since x\n", host_name()),
+        )
+        .unwrap();
         let (_again, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
         assert_eq!(how, Opened::Resumed);
     }
@@ -638,8 +655,13 @@ mod tests {
         let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\nb: 2\n").unwrap();
         run.finish(&[]).unwrap();
         check_finished_config(&dir, "a: 1\nb: 2\n").unwrap();
-        let e = check_finished_config(&dir, "a: 1\nb: 3\n").unwrap_err().to_string();
-        assert!(e.contains("finished run of a different configuration"), "{e}");
+        let e = check_finished_config(&dir, "a: 1\nb: 3\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("finished run of a different configuration"),
+            "{e}"
+        );
         assert!(e.contains("- b: 2\n+ b: 3"), "{e}");
         assert!(e.contains("--force"), "{e}");
     }
@@ -649,26 +671,42 @@ mod tests {
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("exp/seed0");
         let m = |pairs: &[(&str, &str)]| -> BTreeMap<String, String> {
-            pairs.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect()
+            pairs
+                .iter()
+                .map(|(a, b)| (a.to_string(), b.to_string()))
+                .collect()
         };
         {
             let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
-            run.check_and_record(Inputs::Dataset, m(&[("reach/a", "aaaa"), ("push/b", "bbbb")]))
+            run.check_and_record(
+                Inputs::Dataset,
+                m(&[("reach/a", "aaaa"), ("push/b", "bbbb")]),
+            )
+            .unwrap();
+            run.check_and_record(Inputs::Weights, m(&[("w.safetensors", "1111")]))
                 .unwrap();
-            run.check_and_record(Inputs::Weights, m(&[("w.safetensors", "1111")])).unwrap();
         } // killed before finishing
         let (mut run, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
         assert_eq!(how, Opened::Resumed);
         // Unchanged inputs resume.
-        run.check_and_record(Inputs::Dataset, m(&[("reach/a", "aaaa"), ("push/b", "bbbb")]))
-            .unwrap();
+        run.check_and_record(
+            Inputs::Dataset,
+            m(&[("reach/a", "aaaa"), ("push/b", "bbbb")]),
+        )
+        .unwrap();
         let e = run
-            .check_and_record(Inputs::Dataset, m(&[("reach/a", "cccc"), ("push/c", "dddd")]))
+            .check_and_record(
+                Inputs::Dataset,
+                m(&[("reach/a", "cccc"), ("push/c", "dddd")]),
+            )
             .unwrap_err()
             .to_string();
         assert!(e.contains("data changed"), "{e}");
         assert!(e.contains("reach/a: sha256 aaaa -> cccc"), "{e}");
-        assert!(e.contains("push/b removed") && e.contains("push/c added"), "{e}");
+        assert!(
+            e.contains("push/b removed") && e.contains("push/c added"),
+            "{e}"
+        );
         assert!(e.contains("--force"), "{e}");
         let e = run
             .check_and_record(Inputs::Weights, m(&[("w.safetensors", "2222")]))
@@ -677,7 +715,8 @@ mod tests {
         assert!(e.contains("weights changed"), "{e}");
         assert!(e.contains("w.safetensors: sha256 1111 -> 2222"), "{e}");
         // Another weights file (a checkpoint) is added to the record.
-        run.check_and_record(Inputs::Weights, m(&[("epoch_001.safetensors", "3333")])).unwrap();
+        run.check_and_record(Inputs::Weights, m(&[("epoch_001.safetensors", "3333")]))
+            .unwrap();
         assert_eq!(run.meta.weights_sha256.len(), 2);
         // The record still names what the run started with.
         let meta: RunMeta =

@@ -366,14 +366,21 @@ fn i3d_defaults_and_its_taps() {
     let WeightsSpec::File { path } = &x.weights else {
         panic!("{:?}", x.weights)
     };
-    assert!(path.ends_with("vendor/weights/i3d_kinetics400.safetensors"), "{}", path.display());
+    assert!(
+        path.ends_with("vendor/weights/i3d_kinetics400.safetensors"),
+        "{}",
+        path.display()
+    );
     assert!(x.describe().contains("Kinetics-400"), "{}", x.describe());
     // The report reads the extractor back from the resolved config.
     assert_eq!(ExtractorSpec::of_resolved_yaml(&e.to_yaml()), Some(x));
 
     let msg = err_of(&format!("{I3D}  layers: [mixed_5c, pool5]\n"));
     assert!(msg.contains("extractor.layers.1"), "{msg}");
-    assert!(msg.contains("'pool5' is not a tap of i3d; use mixed_4f, mixed_5c, logits"), "{msg}");
+    assert!(
+        msg.contains("'pool5' is not a tap of i3d; use mixed_4f, mixed_5c, logits"),
+        "{msg}"
+    );
     let msg = err_of(&format!("{I3D}  frames: 8\n"));
     assert!(msg.contains("extractor.frames"), "{msg}");
     // C3D keeps its own taps.
@@ -386,7 +393,10 @@ fn i3d_defaults_and_its_taps() {
 fn a_name_must_stay_inside_the_results_folder() {
     for bad in ["..", ".", "a/b", "../x", ".hidden"] {
         let msg = err_of(&GOOD.replace("name: t36", &format!("name: '{bad}'")));
-        assert!(msg.contains("invalid value for 'name'") || msg.contains("'name'"), "{bad}: {msg}");
+        assert!(
+            msg.contains("invalid value for 'name'") || msg.contains("'name'"),
+            "{bad}: {msg}"
+        );
         assert!(msg.contains("results folder"), "{bad}: {msg}");
     }
 }
@@ -407,11 +417,20 @@ fn baseline1_defaults_to_the_imagenet_efficientnet() {
     let e = load_experiment(&write(tmp.path(), "s.yaml", SIM), &[]).unwrap();
     let fc = e.sim.unwrap().frame_cnn;
     assert_eq!(fc.arch, FrameArch::EfficientnetLite0);
-    let WeightsSpec::File { path } = &fc.weights else { panic!("{:?}", fc.weights) };
-    assert!(path.ends_with("vendor/weights/efficientnet_lite0.safetensors"), "{}", path.display());
+    let WeightsSpec::File { path } = &fc.weights else {
+        panic!("{:?}", fc.weights)
+    };
+    assert!(
+        path.ends_with("vendor/weights/efficientnet_lite0.safetensors"),
+        "{}",
+        path.display()
+    );
     // VGG settings on EfficientNet, and random EfficientNet weights, are errors.
     let msg = err_of(&format!("{SIM}  frame_cnn:\n    width_div: 8\n"));
-    assert!(msg.contains("width_div and size apply to arch: vgg"), "{msg}");
+    assert!(
+        msg.contains("width_div and size apply to arch: vgg"),
+        "{msg}"
+    );
     let msg = err_of(&format!("{SIM}  frame_cnn:\n    weights: random\n"));
     assert!(msg.contains("random weights are for arch: vgg"), "{msg}");
     // The stand-in by name.
@@ -426,11 +445,18 @@ fn baseline1_defaults_to_the_imagenet_efficientnet() {
 fn set_errors_point_at_the_set() {
     let tmp = tempfile::tempdir().unwrap();
     let p = write(tmp.path(), "t.yaml", GOOD);
-    let e = load_experiment(&p, &["analysis.kmeans.tol=-1".into()]).unwrap_err().to_string();
+    let e = load_experiment(&p, &["analysis.kmeans.tol=-1".into()])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("--set analysis.kmeans.tol"), "{e}");
     assert!(!e.contains("t.yaml:"), "{e}");
-    let e = load_experiment(&p, &["analysis.kmeans.n_init=".into()]).unwrap_err().to_string();
-    assert!(e.contains("empty value for 'analysis.kmeans.n_init'"), "{e}");
+    let e = load_experiment(&p, &["analysis.kmeans.n_init=".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("empty value for 'analysis.kmeans.n_init'"),
+        "{e}"
+    );
 }
 
 /// I3D methods may sit beside a C3D extractor (the installed Kinetics-400
@@ -442,14 +468,23 @@ fn i3d_methods_beside_a_c3d_extractor() {
     let tmp = tempfile::tempdir().unwrap();
     let text = format!(
         "{}extractor:\n  weights: random\n  profile: cpu\n",
-        SIM.replace("[baseline_1, oracle]", "[o2a_pool5, o2a_mixed_5c, baseline_r_mixed_5c, oracle]")
+        SIM.replace(
+            "[baseline_1, oracle]",
+            "[o2a_pool5, o2a_mixed_5c, baseline_r_mixed_5c, oracle]"
+        )
     );
     let e = load_experiment(&write(tmp.path(), "m.yaml", &text), &[]).unwrap();
     let m = &e.sim.as_ref().unwrap().methods;
     assert_eq!(m[1], SimMethod::O2a(vec![Tap::Mixed5c]));
     assert_eq!(m[2], SimMethod::BaselineR(vec![Tap::Mixed5c]));
-    assert_eq!(ExtractorSpec::kinetics_i3d(e.extractor.as_ref()).arch, Arch::I3d);
-    let bad = format!("{}extractor:\n  arch: i3d\n", SIM.replace("[baseline_1, oracle]", "[o2a_pool5]"));
+    assert_eq!(
+        ExtractorSpec::kinetics_i3d(e.extractor.as_ref()).arch,
+        Arch::I3d
+    );
+    let bad = format!(
+        "{}extractor:\n  arch: i3d\n",
+        SIM.replace("[baseline_1, oracle]", "[o2a_pool5]")
+    );
     assert!(err_of(&bad).contains("does not have"), "{}", err_of(&bad));
 }
 
@@ -458,7 +493,10 @@ fn i3d_methods_beside_a_c3d_extractor() {
 #[test]
 fn too_few_c3d_frames_fail_validation() {
     let msg = err_of(&GOOD.replace("  weights: random\n", "  weights: random\n  frames: 8\n"));
-    assert!(msg.contains("extractor.frames") && msg.contains("16"), "{msg}");
+    assert!(
+        msg.contains("extractor.frames") && msg.contains("16"),
+        "{msg}"
+    );
 }
 
 /// A value the files give that fails to deserialise after merging is blamed

@@ -10,10 +10,10 @@ use std::time::Instant;
 
 use candle_core::{Device, Module, Tensor};
 
-use crate::c3d::{C3d, C3dConfig, CONV_NAMES, Tap};
-use crate::i3d::I3d;
 use crate::ActionNet;
+use crate::c3d::{C3d, C3dConfig, CONV_NAMES, Tap};
 use crate::conv3d::{Conv3d, Conv3dConfig};
+use crate::i3d::I3d;
 
 /// One measurement.
 #[derive(Debug, Clone)]
@@ -101,7 +101,12 @@ pub fn time_c3d(net: &C3d, x: &Tensor, repeats: usize) -> candle_core::Result<Ve
 /// Times each block of `net` (median over `repeats` forwards after a
 /// warm-up), then the whole clip to mixed_5c and to the logits.
 pub fn time_i3d(net: &I3d, x: &Tensor, repeats: usize) -> candle_core::Result<Vec<Timing>> {
-    let shape = |d: &[usize]| d.iter().map(|v| v.to_string()).collect::<Vec<_>>().join("x");
+    let shape = |d: &[usize]| {
+        d.iter()
+            .map(|v| v.to_string())
+            .collect::<Vec<_>>()
+            .join("x")
+    };
     net.forward_timed(x)?; // warm-up
     let mut runs = Vec::with_capacity(repeats);
     for _ in 0..repeats {
@@ -116,7 +121,10 @@ pub fn time_i3d(net: &I3d, x: &Tensor, repeats: usize) -> candle_core::Result<Ve
             repeats,
         });
     }
-    for (name, tap) in [("clip_mixed_5c", Tap::Mixed5c), ("clip_logits", Tap::Logits)] {
+    for (name, tap) in [
+        ("clip_mixed_5c", Tap::Mixed5c),
+        ("clip_logits", Tap::Logits),
+    ] {
         let secs = time(repeats, || net.forward_taps(x, &[tap]).map(|_| ()))?;
         out.push(Timing {
             case: name.to_string(),
@@ -127,7 +135,6 @@ pub fn time_i3d(net: &I3d, x: &Tensor, repeats: usize) -> candle_core::Result<Ve
     }
     Ok(out)
 }
-
 
 /// One row per (oneDNN precision, case): the whole clip to each `cases`
 /// tap on oneDNN f32 and bf16, with the relative difference of `check`
@@ -148,12 +155,26 @@ pub fn time_onednn(
         .flatten_all()?
         .to_vec1::<f32>()?;
     let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
-    let shape = x.dims().iter().map(|d| d.to_string()).collect::<Vec<_>>().join("x");
+    let shape = x
+        .dims()
+        .iter()
+        .map(|d| d.to_string())
+        .collect::<Vec<_>>()
+        .join("x");
     let mut out = Vec::new();
-    for (p, label) in [(Precision::F32, "o2a-onednn-f32"), (Precision::Bf16, "o2a-onednn-bf16")] {
+    for (p, label) in [
+        (Precision::F32, "o2a-onednn-f32"),
+        (Precision::Bf16, "o2a-onednn-bf16"),
+    ] {
         let n = net.clone().with_onednn(Some(p))?;
-        let got = n.forward_taps(x, &[check])?[&check].flatten_all()?.to_vec1::<f32>()?;
-        let err = got.iter().zip(&want).fold(0f32, |m, (a, b)| m.max((a - b).abs())) / scale;
+        let got = n.forward_taps(x, &[check])?[&check]
+            .flatten_all()?
+            .to_vec1::<f32>()?;
+        let err = got
+            .iter()
+            .zip(&want)
+            .fold(0f32, |m, (a, b)| m.max((a - b).abs()))
+            / scale;
         for (case, tap) in cases {
             let secs = time(repeats, || n.forward_taps(x, &[*tap]).map(|_| ()))?;
             out.push((

@@ -271,7 +271,9 @@ impl C3d {
     const POOLS: [[usize; 3]; 5] = [[1, 2, 2], [2, 2, 2], [2, 2, 2], [2, 2, 2], [2, 2, 2]];
 
     fn plan(&self, dims: [usize; 5], precision: Precision) -> candle_core::Result<Arc<Plan>> {
-        self.backend.plans.get_or_build(dims, || self.build_plan(dims, precision))
+        self.backend
+            .plans
+            .get_or_build(dims, || self.build_plan(dims, precision))
     }
 
     fn build_plan(&self, dims: [usize; 5], precision: Precision) -> candle_core::Result<Plan> {
@@ -290,12 +292,7 @@ impl C3d {
                 groups: 1,
                 precision,
             };
-            let w = c.weight().flatten_all()?.to_vec1::<f32>()?;
-            let b = match c.bias() {
-                Some(b) => b.to_vec1::<f32>()?,
-                None => vec![0.0; shape.out_channels],
-            };
-            let conv = DnnlConv::new(shape, &w, &b).map_err(msg)?;
+            let conv = DnnlConv::from_tensors(shape, c.weight(), c.bias())?;
             d = conv.dst_dims;
             convs.push(conv);
             // pools follow conv1, conv2, conv3b, conv4b, conv5b

@@ -411,7 +411,8 @@ mod tests {
                                 for a in 0..kt {
                                     for bb in 0..kh {
                                         for cc in 0..kw {
-                                            let (it, ih, iw) = (ot * st.0 + a, oh * st.1 + bb, ow * st.2 + cc);
+                                            let (it, ih, iw) =
+                                                (ot * st.0 + a, oh * st.1 + bb, ow * st.2 + cc);
                                             if it < p.0 || ih < p.1 || iw < p.2 {
                                                 continue;
                                             }

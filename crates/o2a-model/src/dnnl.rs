@@ -204,7 +204,9 @@ fn check_buffers(
     src: &[f32],
     dst: &[f32],
 ) -> Result<(), String> {
-    if src.len() != src_dims.iter().product::<usize>() || dst.len() != dst_dims.iter().product::<usize>() {
+    if src.len() != src_dims.iter().product::<usize>()
+        || dst.len() != dst_dims.iter().product::<usize>()
+    {
         return Err(format!(
             "oneDNN {what}: buffers of {} and {} for {src_dims:?} -> {dst_dims:?}",
             src.len(),
@@ -217,7 +219,9 @@ fn check_buffers(
 /// Runs a shim call that reports failure as non-zero with a message in the
 /// buffer it is given.
 #[cfg(o2a_dnnl)]
-fn with_err(f: impl FnOnce(*mut std::os::raw::c_char, usize) -> std::os::raw::c_int) -> Result<(), String> {
+fn with_err(
+    f: impl FnOnce(*mut std::os::raw::c_char, usize) -> std::os::raw::c_int,
+) -> Result<(), String> {
     let mut err = vec![0u8; 512];
     let rc = f(err.as_mut_ptr().cast(), err.len());
     if rc == 0 { Ok(()) } else { Err(message(&err)) }
@@ -284,6 +288,21 @@ impl DnnlConv {
             let _ = shape;
             Err("this build has no oneDNN backend (install libdnnl-dev: `make setup`)".into())
         }
+    }
+
+    /// [`DnnlConv::new`] from candle tensors (weight `[oc, ic/groups, ...]`;
+    /// no bias: zeros), as the networks hold them.
+    pub fn from_tensors(
+        shape: ConvShape,
+        weight: &Tensor,
+        bias: Option<&Tensor>,
+    ) -> candle_core::Result<Self> {
+        let w = weight.flatten_all()?.to_vec1::<f32>()?;
+        let b = match bias {
+            Some(b) => b.to_vec1::<f32>()?,
+            None => vec![0.0; shape.out_channels],
+        };
+        DnnlConv::new(shape, &w, &b).map_err(candle_core::Error::Msg)
     }
 
     /// Runs on `src` (f32 NDHWC, `src_dims`) into `dst` (f32 NDHWC, `dst_dims`).
@@ -481,7 +500,10 @@ impl Act {
     pub fn conv(&self, conv: &DnnlConv) -> candle_core::Result<Act> {
         let mut v = vec![0f32; conv.dst_dims.iter().product()];
         conv.run(&self.v, &mut v).map_err(candle_core::Error::Msg)?;
-        Ok(Act { v, d: conv.dst_dims })
+        Ok(Act {
+            v,
+            d: conv.dst_dims,
+        })
     }
 
     /// This activation through a max pool.
@@ -545,7 +567,10 @@ pub fn to_ndhwc(x: &[f32], [n, c, d, h, w]: [usize; 5]) -> Vec<f32> {
     let vol = d * h * w;
     let mut out = vec![0f32; x.len()];
     for b in 0..n {
-        let (src, dst) = (&x[b * c * vol..(b + 1) * c * vol], &mut out[b * c * vol..(b + 1) * c * vol]);
+        let (src, dst) = (
+            &x[b * c * vol..(b + 1) * c * vol],
+            &mut out[b * c * vol..(b + 1) * c * vol],
+        );
         for ch in 0..c {
             for p in 0..vol {
                 dst[p * c + ch] = src[ch * vol + p];
@@ -562,7 +587,9 @@ mod tests {
     use candle_core::Module;
 
     fn seq(n: usize, k: usize, scale: f32) -> Vec<f32> {
-        (0..n).map(|i| (((i * k) % 23) as f32 - 11.0) * scale).collect()
+        (0..n)
+            .map(|i| (((i * k) % 23) as f32 - 11.0) * scale)
+            .collect()
     }
 
     /// oneDNN against the candle im2col convolution (itself checked against
@@ -571,9 +598,30 @@ mod tests {
     #[test]
     fn matches_candle_conv3d() {
         for (src, oc, k, s, pl, pr) in [
-            ([1, 3, 9, 17, 15], 8, [7, 7, 7], [2, 2, 2], [2, 2, 2], [3, 3, 3]),
-            ([2, 16, 4, 6, 5], 24, [3, 3, 3], [1, 1, 1], [1, 1, 1], [1, 1, 1]),
-            ([1, 32, 3, 5, 5], 16, [1, 1, 1], [1, 1, 1], [0, 0, 0], [0, 0, 0]),
+            (
+                [1, 3, 9, 17, 15],
+                8,
+                [7, 7, 7],
+                [2, 2, 2],
+                [2, 2, 2],
+                [3, 3, 3],
+            ),
+            (
+                [2, 16, 4, 6, 5],
+                24,
+                [3, 3, 3],
+                [1, 1, 1],
+                [1, 1, 1],
+                [1, 1, 1],
+            ),
+            (
+                [1, 32, 3, 5, 5],
+                16,
+                [1, 1, 1],
+                [1, 1, 1],
+                [0, 0, 0],
+                [0, 0, 0],
+            ),
         ] {
             let [n, c, d, h, w] = src;
             let x = seq(n * c * d * h * w, 7, 0.05);
@@ -644,13 +692,17 @@ mod tests {
             let [n, c, d, h, w] = src;
             let x: Vec<f32> = seq(n * c * d * h * w, 11, 0.3); // negatives too
             let t = Tensor::from_vec(x.clone(), (n, c, d, h, w), &Device::Cpu).unwrap();
-            let want = crate::pool3d::max_pool3d_same(&t, (k[0], k[1], k[2]), (st[0], st[1], st[2])).unwrap();
+            let want =
+                crate::pool3d::max_pool3d_same(&t, (k[0], k[1], k[2]), (st[0], st[1], st[2]))
+                    .unwrap();
             let wd: Vec<usize> = want.dims().to_vec();
             let want = to_ndhwc(
                 &want.flatten_all().unwrap().to_vec1::<f32>().unwrap(),
                 [wd[0], wd[1], wd[2], wd[3], wd[4]],
             );
-            let pads: Vec<(usize, usize)> = (0..3).map(|i| tf_same_pad(k[i], st[i], src[2 + i])).collect();
+            let pads: Vec<(usize, usize)> = (0..3)
+                .map(|i| tf_same_pad(k[i], st[i], src[2 + i]))
+                .collect();
             let p = DnnlMaxPool::new(
                 src,
                 k,
@@ -690,7 +742,8 @@ mod tests {
                     groups: 1,
                     precision,
                 };
-                let c = DnnlConv::new(shape, &seq(oc * src[1] * 27, 5, 0.02), &seq(oc, 3, 0.1)).unwrap();
+                let c = DnnlConv::new(shape, &seq(oc * src[1] * 27, 5, 0.02), &seq(oc, 3, 0.1))
+                    .unwrap();
                 let x = seq(src.iter().product(), 7, 0.05);
                 (c, x)
             })
@@ -732,6 +785,10 @@ mod tests {
         assert!(DnnlConv::new(shape, &[0.0; 5], &[0.0; 2]).is_err());
         let conv = DnnlConv::new(shape, &[0.0; 108], &[0.0; 2]).unwrap();
         let mut out = vec![0f32; 54];
-        assert!(conv.run(&[0.0; 10], &mut out).unwrap_err().contains("buffers"));
+        assert!(
+            conv.run(&[0.0; 10], &mut out)
+                .unwrap_err()
+                .contains("buffers")
+        );
     }
 }

@@ -221,22 +221,29 @@ impl<'a> Machine<'a> {
                 };
                 Ok(Value::Dtype { descr, order })
             }
-            (Value::Array(None), Value::Tuple(st)) => Ok(Value::Array(Some(Rc::new(
-                self.array_from_state(&st)?,
-            )))),
+            (Value::Array(None), Value::Tuple(st)) => {
+                Ok(Value::Array(Some(Rc::new(self.array_from_state(&st)?))))
+            }
             _ => self.bad("BUILD of something other than a numpy array or dtype"),
         }
     }
 
     /// numpy's `ndarray.__setstate__((version, shape, dtype, is_fortran, data))`.
     fn array_from_state(&self, st: &[Value]) -> R<NdArray> {
-        let [_version, Value::Tuple(shape), Value::Dtype { descr, order }, fortran, Value::Bytes(raw)] =
-            st
+        let [
+            _version,
+            Value::Tuple(shape),
+            Value::Dtype { descr, order },
+            fortran,
+            Value::Bytes(raw),
+        ] = st
         else {
-            return self.bad("unexpected numpy array state (want version, shape, dtype, fortran, bytes)");
+            return self
+                .bad("unexpected numpy array state (want version, shape, dtype, fortran, bytes)");
         };
         if matches!(fortran, Value::Bool(true)) {
-            return self.bad("Fortran-ordered arrays are not supported; save with np.ascontiguousarray");
+            return self
+                .bad("Fortran-ordered arrays are not supported; save with np.ascontiguousarray");
         }
         if *order == '>' {
             return self.bad("big-endian arrays are not supported");
@@ -258,7 +265,11 @@ impl<'a> Machine<'a> {
         let width = match &**descr {
             "f4" => 4,
             "f8" => 8,
-            other => return self.bad(format!("dtype {other} is not supported (float32/float64 only)")),
+            other => {
+                return self.bad(format!(
+                    "dtype {other} is not supported (float32/float64 only)"
+                ));
+            }
         };
         if numel.checked_mul(width) != Some(raw.len()) {
             return self.bad(format!(
@@ -372,7 +383,11 @@ impl<'a> Machine<'a> {
                     self.memo.insert(k, v);
                 }
                 b'q' | b'r' => {
-                    let k = if op == b'q' { self.u8()? as u32 } else { self.u32()? };
+                    let k = if op == b'q' {
+                        self.u8()? as u32
+                    } else {
+                        self.u32()?
+                    };
                     let v = match self.stack.last() {
                         Some(v) => v.clone(),
                         None => return self.bad("PUT on an empty stack"),
@@ -380,7 +395,11 @@ impl<'a> Machine<'a> {
                     self.memo.insert(k, v);
                 }
                 b'h' | b'j' => {
-                    let k = if op == b'h' { self.u8()? as u32 } else { self.u32()? };
+                    let k = if op == b'h' {
+                        self.u8()? as u32
+                    } else {
+                        self.u32()?
+                    };
                     match self.memo.get(&k) {
                         Some(v) => self.stack.push(v.clone()),
                         None => return self.bad(format!("memo key {k} was never stored")),
@@ -486,10 +505,8 @@ pub fn read_array_tree(bytes: &[u8]) -> R<BTreeMap<String, NdArray>> {
     };
     let root = m.run()?;
     let mut out = BTreeMap::new();
-    flatten(&root, String::new(), &mut out).map_err(|message| PickleError::Malformed {
-        at: m.pos,
-        message,
-    })?;
+    flatten(&root, String::new(), &mut out)
+        .map_err(|message| PickleError::Malformed { at: m.pos, message })?;
     Ok(out)
 }
 
@@ -572,7 +589,10 @@ mod tests {
         let e = read_array_tree(&unhex(HOSTILE)).unwrap_err();
         let msg = e.to_string();
         assert!(matches!(e, PickleError::Forbidden { .. }), "{msg}");
-        assert!(msg.contains("posix.system") || msg.contains("os.system"), "{msg}");
+        assert!(
+            msg.contains("posix.system") || msg.contains("os.system"),
+            "{msg}"
+        );
         assert!(msg.contains("not allowed"), "{msg}");
     }
 
@@ -586,6 +606,11 @@ mod tests {
         // A BINBYTES length far beyond the file.
         let mut lie = vec![0x80, 4, b'B'];
         lie.extend_from_slice(&u32::MAX.to_le_bytes());
-        assert!(read_array_tree(&lie).unwrap_err().to_string().contains("truncated"));
+        assert!(
+            read_array_tree(&lie)
+                .unwrap_err()
+                .to_string()
+                .contains("truncated")
+        );
     }
 }

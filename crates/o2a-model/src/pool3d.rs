@@ -198,7 +198,10 @@ mod tests {
             .reshape((1, 1, 1, 1, 4))
             .unwrap();
         let y = max_pool3d_same(&x, (1, 1, 3), (1, 1, 2)).unwrap();
-        assert_eq!(y.flatten_all().unwrap().to_vec1::<f32>().unwrap(), vec![-1.0, -2.0]);
+        assert_eq!(
+            y.flatten_all().unwrap().to_vec1::<f32>().unwrap(),
+            vec![-1.0, -2.0]
+        );
     }
 
     #[test]

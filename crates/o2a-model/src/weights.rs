@@ -23,7 +23,8 @@ fn werr(path: &Path, message: impl Into<String>) -> ModelError {
 /// `.pth`/`.pt`/`.pickle`/`.pkl` (PyTorch).
 pub fn read_tensors(path: &Path, device: &Device) -> Result<HashMap<String, Tensor>> {
     if !path.is_file() {
-        let hint = if path.file_name().and_then(|n| n.to_str()) == Some(crate::i3d::INSTALLED_FILE) {
+        let hint = if path.file_name().and_then(|n| n.to_str()) == Some(crate::i3d::INSTALLED_FILE)
+        {
             ": the Kinetics-400 I3D is installed by `make setup` (scripts/setup)"
         } else {
             ""
@@ -304,7 +305,13 @@ pub fn preprocess_for(
     mean: Option<[f32; 3]>,
     scale: Option<f32>,
 ) -> Result<crate::Preprocess> {
-    preprocess_with(weights, (config.frames, config.size), mean, scale, (None, 255.0))
+    preprocess_with(
+        weights,
+        (config.frames, config.size),
+        mean,
+        scale,
+        (None, 255.0),
+    )
 }
 
 /// [`preprocess_for`] for any network's `(frames, size)`, with the

@@ -399,8 +399,13 @@ fn onednn_matches_candle_on_pool5_and_fc6() {
     use o2a_model::dnnl::Precision;
     let cfg = C3dConfig::paper(101);
     let vb = o2a_model::init::random_var_builder(&cfg, 7, &Device::Cpu).unwrap();
-    let candle = C3d::new(cfg.clone(), vb).unwrap().with_onednn(None).unwrap();
-    let v: Vec<f32> = (0..3 * 16 * 112 * 112).map(|i| ((i * 7919 % 251) as f32) / 251.0).collect();
+    let candle = C3d::new(cfg.clone(), vb)
+        .unwrap()
+        .with_onednn(None)
+        .unwrap();
+    let v: Vec<f32> = (0..3 * 16 * 112 * 112)
+        .map(|i| ((i * 7919 % 251) as f32) / 251.0)
+        .collect();
     let x = Tensor::from_vec(v, (1, 3, 16, 112, 112), &Device::Cpu).unwrap();
     let want = candle.forward_taps(&x, &[Tap::Pool5, Tap::Fc6]).unwrap();
     for (p, tol) in [(Precision::F32, 1e-4f32), (Precision::Bf16, 1e-2)] {
@@ -410,7 +415,11 @@ fn onednn_matches_candle_on_pool5_and_fc6() {
             let a = got[&tap].flatten_all().unwrap().to_vec1::<f32>().unwrap();
             let b = want[&tap].flatten_all().unwrap().to_vec1::<f32>().unwrap();
             let scale = b.iter().fold(0f32, |m, v| m.max(v.abs()));
-            let err = a.iter().zip(&b).fold(0f32, |m, (x, y)| m.max((x - y).abs())) / scale;
+            let err = a
+                .iter()
+                .zip(&b)
+                .fold(0f32, |m, (x, y)| m.max((x - y).abs()))
+                / scale;
             eprintln!("{p:?} {tap:?}: relative error {err:.2e}");
             assert!(err <= tol, "{p:?} {tap:?}: {err:.2e} > {tol:e}");
         }

@@ -46,7 +46,8 @@ fn rel_err(got: &[f32], want: &[f64]) -> f64 {
 fn matches_the_onnxruntime_reference() {
     let golden: serde_json::Value =
         serde_json::from_str(include_str!("fixtures/efficientnet_golden.json")).unwrap();
-    let loaded = EfficientNetLite0::load(&installed(efficientnet::INSTALLED_FILE), &Device::Cpu).unwrap();
+    let loaded =
+        EfficientNetLite0::load(&installed(efficientnet::INSTALLED_FILE), &Device::Cpu).unwrap();
     // candle and oneDNN f32 to 1e-4. (bf16 is not offered for this network:
     // measured 1.1e-1 relative on the features, its folded BatchNorm scales
     // and depthwise sums lose too much in 8-bit mantissas.)
@@ -61,7 +62,12 @@ fn matches_the_onnxruntime_reference() {
             let f = net.features(&pattern(kind)).unwrap();
             let l = net.logits(&f).unwrap();
             for (key, got) in [("features", f), ("logits", l)] {
-                let want: Vec<f64> = case[key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+                let want: Vec<f64> = case[key]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_f64().unwrap())
+                    .collect();
                 let e = rel_err(&got.flatten_all().unwrap().to_vec1::<f32>().unwrap(), &want);
                 eprintln!("{kind} {key} {backend:?}: max relative error {e:.2e}");
                 assert!(e <= tol, "{kind} {key} {backend:?}: {e:.3e} > {tol:e}");
@@ -75,7 +81,10 @@ fn onednn_required() -> bool {
     if std::env::var_os("O2A_NO_DNNL").is_some() {
         return false;
     }
-    assert!(o2a_model::dnnl::available(), "no oneDNN in this build: `make setup`, or O2A_NO_DNNL=1");
+    assert!(
+        o2a_model::dnnl::available(),
+        "no oneDNN in this build: `make setup`, or O2A_NO_DNNL=1"
+    );
     true
 }
 
@@ -85,7 +94,8 @@ fn onednn_required() -> bool {
 /// (657 missile, 744 projectile, 812 space shuttle).
 #[test]
 fn photographs_get_plausible_imagenet_classes() {
-    let net = EfficientNetLite0::load(&installed(efficientnet::INSTALLED_FILE), &Device::Cpu).unwrap();
+    let net =
+        EfficientNetLite0::load(&installed(efficientnet::INSTALLED_FILE), &Device::Cpu).unwrap();
     let dir = installed(efficientnet::INSTALLED_FILE)
         .parent()
         .unwrap()
@@ -107,17 +117,28 @@ fn photographs_get_plausible_imagenet_classes() {
         let mut order: Vec<usize> = (0..v.len()).collect();
         order.sort_by(|a, b| v[*b].total_cmp(&v[*a]));
         eprintln!("{file}: top-5 {:?}", &order[..5]);
-        assert!(plausible.contains(&order[0]), "{file}: top-5 {:?}", &order[..5]);
+        assert!(
+            plausible.contains(&order[0]),
+            "{file}: top-5 {:?}",
+            &order[..5]
+        );
     }
 }
 
 #[test]
 fn a_mismatched_file_is_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let mut t = candle_core::safetensors::load(installed(efficientnet::INSTALLED_FILE), &Device::Cpu).unwrap();
+    let mut t =
+        candle_core::safetensors::load(installed(efficientnet::INSTALLED_FILE), &Device::Cpu)
+            .unwrap();
     t.remove("_blocks.3._bn1.running_var");
     let bad = dir.path().join("bad.safetensors");
     o2a_model::weights::save_safetensors(&bad, &t).unwrap();
-    let e = EfficientNetLite0::load(&bad, &Device::Cpu).unwrap_err().to_string();
-    assert!(e.contains("missing _blocks.3._bn1.running_var [144]"), "{e}");
+    let e = EfficientNetLite0::load(&bad, &Device::Cpu)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("missing _blocks.3._bn1.running_var [144]"),
+        "{e}"
+    );
 }

@@ -74,7 +74,8 @@ fn rel_err(got: &[f32], want: &[f64]) -> f64 {
 
 #[test]
 fn matches_the_flax_reference() {
-    let golden: serde_json::Value = serde_json::from_str(include_str!("fixtures/i3d_golden.json")).unwrap();
+    let golden: serde_json::Value =
+        serde_json::from_str(include_str!("fixtures/i3d_golden.json")).unwrap();
     assert_eq!(golden["meta"]["ckpt_sha256"], i3d::CKPT_SHA256);
     let path = installed();
     let cases = golden["cases"].as_array().unwrap();
@@ -99,22 +100,47 @@ fn matches_the_flax_reference() {
         for (backend, tol) in backends {
             let net = net.clone().with_onednn(backend).unwrap();
             let o = net.forward_taps(&x, &Tap::I3D).unwrap();
-            for (tap, key) in [(Tap::Mixed4f, "mixed_4f"), (Tap::Mixed5c, "mixed_5c"), (Tap::Logits, "logits")] {
-                let want: Vec<f64> = case[key].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+            for (tap, key) in [
+                (Tap::Mixed4f, "mixed_4f"),
+                (Tap::Mixed5c, "mixed_5c"),
+                (Tap::Logits, "logits"),
+            ] {
+                let want: Vec<f64> = case[key]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_f64().unwrap())
+                    .collect();
                 let got = o[&tap].flatten_all().unwrap().to_vec1::<f32>().unwrap();
                 let e = rel_err(&got, &want);
                 eprintln!("{kind} ({frames} frames) {key} {backend:?}: max relative error {e:.2e}");
-                assert!(e <= tol, "{kind} {key} {backend:?}: relative error {e:.3e} > {tol:e}");
+                assert!(
+                    e <= tol,
+                    "{kind} {key} {backend:?}: relative error {e:.3e} > {tol:e}"
+                );
             }
             out.get_or_insert(o);
         }
         let out = out.unwrap();
         // The same top-5 Kinetics classes as the reference.
-        let logits = out[&Tap::Logits].flatten_all().unwrap().to_vec1::<f32>().unwrap();
+        let logits = out[&Tap::Logits]
+            .flatten_all()
+            .unwrap()
+            .to_vec1::<f32>()
+            .unwrap();
         let mut order: Vec<usize> = (0..logits.len()).collect();
         order.sort_by(|a, b| logits[*b].total_cmp(&logits[*a]));
-        let top5: Vec<u64> = case["top5"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap()).collect();
-        assert_eq!(order[..5].iter().map(|&i| i as u64).collect::<Vec<_>>(), top5, "{kind}");
+        let top5: Vec<u64> = case["top5"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert_eq!(
+            order[..5].iter().map(|&i| i as u64).collect::<Vec<_>>(),
+            top5,
+            "{kind}"
+        );
     }
 }
 
@@ -125,7 +151,10 @@ fn computes_nothing_past_the_deepest_tap_and_concatenates_in_order() {
         size: 64,
         ..Default::default()
     };
-    let candle = I3d::random(cfg, 3, &Device::Cpu).unwrap().with_onednn(None).unwrap();
+    let candle = I3d::random(cfg, 3, &Device::Cpu)
+        .unwrap()
+        .with_onednn(None)
+        .unwrap();
     let mut nets = vec![candle.clone()];
     if onednn_required() {
         nets.push(candle.clone().with_onednn(Some(Precision::F32)).unwrap());
@@ -137,22 +166,39 @@ fn computes_nothing_past_the_deepest_tap_and_concatenates_in_order() {
 
 fn nothing_past_the_deepest_tap(net: &I3d) {
     let n = 2 * 3 * i3d::MIN_FRAMES * 64 * 64;
-    let v: Vec<f32> = (0..n).map(|i| ((i * 7919 % 255) as f32) / 127.5 - 1.0).collect();
+    let v: Vec<f32> = (0..n)
+        .map(|i| ((i * 7919 % 255) as f32) / 127.5 - 1.0)
+        .collect();
     let x = Tensor::from_vec(v, (2, 3, i3d::MIN_FRAMES, 64, 64), &Device::Cpu).unwrap();
     let only4f = net.forward_taps(&x, &[Tap::Mixed4f]).unwrap();
     assert_eq!(only4f.len(), 1);
     assert_eq!(only4f[&Tap::Mixed4f].dims(), &[2, 832]);
     let both = net.forward_taps(&x, &[Tap::Mixed5c, Tap::Mixed4f]).unwrap();
     assert_eq!(both[&Tap::Mixed5c].dims(), &[2, 1024]);
-    let d = (&both[&Tap::Mixed4f] - &only4f[&Tap::Mixed4f]).unwrap().abs().unwrap().max_all().unwrap();
+    let d = (&both[&Tap::Mixed4f] - &only4f[&Tap::Mixed4f])
+        .unwrap()
+        .abs()
+        .unwrap()
+        .max_all()
+        .unwrap();
     assert_eq!(d.to_scalar::<f32>().unwrap(), 0.0);
-    let v = net.action_vector(&x, &[Tap::Mixed5c, Tap::Mixed4f]).unwrap();
+    let v = net
+        .action_vector(&x, &[Tap::Mixed5c, Tap::Mixed4f])
+        .unwrap();
     assert_eq!(v.dims(), &[2, 1024 + 832]);
     // At 64x64 Mixed_5c is 2x2 spatially: the logits' 7x7 pool cannot apply.
-    let e = net.forward_taps(&x, &[Tap::Logits]).unwrap_err().to_string();
+    let e = net
+        .forward_taps(&x, &[Tap::Logits])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("7 x 7"), "{e}");
     // C3D's taps are not I3D's.
-    assert!(net.forward_taps(&x, &[Tap::Pool5]).unwrap_err().to_string().contains("no tap pool5"));
+    assert!(
+        net.forward_taps(&x, &[Tap::Pool5])
+            .unwrap_err()
+            .to_string()
+            .contains("no tap pool5")
+    );
 }
 
 #[test]
@@ -166,8 +212,22 @@ fn too_few_frames_are_refused() {
     .to_string();
     assert!(e.contains("at least 9 frames"), "{e}");
     // 9 frames is the graph's minimum for the logits: 9 -> 5 -> 3 -> 2 at Mixed_5c.
-    assert_eq!(I3dConfig { frames: 9, ..Default::default() }.mixed5c_dims(), (2, 7));
-    assert_eq!(I3dConfig { frames: 8, ..Default::default() }.mixed5c_dims(), (1, 7));
+    assert_eq!(
+        I3dConfig {
+            frames: 9,
+            ..Default::default()
+        }
+        .mixed5c_dims(),
+        (2, 7)
+    );
+    assert_eq!(
+        I3dConfig {
+            frames: 8,
+            ..Default::default()
+        }
+        .mixed5c_dims(),
+        (1, 7)
+    );
 }
 
 /// A converted file whose tensor is mis-shaped or misnamed is refused with
@@ -179,18 +239,35 @@ fn a_mismatched_converted_file_is_refused() {
     let mut t: HashMap<String, Tensor> =
         candle_core::safetensors::load(&path, &Device::Cpu).unwrap();
     let name = "params/Mixed_4f/Branch_1/Conv3d_0b_3x3/Conv_0/kernel";
-    t.insert(name.into(), Tensor::zeros((3, 3, 3, 160, 321), candle_core::DType::F32, &Device::Cpu).unwrap());
+    t.insert(
+        name.into(),
+        Tensor::zeros((3, 3, 3, 160, 321), candle_core::DType::F32, &Device::Cpu).unwrap(),
+    );
     let stats = "batch_stats/Conv3d_1a_7x7/BatchNorm_0/mean";
     let moved = t.remove(stats).unwrap();
-    t.insert("batch_stats/Conv3d_1a_7x7/BatchNorm_0/average".into(), moved);
+    t.insert(
+        "batch_stats/Conv3d_1a_7x7/BatchNorm_0/average".into(),
+        moved,
+    );
     let bad = dir.path().join("bad.safetensors");
     o2a_model::weights::save_safetensors(&bad, &t).unwrap();
     let e = I3d::load(I3dConfig::default(), &bad, &Device::Cpu).unwrap_err();
     let msg = e.to_string();
     assert!(matches!(e, ModelError::Weights { .. }), "{msg}");
-    assert!(msg.contains(&format!("{name}: expected [3, 3, 3, 160, 320], found [3, 3, 3, 160, 321]")), "{msg}");
-    assert!(msg.contains(&format!("missing {stats} [1, 1, 1, 1, 64]")), "{msg}");
-    assert!(msg.contains("unexpected batch_stats/Conv3d_1a_7x7/BatchNorm_0/average [1, 1, 1, 1, 64]"), "{msg}");
+    assert!(
+        msg.contains(&format!(
+            "{name}: expected [3, 3, 3, 160, 320], found [3, 3, 3, 160, 321]"
+        )),
+        "{msg}"
+    );
+    assert!(
+        msg.contains(&format!("missing {stats} [1, 1, 1, 1, 64]")),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("unexpected batch_stats/Conv3d_1a_7x7/BatchNorm_0/average [1, 1, 1, 1, 64]"),
+        "{msg}"
+    );
 }
 
 /// The installed file's sidecar sha256 is checked on load.
@@ -204,6 +281,8 @@ fn a_changed_byte_fails_the_sidecar_check() {
     bytes[n - 7] ^= 1;
     std::fs::write(&copy, bytes).unwrap();
     std::fs::copy(path.with_extension("yaml"), copy.with_extension("yaml")).unwrap();
-    let e = I3d::load(I3dConfig::default(), &copy, &Device::Cpu).unwrap_err().to_string();
+    let e = I3d::load(I3dConfig::default(), &copy, &Device::Cpu)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("does not match"), "{e}");
 }

@@ -208,7 +208,9 @@ pub fn read_baseline(path: &Path) -> Result<Baseline, ReportError> {
         message,
     };
     if b.metrics.is_empty() {
-        return Err(bad("the baseline holds no metrics; write one with `o2a nightly --update-baseline`".into()));
+        return Err(bad(
+            "the baseline holds no metrics; write one with `o2a nightly --update-baseline`".into(),
+        ));
     }
     if let Some(m) = b
         .metrics
@@ -298,7 +300,10 @@ mod tests {
         let c = compare(&[row("ari", 0, 0.6)], &base);
         assert_eq!(c[1].verdict, Verdict::Missing);
         // and one the baseline does not know is listed, not ignored
-        let c = compare(&[row("ari", 0, 0.6), row("rho", 0, 0.9), row("new", 0, 1.0)], &base);
+        let c = compare(
+            &[row("ari", 0, 0.6), row("rho", 0, 0.9), row("new", 0, 1.0)],
+            &base,
+        );
         assert_eq!(c.len(), 3);
         assert_eq!(c[2].verdict, Verdict::NotInBaseline);
     }
@@ -307,13 +312,27 @@ mod tests {
     fn empty_or_negative_tolerance_baselines_are_refused() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("b.json");
-        std::fs::write(&p, r#"{"machine":"m","date":"d","commit":"c","metrics":[]}"#).unwrap();
-        assert!(read_baseline(&p).unwrap_err().to_string().contains("holds no metrics"));
+        std::fs::write(
+            &p,
+            r#"{"machine":"m","date":"d","commit":"c","metrics":[]}"#,
+        )
+        .unwrap();
+        assert!(
+            read_baseline(&p)
+                .unwrap_err()
+                .to_string()
+                .contains("holds no metrics")
+        );
         std::fs::write(
             &p,
             r#"{"machine":"m","date":"d","commit":"c","metrics":[{"experiment":"e","variant":"v","metric":"ari","value":0.5,"tolerance":-0.1}]}"#,
         )
         .unwrap();
-        assert!(read_baseline(&p).unwrap_err().to_string().contains("tolerance not negative"));
+        assert!(
+            read_baseline(&p)
+                .unwrap_err()
+                .to_string()
+                .contains("tolerance not negative")
+        );
     }
 }

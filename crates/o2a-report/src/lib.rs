@@ -95,8 +95,10 @@ fn baseline1_note(runs: &[(String, FrameCnnSpec)], accuracy: Option<f64>) -> Str
             .join(", ")
     };
     let imagenet = names(&|x| x.arch == FrameArch::EfficientnetLite0);
-    let trained = names(&|x| x.arch == FrameArch::Vgg && matches!(x.weights, WeightsSpec::File { .. }));
-    let random = names(&|x| x.arch == FrameArch::Vgg && matches!(x.weights, WeightsSpec::Random { .. }));
+    let trained =
+        names(&|x| x.arch == FrameArch::Vgg && matches!(x.weights, WeightsSpec::File { .. }));
+    let random =
+        names(&|x| x.arch == FrameArch::Vgg && matches!(x.weights, WeightsSpec::Random { .. }));
     let mut s = String::from(
         "**Baseline-1.** The thesis used ImageNet VGG16, whose weights cannot be had here. ",
     );
@@ -211,7 +213,10 @@ pub struct Written {
 /// `thesis_pearson(task, shift, method)` gives Table 4.5's numbers.
 /// The report's paragraph and table on which network produced each run's
 /// O2A numbers, read from each run's resolved `config.yaml`.
-fn extractor_note(results: &Path, runs: &[(String, Option<ExtractorSpec>)]) -> Result<String, ReportError> {
+fn extractor_note(
+    results: &Path,
+    runs: &[(String, Option<ExtractorSpec>)],
+) -> Result<String, ReportError> {
     let m = results.join("pretrain_cpu_generic/seed0/metrics.csv");
     let mut s = String::from(
         "**Extractors.** The network behind each run's O2A and Baseline-R numbers, read from the run's resolved `config.yaml`. \
@@ -879,7 +884,10 @@ pub fn generate(
     for tap in ["mixed_5c", "logits"] {
         if let (Some(p), Some(r)) = (
             ari_of("table_3_6_thesis_demos_i3d", tap),
-            ari_of("table_3_6_thesis_demos_i3d_random", &format!("{tap} (random weights)")),
+            ari_of(
+                "table_3_6_thesis_demos_i3d_random",
+                &format!("{tap} (random weights)"),
+            ),
         ) {
             claims.push((
                 format!("pre-training for action recognition makes the action vector cluster the tasks better than random weights (Table 3.6: 0.26 vs 0.07), I3D {tap}"),
@@ -963,8 +971,17 @@ mod tests {
             Some(0.28),
         );
         assert!(note.contains("28.0% test accuracy"), "{note}");
-        assert!(note.contains("Runs `sim_reach_I` use the VGG16 trunk"), "{note}");
-        assert!(note.contains("Runs `sim_push_V` use seeded random weights"), "{note}");
-        assert!(note.contains("Runs `sim_reach_V_baseline1` use an ImageNet network"), "{note}");
+        assert!(
+            note.contains("Runs `sim_reach_I` use the VGG16 trunk"),
+            "{note}"
+        );
+        assert!(
+            note.contains("Runs `sim_push_V` use seeded random weights"),
+            "{note}"
+        );
+        assert!(
+            note.contains("Runs `sim_reach_V_baseline1` use an ImageNet network"),
+            "{note}"
+        );
     }
 }

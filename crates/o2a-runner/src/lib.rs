@@ -170,7 +170,10 @@ pub fn weights_checksums(
                 path: path.clone(),
                 message: format!("cannot read the weights file ({e})"),
             })?;
-            out.insert(path.display().to_string(), o2a_core::results::sha256_hex(&bytes));
+            out.insert(
+                path.display().to_string(),
+                o2a_core::results::sha256_hex(&bytes),
+            );
         }
     }
     Ok(out)

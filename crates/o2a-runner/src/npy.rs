@@ -57,7 +57,12 @@ fn check_header(path: &Path) -> Result<(), RunError> {
     let item: u64 = match descr.get(..5) {
         Some("'<f4'") => 4,
         Some("'<f8'") => 8,
-        _ => return Err(bad(&format!("dtype {} is not little-endian float32/float64", descr.split(',').next().unwrap_or("")))),
+        _ => {
+            return Err(bad(&format!(
+                "dtype {} is not little-endian float32/float64",
+                descr.split(',').next().unwrap_or("")
+            )));
+        }
     };
     let shape = field("shape").ok_or_else(|| bad("the header has no 'shape'"))?;
     let inner = shape
@@ -191,18 +196,57 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("v.npy");
         // 1e8 x 1e8 float64 claimed, 16 bytes present (was: abort on allocation).
-        std::fs::write(&p, npy("{'descr': '<f8', 'fortran_order': False, 'shape': (100000000, 100000000), }", &[0; 16])).unwrap();
+        std::fs::write(
+            &p,
+            npy(
+                "{'descr': '<f8', 'fortran_order': False, 'shape': (100000000, 100000000), }",
+                &[0; 16],
+            ),
+        )
+        .unwrap();
         let e = read_matrix(&p).unwrap_err().to_string();
         assert!(e.contains("v.npy"), "{e}");
-        assert!(e.contains("80000000000000000 bytes of data, but the file holds 16"), "{e}");
+        assert!(
+            e.contains("80000000000000000 bytes of data, but the file holds 16"),
+            "{e}"
+        );
         // 1-D and truncated files say so.
-        std::fs::write(&p, npy("{'descr': '<f4', 'fortran_order': False, 'shape': (3,), }", &[0; 12])).unwrap();
+        std::fs::write(
+            &p,
+            npy(
+                "{'descr': '<f4', 'fortran_order': False, 'shape': (3,), }",
+                &[0; 12],
+            ),
+        )
+        .unwrap();
         assert!(read_matrix(&p).unwrap_err().to_string().contains("1-D"));
-        std::fs::write(&p, npy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", &[0; 12])).unwrap();
-        assert!(read_matrix(&p).unwrap_err().to_string().contains("truncated"));
+        std::fs::write(
+            &p,
+            npy(
+                "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }",
+                &[0; 12],
+            ),
+        )
+        .unwrap();
+        assert!(
+            read_matrix(&p)
+                .unwrap_err()
+                .to_string()
+                .contains("truncated")
+        );
         // A good one reads.
-        let good: Vec<u8> = [1f32, 2.0, 3.0, 4.0].iter().flat_map(|v| v.to_le_bytes()).collect();
-        std::fs::write(&p, npy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }", &good)).unwrap();
+        let good: Vec<u8> = [1f32, 2.0, 3.0, 4.0]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        std::fs::write(
+            &p,
+            npy(
+                "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 2), }",
+                &good,
+            ),
+        )
+        .unwrap();
         assert_eq!(read_matrix(&p).unwrap()[[1, 0]], 3.0);
     }
 }

@@ -32,9 +32,9 @@ use o2a_learners::protocol::{
     EpisodeRecord, Learner, RunSettings, RunState, StateKind, stream_seed,
 };
 use o2a_learners::reward::{ActionNetEncoder, ClipEncoder, OracleReward, PerceptualReward, Reward};
+use o2a_model::ActionNet;
 use o2a_model::efficientnet::EfficientNetLite0;
 use o2a_model::frames::{FrameCnn, FrameNet, HogConfig, VggConfig};
-use o2a_model::ActionNet;
 use serde::{Deserialize, Serialize};
 
 use crate::{Progress, RunError, RunOutcome};

@@ -72,12 +72,17 @@ fn a_resume_refuses_changed_frames() {
     // Changed frames: refused, naming the video, and the record is untouched.
     interrupt(&done.dir);
     write_clip(&data.join("reach/v0"), 99);
-    let e = format!("{:#}", o2a_runner::run(&exp, &opts, &NoProgress).unwrap_err());
+    let e = format!(
+        "{:#}",
+        o2a_runner::run(&exp, &opts, &NoProgress).unwrap_err()
+    );
     assert!(e.contains("data changed"), "{e}");
     assert!(e.contains("reach/v0: sha256"), "{e}");
     assert!(e.contains("--force"), "{e}");
     let after = std::fs::read_to_string(done.dir.join("run.json")).unwrap();
-    let sums = |t: &str| -> serde_json::Value { serde_json::from_str::<serde_json::Value>(t).unwrap()["dataset_checksums"].clone() };
+    let sums = |t: &str| -> serde_json::Value {
+        serde_json::from_str::<serde_json::Value>(t).unwrap()["dataset_checksums"].clone()
+    };
     assert_eq!(sums(&before), sums(&after));
 }
 
@@ -90,12 +95,18 @@ fn a_failed_run_says_so_and_a_rerun_clears_its_temporaries() {
     // a frame that is not a PNG: extraction fails on push/v1
     std::fs::write(data.join("push/v1/005.png"), b"not a png").unwrap();
     let (exp, opts) = experiment(tmp.path(), &data);
-    let e = format!("{:#}", o2a_runner::run(&exp, &opts, &NoProgress).unwrap_err());
+    let e = format!(
+        "{:#}",
+        o2a_runner::run(&exp, &opts, &NoProgress).unwrap_err()
+    );
     let dir = tmp.path().join("results/a/seed0");
     let meta: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
     assert_eq!(meta["status"], "failed", "{meta}");
-    assert!(meta["error"].as_str().unwrap().contains("005.png"), "{meta} / {e}");
+    assert!(
+        meta["error"].as_str().unwrap().contains("005.png"),
+        "{meta} / {e}"
+    );
     // the frame is fixed, and a killed writer's temporary is left behind
     write_clip(&data.join("push/v1"), 230);
     let stale = dir.join("checkpoints/.vec.f32.tmp-999999");

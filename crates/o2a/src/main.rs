@@ -494,7 +494,10 @@ fn compare_and_print(results: &Path, baseline: &Path) -> Result<ExitCode> {
         println!("\n{bad} of {} metrics regressed or are missing", rows.len());
         Ok(ExitCode::from(1))
     } else {
-        println!("\nall {} baseline metrics within tolerance", rows.len() - unknown);
+        println!(
+            "\nall {} baseline metrics within tolerance",
+            rows.len() - unknown
+        );
         Ok(ExitCode::SUCCESS)
     }
 }
@@ -771,7 +774,10 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
                 bail!("--seeds 0: the ARI is averaged over clustering seeds; give at least 1");
             }
             if k == Some(0) || k == Some(1) {
-                bail!("--k {}: clustering by task needs at least 2 clusters", k.unwrap_or(0));
+                bail!(
+                    "--k {}: clustering by task needs at least 2 clusters",
+                    k.unwrap_or(0)
+                );
             }
             analyze(&vectors, &labels, k, seeds, out)
         }
@@ -872,7 +878,9 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
                 Arch::C3d => {
                     let classes = classes.unwrap_or(101);
                     let cfg = profile_config(&profile, classes)?;
-                    println!("C3D ({profile} profile), NC={classes}; shapes are (channels, t, h, w)");
+                    println!(
+                        "C3D ({profile} profile), NC={classes}; shapes are (channels, t, h, w)"
+                    );
                     print_summary(cfg.summary(), cfg.num_params());
                 }
                 Arch::I3d => {
@@ -1064,8 +1072,7 @@ fn bench_c3d(profile: &str, repeats: usize, out: &Path, export: &Path) -> Result
                 size: cfg.size,
                 ..Default::default()
             };
-            o2a_model::clip_to_tensor(&clip, &pre, &dev)?
-                .unsqueeze(0)?
+            o2a_model::clip_to_tensor(&clip, &pre, &dev)?.unsqueeze(0)?
         }
         Err(_) => Tensor::rand(0f32, 1.0, (1, 3, cfg.frames, cfg.size, cfg.size), &dev)?,
     };
@@ -1087,7 +1094,10 @@ fn bench_c3d(profile: &str, repeats: usize, out: &Path, export: &Path) -> Result
             "o2a-candle,{profile},{},{},{:.6},{},{threads}\n",
             r.case, r.shape, r.median_secs, r.repeats
         ));
-        println!("{:<12} {:<26} {:>9.4} s  candle", r.case, r.shape, r.median_secs);
+        println!(
+            "{:<12} {:<26} {:>9.4} s  candle",
+            r.case, r.shape, r.median_secs
+        );
     }
     let onednn = o2a_model::bench::time_onednn(
         &o2a_model::ActionNet::C3d(net),
@@ -1096,7 +1106,15 @@ fn bench_c3d(profile: &str, repeats: usize, out: &Path, export: &Path) -> Result
         &[("clip_pool5", Tap::Pool5), ("clip_fc6", Tap::Fc6)],
         repeats,
     )?;
-    finish_bench(&mut csv, profile, threads, onednn, out, "bench_onnx.py", export)
+    finish_bench(
+        &mut csv,
+        profile,
+        threads,
+        onednn,
+        out,
+        "bench_onnx.py",
+        export,
+    )
 }
 
 /// Appends the oneDNN rows, writes the CSV atomically and names the peer.
@@ -1132,7 +1150,12 @@ fn finish_bench(
     Ok(ExitCode::SUCCESS)
 }
 
-fn bench_i3d(weights: Option<PathBuf>, repeats: usize, out: &Path, export: &Path) -> Result<ExitCode> {
+fn bench_i3d(
+    weights: Option<PathBuf>,
+    repeats: usize,
+    out: &Path,
+    export: &Path,
+) -> Result<ExitCode> {
     use candle_core::Device;
     use o2a_model::i3d;
     let dev = Device::Cpu;
@@ -1141,14 +1164,21 @@ fn bench_i3d(weights: Option<PathBuf>, repeats: usize, out: &Path, export: &Path
     let net = o2a_model::I3d::load(cfg.clone(), &path, &dev)?;
     let raw = o2a_model::weights::read_tensors(&path, &dev)?;
     std::fs::create_dir_all(export)?;
-    o2a_model::weights::save_safetensors(&export.join("weights.safetensors"), &i3d::fold(&cfg, &raw)?)?;
+    o2a_model::weights::save_safetensors(
+        &export.join("weights.safetensors"),
+        &i3d::fold(&cfg, &raw)?,
+    )?;
     // A fixed input: a real demonstration, preprocessed as analyses do.
     let root = o2a_data::find_data("thesis-demos")?;
     let clip = o2a_data::read_frame_folder(&root.join("push/gripper_0deg"))?;
     let pre = o2a_model::extractor::i3d_preprocess(Some(&path), &cfg, None, None)?;
     let x = o2a_model::clip_to_tensor(&clip, &pre, &dev)?.unsqueeze(0)?;
     let dims = x.dims().to_vec();
-    o2a_runner::npy::write_array(&export.join("input.npy"), &dims, &x.flatten_all()?.to_vec1::<f32>()?)?;
+    o2a_runner::npy::write_array(
+        &export.join("input.npy"),
+        &dims,
+        &x.flatten_all()?.to_vec1::<f32>()?,
+    )?;
     let outs = net.forward_taps(&x, &[Tap::Mixed5c, Tap::Logits])?;
     for (tap, file) in [(Tap::Mixed5c, "mixed_5c.npy"), (Tap::Logits, "logits.npy")] {
         let v: Vec<f32> = outs[&tap].flatten_all()?.to_vec1()?;
@@ -1165,16 +1195,30 @@ fn bench_i3d(weights: Option<PathBuf>, repeats: usize, out: &Path, export: &Path
             "o2a-candle,kinetics400,{},{},{:.6},{},{threads}\n",
             r.case, r.shape, r.median_secs, r.repeats
         ));
-        println!("{:<16} {:<22} {:>9.4} s  candle", r.case, r.shape, r.median_secs);
+        println!(
+            "{:<16} {:<22} {:>9.4} s  candle",
+            r.case, r.shape, r.median_secs
+        );
     }
     let onednn = o2a_model::bench::time_onednn(
         &o2a_model::ActionNet::I3d(net),
         &x,
         Tap::Logits,
-        &[("clip_mixed_5c", Tap::Mixed5c), ("clip_logits", Tap::Logits)],
+        &[
+            ("clip_mixed_5c", Tap::Mixed5c),
+            ("clip_logits", Tap::Logits),
+        ],
         repeats,
     )?;
-    finish_bench(&mut csv, "kinetics400", threads, onednn, out, "bench_onnx_i3d.py", export)
+    finish_bench(
+        &mut csv,
+        "kinetics400",
+        threads,
+        onednn,
+        out,
+        "bench_onnx_i3d.py",
+        export,
+    )
 }
 
 fn data_command(cmd: DataCommand) -> Result<ExitCode> {
@@ -1578,7 +1622,11 @@ fn extract(
                     .filter(|t| Tap::of(arch).contains(t))
                     .with_context(|| {
                         let names: Vec<&str> = Tap::of(arch).iter().map(|t| t.name()).collect();
-                        format!("unknown --layer '{s}' for {}; use {}", a.arch, names.join(", "))
+                        format!(
+                            "unknown --layer '{s}' for {}; use {}",
+                            a.arch,
+                            names.join(", ")
+                        )
                     })
             })
             .collect::<Result<_>>()?,
