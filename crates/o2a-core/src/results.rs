@@ -315,8 +315,18 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 
 /// The commit of the working tree (`+dirty` when it has changes), or `unknown`.
 pub fn git_commit() -> String {
+    git_commit_in(Path::new("."))
+}
+
+/// The commit of the checkout holding `dir`, with `+dirty` when tracked
+/// files differ from it. What runs write (`results/`, `reports/`) does not
+/// count: rerunning a committed result deletes and rewrites its own folder,
+/// which says nothing about the code that produced it.
+pub fn git_commit_in(dir: &Path) -> String {
     let run = |args: &[&str]| {
         std::process::Command::new("git")
+            .arg("-C")
+            .arg(dir)
             .args(args)
             .output()
             .ok()
@@ -325,8 +335,16 @@ pub fn git_commit() -> String {
     };
     match run(&["rev-parse", "HEAD"]) {
         Some(c) => {
-            let dirty = run(&["status", "--porcelain", "--untracked-files=no"])
-                .is_some_and(|s| !s.is_empty());
+            let dirty = run(&[
+                "status",
+                "--porcelain",
+                "--untracked-files=no",
+                "--",
+                ":/",
+                ":(top,exclude)results",
+                ":(top,exclude)reports",
+            ])
+            .is_some_and(|s| !s.is_empty());
             if dirty { format!("{c}+dirty") } else { c }
         }
         None => "unknown".to_string(),
@@ -638,6 +656,46 @@ mod tests {
         for (a, b) in v.iter().zip(&back) {
             assert_eq!(a.to_bits(), b.to_bits(), "{a} came back {b}");
         }
+    }
+
+    /// A changed source file makes the record dirty; a rewritten result does not.
+    #[test]
+    fn dirty_means_the_code_differs() {
+        let tmp = tempfile::tempdir().unwrap();
+        let d = tmp.path();
+        let git = |args: &[&str]| {
+            assert!(
+                std::process::Command::new("git")
+                    .arg("-C")
+                    .arg(d)
+                    .args(args)
+                    .status()
+                    .unwrap()
+                    .success()
+            );
+        };
+        git(&["init", "-q"]);
+        std::fs::create_dir_all(d.join("results/x")).unwrap();
+        std::fs::write(d.join("src.rs"), "a").unwrap();
+        std::fs::write(d.join("results/x/run.json"), "1").unwrap();
+        git(&["add", "."]);
+        git(&[
+            "-c",
+            "user.name=t",
+            "-c",
+            "user.email=t@t",
+            "commit",
+            "-qm",
+            "c",
+        ]);
+        assert!(!git_commit_in(d).ends_with("+dirty"));
+        std::fs::remove_file(d.join("results/x/run.json")).unwrap();
+        assert!(
+            !git_commit_in(d).ends_with("+dirty"),
+            "a rewritten result is not dirty code"
+        );
+        std::fs::write(d.join("src.rs"), "b").unwrap();
+        assert!(git_commit_in(d).ends_with("+dirty"));
     }
 
     #[test]
