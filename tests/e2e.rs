@@ -193,6 +193,28 @@ fn tiny_experiment_runs_resumes_and_reproduces() {
             .arg(tmp.path().join("an")),
     );
     assert!(analyzed.contains("| vectors_pool5 | 64 |"), "{analyzed}");
+
+    // Without --out an ad-hoc analysis goes to results/adhoc/, which the
+    // project's reports never read: `o2a report` afterwards does not list it.
+    let project = tmp.path().join("project");
+    std::fs::create_dir_all(&project).unwrap();
+    run_ok(
+        o2a()
+            .arg("analyze")
+            .arg("--vectors")
+            .arg(run_dir.join("vectors_pool5.npy"))
+            .arg("--labels")
+            .arg(&labels)
+            .current_dir(&project),
+    );
+    assert!(
+        project
+            .join("results/adhoc/analyze_vectors_pool5/seed0/table.md")
+            .is_file()
+    );
+    run_ok(o2a().arg("report").current_dir(&project));
+    let readme = std::fs::read_to_string(project.join("reports/README.md")).unwrap();
+    assert!(!readme.contains("analyze_vectors_pool5"), "{readme}");
 }
 
 #[test]
@@ -204,6 +226,14 @@ fn bad_experiment_files_fail_with_located_messages() {
         "name: x\nkind: analysis\ndata:\n  source: thesis_demos\n  clases: [a, b]\n",
     )
     .unwrap();
+    // an OS error is printed once, not once per layer that wraps it
+    let out = o2a()
+        .arg("run")
+        .arg(tmp.path().join("absent.yaml"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.matches("os error 2").count(), 1, "{err}");
     let out = o2a().arg("run").arg(&file).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);

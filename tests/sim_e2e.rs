@@ -46,25 +46,6 @@ fn write_exp(dir: &Path, threads: usize) -> PathBuf {
     p
 }
 
-/// Compares two CSV files cell by cell, numbers to 1e-9 relative: the same
-/// seed gives the same results, but a different thread count can move the
-/// last bits (MuJoCo's and Mesa's floating point under another memory layout).
-fn assert_same_csv(x: &str, y: &str, what: &str) {
-    let (lx, ly): (Vec<&str>, Vec<&str>) = (x.lines().collect(), y.lines().collect());
-    assert_eq!(lx.len(), ly.len(), "{what}: line counts differ");
-    for (a, b) in lx.iter().zip(&ly) {
-        for (u, v) in a.split(',').zip(b.split(',')) {
-            match (u.parse::<f64>(), v.parse::<f64>()) {
-                (Ok(p), Ok(q)) => assert!(
-                    (p - q).abs() <= 1e-9 * (1.0 + p.abs()),
-                    "{what}: {a} vs {b}"
-                ),
-                _ => assert_eq!(u, v, "{what}: {a} vs {b}"),
-            }
-        }
-    }
-}
-
 fn run(exp: &Path, out: &Path) -> PathBuf {
     run_ok(o2a().arg("run").arg(exp).arg("--out").arg(out));
     out.join("tiny_sim").join("seed3")
@@ -100,12 +81,12 @@ fn tiny_sim_experiment_runs_deterministically_and_resumes() {
     // top-1 run x 3 episodes x 13 positions x 5 methods + header
     assert_eq!(traj.lines().count(), 1 + 5 * 3 * 13);
 
-    // one thread: identical results
+    // one thread: identical results, to the byte
     let b = run(&write_exp(&tmp.path().join("b"), 1), &tmp.path().join("rb"));
     for f in ["metrics.csv", "episodes.csv", "trajectories.csv"] {
         let x = std::fs::read_to_string(a.join(f)).unwrap();
         let y = std::fs::read_to_string(b.join(f)).unwrap();
-        assert_same_csv(&x, &y, f);
+        assert_eq!(x, y, "{f} differs between sim.threads 2 and 1");
     }
 
     // interrupt: forget one finished unit and mark the run unfinished
@@ -120,7 +101,7 @@ fn tiny_sim_experiment_runs_deterministically_and_resumes() {
     let before = std::fs::read_to_string(b.join("metrics.csv")).unwrap();
     run(&write_exp(&tmp.path().join("b"), 1), &tmp.path().join("rb"));
     let after = std::fs::read_to_string(b.join("metrics.csv")).unwrap();
-    assert_same_csv(&before, &after, "resumed metrics.csv");
+    assert_eq!(before, after, "resumed metrics.csv differs");
 }
 
 fn both(cmd: &mut Command) -> String {

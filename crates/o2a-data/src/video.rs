@@ -147,6 +147,7 @@ pub fn write_video(clip: &Clip, path: &Path, fps: u32) -> Result<(), DataError> 
         .stderr(std::process::Stdio::piped())
         .spawn()
         .map_err(|_| tool_missing(path, "ffmpeg"))?;
+    let mut refused = false;
     {
         let mut stdin = child.stdin.take().expect("piped stdin");
         for f in &clip.frames {
@@ -160,26 +161,31 @@ pub fn write_video(clip: &Clip, path: &Path, fps: u32) -> Result<(), DataError> 
                     want_h: h,
                 });
             }
-            stdin
-                .write_all(f.as_raw())
-                .map_err(|source| DataError::Io {
-                    path: path.to_path_buf(),
-                    source,
-                })?;
+            if stdin.write_all(f.as_raw()).is_err() {
+                // ffmpeg closed its input: it refused the output (an unknown
+                // extension, an unwritable folder). Its stderr says why.
+                refused = true;
+                break;
+            }
         }
     }
     let out = child.wait_with_output().map_err(|source| DataError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    if !out.status.success() {
+    if refused || !out.status.success() {
         let _ = std::fs::remove_file(&tmp);
+        let why = String::from_utf8_lossy(&out.stderr);
+        let hint = if why.contains("Unable to choose an output format")
+            || why.contains("Unable to find a suitable output format")
+        {
+            format!(" (ffmpeg knows no container for `.{ext}`; use .mp4, .avi or .mkv)")
+        } else {
+            String::new()
+        };
         return Err(DataError::Video {
             path: path.to_path_buf(),
-            message: format!(
-                "ffmpeg could not encode: {}",
-                String::from_utf8_lossy(&out.stderr).trim()
-            ),
+            message: format!("ffmpeg could not encode: {}{hint}", why.trim()),
         });
     }
     std::fs::rename(&tmp, path).map_err(|source| DataError::Io {
@@ -259,6 +265,20 @@ mod tests {
             diff < 20.0,
             "mean absolute difference {diff} after a lossy round trip"
         );
+        // a container ffmpeg does not know: its reason, not "Broken pipe",
+        // and nothing left behind
+        let odd = dir.path().join("clip.xyz");
+        let e = write_video(&clip, &odd, 12).unwrap_err().to_string();
+        assert!(
+            e.contains("clip.xyz") && e.contains("use .mp4") && !e.contains("Broken pipe"),
+            "{e}"
+        );
+        let left: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().contains("xyz"))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
         // not a video at all
         let junk = dir.path().join("junk.mp4");
         std::fs::write(&junk, b"this is not a video").unwrap();

@@ -16,8 +16,47 @@ pub struct BaselineMetric {
     pub variant: String,
     pub metric: String,
     pub value: f64,
-    /// Allowed absolute difference.
+    /// Allowed absolute difference on the machine that measured the baseline
+    /// (where a run repeats to the bit, on any thread count).
     pub tolerance: f64,
+    /// Allowed absolute difference on another machine, whose Mesa, MuJoCo or
+    /// CPU kernels move rendered pixels and so the outcomes of learning;
+    /// absent means `tolerance`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cross_machine_tolerance: Option<f64>,
+}
+
+impl BaselineMetric {
+    /// The tolerance that applies on `same_machine` or another.
+    pub fn tolerance_on(&self, same_machine: bool) -> f64 {
+        match (same_machine, self.cross_machine_tolerance) {
+            (false, Some(t)) => t,
+            _ => self.tolerance,
+        }
+    }
+}
+
+/// Relative tolerance of a baseline on the machine that measured it: runs
+/// repeat to the bit there (`tests/sim_e2e.rs` checks 1 and 2 threads), so
+/// this only absorbs the decimal printing of means.
+pub const SAME_MACHINE_REL: f64 = 1e-9;
+
+/// What identifies a machine for baselines: architecture, CPU model and
+/// logical cores (Linux's `/proc/cpuinfo`; elsewhere the architecture alone).
+pub fn machine_fingerprint() -> String {
+    let model = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, m)| m.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    format!("{}, {model}, {cores} cores", std::env::consts::ARCH)
 }
 
 /// A committed baseline: where and when it was measured, and its metrics.
@@ -109,10 +148,13 @@ pub fn aggregate(rows: &[MetricRow]) -> BTreeMap<String, f64> {
         .collect()
 }
 
-/// Compares `now` with `base`; a metric missing now is a failure too; one
-/// measured now that the baseline does not hold is listed as such (it used
-/// to be dropped silently), not compared.
-pub fn compare(now: &[MetricRow], base: &Baseline) -> Vec<CompareRow> {
+/// Compares `now` with `base`, under the same-machine tolerances when
+/// `machine` is the one that measured the baseline and the cross-machine ones
+/// otherwise; a metric missing now is a failure too; one measured now that the
+/// baseline does not hold is listed as such (it used to be dropped silently),
+/// not compared.
+pub fn compare(now: &[MetricRow], base: &Baseline, machine: &str) -> Vec<CompareRow> {
+    let same = base.machine == machine;
     let agg = aggregate(now);
     let mut rows: Vec<CompareRow> = base
         .metrics
@@ -120,16 +162,17 @@ pub fn compare(now: &[MetricRow], base: &Baseline) -> Vec<CompareRow> {
         .map(|m| {
             let k = key(&m.experiment, &m.variant, &m.metric);
             let v = agg.get(&k).copied();
+            let tolerance = m.tolerance_on(same);
             let verdict = match v {
                 None => Verdict::Missing,
-                Some(x) if (x - m.value).abs() <= m.tolerance => Verdict::Pass,
+                Some(x) if (x - m.value).abs() <= tolerance => Verdict::Pass,
                 Some(_) => Verdict::Regression,
             };
             CompareRow {
                 key: k,
                 baseline: m.value,
                 now: v,
-                tolerance: m.tolerance,
+                tolerance,
                 verdict,
             }
         })
@@ -149,11 +192,12 @@ pub fn compare(now: &[MetricRow], base: &Baseline) -> Vec<CompareRow> {
     rows
 }
 
-/// The default tolerance of a metric: `abs + rel * |value|` for the
-/// analysis metrics (deterministic up to floating point), and a wide 0.3 for
-/// the outcomes of learning (task completion, correlations, rewards), which
-/// another machine's Mesa or MuJoCo build moves through the rendered pixels.
-pub fn default_tolerance(metric: &str, value: f64, abs: f64, rel: f64) -> f64 {
+/// The default cross-machine tolerance of a metric: `abs + rel * |value|` for
+/// the analysis metrics (deterministic up to floating point), and a wide 0.3
+/// for the outcomes of learning (task completion, correlations, rewards),
+/// which another machine's Mesa or MuJoCo build moves through the rendered
+/// pixels. On the baseline's own machine [`SAME_MACHINE_REL`] applies.
+pub fn cross_machine_tolerance(metric: &str, value: f64, abs: f64, rel: f64) -> f64 {
     let learned = ["completion", "pearson", "reward"]
         .iter()
         .any(|k| metric.contains(k));
@@ -164,7 +208,8 @@ pub fn default_tolerance(metric: &str, value: f64, abs: f64, rel: f64) -> f64 {
     }
 }
 
-/// A baseline from current metrics, with [`default_tolerance`].
+/// A baseline from current metrics measured on `machine`: same-machine
+/// tolerances of [`SAME_MACHINE_REL`] and [`cross_machine_tolerance`]s.
 pub fn make_baseline(
     now: &[MetricRow],
     machine: &str,
@@ -181,7 +226,8 @@ pub fn make_baseline(
                 experiment: parts.next().unwrap_or_default().to_string(),
                 variant: parts.next().unwrap_or_default().to_string(),
                 metric: parts.next().unwrap_or_default().to_string(),
-                tolerance: default_tolerance(&k, value, abs, rel),
+                tolerance: SAME_MACHINE_REL * (1.0 + value.abs()),
+                cross_machine_tolerance: Some(cross_machine_tolerance(&k, value, abs, rel)),
                 value,
             }
         })
@@ -215,7 +261,10 @@ pub fn read_baseline(path: &Path) -> Result<Baseline, ReportError> {
     if let Some(m) = b
         .metrics
         .iter()
-        .find(|m| !(m.tolerance.is_finite() && m.tolerance >= 0.0 && m.value.is_finite()))
+        .find(|m| {
+            let ok = |t: f64| t.is_finite() && t >= 0.0;
+            !(ok(m.tolerance) && m.cross_machine_tolerance.is_none_or(ok) && m.value.is_finite())
+        })
     {
         return Err(bad(format!(
             "metric {}/{}/{}: value {} and tolerance {} must be finite, the tolerance not negative",
@@ -283,26 +332,34 @@ mod tests {
             0.0,
         );
         assert_eq!(base.metrics[0].value, 0.6, "seeds averaged");
+        // on the baseline's machine the tolerance is tight: 1e-6 is a regression
+        let c = compare(&[row("ari", 0, 0.6 + 1e-6), row("rho", 0, 0.9)], &base, "m");
+        assert_eq!(c[0].verdict, Verdict::Regression);
+        assert!((c[0].tolerance - 1.6e-9).abs() < 1e-15, "{}", c[0].tolerance);
+        let c = compare(&[row("ari", 0, 0.6 + 1e-12), row("rho", 0, 0.9)], &base, "m");
+        assert!(c.iter().all(|r| r.verdict == Verdict::Pass));
+        // elsewhere the cross-machine one applies: 0.05 for ari, 0.3 for rho
         // within tolerance
         let now = [row("ari", 0, 0.64), row("rho", 0, 0.86)];
         assert!(
-            compare(&now, &base)
+            compare(&now, &base, "other")
                 .iter()
                 .all(|r| r.verdict == Verdict::Pass)
         );
         // ari moved by 0.1 > 0.05
         let now = [row("ari", 0, 0.5), row("rho", 0, 0.9)];
-        let c = compare(&now, &base);
+        let c = compare(&now, &base, "other");
         assert_eq!(c[0].verdict, Verdict::Regression);
         assert_eq!(c[1].verdict, Verdict::Pass);
         assert!(render(&c).contains("REGRESSION"));
         // a metric that disappeared fails
-        let c = compare(&[row("ari", 0, 0.6)], &base);
+        let c = compare(&[row("ari", 0, 0.6)], &base, "other");
         assert_eq!(c[1].verdict, Verdict::Missing);
         // and one the baseline does not know is listed, not ignored
         let c = compare(
             &[row("ari", 0, 0.6), row("rho", 0, 0.9), row("new", 0, 1.0)],
             &base,
+            "other",
         );
         assert_eq!(c.len(), 3);
         assert_eq!(c[2].verdict, Verdict::NotInBaseline);

@@ -98,8 +98,9 @@ enum Command {
         /// Clustering seeds to average over.
         #[arg(long, default_value_t = 5)]
         seeds: u32,
-        /// Results root.
-        #[arg(long, default_value = "results")]
+        /// Results root. The default, results/adhoc/, is outside what the
+        /// project's reports read, so an ad-hoc analysis never enters them.
+        #[arg(long, default_value = "results/adhoc")]
         out: PathBuf,
     },
     /// Extract action vectors from videos (folders of frames) into a .npy file.
@@ -198,7 +199,9 @@ enum Command {
         /// Write a new baseline from this run (on purpose; never implicit).
         #[arg(long)]
         update_baseline: bool,
-        /// Absolute tolerance written into a new baseline (plus --rel-tolerance x |value|).
+        /// Absolute cross-machine tolerance written into a new baseline (plus
+        /// --rel-tolerance x |value|; outcomes of learning at least 0.3). On
+        /// the baseline's own machine the tolerance is 1e-9 relative.
         #[arg(long, default_value_t = 0.02)]
         abs_tolerance: f64,
         #[arg(long, default_value_t = 0.05)]
@@ -443,10 +446,28 @@ fn main() -> ExitCode {
     match dispatch(cli.command) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", error_chain(&e));
             ExitCode::from(2)
         }
     }
+}
+
+/// The error and its causes joined by ": ", leaving out a cause whose text
+/// the message already holds (library errors often write their source into
+/// their own message, and `{:#}` would print it twice).
+fn error_chain(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if out.contains(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
 }
 
 fn init_tracing(verbose: u8) {
@@ -467,14 +488,20 @@ fn init_tracing(verbose: u8) {
 fn compare_and_print(results: &Path, baseline: &Path) -> Result<ExitCode> {
     let base = o2a_report::compare::read_baseline(baseline)?;
     let now = o2a_report::compare::collect_metrics(results)?;
-    let rows = o2a_report::compare::compare(&now, &base);
+    let machine = o2a_report::compare::machine_fingerprint();
+    let rows = o2a_report::compare::compare(&now, &base, &machine);
     println!(
-        "baseline {} (machine {}, date {}, commit {})\n",
+        "baseline {} (machine {}, date {}, commit {})",
         baseline.display(),
         base.machine,
         base.date,
         base.commit
     );
+    if base.machine == machine {
+        println!("same machine: same-machine tolerances (results repeat to the bit here)\n");
+    } else {
+        println!("this machine ({machine}) is another: cross-machine tolerances\n");
+    }
     print!("{}", o2a_report::compare::render(&rows));
     use o2a_report::compare::Verdict;
     let bad = rows
@@ -528,13 +555,7 @@ fn nightly(
     }
     if update {
         let now = o2a_report::compare::collect_metrics(out)?;
-        let machine = format!(
-            "{} ({} cores)",
-            std::env::consts::ARCH,
-            std::thread::available_parallelism()
-                .map(|n| n.get())
-                .unwrap_or(1)
-        );
+        let machine = o2a_report::compare::machine_fingerprint();
         let b = o2a_report::compare::make_baseline(
             &now,
             &machine,
@@ -1666,4 +1687,26 @@ fn extract(
     o2a_runner::npy::write_matrix(out, &m)?;
     println!("wrote {} x {} to {}", videos.len(), width, out.display());
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn error_chain_prints_each_cause_once() {
+        let io = std::io::Error::new(std::io::ErrorKind::NotFound, "No such file");
+        let inner = o2a_core::config::ConfigError::Io {
+            path: "x.yaml".into(),
+            source: io,
+        };
+        let e = anyhow::Error::new(inner).context("loading experiments");
+        assert_eq!(
+            error_chain(&e),
+            "loading experiments: cannot read experiment file x.yaml: No such file"
+        );
+        // a cause the message does not hold is kept
+        let e = anyhow::anyhow!("low level").context("high level");
+        assert_eq!(error_chain(&e), "high level: low level");
+    }
 }
