@@ -1,6 +1,6 @@
 //! Experiment files: one YAML file is one reproducible experiment.
 //!
-//! Loading is two-stage (ripgrep's "low"/"high" arguments, STYLE.md §4):
+//! Loading is two-stage (ripgrep's "low"/"high" arguments):
 //! 1. each file is deserialised on its own into [`RawExperiment`] (every field
 //!    optional, `deny_unknown_fields`), so malformed YAML, unknown keys and wrong
 //!    types are reported with the file, line, column and field path;
@@ -81,6 +81,16 @@ pub enum ConfigError {
         "{file}: its base {base} has `extends:` too; only one level of extends is allowed (merge the two bases into one file)"
     )]
     NestedExtends { file: PathBuf, base: PathBuf },
+}
+
+impl ConfigError {
+    /// Wraps an I/O error with the path it concerns (`.map_err(ConfigError::io(p))`).
+    pub fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Self + '_ {
+        move |source| Self::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
 }
 
 // ---------------------------------------------------------------------------
@@ -858,10 +868,7 @@ struct SourceFile {
 }
 
 fn read_source(path: &Path) -> Result<SourceFile, ConfigError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = std::fs::read_to_string(path).map_err(ConfigError::io(path))?;
     // Syntax first, so a broken document is not reported as a type error.
     let value =
         yaml_serde::from_str::<yaml_serde::Value>(&text).map_err(|e| ConfigError::Syntax {

@@ -2,9 +2,9 @@
 //! plain block-style YAML file, so validation errors raised after
 //! deserialisation can still name a line and column.
 //!
-//! Experiment files are plain YAML by convention (STYLE.md: no tags, block
-//! style), so an indentation walk suffices; flow-style mappings are not
-//! searched and simply yield no location.
+//! Experiment files are plain YAML by convention (no tags, block style), so
+//! an indentation walk suffices; flow-style mappings are not searched and
+//! simply yield no location.
 
 /// A 1-based line and column in a source file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,6 +1,6 @@
 //! Run directories and the long-format metrics table.
 //!
-//! Every run writes `results/<experiment>/<run-id>/` (STYLE.md §5):
+//! Every run writes `results/<experiment>/<run-id>/`:
 //! - `config.yaml`: the resolved configuration;
 //! - `run.json`: seed, git commit, dataset checksums, start/end time, status;
 //! - `metrics.csv`: `experiment, variant, seed, step, metric, value`;

@@ -65,13 +65,6 @@ pub fn read_meta(root: &Path) -> Result<Vec<MetaRow>, DataError> {
     Ok(out)
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> DataError + '_ {
-    move |source| DataError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
 fn sorted_entries(dir: &Path) -> Result<Vec<PathBuf>, DataError> {
     let mut v: Vec<PathBuf> = crate::read_dir_paths(dir)?
         .into_iter()
@@ -146,7 +139,7 @@ pub fn video_sha256(path: &Path) -> Result<String, DataError> {
         vec![path.to_path_buf()]
     };
     for f in files {
-        h.update(std::fs::read(&f).map_err(io(&f))?);
+        h.update(std::fs::read(&f).map_err(DataError::io(&f))?);
     }
     Ok(h.finalize().iter().map(|b| format!("{b:02x}")).collect())
 }

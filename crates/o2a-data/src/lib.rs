@@ -65,6 +65,16 @@ pub enum DataError {
     EmptyClass { dir: std::path::PathBuf },
 }
 
+impl DataError {
+    /// Wraps an I/O error with the path it concerns (`.map_err(DataError::io(p))`).
+    pub fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Self + '_ {
+        move |source| Self::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
 /// The entries of `dir` (unsorted), with errors naming the folder.
 pub(crate) fn read_dir_paths(dir: &std::path::Path) -> Result<Vec<std::path::PathBuf>, DataError> {
     let io = |source| DataError::Io {

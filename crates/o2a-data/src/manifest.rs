@@ -5,8 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
+use o2a_core::results::sha256_hex;
 use serde::{Deserialize, Serialize};
-use sha2::Digest;
 
 use crate::DataError;
 
@@ -76,13 +76,6 @@ impl VerifyReport {
     }
 }
 
-fn sha256_hex(bytes: &[u8]) -> String {
-    sha2::Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
-
 fn merr(path: &Path, message: impl Into<String>) -> DataError {
     DataError::Manifest {
         path: path.to_path_buf(),
@@ -92,10 +85,7 @@ fn merr(path: &Path, message: impl Into<String>) -> DataError {
 
 impl Manifest {
     pub fn load(path: &Path) -> Result<Manifest, DataError> {
-        let text = std::fs::read_to_string(path).map_err(|source| DataError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(DataError::io(&path))?;
         let m: Manifest = yaml_serde::from_str(&text).map_err(|e| merr(path, e.to_string()))?;
         for f in &m.files {
             if let Some(s) = &f.sha256
@@ -249,10 +239,7 @@ pub fn record_files(root: &Path) -> Result<Vec<FileEntry>, DataError> {
                 if rel == "README.md" {
                     continue;
                 }
-                let bytes = std::fs::read(&p).map_err(|source| DataError::Io {
-                    path: p.clone(),
-                    source,
-                })?;
+                let bytes = std::fs::read(&p).map_err(DataError::io(&p))?;
                 out.push(FileEntry {
                     path: rel,
                     size: Some(bytes.len() as u64),

@@ -169,10 +169,7 @@ pub fn write_video(clip: &Clip, path: &Path, fps: u32) -> Result<(), DataError> 
             }
         }
     }
-    let out = child.wait_with_output().map_err(|source| DataError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let out = child.wait_with_output().map_err(DataError::io(&path))?;
     if refused || !out.status.success() {
         let _ = std::fs::remove_file(&tmp);
         let why = String::from_utf8_lossy(&out.stderr);
@@ -188,10 +185,7 @@ pub fn write_video(clip: &Clip, path: &Path, fps: u32) -> Result<(), DataError> 
             message: format!("ffmpeg could not encode: {}{hint}", why.trim()),
         });
     }
-    std::fs::rename(&tmp, path).map_err(|source| DataError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    std::fs::rename(&tmp, path).map_err(DataError::io(&path))
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::EnvError;
 use crate::env::{Env, Observation};
+use crate::kinematics::{HEADING_WEIGHT, ik_weighted};
 use crate::world::{ArmSpec, Task};
 
 /// How well the demonstrator does its task.
@@ -36,96 +37,6 @@ impl Default for DemoStyle {
             plan_search: true,
         }
     }
-}
-
-/// Damped least-squares IK for the manipulator centre, from `q0`.
-pub fn ik(arm: &ArmSpec, target: [f64; 2], q0: &[f64]) -> Vec<f64> {
-    ik_pose(arm, target, None, q0)
-}
-
-fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
-    // Gaussian elimination with partial pivoting on a damped (so regular) system.
-    for c in 0..3 {
-        let p = (c..3)
-            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
-            .unwrap_or(c);
-        a.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..3 {
-            let f = a[r][c] / a[c][c];
-            for k in c..3 {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut x = [0.0; 3];
-    for c in (0..3).rev() {
-        let s: f64 = (c + 1..3).map(|k| a[c][k] * x[k]).sum();
-        x[c] = (b[c] - s) / a[c][c];
-    }
-    x
-}
-
-/// Damped least-squares IK for the manipulator centre and, when `heading` is
-/// given, the direction the hand points (rad, weighted 0.5 against metres).
-pub fn ik_pose(arm: &ArmSpec, target: [f64; 2], heading: Option<f64>, q0: &[f64]) -> Vec<f64> {
-    ik_weighted(arm, target, heading, HEADING_WEIGHT, q0)
-}
-
-/// The scripted plans' weight of heading (rad) against position (m) in the IK.
-const HEADING_WEIGHT: f64 = 0.5;
-
-fn ik_weighted(
-    arm: &ArmSpec,
-    target: [f64; 2],
-    heading: Option<f64>,
-    w: f64,
-    q0: &[f64],
-) -> Vec<f64> {
-    let n = arm.n_joints();
-    let mut q = q0.to_vec();
-    for _ in 0..300 {
-        let p = arm.tip(&q);
-        let end: f64 = arm.offsets.iter().zip(&q).map(|(o, a)| o + a).sum();
-        let mut e = [target[0] - p[0], target[1] - p[1], 0.0];
-        if let Some(h) = heading {
-            let d = h - end;
-            e[2] = w * d.sin().atan2(d.cos());
-        }
-        if (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt() < 1e-6 {
-            break;
-        }
-        // Jacobian of the planar chain: position column i = z x (p - joint_i),
-        // heading row = 1 per joint.
-        let mut jac = vec![[0.0; 3]; n];
-        let mut a = 0.0;
-        let mut j = arm.base;
-        for (i, col) in jac.iter_mut().enumerate() {
-            a += arm.offsets[i] + q[i];
-            *col = [
-                -(p[1] - j[1]),
-                p[0] - j[0],
-                if heading.is_some() { w } else { 0.0 },
-            ];
-            j[0] += arm.links[i] * a.cos();
-            j[1] += arm.links[i] * a.sin();
-        }
-        // dq = J^T (J J^T + l^2 I)^-1 e
-        let lam2 = 0.01;
-        let mut m = [[0.0; 3]; 3];
-        for (r, row) in m.iter_mut().enumerate() {
-            row[r] = lam2;
-            for c in 0..3 {
-                row[c] += jac.iter().map(|col| col[r] * col[c]).sum::<f64>();
-            }
-        }
-        let y = solve3(m, e);
-        for (qi, c) in q.iter_mut().zip(&jac) {
-            *qi += (c[0] * y[0] + c[1] * y[1] + c[2] * y[2]).clamp(-0.3, 0.3);
-        }
-    }
-    q
 }
 
 fn lerp(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
@@ -469,7 +380,7 @@ pub fn run_plan(
             Some(from) if task != Task::Reach && f > from => Some(push_heading),
             _ => None,
         };
-        let next = ik_weighted(&arm, target, heading, plan.heading_weight, &q_ref);
+        let next = ik_weighted(&arm.chain(), target, heading, plan.heading_weight, &q_ref);
         let qd_ref: Vec<f64> = next.iter().zip(&q_ref).map(|(a, b)| (a - b) / dt).collect();
         let qdd_ref: Vec<f64> = qd_ref
             .iter()

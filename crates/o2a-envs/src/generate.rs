@@ -213,7 +213,7 @@ fn generate_classes(
         );
     }
     let p = out.join("meta.tsv");
-    std::fs::write(&p, tsv).map_err(|source| EnvError::Io { path: p, source })?;
+    std::fs::write(&p, tsv).map_err(EnvError::io(&p))?;
     Ok(metas)
 }
 

@@ -8,6 +8,7 @@ pub mod demo;
 pub mod env;
 pub mod generate;
 pub mod generic;
+pub mod kinematics;
 pub mod narrow;
 pub mod record;
 pub mod world;
@@ -33,4 +34,14 @@ pub enum EnvError {
         #[source]
         source: std::io::Error,
     },
+}
+
+impl EnvError {
+    /// Wraps an I/O error with the path it concerns (`.map_err(EnvError::io(p))`).
+    pub fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Self + '_ {
+        move |source| Self::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
 }

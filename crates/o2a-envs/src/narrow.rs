@@ -123,7 +123,7 @@ pub fn generate_narrow(
         );
     }
     let p = out.join("meta.tsv");
-    std::fs::write(&p, tsv).map_err(|source| EnvError::Io { path: p, source })?;
+    std::fs::write(&p, tsv).map_err(EnvError::io(&p))?;
     Ok(metas)
 }
 

@@ -34,10 +34,7 @@ pub fn record_demo(
 
 /// Writes a clip as `000.png`, `001.png`, ... into `dir` (created).
 pub fn write_png_frames(clip: &Clip, dir: &Path) -> Result<(), EnvError> {
-    std::fs::create_dir_all(dir).map_err(|source| EnvError::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    std::fs::create_dir_all(dir).map_err(EnvError::io(&dir))?;
     for (i, f) in clip.frames.iter().enumerate() {
         let p = dir.join(format!("{i:03}.png"));
         let tmp = dir.join(format!(".{i:03}.png.tmp"));
@@ -46,10 +43,7 @@ pub fn write_png_frames(clip: &Clip, dir: &Path) -> Result<(), EnvError> {
                 path: p.clone(),
                 source: std::io::Error::other(e.to_string()),
             })?;
-        std::fs::rename(&tmp, &p).map_err(|source| EnvError::Io {
-            path: p.clone(),
-            source,
-        })?;
+        std::fs::rename(&tmp, &p).map_err(EnvError::io(&p))?;
     }
     Ok(())
 }

@@ -272,20 +272,17 @@ impl ArmSpec {
 
     /// Planar forward kinematics of the manipulator centre (matches the MJCF).
     pub fn tip(&self, q: &[f64]) -> [f64; 2] {
-        let mut a = 0.0;
-        let mut p = self.base;
-        for i in 0..self.links.len() {
-            a += self.offsets[i] + q[i];
-            let l = self.links[i]
-                + if i + 1 == self.links.len() {
-                    self.tip_offset()
-                } else {
-                    0.0
-                };
-            p[0] += l * a.cos();
-            p[1] += l * a.sin();
+        self.chain().tip(q)
+    }
+
+    /// The arm as a kinematic chain.
+    pub fn chain(&self) -> crate::kinematics::Chain<'_> {
+        crate::kinematics::Chain {
+            base: self.base,
+            links: &self.links,
+            offsets: &self.offsets,
+            tip_offset: self.tip_offset(),
         }
-        p
     }
 }
 
@@ -414,7 +411,8 @@ impl WorldSpec {
         let behind = [o[0] - h * d[0] / n, o[1] - h * d[1] / n];
         let clear = self.object.size + self.arm.radius + 0.05;
         let heading = (self.arm.n_joints() > 3).then(|| d[1].atan2(d[0]));
-        let mut best = crate::demo::ik_pose(&self.arm, behind, heading, &self.arm.init_q);
+        let mut best =
+            crate::kinematics::ik_pose(&self.arm.chain(), behind, heading, &self.arm.init_q);
         for k in 0..25 {
             let seed: Vec<f64> = (0..self.arm.n_joints())
                 .map(|i| {
@@ -425,7 +423,7 @@ impl WorldSpec {
                     }
                 })
                 .collect();
-            let q = crate::demo::ik_pose(&self.arm, behind, heading, &seed);
+            let q = crate::kinematics::ik_pose(&self.arm.chain(), behind, heading, &seed);
             let tip = self.arm.tip(&q);
             let reached =
                 ((tip[0] - behind[0]).powi(2) + (tip[1] - behind[1]).powi(2)).sqrt() < 1e-3;
@@ -579,7 +577,7 @@ impl WorldSpec {
         let _ = writeln!(x, "<mujoco model=\"o2a_{}\">", self.task.name());
         x.push_str("  <compiler inertiafromgeom=\"true\" angle=\"radian\" autolimits=\"true\"/>\n");
         x.push_str("  <option timestep=\"0.01\" gravity=\"0 0 0\" iterations=\"20\" integrator=\"Euler\"/>\n");
-        // Shadows and multisampling off: 40x faster on llvmpipe (DEVELOPERS.md).
+        // Shadows and multisampling off: 40x faster on llvmpipe.
         x.push_str("  <visual>\n    <global offwidth=\"512\" offheight=\"512\"/>\n    <quality shadowsize=\"0\" offsamples=\"0\"/>\n    <headlight ambient=\"0.4 0.4 0.4\" diffuse=\"0.5 0.5 0.5\" specular=\"0 0 0\"/>\n  </visual>\n");
         x.push_str("  <default>\n    <joint armature=\"0.04\" damping=\"1\"/>\n    <geom friction=\".8 .1 .1\" density=\"300\" margin=\"0.002\" condim=\"1\" contype=\"1\" conaffinity=\"1\"/>\n  </default>\n");
         x.push_str("  <worldbody>\n");

@@ -155,7 +155,7 @@ fn completion_measures_on_hand_set_states() {
     let tip0 = env.reset(0).tip;
     let goal = env.spec.goal;
     let arm = env.spec.arm.clone();
-    let at_goal = o2a_envs::demo::ik(&arm, goal, &arm.init_q);
+    let at_goal = o2a_envs::kinematics::ik(&arm.chain(), goal, &arm.init_q);
     env.set_state(&at_goal, None);
     assert!(
         (env.completion() - 1.0).abs() < 1e-5,
@@ -163,7 +163,10 @@ fn completion_measures_on_hand_set_states() {
         env.completion()
     );
     let mid = [(tip0[0] + goal[0]) / 2.0, (tip0[1] + goal[1]) / 2.0];
-    env.set_state(&o2a_envs::demo::ik(&arm, mid, &arm.init_q), None);
+    env.set_state(
+        &o2a_envs::kinematics::ik(&arm.chain(), mid, &arm.init_q),
+        None,
+    );
     assert!(
         (env.completion() - 0.5).abs() < 1e-5,
         "{}",

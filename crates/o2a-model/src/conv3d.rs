@@ -2,11 +2,9 @@
 //!
 //! The im2col step is a candle [`CustomOp1`] written here (with its adjoint,
 //! col2im, as the backward pass); the product is candle's own `matmul` (the
-//! `gemm` crate), so autograd covers weights and bias for free. Per
-//! DEVELOPERS.md's prototype figures this beats summing 2D convolutions over
-//! the temporal taps by about 2x.
+//! `gemm` crate), so autograd covers weights and bias for free.
 
-use candle_core::{CpuStorage, CustomOp1, DType, Layout, Module, Shape, Tensor};
+use candle_core::{CpuStorage, CustomOp1, Layout, Module, Shape, Tensor};
 use candle_nn::VarBuilder;
 use rayon::prelude::*;
 
@@ -366,18 +364,10 @@ impl CustomOp1 for Col2Im3d {
     }
 }
 
-/// Checks a tensor is f32 (the only dtype the custom ops handle).
-pub fn ensure_f32(t: &Tensor) -> candle_core::Result<()> {
-    if t.dtype() != DType::F32 {
-        candle_core::bail!("expected f32, got {:?}", t.dtype());
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use candle_core::{Device, Var};
+    use candle_core::{DType, Device, Var};
 
     fn seq(shape: &[usize], scale: f32) -> Tensor {
         let n: usize = shape.iter().product();

@@ -107,10 +107,7 @@ pub fn run_dirs(root: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let mut out = Vec::new();
     let read = |p: &Path| -> Result<Vec<PathBuf>, ReportError> {
         let mut v: Vec<PathBuf> = std::fs::read_dir(p)
-            .map_err(|source| ReportError::Io {
-                path: p.to_path_buf(),
-                source,
-            })?
+            .map_err(ReportError::io(&p))?
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.is_dir())
             .collect();
@@ -241,10 +238,7 @@ pub fn make_baseline(
 }
 
 pub fn read_baseline(path: &Path) -> Result<Baseline, ReportError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ReportError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = std::fs::read_to_string(path).map_err(ReportError::io(&path))?;
     let b: Baseline = serde_json::from_str(&text).map_err(|e| ReportError::Format {
         path: path.to_path_buf(),
         message: format!("{e} (a baseline is JSON with machine, date, commit and metrics [experiment, variant, metric, value, tolerance])"),
@@ -258,14 +252,10 @@ pub fn read_baseline(path: &Path) -> Result<Baseline, ReportError> {
             "the baseline holds no metrics; write one with `o2a nightly --update-baseline`".into(),
         ));
     }
-    if let Some(m) = b
-        .metrics
-        .iter()
-        .find(|m| {
-            let ok = |t: f64| t.is_finite() && t >= 0.0;
-            !(ok(m.tolerance) && m.cross_machine_tolerance.is_none_or(ok) && m.value.is_finite())
-        })
-    {
+    if let Some(m) = b.metrics.iter().find(|m| {
+        let ok = |t: f64| t.is_finite() && t >= 0.0;
+        !(ok(m.tolerance) && m.cross_machine_tolerance.is_none_or(ok) && m.value.is_finite())
+    }) {
         return Err(bad(format!(
             "metric {}/{}/{}: value {} and tolerance {} must be finite, the tolerance not negative",
             m.experiment, m.variant, m.metric, m.value, m.tolerance
@@ -276,10 +266,7 @@ pub fn read_baseline(path: &Path) -> Result<Baseline, ReportError> {
 
 pub fn write_baseline(path: &Path, b: &Baseline) -> Result<(), ReportError> {
     let text = serde_json::to_string_pretty(b).expect("serialise");
-    o2a_core::atomic::write_atomic(path, text.as_bytes()).map_err(|source| ReportError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    o2a_core::atomic::write_atomic(path, text.as_bytes()).map_err(ReportError::io(&path))
 }
 
 /// The comparison as a Markdown table.
@@ -288,7 +275,7 @@ pub fn render(rows: &[CompareRow]) -> String {
         String::from("| metric | baseline | now | tolerance | verdict |\n|---|---|---|---|---|\n");
     for r in rows {
         t.push_str(&format!(
-            "| {} | {:.4} | {} | {:.4} | {} |\n",
+            "| {} | {:.4} | {} | {:.2e} | {} |\n",
             r.key,
             r.baseline,
             r.now
@@ -335,8 +322,16 @@ mod tests {
         // on the baseline's machine the tolerance is tight: 1e-6 is a regression
         let c = compare(&[row("ari", 0, 0.6 + 1e-6), row("rho", 0, 0.9)], &base, "m");
         assert_eq!(c[0].verdict, Verdict::Regression);
-        assert!((c[0].tolerance - 1.6e-9).abs() < 1e-15, "{}", c[0].tolerance);
-        let c = compare(&[row("ari", 0, 0.6 + 1e-12), row("rho", 0, 0.9)], &base, "m");
+        assert!(
+            (c[0].tolerance - 1.6e-9).abs() < 1e-15,
+            "{}",
+            c[0].tolerance
+        );
+        let c = compare(
+            &[row("ari", 0, 0.6 + 1e-12), row("rho", 0, 0.9)],
+            &base,
+            "m",
+        );
         assert!(c.iter().all(|r| r.verdict == Verdict::Pass));
         // elsewhere the cross-machine one applies: 0.05 for ari, 0.3 for rho
         // within tolerance

@@ -31,10 +31,13 @@ pub enum ReportError {
     Results(#[from] o2a_core::results::ResultsError),
 }
 
-fn io(path: &Path) -> impl Fn(std::io::Error) -> ReportError + '_ {
-    move |source| ReportError::Io {
-        path: path.to_path_buf(),
-        source,
+impl ReportError {
+    /// Wraps an I/O error with the path it concerns (`.map_err(ReportError::io(p))`).
+    pub fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Self + '_ {
+        move |source| Self::Io {
+            path: path.to_path_buf(),
+            source,
+        }
     }
 }
 
@@ -64,7 +67,7 @@ struct SimRun {
 }
 
 fn read_text(p: &Path) -> Result<String, ReportError> {
-    std::fs::read_to_string(p).map_err(io(p))
+    std::fs::read_to_string(p).map_err(ReportError::io(p))
 }
 
 /// `sim_<task>_<shift>` from the resolved config (task, shift lines).
@@ -138,7 +141,7 @@ fn metric_at(rows: &[MetricRow], variant: &str, name: &str, seed: u64) -> Option
 }
 
 fn write(path: &Path, text: &str) -> Result<(), ReportError> {
-    o2a_core::atomic::write_atomic(path, text.as_bytes()).map_err(io(path))
+    o2a_core::atomic::write_atomic(path, text.as_bytes()).map_err(ReportError::io(path))
 }
 
 fn pm(v: Option<(f64, f64)>) -> String {
@@ -150,7 +153,7 @@ fn pm(v: Option<(f64, f64)>) -> String {
 
 fn pca_files(dir: &Path) -> Result<Vec<PathBuf>, ReportError> {
     let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(io(dir))?
+        .map_err(ReportError::io(dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
             p.file_name()
@@ -255,7 +258,7 @@ pub fn generate(
     out: &Path,
     thesis_pearson: &dyn Fn(&str, &str, &str) -> Option<(f64, f64)>,
 ) -> Result<Written, ReportError> {
-    std::fs::create_dir_all(out.join("figures")).map_err(io(out))?;
+    std::fs::create_dir_all(out.join("figures")).map_err(ReportError::io(out))?;
     let mut written = Written::default();
     let mut sims = Vec::new();
     let mut analyses: Vec<(String, PathBuf, String)> = Vec::new();

@@ -825,16 +825,3 @@ pub fn table(exp: &Experiment, v: &Vectors, rows: &[MetricRow]) -> String {
     );
     s
 }
-
-/// Paths of the vectors a finished run wrote.
-pub fn vector_files(dir: &Path) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|rd| {
-            rd.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|e| e == "npy"))
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
-}
