@@ -373,7 +373,9 @@ fn i3d_defaults_and_its_taps() {
     );
     assert!(x.describe().contains("Kinetics-400"), "{}", x.describe());
     // The report reads the extractor back from the resolved config.
-    assert_eq!(ExtractorSpec::of_resolved_yaml(&e.to_yaml()), Some(x));
+    let back =
+        o2a_core::config::Experiment::from_resolved_yaml(Path::new("config.yaml"), &e.to_yaml());
+    assert_eq!(back.unwrap().extractor, Some(x));
 
     let msg = err_of(&format!("{I3D}  layers: [mixed_5c, pool5]\n"));
     assert!(msg.contains("extractor.layers.1"), "{msg}");

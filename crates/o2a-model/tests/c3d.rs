@@ -421,7 +421,22 @@ fn onednn_matches_candle_on_pool5_and_fc6() {
                 .fold(0f32, |m, (x, y)| m.max((x - y).abs()))
                 / scale;
             eprintln!("{p:?} {tap:?}: relative error {err:.2e}");
-            assert!(err <= tol, "{p:?} {tap:?}: {err:.2e} > {tol:e}");
+            // Seen once (bf16 pool5, 0.277, machine busy compiling) and not
+            // reproduced in 16 reruns under load: say what went wrong.
+            let off = a
+                .iter()
+                .zip(&b)
+                .filter(|(x, y)| (*x - *y).abs() > tol * scale)
+                .count();
+            let zeros = (
+                a.iter().filter(|x| **x == 0.0).count(),
+                b.iter().filter(|x| **x == 0.0).count(),
+            );
+            assert!(
+                err <= tol,
+                "{p:?} {tap:?}: {err:.2e} > {tol:e}; {off} of {} values off, zeros got/want {zeros:?}",
+                a.len()
+            );
         }
     }
 }

@@ -29,6 +29,8 @@ pub enum ReportError {
     Plot { path: PathBuf, message: String },
     #[error(transparent)]
     Results(#[from] o2a_core::results::ResultsError),
+    #[error(transparent)]
+    Config(#[from] o2a_core::config::ConfigError),
 }
 
 impl ReportError {
@@ -68,22 +70,6 @@ struct SimRun {
 
 fn read_text(p: &Path) -> Result<String, ReportError> {
     std::fs::read_to_string(p).map_err(ReportError::io(p))
-}
-
-/// `sim_<task>_<shift>` from the resolved config (task, shift lines).
-fn sim_identity(config: &str) -> Option<(String, String)> {
-    let mut task = None;
-    let mut shift = None;
-    for line in config.lines() {
-        let t = line.trim();
-        if let Some(v) = t.strip_prefix("task: ") {
-            task = Some(v.trim_matches('\'').to_string());
-        }
-        if let Some(v) = t.strip_prefix("shift: ") {
-            shift = Some(v.trim_matches('\'').to_string());
-        }
-    }
-    Some((task?, shift?))
 }
 
 /// The report's paragraph on which Baseline-1 network each sim run used
@@ -279,13 +265,18 @@ pub fn generate(
         }
         let table_md = std::fs::read_to_string(dir.join("table.md")).unwrap_or_default();
         let rows_here = read_metrics_csv(&dir.join("metrics.csv"))?;
-        let config_text = std::fs::read_to_string(dir.join("config.yaml")).unwrap_or_default();
-        extractors.push((name.clone(), ExtractorSpec::of_resolved_yaml(&config_text)));
-        // The resolved config lists methods as `- Baseline1`.
-        let uses_b1 = o2a_core::config::sim_methods_of_resolved_yaml(&config_text)
-            .is_some_and(|m| m.contains(&o2a_core::config::SimMethod::Baseline1));
-        if let (true, Some(fc)) = (uses_b1, FrameCnnSpec::of_resolved_yaml(&config_text)) {
-            b1_runs.push((name.clone(), fc));
+        let config_path = dir.join("config.yaml");
+        let exp = o2a_core::config::Experiment::from_resolved_yaml(
+            &config_path,
+            &read_text(&config_path)?,
+        )?;
+        extractors.push((name.clone(), exp.extractor.clone()));
+        if let Some(sim) = exp
+            .sim
+            .as_ref()
+            .filter(|s| s.methods.contains(&o2a_core::config::SimMethod::Baseline1))
+        {
+            b1_runs.push((name.clone(), sim.frame_cnn.clone()));
         }
         if rows_here
             .iter()
@@ -295,10 +286,10 @@ pub fn generate(
             continue;
         }
         if dir.join("episodes.csv").exists() {
-            let config = read_text(&dir.join("config.yaml"))?;
-            let Some((task, shift)) = sim_identity(&config) else {
+            let Some(sim) = &exp.sim else {
                 continue;
             };
+            let (task, shift) = (sim.task.clone(), sim.shift.clone());
             sims.push(SimRun {
                 canonical: name == format!("sim_{task}_{shift}"),
                 rows: read_metrics_csv(&dir.join("metrics.csv"))?,
@@ -954,22 +945,31 @@ mod tests {
 
     #[test]
     fn baseline1_networks_are_read_from_the_run_config() {
-        let file = "sim:\n  methods:\n  - !O2a\n    - pool5\n  - Baseline1\n  frame_cnn:\n    weights:\n      kind: file\n      path: experiments/base/../../weights/vgg_cpu_shapes.safetensors\n    width_div: 8\n    size: 112\n";
-        let random = "sim:\n  frame_cnn:\n    weights:\n      kind: random\n      seed: 0\n    width_div: 8\n    size: 112\n";
-        let eff = "sim:\n  frame_cnn:\n    arch: efficientnet_lite0\n    weights:\n      kind: file\n      path: /x/vendor/weights/efficientnet_lite0.safetensors\n    width_div: 8\n    size: 112\n";
-        assert_eq!(
-            o2a_core::config::sim_methods_of_resolved_yaml(file).unwrap()[1],
-            o2a_core::config::SimMethod::Baseline1
+        use o2a_core::config::WeightsSpec;
+        let spec = |arch, weights| FrameCnnSpec {
+            arch,
+            weights,
+            width_div: 8,
+            size: 112,
+        };
+        let file = spec(
+            FrameArch::Vgg,
+            WeightsSpec::File {
+                path: "experiments/base/../../weights/vgg_cpu_shapes.safetensors".into(),
+            },
         );
-        let spec = |t: &str| FrameCnnSpec::of_resolved_yaml(t).unwrap();
-        // configs resolved before `arch` existed are VGG
-        assert_eq!(spec(file).arch, FrameArch::Vgg);
-        assert_eq!(spec(eff).arch, FrameArch::EfficientnetLite0);
+        let random = spec(FrameArch::Vgg, WeightsSpec::Random { seed: 0 });
+        let eff = spec(
+            FrameArch::EfficientnetLite0,
+            WeightsSpec::File {
+                path: "/x/vendor/weights/efficientnet_lite0.safetensors".into(),
+            },
+        );
         let note = baseline1_note(
             &[
-                ("sim_reach_I".into(), spec(file)),
-                ("sim_push_V".into(), spec(random)),
-                ("sim_reach_V_baseline1".into(), spec(eff)),
+                ("sim_reach_I".into(), file),
+                ("sim_push_V".into(), random),
+                ("sim_reach_V_baseline1".into(), eff),
             ],
             Some(0.28),
         );

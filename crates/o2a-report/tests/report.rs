@@ -6,6 +6,16 @@ use std::path::Path;
 
 use o2a_core::results::{MetricRow, RunMeta, RunStatus, write_metrics_csv};
 
+/// The resolved `config.yaml` a run of the project's experiment `file` writes.
+fn resolved_config(file: &str) -> String {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../experiments")
+        .join(file);
+    o2a_core::config::load_experiment(&p, &[])
+        .unwrap()
+        .to_yaml()
+}
+
 fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
     let name = format!("sim_{task}_{shift}");
     let dir = root.join(&name).join("seed0");
@@ -27,7 +37,7 @@ fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
     std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
     std::fs::write(
         dir.join("config.yaml"),
-        format!("kind: sim\nsim:\n  task: {task}\n  shift: {shift}\n"),
+        resolved_config(&format!("sim_{task}_{shift}.yaml")),
     )
     .unwrap();
     std::fs::write(dir.join("table.md"), format!("# {name}\n")).unwrap();
@@ -97,6 +107,11 @@ fn fake_analysis_run(root: &Path) {
         error: None,
     };
     std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
+    std::fs::write(
+        dir.join("config.yaml"),
+        resolved_config("table_3_6_thesis_demos_layers.yaml"),
+    )
+    .unwrap();
     std::fs::write(dir.join("table.md"), "# table_x\n| Layer | ARI |\n").unwrap();
     write_metrics_csv(&dir.join("metrics.csv"), &[]).unwrap();
     std::fs::write(

@@ -1,0 +1,478 @@
+//! Resolution of a merged raw experiment into [`Experiment`]: defaults,
+//! ranges and cross-field rules, each error located in the file that wrote
+//! the key.
+
+use super::*;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use crate::locate::{LineCol, locate};
+
+/// Builds located validation errors: the key is looked up in the child file
+/// first, then its base; a key that came from `--set` says so.
+pub(super) struct Resolver<'a> {
+    pub(super) files: &'a [SourceFile],
+    pub(super) main: &'a Path,
+    pub(super) sets: &'a [String],
+}
+
+impl Resolver<'_> {
+    /// The first file (the main one, then its base) that writes `field`,
+    /// and where.
+    pub(super) fn written_in(&self, field: &str) -> Option<(&Path, LineCol)> {
+        let segs: Vec<&str> = field.split('.').collect();
+        self.files
+            .iter()
+            .find_map(|f| locate(&f.text, &segs).map(|lc| (f.path.as_path(), lc)))
+    }
+
+    /// Whether a `--set` gives `field`.
+    pub(super) fn from_set(&self, field: &str) -> bool {
+        self.sets
+            .iter()
+            .any(|s| s.split_once('=').is_some_and(|(k, _)| k == field))
+    }
+
+    pub(super) fn at(&self, field: &str) -> Location {
+        // A `--set` overrides the files, so its value is the one at fault.
+        if self.from_set(field) {
+            return Location {
+                file: PathBuf::from(format!("--set {field}")),
+                line_col: None,
+            };
+        }
+        if let Some((file, lc)) = self.written_in(field) {
+            return Location {
+                file: file.to_path_buf(),
+                line_col: Some(lc),
+            };
+        }
+        Location {
+            file: if self.from_set(field) {
+                PathBuf::from(format!("--set {field}"))
+            } else {
+                self.main.to_path_buf()
+            },
+            line_col: None,
+        }
+    }
+
+    /// A path written at `field`, resolved against the folder of the file
+    /// that writes it (an `extends:` base's paths stay relative to the
+    /// base); a `--set` value or an unlocated field resolves against the
+    /// main file's folder. Absolute paths stay as they are.
+    pub(super) fn path(&self, field: &str, p: &str) -> PathBuf {
+        let p = PathBuf::from(p);
+        if p.is_absolute() {
+            return p;
+        }
+        let file = match self.written_in(field) {
+            Some((file, _)) if !self.from_set(field) => file,
+            _ => self.main,
+        };
+        file.parent().unwrap_or(Path::new(".")).join(p)
+    }
+
+    pub(super) fn invalid(&self, field: &str, message: impl Into<String>) -> ConfigError {
+        ConfigError::Invalid {
+            field: field.to_string(),
+            at: self.at(field),
+            message: message.into(),
+        }
+    }
+
+    pub(super) fn missing(&self, field: &str, fix: impl Into<String>) -> ConfigError {
+        ConfigError::Missing {
+            field: field.to_string(),
+            file: self.main.to_path_buf(),
+            fix: fix.into(),
+        }
+    }
+
+    pub(super) fn range<T: PartialOrd + fmt::Display + Copy>(
+        &self,
+        field: &str,
+        v: T,
+        lo: T,
+        hi: T,
+    ) -> Result<T, ConfigError> {
+        if v < lo || v > hi {
+            return Err(self.invalid(field, format!("{v} is out of range; expected {lo} to {hi}")));
+        }
+        Ok(v)
+    }
+}
+
+pub(super) fn resolve(
+    raw: RawExperiment,
+    main: &Path,
+    files: &[SourceFile],
+    sets: &[String],
+) -> Result<Experiment, ConfigError> {
+    let r = Resolver { files, main, sets };
+    let stem = main
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let name = raw.name.unwrap_or(stem);
+    // One path component inside the results root: no separators, and no
+    // leading '.', which also rules out "." and "..".
+    if name.is_empty()
+        || name.starts_with('.')
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
+    {
+        return Err(r.invalid(
+            "name",
+            format!("'{name}' must be non-empty, not start with '.', and use only letters, digits, '_', '-', '.' (it names the results folder)"),
+        ));
+    }
+    let kind = raw
+        .kind
+        .ok_or_else(|| r.missing("kind", "add `kind: analysis`"))?;
+    let seed = raw.seed.unwrap_or(0);
+
+    let data = match (kind, raw.data) {
+        (ExperimentKind::Sim | ExperimentKind::Graded, None) => RawData {
+            source: Some(DataSource::Simulator),
+            ..Default::default()
+        },
+        (_, Some(d)) => d,
+        (_, None) => return Err(r.missing("data", "add a `data:` section with `source:`")),
+    };
+    let source = data.source.ok_or_else(|| {
+        r.missing(
+            "data.source",
+            "set `data.source` to thesis_demos, frame_folders or npy",
+        )
+    })?;
+    let simulated = matches!(kind, ExperimentKind::Sim | ExperimentKind::Graded);
+    if simulated != (source == DataSource::Simulator) {
+        return Err(r.invalid(
+            "data.source",
+            if simulated {
+                "a `kind: sim` experiment takes its data from the simulator: remove `data:` or set `source: simulator` (the demonstration is `sim.demo`)"
+            } else {
+                "`source: simulator` is only for `kind: sim` experiments"
+            },
+        ));
+    }
+    let classes = data.classes.unwrap_or_default();
+    let data_spec = match source {
+        DataSource::Ucf101 => {
+            let split = data.split.clone().unwrap_or_else(|| "thesis_random".into());
+            let ok = ["official1", "official2", "official3", "thesis_random"];
+            if !ok.contains(&split.as_str()) {
+                let names: Vec<String> = ok.iter().map(|s| s.to_string()).collect();
+                return Err(r.invalid(
+                    "data.split",
+                    format!("unknown split '{split}'{}", suggestion(&split, &names)),
+                ));
+            }
+            DataSpec {
+                source,
+                path: data.path.as_deref().map(|p| r.path("data.path", p)),
+                classes,
+                vectors: None,
+                labels: None,
+                split: Some(split),
+            }
+        }
+        DataSource::Simulator => DataSpec {
+            source,
+            path: None,
+            classes,
+            vectors: None,
+            labels: None,
+            split: None,
+        },
+        DataSource::ThesisDemos
+        | DataSource::FrameFolders
+        | DataSource::SynthLmd
+        | DataSource::GenericActions
+        | DataSource::NarrowManipulation => {
+            if source == DataSource::FrameFolders && data.path.is_none() {
+                return Err(r.missing(
+                    "data.path",
+                    "give the root folder laid out as <root>/<class>/<video>",
+                ));
+            }
+            if classes.len() == 1 {
+                return Err(r.invalid("data.classes", "clustering needs at least two classes"));
+            }
+            DataSpec {
+                source,
+                path: data.path.as_deref().map(|p| r.path("data.path", p)),
+                classes,
+                vectors: None,
+                labels: None,
+                split: None,
+            }
+        }
+        DataSource::Npy => {
+            let vectors = data.vectors.ok_or_else(|| {
+                r.missing(
+                    "data.vectors",
+                    "give the .npy file of vectors (one row per video)",
+                )
+            })?;
+            let labels = data.labels.ok_or_else(|| {
+                r.missing("data.labels", "give the labels file (one label per line)")
+            })?;
+            DataSpec {
+                source,
+                path: None,
+                classes,
+                vectors: Some(r.path("data.vectors", &vectors)),
+                labels: Some(r.path("data.labels", &labels)),
+                split: None,
+            }
+        }
+    };
+
+    let extractor = match (source, raw.extractor) {
+        (DataSource::Npy, Some(_)) => {
+            return Err(r.invalid(
+                "extractor",
+                "data.source npy reads ready vectors; remove the extractor section or use a video source",
+            ));
+        }
+        (DataSource::Npy, None) => None,
+        (DataSource::Simulator, x) => x.map(|x| resolve_extractor(&r, x)).transpose()?,
+        (_, None) => {
+            return Err(r.missing(
+                "extractor",
+                "add an `extractor:` section (arch, weights, layers)",
+            ));
+        }
+        (_, Some(x)) => Some(resolve_extractor(&r, x)?),
+    };
+
+    let pretrain = match (kind, raw.pretrain) {
+        (ExperimentKind::Pretrain, p) => {
+            if !matches!(
+                source,
+                DataSource::GenericActions
+                    | DataSource::NarrowManipulation
+                    | DataSource::FrameFolders
+                    | DataSource::Ucf101
+            ) {
+                return Err(r.invalid(
+                    "data.source",
+                    "pre-training reads a labelled training set: generic_actions, narrow_manipulation, ucf101 (or frame_folders with a meta.tsv split)",
+                ));
+            }
+            if let Some(x) = &extractor
+                && !matches!(x.weights, WeightsSpec::Random { .. })
+            {
+                return Err(r.invalid(
+                    "extractor.weights",
+                    "pre-training starts from `weights: random` (set weights_seed)",
+                ));
+            }
+            let p = p.unwrap_or_default();
+            let dropout = p.dropout.unwrap_or(0.5);
+            if !(0.0..1.0).contains(&dropout) {
+                return Err(r.invalid("pretrain.dropout", format!("{dropout} must be in [0, 1)")));
+            }
+            let lr = p.lr.unwrap_or(0.001);
+            if !(lr.is_finite() && lr > 0.0 && lr <= 10.0) {
+                return Err(r.invalid(
+                    "pretrain.lr",
+                    format!("{lr} must be a positive number up to 10"),
+                ));
+            }
+            let init = p.init.clone().unwrap_or_else(|| "glorot".into());
+            if init != "glorot" && init != "he" {
+                return Err(r.invalid(
+                    "pretrain.init",
+                    format!("'{init}': use glorot (Keras's default, the thesis's) or he"),
+                ));
+            }
+            let network = match (p.network.as_deref(), p.frame_cnn.clone()) {
+                (None | Some("c3d"), None) => PretrainNetwork::C3d,
+                (None | Some("c3d"), Some(_)) => {
+                    return Err(r.invalid(
+                        "pretrain.frame_cnn",
+                        "only for `network: frame_cnn`; remove it or set the network",
+                    ));
+                }
+                (Some("frame_cnn"), f) => {
+                    let f = f.unwrap_or_default();
+                    PretrainNetwork::FrameCnn(PretrainFrames {
+                        width_div: r.range(
+                            "pretrain.frame_cnn.width_div",
+                            f.width_div.unwrap_or(8),
+                            1,
+                            64,
+                        )?,
+                        size: r.range("pretrain.frame_cnn.size", f.size.unwrap_or(112), 32, 512)?,
+                        frames: r.range(
+                            "pretrain.frame_cnn.frames",
+                            f.frames.unwrap_or(4),
+                            1,
+                            64,
+                        )?,
+                    })
+                }
+                (Some(other), _) => {
+                    return Err(r.invalid(
+                        "pretrain.network",
+                        format!("'{other}': use c3d or frame_cnn"),
+                    ));
+                }
+            };
+            let label = p.label.clone().unwrap_or_else(|| "class".into());
+            if label.is_empty() || label.contains(char::is_whitespace) {
+                return Err(r.invalid(
+                    "pretrain.label",
+                    format!("'{label}': name a meta.tsv column, e.g. class or shapes"),
+                ));
+            }
+            if label != "class" && source == DataSource::Ucf101 {
+                return Err(r.invalid(
+                    "pretrain.label",
+                    "UCF101 has class labels only: remove it or set `class`",
+                ));
+            }
+            Some(PretrainSpec {
+                init,
+                epochs: r.range("pretrain.epochs", p.epochs.unwrap_or(10), 1, 10_000)?,
+                batch_size: r.range("pretrain.batch_size", p.batch_size.unwrap_or(16), 1, 1024)?,
+                lr,
+                dropout,
+                network,
+                label,
+            })
+        }
+        (_, Some(_)) => {
+            return Err(r.invalid(
+                "pretrain",
+                "only `kind: pretrain` experiments take a pretrain section",
+            ));
+        }
+        (_, None) => None,
+    };
+
+    let sim = match (kind, raw.sim) {
+        (ExperimentKind::Sim | ExperimentKind::Graded, sim) => Some(resolve_sim(
+            &r,
+            sim.unwrap_or_default(),
+            raw.ddpg.unwrap_or_default(),
+            extractor.as_ref().map(|x| x.arch),
+        )?),
+        (_, Some(_)) => {
+            return Err(r.invalid(
+                "sim",
+                "only `kind: sim` and `kind: graded` experiments take a sim section",
+            ));
+        }
+        (_, None) => {
+            if raw.ddpg.is_some() {
+                return Err(r.invalid("ddpg", "only `kind: sim` experiments take a ddpg section"));
+            }
+            None
+        }
+    };
+
+    let a = raw.analysis.unwrap_or_default();
+    let metrics = a.metrics.unwrap_or_else(|| vec![Metric::Ari]);
+    let wants_checkpoints = metrics.contains(&Metric::CheckpointAri);
+    if metrics.is_empty() {
+        return Err(r.invalid(
+            "analysis.metrics",
+            "list at least one of: ari, cosine, pca_ari, anova_ari, checkpoint_ari",
+        ));
+    }
+    let km = a.kmeans.unwrap_or_default();
+    let kmeans = KMeansSpec {
+        k: km
+            .k
+            .map(|k| r.range("analysis.kmeans.k", k, 2, 1000))
+            .transpose()?,
+        n_init: r.range("analysis.kmeans.n_init", km.n_init.unwrap_or(10), 1, 1000)?,
+        max_iter: r.range(
+            "analysis.kmeans.max_iter",
+            km.max_iter.unwrap_or(300),
+            1,
+            100_000,
+        )?,
+        tol: {
+            let t = km.tol.unwrap_or(1e-4);
+            if !t.is_finite() {
+                return Err(r.invalid(
+                    "analysis.kmeans.tol",
+                    "must be a finite number such as 1e-4",
+                ));
+            }
+            r.range("analysis.kmeans.tol", t, 0.0, 1.0)?
+        },
+    };
+    let clustering_seeds = r.range(
+        "analysis.clustering_seeds",
+        a.clustering_seeds.unwrap_or(5),
+        1,
+        1000,
+    )?;
+
+    Ok(Experiment {
+        name,
+        description: raw.description.unwrap_or_default(),
+        produces: raw.produces.unwrap_or_default(),
+        kind,
+        seed,
+        data: data_spec,
+        extractor,
+        analysis: AnalysisSpec {
+            metrics,
+            kmeans,
+            clustering_seeds,
+            pca_variance: match a.pca_variance {
+                None => 0.7,
+                Some(v) if v.is_finite() && v > 0.0 && v <= 1.0 => v,
+                Some(v) => {
+                    return Err(
+                        r.invalid("analysis.pca_variance", format!("{v} must be in (0, 1]"))
+                    );
+                }
+            },
+            anova_fractions: {
+                let f = a
+                    .anova_fractions
+                    .clone()
+                    .unwrap_or_else(|| vec![0.2, 0.4, 0.6, 0.8, 1.0]);
+                if f.is_empty() || f.iter().any(|v| !(v.is_finite() && *v > 0.0 && *v <= 1.0)) {
+                    return Err(r.invalid(
+                        "analysis.anova_fractions",
+                        format!("{f:?}: list fractions in (0, 1]"),
+                    ));
+                }
+                f
+            },
+            supplementary: a
+                .supplementary
+                .as_deref()
+                .map(|p| r.path("analysis.supplementary", p)),
+            checkpoints: match (a.checkpoints.as_deref(), wants_checkpoints) {
+                (Some(c), true) => Some(r.path("analysis.checkpoints", c)),
+                (None, true) => {
+                    return Err(r.missing(
+                        "analysis.checkpoints",
+                        "checkpoint_ari needs a pre-training run's checkpoints folder, e.g. ../results/pretrain_cpu_generic/seed0/checkpoints",
+                    ));
+                }
+                (Some(_), false) => {
+                    return Err(r.invalid(
+                        "analysis.checkpoints",
+                        "only used by the checkpoint_ari metric; add it to analysis.metrics or remove this",
+                    ));
+                }
+                (None, false) => None,
+            },
+        },
+        pretrain,
+        sim,
+        source_file: main.to_path_buf(),
+    })
+}

@@ -1,0 +1,420 @@
+//! Resolution of the `sim:` and `extractor:` sections, and the resolved
+//! experiment's own methods.
+
+use super::*;
+use std::collections::BTreeMap;
+
+pub(super) fn resolve_sim(
+    r: &Resolver<'_>,
+    x: RawSim,
+    d: RawDdpg,
+    extractor_arch: Option<Arch>,
+) -> Result<SimSpec, ConfigError> {
+    let task = x
+        .task
+        .ok_or_else(|| r.missing("sim.task", "set `sim.task` to reach, push or reach_push"))?;
+    if !SIM_TASKS.contains(&task.as_str()) {
+        let names: Vec<String> = SIM_TASKS.iter().map(|s| s.to_string()).collect();
+        return Err(r.invalid(
+            "sim.task",
+            format!("unknown task '{task}'{}", suggestion(&task, &names)),
+        ));
+    }
+    let shift = x.shift.unwrap_or_else(|| "I".into());
+    let shift = if shift == "Obj+V" {
+        "ObjV".to_string()
+    } else {
+        shift
+    };
+    if !SIM_SHIFTS.contains(&shift.as_str()) {
+        let names: Vec<String> = SIM_SHIFTS.iter().map(|s| s.to_string()).collect();
+        return Err(r.invalid(
+            "sim.shift",
+            format!("unknown shift '{shift}'{}", suggestion(&shift, &names)),
+        ));
+    }
+    let degree = match x.degree {
+        Some(v) if !(v.is_finite() && (0.0..=1.0).contains(&v)) => {
+            return Err(r.invalid("sim.degree", format!("{v} must be in [0, 1]")));
+        }
+        v => v,
+    };
+    let demo = match x.demo.as_deref() {
+        None | Some("simulator") => DemoSource::Simulator,
+        Some(p) => DemoSource::Path(r.path("sim.demo", p)),
+    };
+    let names: Vec<String> = SimMethod::NAMES.iter().map(|s| s.to_string()).collect();
+    let method_strs = x.methods.unwrap_or_else(|| {
+        let o2a = match extractor_arch {
+            Some(Arch::I3d) => ["o2a_mixed_5c", "o2a_logits"],
+            _ => ["o2a_pool5", "o2a_fc6"],
+        };
+        o2a.iter()
+            .chain(&["baseline_1", "baseline_2", "oracle"])
+            .map(|s| s.to_string())
+            .collect()
+    });
+    if method_strs.is_empty() {
+        return Err(r.invalid(
+            "sim.methods",
+            "list at least one method such as o2a_pool5 or oracle",
+        ));
+    }
+    let mut methods = Vec::new();
+    for (i, m) in method_strs.iter().enumerate() {
+        let method = SimMethod::parse(m).ok_or_else(|| {
+            r.invalid(
+                &format!("sim.methods.{i}"),
+                format!("unknown method '{m}'{}", suggestion(m, &names)),
+            )
+        })?;
+        let method = match (method, extractor_arch) {
+            // I3D taps need no section: the installed Kinetics-400 I3D scores them.
+            (SimMethod::O2a(t) | SimMethod::BaselineR(t), _)
+                if t.iter().all(|t| t.arch() == Arch::I3d) && extractor_arch != Some(Arch::I3d) =>
+            {
+                if m.starts_with("baseline_r") {
+                    SimMethod::BaselineR(t)
+                } else {
+                    SimMethod::O2a(t)
+                }
+            }
+            (SimMethod::O2a(_) | SimMethod::BaselineR(_), None) => {
+                return Err(r.missing(
+                    "extractor",
+                    format!("method '{m}' needs an `extractor:` section (arch, profile, weights)"),
+                ));
+            }
+            // `baseline_r` is the architecture's first action-vector tap with random weights.
+            (SimMethod::BaselineR(_), Some(arch)) if m == "baseline_r" => {
+                SimMethod::BaselineR(vec![default_tap(arch)])
+            }
+            (SimMethod::O2a(t) | SimMethod::BaselineR(t), Some(arch))
+                if t.iter().any(|t| !Tap::of(arch).contains(t)) =>
+            {
+                let names: Vec<&str> = Tap::of(arch).iter().map(|t| t.name()).collect();
+                return Err(r.invalid(
+                    &format!("sim.methods.{i}"),
+                    format!(
+                        "'{m}' uses a tap the extractor ({}) does not have; its taps are {}",
+                        arch.name(),
+                        names.join(", ")
+                    ),
+                ));
+            }
+            (method, _) => method,
+        };
+        if methods.contains(&method) {
+            return Err(r.invalid(
+                &format!("sim.methods.{i}"),
+                format!("'{m}' is listed twice"),
+            ));
+        }
+        methods.push(method);
+    }
+    let reward = x.reward.unwrap_or(RewardMode::Sparse);
+    let fc = x.frame_cnn.unwrap_or_default();
+    let fc_arch = fc.arch.unwrap_or_default();
+    if fc_arch == FrameArch::EfficientnetLite0 && (fc.width_div.is_some() || fc.size.is_some()) {
+        return Err(r.invalid(
+            "sim.frame_cnn",
+            "width_div and size apply to arch: vgg; EfficientNet-Lite0 runs at its own widths on 224x224 frames",
+        ));
+    }
+    let fc_weights = match (fc.weights.as_deref(), fc_arch) {
+        (None, FrameArch::EfficientnetLite0) => WeightsSpec::File {
+            path: crate::installed_weights(EFFICIENTNET_INSTALLED_FILE),
+        },
+        (Some("random"), FrameArch::EfficientnetLite0) => {
+            return Err(r.invalid(
+                "sim.frame_cnn.weights",
+                "random weights are for arch: vgg; leave weights out for the installed ImageNet EfficientNet-Lite0",
+            ));
+        }
+        (None | Some("random"), FrameArch::Vgg) => WeightsSpec::Random {
+            seed: fc.weights_seed.unwrap_or(0),
+        },
+        (Some(p), _) => WeightsSpec::File {
+            path: r.path("sim.frame_cnn.weights", p),
+        },
+    };
+    let positive =
+        |field: &str, v: Option<f64>, default: f64, hi: f64| -> Result<f64, ConfigError> {
+            let v = v.unwrap_or(default);
+            if !(v.is_finite() && v > 0.0 && v <= hi) {
+                return Err(r.invalid(field, format!("{v} must be a number in (0, {hi}]")));
+            }
+            Ok(v)
+        };
+    let unit = |field: &str, v: Option<f64>, default: f64| -> Result<f64, ConfigError> {
+        let v = v.unwrap_or(default);
+        if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+            return Err(r.invalid(field, format!("{v} must be in [0, 1]")));
+        }
+        Ok(v)
+    };
+    let episodes = r.range("sim.episodes", x.episodes.unwrap_or(20), 1, 100_000)?;
+    let buffer_size = r.range(
+        "ddpg.buffer_size",
+        d.buffer_size.unwrap_or(10_000),
+        1,
+        10_000_000,
+    )?;
+    let hidden = d.hidden.unwrap_or([400, 300]);
+    if hidden.contains(&0) || hidden.iter().any(|&h| h > 100_000) {
+        return Err(r.invalid(
+            "ddpg.hidden",
+            format!("{hidden:?}: each layer needs 1 to 100000 units"),
+        ));
+    }
+    let runs = r.range("sim.runs", x.runs.unwrap_or(10), 1, 10_000)?;
+    let ddpg = DdpgSpec {
+        // Table 4.4
+        actor_lr: positive("ddpg.actor_lr", d.actor_lr, 1e-4, 1.0)?,
+        critic_lr: positive("ddpg.critic_lr", d.critic_lr, 1e-3, 1.0)?,
+        gamma: unit("ddpg.gamma", d.gamma, 0.99)?,
+        tau: positive("ddpg.tau", d.tau, 0.001, 1.0)?,
+        batch_size: r.range(
+            "ddpg.batch_size",
+            d.batch_size.unwrap_or(64),
+            1,
+            buffer_size,
+        )?,
+        buffer_size,
+        hidden,
+        ou_theta: unit("ddpg.ou_theta", d.ou_theta, 0.15)?,
+        ou_sigma: positive("ddpg.ou_sigma", d.ou_sigma, 0.2, 10.0)?,
+        noise_decay_episodes: positive(
+            "ddpg.noise_decay_episodes",
+            d.noise_decay_episodes,
+            episodes as f64,
+            1e9,
+        )?,
+        noise_final: unit("ddpg.noise_final", d.noise_final, 0.1)?,
+        updates_per_step: r.range(
+            "ddpg.updates_per_step",
+            d.updates_per_step.unwrap_or(1),
+            1,
+            100,
+        )?,
+    };
+    Ok(SimSpec {
+        task,
+        shift,
+        degree,
+        demo,
+        runs,
+        episodes,
+        steps: x
+            .steps
+            .map(|s| r.range("sim.steps", s, 2, 100_000))
+            .transpose()?,
+        top_k: r.range("sim.top_k", x.top_k.unwrap_or(2), 1, runs)?,
+        reward,
+        dense_frames: r.range("sim.dense_frames", x.dense_frames.unwrap_or(16), 1, 256)?,
+        state: x.state.unwrap_or(StateMode::Proprio),
+        render_size: r.range("sim.render_size", x.render_size.unwrap_or(112), 16, 512)?,
+        threads: r.range("sim.threads", x.threads.unwrap_or(2), 1, 256)?,
+        methods,
+        frame_cnn: FrameCnnSpec {
+            arch: fc_arch,
+            weights: fc_weights,
+            width_div: r.range("sim.frame_cnn.width_div", fc.width_div.unwrap_or(8), 1, 64)?,
+            size: r.range("sim.frame_cnn.size", fc.size.unwrap_or(112), 32, 512)?,
+        },
+        ddpg,
+        extents: {
+            let e = x.extents.unwrap_or_else(|| vec![0.2, 0.4, 0.6, 0.8, 1.0]);
+            if e.is_empty()
+                || e.iter()
+                    .any(|v| !(v.is_finite() && (0.0..=1.0).contains(v)))
+            {
+                return Err(r.invalid(
+                    "sim.extents",
+                    format!("{e:?}: list fractions in [0, 1], e.g. [0.2, 0.4, 0.6, 0.8, 1.0]"),
+                ));
+            }
+            e
+        },
+    })
+}
+
+/// The installed Kinetics-400 I3D (`make setup`), the default weights of `arch: i3d`.
+pub const I3D_INSTALLED_FILE: &str = "i3d_kinetics400.safetensors";
+
+pub(super) fn resolve_extractor(
+    r: &Resolver<'_>,
+    x: RawExtractor,
+) -> Result<ExtractorSpec, ConfigError> {
+    let arch = x.arch.unwrap_or(Arch::C3d);
+    let weights = match x.weights.as_deref() {
+        None if arch == Arch::I3d => WeightsSpec::File {
+            path: crate::installed_weights(I3D_INSTALLED_FILE),
+        },
+        None => {
+            return Err(r.missing(
+                "extractor.weights",
+                "set `weights: random` (Baseline-R) or a weights file",
+            ));
+        }
+        Some("random") => WeightsSpec::Random {
+            seed: x.weights_seed.unwrap_or(0),
+        },
+        Some(p) => {
+            if x.weights_seed.is_some() {
+                return Err(r.invalid(
+                    "extractor.weights_seed",
+                    "only applies to `weights: random`; remove it",
+                ));
+            }
+            WeightsSpec::File {
+                path: r.path("extractor.weights", p),
+            }
+        }
+    };
+    let layer_strs = x
+        .layers
+        .unwrap_or_else(|| vec![default_tap(arch).name().into()]);
+    if layer_strs.is_empty() {
+        return Err(r.invalid(
+            "extractor.layers",
+            format!("list at least one tap such as {}", default_tap(arch).name()),
+        ));
+    }
+    let mut layers = Vec::new();
+    for (i, s) in layer_strs.iter().enumerate() {
+        let mut taps = Vec::new();
+        for part in s.split('+') {
+            let part = part.trim();
+            let tap = Tap::parse(part).ok_or_else(|| {
+                let names: Vec<String> = Tap::ALL.iter().map(|t| t.name().to_string()).collect();
+                r.invalid(
+                    &format!("extractor.layers.{i}"),
+                    format!("unknown tap '{part}'{}", suggestion(part, &names)),
+                )
+            })?;
+            if !Tap::of(arch).contains(&tap) {
+                let names: Vec<&str> = Tap::of(arch).iter().map(|t| t.name()).collect();
+                return Err(r.invalid(
+                    &format!("extractor.layers.{i}"),
+                    format!(
+                        "'{part}' is not a tap of {}; use {}",
+                        arch.name(),
+                        names.join(", ")
+                    ),
+                ));
+            }
+            if taps.contains(&tap) {
+                return Err(r.invalid(
+                    &format!("extractor.layers.{i}"),
+                    format!("'{part}' repeated in '{s}'"),
+                ));
+            }
+            taps.push(tap);
+        }
+        layers.push(taps);
+    }
+    Ok(ExtractorSpec {
+        arch,
+        profile: x.profile.unwrap_or(Profile::Paper),
+        weights,
+        num_classes: r.range(
+            "extractor.num_classes",
+            x.num_classes.unwrap_or(match arch {
+                Arch::C3d => 101,
+                Arch::I3d => 400,
+            }),
+            1,
+            100_000,
+        )?,
+        // C3D halves time four times (16, as o2a-model's C3dConfig::validate
+        // checks); I3D needs 9 (o2a-model's i3d::MIN_FRAMES). Checked here so
+        // `o2a validate` catches it, not the run.
+        frames: r.range(
+            "extractor.frames",
+            x.frames.unwrap_or(16),
+            match arch {
+                Arch::C3d => 16,
+                Arch::I3d => 9,
+            },
+            64,
+        )?,
+        size: x
+            .size
+            .map(|s| r.range("extractor.size", s, 32, 256))
+            .transpose()?,
+        layers,
+        mean: match x.mean {
+            Some(m) if m.iter().any(|v| !v.is_finite()) => {
+                return Err(r.invalid("extractor.mean", "values must be finite numbers"));
+            }
+            m => m,
+        },
+        scale: match x.scale {
+            Some(v) if !(v.is_finite() && v > 0.0) => {
+                return Err(r.invalid(
+                    "extractor.scale",
+                    format!("{v} must be a positive number (255 gives pixels in [0, 1])"),
+                ));
+            }
+            v => v,
+        },
+        backend: x.backend.unwrap_or_default(),
+        precision: match (x.precision.unwrap_or_default(), x.backend) {
+            (Precision::Bf16, Some(Backend::Candle)) => {
+                return Err(r.invalid(
+                    "extractor.precision",
+                    "bf16 runs on oneDNN only; use backend: auto or onednn, or precision: f32",
+                ));
+            }
+            (p, _) => p,
+        },
+    })
+}
+
+impl Experiment {
+    /// The resolved configuration as YAML, saved next to the results.
+    pub fn to_yaml(&self) -> String {
+        yaml_serde::to_string(self).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"))
+    }
+
+    /// Reads back what [`Experiment::to_yaml`] wrote (a run's `config.yaml`),
+    /// as the typed experiment; `path` names the file in the error.
+    pub fn from_resolved_yaml(
+        path: &std::path::Path,
+        text: &str,
+    ) -> Result<Experiment, ConfigError> {
+        yaml_serde::from_str(text).map_err(|e| ConfigError::Resolved {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Human-readable plan, for `--dry-run`.
+    pub fn plan(&self) -> BTreeMap<&'static str, String> {
+        let mut plan = BTreeMap::new();
+        plan.insert("kind", format!("{:?}", self.kind).to_lowercase());
+        plan.insert("seed", self.seed.to_string());
+        if let Some(x) = &self.extractor {
+            plan.insert(
+                "vectors",
+                x.layers
+                    .iter()
+                    .map(|l| layer_name(l))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            );
+        }
+        plan.insert(
+            "clustering",
+            format!(
+                "k-means n_init={} max_iter={} tol={} over {} clustering seeds",
+                self.analysis.kmeans.n_init,
+                self.analysis.kmeans.max_iter,
+                self.analysis.kmeans.tol,
+                self.analysis.clustering_seeds
+            ),
+        );
+        plan
+    }
+}

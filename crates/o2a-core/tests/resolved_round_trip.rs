@@ -1,0 +1,69 @@
+//! A resolved experiment written as `config.yaml` reads back as the same
+//! typed experiment, so reports read run configs as types, never by
+//! searching their text; every committed run's config reads back too.
+
+use std::path::{Path, PathBuf};
+
+use o2a_core::config::{Experiment, load_experiment};
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn yaml_files(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn every_experiment_round_trips_through_its_resolved_yaml() {
+    let root = workspace().join("experiments");
+    let mut files = yaml_files(&root);
+    files.extend(yaml_files(&root.join("nightly")));
+    assert!(files.len() > 30, "{} experiment files", files.len());
+    for f in &files {
+        let mut exp = load_experiment(f, &[]).unwrap();
+        let text = exp.to_yaml();
+        let back = Experiment::from_resolved_yaml(f, &text)
+            .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        exp.source_file = PathBuf::new();
+        assert_eq!(back, exp, "{}", f.display());
+        assert_eq!(back.to_yaml(), text, "{}", f.display());
+    }
+}
+
+#[test]
+fn every_committed_run_config_reads_as_an_experiment() {
+    let results = workspace().join("results");
+    let mut n = 0;
+    let mut bad = vec![];
+    for exp in std::fs::read_dir(&results).unwrap().filter_map(|e| e.ok()) {
+        let Ok(runs) = std::fs::read_dir(exp.path()) else {
+            continue;
+        };
+        for run in runs.filter_map(|e| e.ok()) {
+            let p = run.path().join("config.yaml");
+            if let Ok(text) = std::fs::read_to_string(&p) {
+                if let Err(e) = Experiment::from_resolved_yaml(&p, &text) {
+                    bad.push(e.to_string());
+                }
+                n += 1;
+            }
+        }
+    }
+    assert!(n > 20, "{n} run configs");
+    assert!(bad.is_empty(), "{} of {n}:\n{}", bad.len(), bad.join("\n"));
+}
+
+#[test]
+fn a_config_of_another_version_names_the_file_and_the_fix() {
+    let e = Experiment::from_resolved_yaml(Path::new("r/config.yaml"), "name: x\nkind: sim\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("r/config.yaml") && e.contains("--force"), "{e}");
+}

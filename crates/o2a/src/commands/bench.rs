@@ -1,0 +1,336 @@
+//! `o2a bench`: benchmarks writing results/bench/*.csv.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Result;
+
+use o2a_core::config::Tap;
+
+use crate::cli::{BenchCommand, ProfileArg, WorldArgs};
+use crate::commands::model::profile_config;
+
+pub fn run(cmd: BenchCommand) -> Result<ExitCode> {
+    match cmd {
+        BenchCommand::C3d {
+            profile,
+            repeats,
+            out,
+            export,
+        } => bench_c3d(profile, repeats, &out, &export),
+        BenchCommand::I3d {
+            repeats,
+            out,
+            export,
+            weights,
+        } => bench_i3d(weights, repeats, &out, &export),
+        BenchCommand::Env { world, steps, out } => bench_env(&world, steps, &out),
+        BenchCommand::Ddpg { repeats, out } => bench_ddpg(repeats, &out),
+    }
+}
+
+fn bench_ddpg(repeats: usize, out: &Path) -> Result<ExitCode> {
+    use o2a_learners::bench::{ddpg_update_ms, time_ms};
+    use o2a_learners::reward::ClipEncoder;
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let mut csv = String::from("case,ms,repeats,threads\n");
+    let add = |case: &str, ms: f64, csv: &mut String| {
+        println!("{case:<40} {ms:9.3} ms");
+        csv.push_str(&format!("{case},{ms:.4},{repeats},{threads}\n"));
+    };
+    let cfg = o2a_learners::ddpg::DdpgConfig::default();
+    add(
+        "ddpg_update_400_300_batch64",
+        ddpg_update_ms(&cfg, 9, 3, repeats)?,
+        &mut csv,
+    );
+    let mut env = o2a_envs::Env::new(o2a_envs::WorldSpec::new(o2a_envs::Task::Reach))?;
+    let cam = env.spec.camera;
+    env.reset(0);
+    let mut frames = vec![];
+    let ms = time_ms(repeats, || {
+        frames.clear();
+        for _ in 0..16 {
+            env.step(&[1.0, -1.0, 0.5])?;
+            frames.push(env.render(&cam, 112, 112)?);
+        }
+        Ok(())
+    })?;
+    add("render_16_frames_112", ms, &mut csv);
+    let device = candle_core::Device::Cpu;
+    let c3d_cfg = o2a_model::C3dConfig::cpu(20);
+    let vb = o2a_model::init::random_var_builder(&c3d_cfg, 0, &device)?;
+    let enc = o2a_learners::reward::ActionNetEncoder {
+        preprocess: o2a_model::Preprocess {
+            frames: 16,
+            size: c3d_cfg.size,
+            ..Default::default()
+        },
+        model: o2a_model::ActionNet::C3d(o2a_model::C3d::new(c3d_cfg, vb)?),
+        taps: vec![o2a_model::Tap::Pool5],
+        device: device.clone(),
+    };
+    add(
+        "encode_c3d_cpu_pool5",
+        time_ms(repeats, || enc.encode(&frames).map(|_| ()))?,
+        &mut csv,
+    );
+    let vgg = o2a_model::frames::FrameNet::Vgg(o2a_model::frames::FrameCnn::random(
+        o2a_model::frames::VggConfig {
+            width_div: 8,
+            size: 112,
+            frames: 16,
+        },
+        0,
+        &device,
+    )?);
+    add(
+        "encode_frame_cnn_vgg16_div8",
+        time_ms(repeats, || vgg.encode(&frames).map(|_| ()))?,
+        &mut csv,
+    );
+    let eff_path = o2a_core::installed_weights(o2a_model::efficientnet::INSTALLED_FILE);
+    if eff_path.is_file() {
+        let eff = o2a_model::frames::FrameNet::EfficientNet(
+            o2a_model::efficientnet::EfficientNetLite0::load(&eff_path, &device)?,
+        );
+        add(
+            "encode_efficientnet_lite0",
+            time_ms(repeats.min(5), || eff.encode(&frames).map(|_| ()))?,
+            &mut csv,
+        );
+    }
+    let hog = o2a_model::frames::HogConfig::default();
+    add(
+        "encode_hog",
+        time_ms(repeats, || hog.encode(&frames).map(|_| ()))?,
+        &mut csv,
+    );
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
+    println!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bench_env(world: &WorldArgs, steps: usize, out: &Path) -> Result<ExitCode> {
+    let spec = world.spec()?;
+    let mut env = o2a_envs::Env::new(spec)?;
+    let n = env.n_actions();
+    let act = |t: usize| -> Vec<f64> {
+        (0..n)
+            .map(|i| 3.0 * (0.07 * t as f64 + 1.3 * i as f64).sin())
+            .collect()
+    };
+    let cam = env.spec.camera;
+    env.reset(0);
+    let start = std::time::Instant::now();
+    for t in 0..steps {
+        env.step(&act(t))?;
+    }
+    let step_us = start.elapsed().as_secs_f64() * 1e6 / steps as f64;
+    env.reset(0);
+    env.render(&cam, 112, 112)?; // create the GL context outside the timing
+    let start = std::time::Instant::now();
+    for t in 0..steps {
+        env.step(&act(t))?;
+        env.render(&cam, 112, 112)?;
+    }
+    let render_us = start.elapsed().as_secs_f64() * 1e6 / steps as f64;
+    let mut csv = String::from("impl,task,shift,case,us_per_env_step,steps\n");
+    for (case, us) in [("step", step_us), ("step+render112", render_us)] {
+        csv.push_str(&format!(
+            "o2a-mujoco-rs,{},{},{case},{us:.2},{steps}\n",
+            world.task, world.shift
+        ));
+        println!("{case:<16} {us:9.2} us per environment step (5 physics steps)");
+    }
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
+    println!(
+        "wrote {} (peer: o2a env xml --task {} --shift {} > w.xml; python3 scripts/bench_mujoco_py.py w.xml {})",
+        out.display(),
+        world.task,
+        world.shift,
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bench_c3d(profile: ProfileArg, repeats: usize, out: &Path, export: &Path) -> Result<ExitCode> {
+    use candle_core::{Device, Tensor};
+    let cfg = profile_config(profile, 101);
+    let profile = profile.name();
+    let dev = Device::Cpu;
+    let shapes = cfg.param_shapes();
+    let tensors: std::collections::HashMap<String, Tensor> =
+        o2a_model::init::random_params(&cfg, 0)
+            .into_iter()
+            .map(|(k, v)| Tensor::from_vec(v, shapes[&k].as_slice(), &dev).map(|t| (k, t)))
+            .collect::<candle_core::Result<_>>()?;
+    std::fs::create_dir_all(export)?;
+    o2a_model::weights::save_safetensors(&export.join("weights.safetensors"), &tensors)?;
+    let vb = candle_nn::VarBuilder::from_tensors(tensors, candle_core::DType::F32, &dev);
+    let net = o2a_model::C3d::new(cfg.clone(), vb)?.with_onednn(None)?;
+    // A fixed input: a real demonstration if one is on the search path, else noise.
+    let x = match o2a_data::find_data("thesis-demos") {
+        Ok(root) => {
+            let clip = o2a_data::read_frame_folder(&root.join("push/gripper_0deg"))?;
+            let pre = o2a_model::Preprocess {
+                frames: cfg.frames,
+                size: cfg.size,
+                ..Default::default()
+            };
+            o2a_model::clip_to_tensor(&clip, &pre, &dev)?.unsqueeze(0)?
+        }
+        Err(_) => Tensor::rand(0f32, 1.0, (1, 3, cfg.frames, cfg.size, cfg.size), &dev)?,
+    };
+    let flat = x.flatten_all()?.to_vec1::<f32>()?;
+    let dims = x.dims().to_vec();
+    o2a_runner::npy::write_array(&export.join("input.npy"), &dims, &flat)?;
+    let pool5 = net
+        .action_vector(&x, &[Tap::Pool5])?
+        .flatten_all()?
+        .to_vec1::<f32>()?;
+    o2a_runner::npy::write_array(&export.join("pool5.npy"), &[1, pool5.len()], &pool5)?;
+    let rows = o2a_model::bench::time_c3d(&net, &x, repeats)?;
+    let mut csv = String::from("impl,profile,case,shape,median_secs,repeats,threads\n");
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    for r in &rows {
+        csv.push_str(&format!(
+            "o2a-candle,{profile},{},{},{:.6},{},{threads}\n",
+            r.case, r.shape, r.median_secs, r.repeats
+        ));
+        println!(
+            "{:<12} {:<26} {:>9.4} s  candle",
+            r.case, r.shape, r.median_secs
+        );
+    }
+    let onednn = o2a_model::bench::time_onednn(
+        &o2a_model::ActionNet::C3d(net),
+        &x,
+        Tap::Pool5,
+        &[("clip_pool5", Tap::Pool5), ("clip_fc6", Tap::Fc6)],
+        repeats,
+    )?;
+    finish_bench(
+        &mut csv,
+        profile,
+        threads,
+        onednn,
+        out,
+        "bench_onnx.py",
+        export,
+    )
+}
+
+/// Appends the oneDNN rows, writes the CSV atomically and names the peer.
+fn finish_bench(
+    csv: &mut String,
+    profile: &str,
+    threads: usize,
+    onednn: Vec<(&str, o2a_model::bench::Timing, f32)>,
+    out: &Path,
+    peer: &str,
+    export: &Path,
+) -> Result<ExitCode> {
+    for (label, r, err) in onednn {
+        csv.push_str(&format!(
+            "{label},{profile},{},{},{:.6},{},{threads}\n",
+            r.case, r.shape, r.median_secs, r.repeats
+        ));
+        println!(
+            "{:<16} {:<22} {:>9.4} s  {label} ({err:.1e} of candle)",
+            r.case, r.shape, r.median_secs
+        );
+    }
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
+    println!(
+        "wrote {} (peer: python3 scripts/{peer} {} {})",
+        out.display(),
+        export.display(),
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bench_i3d(
+    weights: Option<PathBuf>,
+    repeats: usize,
+    out: &Path,
+    export: &Path,
+) -> Result<ExitCode> {
+    use candle_core::Device;
+    use o2a_model::i3d;
+    let dev = Device::Cpu;
+    let path = weights.unwrap_or_else(|| o2a_core::installed_weights(i3d::INSTALLED_FILE));
+    let cfg = o2a_model::I3dConfig::default();
+    let net = o2a_model::I3d::load(cfg.clone(), &path, &dev)?;
+    let raw = o2a_model::weights::read_tensors(&path, &dev)?;
+    std::fs::create_dir_all(export)?;
+    o2a_model::weights::save_safetensors(
+        &export.join("weights.safetensors"),
+        &i3d::fold(&cfg, &raw)?,
+    )?;
+    // A fixed input: a real demonstration, preprocessed as analyses do.
+    let root = o2a_data::find_data("thesis-demos")?;
+    let clip = o2a_data::read_frame_folder(&root.join("push/gripper_0deg"))?;
+    let pre = o2a_model::extractor::i3d_preprocess(Some(&path), &cfg, None, None)?;
+    let x = o2a_model::clip_to_tensor(&clip, &pre, &dev)?.unsqueeze(0)?;
+    let dims = x.dims().to_vec();
+    o2a_runner::npy::write_array(
+        &export.join("input.npy"),
+        &dims,
+        &x.flatten_all()?.to_vec1::<f32>()?,
+    )?;
+    let outs = net.forward_taps(&x, &[Tap::Mixed5c, Tap::Logits])?;
+    for (tap, file) in [(Tap::Mixed5c, "mixed_5c.npy"), (Tap::Logits, "logits.npy")] {
+        let v: Vec<f32> = outs[&tap].flatten_all()?.to_vec1()?;
+        o2a_runner::npy::write_array(&export.join(file), &[1, v.len()], &v)?;
+    }
+    let candle = net.clone().with_onednn(None)?;
+    let rows = o2a_model::bench::time_i3d(&candle, &x, repeats)?;
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let mut csv = String::from("impl,profile,case,shape,median_secs,repeats,threads\n");
+    for r in &rows {
+        csv.push_str(&format!(
+            "o2a-candle,kinetics400,{},{},{:.6},{},{threads}\n",
+            r.case, r.shape, r.median_secs, r.repeats
+        ));
+        println!(
+            "{:<16} {:<22} {:>9.4} s  candle",
+            r.case, r.shape, r.median_secs
+        );
+    }
+    let onednn = o2a_model::bench::time_onednn(
+        &o2a_model::ActionNet::I3d(net),
+        &x,
+        Tap::Logits,
+        &[
+            ("clip_mixed_5c", Tap::Mixed5c),
+            ("clip_logits", Tap::Logits),
+        ],
+        repeats,
+    )?;
+    finish_bench(
+        &mut csv,
+        "kinetics400",
+        threads,
+        onednn,
+        out,
+        "bench_onnx_i3d.py",
+        export,
+    )
+}
