@@ -17,6 +17,7 @@ data:
   - push
   vectors: null
   labels: null
+  split: null
 extractor:
   arch: c3d
   profile: paper
@@ -28,6 +29,10 @@ extractor:
   size: null
   layers:
   - - pool5
+  mean: null
+  scale: null
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari
@@ -38,4 +43,14 @@ analysis:
     max_iter: 300
     tol: 0.0001
   clustering_seeds: 10
+  pca_variance: 0.7
+  anova_fractions:
+  - 0.2
+  - 0.4
+  - 0.6
+  - 0.8
+  - 1.0
+  supplementary: null
+  checkpoints: null
 pretrain: null
+sim: null
