@@ -8,6 +8,7 @@ pub mod config;
 pub mod installed;
 pub mod locate;
 pub mod results;
+pub mod task;
 
 pub use config::{Experiment, load_experiment};
 pub use installed::installed_weights;

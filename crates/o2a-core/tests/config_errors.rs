@@ -355,7 +355,7 @@ extractor:
 
 #[test]
 fn i3d_defaults_and_its_taps() {
-    use o2a_core::config::{Arch, ExtractorSpec};
+    use o2a_core::config::Arch;
     let tmp = tempfile::tempdir().unwrap();
     let p = write(tmp.path(), "t.yaml", I3D);
     let e = load_experiment(&p, &[]).unwrap();

@@ -98,6 +98,9 @@ impl DdpgConfig {
     }
 
     /// Checks every hyper-parameter; the error names the field and its range.
+    /// The ranges are the experiment files' (`ddpg:` in o2a-core's
+    /// resolution); `crates/o2a-runner/tests/ddpg_ranges.rs` checks that the
+    /// two accept the same values.
     pub fn validate(&self) -> Result<(), LearnError> {
         let bad = |field: &'static str, msg: String| {
             Err(LearnError::Hyper {
@@ -111,22 +114,26 @@ impl DdpgConfig {
             }
             Ok(())
         };
+        let unit = |field: &'static str, v: f64| {
+            if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+                return bad(field, format!("{v} must be in [0, 1]"));
+            }
+            Ok(())
+        };
         pos("actor_lr", self.actor_lr, 1.0)?;
         pos("critic_lr", self.critic_lr, 1.0)?;
+        unit("gamma", self.gamma)?;
         pos("tau", self.tau, 1.0)?;
+        unit("ou_theta", self.ou_theta)?;
+        pos("ou_sigma", self.ou_sigma, 10.0)?;
         pos("ou_dt", self.ou_dt, 10.0)?;
         pos("noise_decay_episodes", self.noise_decay_episodes, 1e9)?;
-        if !(self.gamma.is_finite() && (0.0..=1.0).contains(&self.gamma)) {
-            return bad("gamma", format!("{} must be in [0, 1]", self.gamma));
-        }
-        for (f, v) in [
-            ("ou_theta", self.ou_theta),
-            ("ou_sigma", self.ou_sigma),
-            ("noise_final", self.noise_final),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(f, format!("{v} must be a finite number >= 0"));
-            }
+        unit("noise_final", self.noise_final)?;
+        if !(1..=10_000_000).contains(&self.buffer_size) {
+            return bad(
+                "buffer_size",
+                format!("{} must be in 1..=10000000", self.buffer_size),
+            );
         }
         if self.batch_size == 0 || self.batch_size > self.buffer_size {
             return bad(
@@ -137,13 +144,16 @@ impl DdpgConfig {
                 ),
             );
         }
-        if self.hidden.contains(&0) {
-            return bad("hidden", "both hidden layers need at least one unit".into());
+        if self.hidden.iter().any(|&h| h == 0 || h > 100_000) {
+            return bad(
+                "hidden",
+                format!("{:?}: each layer needs 1 to 100000 units", self.hidden),
+            );
         }
-        if self.updates_per_step > 100 {
+        if !(1..=100).contains(&self.updates_per_step) {
             return bad(
                 "updates_per_step",
-                format!("{} must be at most 100", self.updates_per_step),
+                format!("{} must be in 1..=100", self.updates_per_step),
             );
         }
         Ok(())

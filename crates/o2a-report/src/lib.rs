@@ -14,6 +14,7 @@ use std::path::{Path, PathBuf};
 
 use o2a_core::config::{ExtractorSpec, FrameArch, FrameCnnSpec, WeightsSpec};
 use o2a_core::results::{MetricRow, read_metrics_csv};
+use o2a_core::task::{Shift, Task};
 
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
@@ -44,7 +45,6 @@ impl ReportError {
 }
 
 /// Shifts in the order of Fig 4.7 / Table 4.5, then the layout shifts.
-pub const SHIFTS: [&str; 8] = ["I", "V", "Obj", "ObjV", "BG", "M", "LL", "LR"];
 /// Methods in the order of Fig 4.7.
 pub const METHODS: [&str; 6] = [
     "o2a_pool5",
@@ -61,8 +61,8 @@ struct SimRun {
     /// `sim_<task>_<shift>`: the run Table 4.5 and Fig 4.7 use; variants
     /// (e.g. `sim_reach_V_pretrained`) get their own tables and figures.
     canonical: bool,
-    task: String,
-    shift: String,
+    task: Task,
+    shift: Shift,
     dir: PathBuf,
     rows: Vec<MetricRow>,
     table_md: String,
@@ -242,7 +242,7 @@ fn extractor_note(
 pub fn generate(
     results: &Path,
     out: &Path,
-    thesis_pearson: &dyn Fn(&str, &str, &str) -> Option<(f64, f64)>,
+    thesis_pearson: &dyn Fn(Task, Shift, &str) -> Option<(f64, f64)>,
 ) -> Result<Written, ReportError> {
     std::fs::create_dir_all(out.join("figures")).map_err(ReportError::io(out))?;
     let mut written = Written::default();
@@ -289,7 +289,7 @@ pub fn generate(
             let Some(sim) = &exp.sim else {
                 continue;
             };
-            let (task, shift) = (sim.task.clone(), sim.shift.clone());
+            let (task, shift) = (sim.task, sim.shift);
             sims.push(SimRun {
                 canonical: name == format!("sim_{task}_{shift}"),
                 rows: read_metrics_csv(&dir.join("metrics.csv"))?,
@@ -514,16 +514,15 @@ pub fn generate(
         "task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std\n",
     );
     let mut claims: Vec<(String, String)> = Vec::new();
-    for task in ["reach", "push"] {
+    for task in [Task::Reach, Task::Push] {
         let runs: Vec<&SimRun> = sims
             .iter()
             .filter(|s| s.task == task && s.canonical)
             .collect();
         let all_runs: Vec<&SimRun> = sims.iter().filter(|s| s.task == task).collect();
-        let shifts: Vec<String> = SHIFTS
-            .iter()
-            .filter(|s| runs.iter().any(|r| r.shift == **s))
-            .map(|s| s.to_string())
+        let shifts: Vec<Shift> = Shift::ALL
+            .into_iter()
+            .filter(|s| runs.iter().any(|r| r.shift == *s))
             .collect();
         let methods: Vec<String> = METHODS
             .iter()
@@ -541,7 +540,11 @@ pub fn generate(
         }
         table45.push_str(&format!(
             "## {task}\n\n| method | {} |\n|---|{}\n",
-            shifts.join(" | "),
+            shifts
+                .iter()
+                .map(|s| s.name())
+                .collect::<Vec<_>>()
+                .join(" | "),
             "---|".repeat(shifts.len())
         ));
         let mut values = Vec::new();
@@ -549,11 +552,11 @@ pub fn generate(
             let mut cells = Vec::new();
             let mut bars = Vec::new();
             for sh in &shifts {
-                let r = runs.iter().find(|r| &r.shift == sh);
+                let r = runs.iter().find(|r| r.shift == *sh);
                 let get = |n: &str| r.and_then(|r| metric(&r.rows, m, n));
                 let rho = get("pearson_mean").zip(get("pearson_std"));
                 let comp = get("completion_mean").zip(get("completion_std"));
-                let th = thesis_pearson(task, sh, m);
+                let th = thesis_pearson(task, *sh, m);
                 cells.push(format!("{} / {}", pm(rho), pm(th)));
                 bars.push(comp);
                 let f = |v: Option<(f64, f64)>| {
@@ -577,7 +580,7 @@ pub fn generate(
             &plots::Bars {
                 title: &title,
                 y_label: "task completion",
-                groups: &shifts,
+                groups: &shifts.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
                 series: &methods,
                 values: &values,
             },
@@ -590,7 +593,7 @@ pub fn generate(
         // Claims (§4.3.3-4.3.4) over the shifts run.
         let o2a_rhos: Vec<f64> = runs
             .iter()
-            .filter(|r| !r.shift.starts_with('L'))
+            .filter(|r| !r.shift.is_layout())
             .filter_map(|r| metric(&r.rows, "o2a_pool5", "pearson_mean"))
             .collect();
         if !o2a_rhos.is_empty() {
@@ -607,7 +610,7 @@ pub fn generate(
         }
         let mut wins = 0;
         let mut total = 0;
-        for r in runs.iter().filter(|r| !r.shift.starts_with('L')) {
+        for r in runs.iter().filter(|r| !r.shift.is_layout()) {
             let c = |m: &str| metric(&r.rows, m, "completion_mean");
             if let (Some(o), Some(b1), Some(b2)) =
                 (c("o2a_pool5"), c("baseline_1"), c("baseline_2"))
@@ -691,7 +694,7 @@ pub fn generate(
             all_runs
                 .iter()
                 .map(|r| {
-                    let label = if r.canonical { &r.shift } else { &r.name };
+                    let label = if r.canonical { r.shift.name() } else { &r.name };
                     format!("[{label}](figures/rewards_{}.png)", r.name)
                 })
                 .collect::<Vec<_>>()
@@ -908,7 +911,7 @@ pub fn generate(
     for (c, v) in &claims {
         readme.push_str(&format!("| {c} | {v} |\n"));
     }
-    for task in ["reach", "push"] {
+    for task in [Task::Reach, Task::Push] {
         if !sims.iter().any(|s| s.task == task) {
             readme.push_str(&format!(
                 "| {task}: O2A vs baselines and oracle (Fig 4.7, Table 4.5) | not yet run |\n"
@@ -918,7 +921,7 @@ pub fn generate(
     readme.push_str("| Layout shifts L-L / L-R: O2A fails (§4.3.6) | ");
     let layout: Vec<f64> = sims
         .iter()
-        .filter(|s| s.canonical && s.shift.starts_with('L'))
+        .filter(|s| s.canonical && s.shift.is_layout())
         .filter_map(|s| metric(&s.rows, "o2a_pool5", "completion_mean"))
         .collect();
     readme.push_str(&if layout.is_empty() {

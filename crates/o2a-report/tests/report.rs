@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use o2a_core::results::{MetricRow, RunMeta, RunStatus, write_metrics_csv};
+use o2a_core::task::{Shift, Task};
 
 /// The resolved `config.yaml` a run of the project's experiment `file` writes.
 fn resolved_config(file: &str) -> String {
@@ -85,8 +86,8 @@ fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
     write_metrics_csv(&dir.join("metrics.csv"), &rows).unwrap();
 }
 
-fn reference(task: &str, shift: &str, method: &str) -> Option<(f64, f64)> {
-    (task == "reach" && shift == "I" && method == "o2a_pool5").then_some((0.8567, 0.0079))
+fn reference(task: Task, shift: Shift, method: &str) -> Option<(f64, f64)> {
+    (task == Task::Reach && shift == Shift::I && method == "o2a_pool5").then_some((0.8567, 0.0079))
 }
 
 fn fake_analysis_run(root: &Path) {

@@ -190,15 +190,7 @@ pub fn demonstration(exp: &Experiment) -> Result<(o2a_data::Clip, Option<f64>), 
 
 pub(crate) fn task_shift(exp: &Experiment) -> Result<(Task, Shift), RunError> {
     let s = exp.sim.as_ref().expect("sim spec");
-    let task = Task::parse(&s.task).ok_or_else(|| RunError::Input {
-        path: exp.source_file.clone(),
-        message: format!("unknown task {}", s.task),
-    })?;
-    let shift = Shift::parse(&s.shift).ok_or_else(|| RunError::Input {
-        path: exp.source_file.clone(),
-        message: format!("unknown shift {}", s.shift),
-    })?;
-    Ok((task, shift))
+    Ok((s.task, s.shift))
 }
 
 fn unit_paths(dir: &Path, method: &str, run: usize) -> (PathBuf, PathBuf) {
@@ -592,7 +584,7 @@ fn table(exp: &Experiment, sums: &[MethodSummary], demo_completion: Option<f64>)
     }
     t.push_str("\n| method | task completion (Fig 4.7: best episode of each top run) | kept actor without noise | Pearson r(reward, oracle) | thesis Pearson (Table 4.5) |\n|---|---|---|---|---|\n");
     for m in sums {
-        let thesis = crate::thesis::pearson_reference(&s.task, &s.shift, &m.method)
+        let thesis = crate::thesis::pearson_reference(s.task, s.shift, &m.method)
             .map(|(a, b)| format!("{a:.4} ± {b:.4}"))
             .unwrap_or_else(|| "—".into());
         t.push_str(&format!(

@@ -1,5 +1,7 @@
 //! The thesis's own numbers, to print beside ours.
 
+use o2a_core::task::{Shift, Task};
+
 /// Table 3.6 (ARI on LMD, NN:UCF101) and Table 3.7 (concatenations).
 pub fn ari_reference(layer: &str, random_weights: bool) -> Option<(&'static str, f64)> {
     if random_weights {
@@ -57,8 +59,16 @@ pub fn lmd_class_index(class: &str) -> Option<usize> {
 /// Table 4.5: Pearson correlation (mean ± std over the top-2 runs) between
 /// the oracle's rewards and O2A's / the baselines', per task and shift
 /// (I, V, Obj, Obj+V, BG, M). O2A rows are NN:UCF101 pool5 and fc6.
-pub fn pearson_reference(task: &str, shift: &str, method: &str) -> Option<(f64, f64)> {
-    const SHIFTS: [&str; 6] = ["I", "V", "Obj", "ObjV", "BG", "M"];
+pub fn pearson_reference(task: Task, shift: Shift, method: &str) -> Option<(f64, f64)> {
+    /// Table 4.5's columns.
+    const SHIFTS: [Shift; 6] = [
+        Shift::I,
+        Shift::V,
+        Shift::Obj,
+        Shift::ObjV,
+        Shift::BG,
+        Shift::M,
+    ];
     const REACH: [[(f64, f64); 6]; 4] = [
         [
             (0.8567, 0.0079),
@@ -132,9 +142,9 @@ pub fn pearson_reference(task: &str, shift: &str, method: &str) -> Option<(f64, 
         .iter()
         .position(|m| *m == method)?;
     match task {
-        "reach" => Some(REACH[row][col]),
-        "push" => Some(PUSH[row][col]),
-        _ => None,
+        Task::Reach => Some(REACH[row][col]),
+        Task::Push => Some(PUSH[row][col]),
+        Task::ReachPush => None,
     }
 }
 

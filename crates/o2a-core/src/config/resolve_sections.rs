@@ -10,29 +10,34 @@ pub(super) fn resolve_sim(
     d: RawDdpg,
     extractor_arch: Option<Arch>,
 ) -> Result<SimSpec, ConfigError> {
-    let task = x
+    use crate::task::{Shift, Task};
+    let task_name = x
         .task
         .ok_or_else(|| r.missing("sim.task", "set `sim.task` to reach, push or reach_push"))?;
-    if !SIM_TASKS.contains(&task.as_str()) {
-        let names: Vec<String> = SIM_TASKS.iter().map(|s| s.to_string()).collect();
-        return Err(r.invalid(
-            "sim.task",
-            format!("unknown task '{task}'{}", suggestion(&task, &names)),
-        ));
-    }
-    let shift = x.shift.unwrap_or_else(|| "I".into());
-    let shift = if shift == "Obj+V" {
-        "ObjV".to_string()
-    } else {
-        shift
-    };
-    if !SIM_SHIFTS.contains(&shift.as_str()) {
-        let names: Vec<String> = SIM_SHIFTS.iter().map(|s| s.to_string()).collect();
-        return Err(r.invalid(
+    let task = Task::ALL
+        .into_iter()
+        .find(|t| t.name() == task_name)
+        .ok_or_else(|| {
+            let names: Vec<String> = Task::ALL.iter().map(|t| t.name().to_string()).collect();
+            r.invalid(
+                "sim.task",
+                format!(
+                    "unknown task '{task_name}'{}",
+                    suggestion(&task_name, &names)
+                ),
+            )
+        })?;
+    let shift_name = x.shift.unwrap_or_else(|| "I".into());
+    let shift = Shift::named(&shift_name).ok_or_else(|| {
+        let names: Vec<String> = Shift::ALL.iter().map(|s| s.name().to_string()).collect();
+        r.invalid(
             "sim.shift",
-            format!("unknown shift '{shift}'{}", suggestion(&shift, &names)),
-        ));
-    }
+            format!(
+                "unknown shift '{shift_name}'{}",
+                suggestion(&shift_name, &names)
+            ),
+        )
+    })?;
     let degree = match x.degree {
         Some(v) if !(v.is_finite() && (0.0..=1.0).contains(&v)) => {
             return Err(r.invalid("sim.degree", format!("{v} must be in [0, 1]")));

@@ -355,8 +355,8 @@ pub struct DdpgSpec {
 /// The resolved `sim:` and `ddpg:` sections.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SimSpec {
-    pub task: String,
-    pub shift: String,
+    pub task: crate::task::Task,
+    pub shift: crate::task::Shift,
     pub degree: Option<f64>,
     pub demo: DemoSource,
     pub runs: usize,
@@ -374,11 +374,6 @@ pub struct SimSpec {
     pub ddpg: DdpgSpec,
     pub extents: Vec<f64>,
 }
-
-/// Task names `sim.task` accepts.
-pub const SIM_TASKS: [&str; 3] = ["reach", "push", "reach_push"];
-/// Shift names `sim.shift` accepts (Table 4.3 and the layout shifts).
-pub const SIM_SHIFTS: [&str; 8] = ["I", "V", "Obj", "ObjV", "BG", "M", "LL", "LR"];
 
 /// Pre-training hyper-parameters (Table 3.3).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]

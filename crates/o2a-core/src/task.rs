@@ -1,0 +1,118 @@
+//! The simulated tasks (Table 4.1) and domain shifts (Table 4.3, §4.3.6):
+//! named once, here, for the experiment files that choose them, the worlds
+//! that build them (`o2a-envs`) and the reports that tabulate them.
+
+use serde::{Deserialize, Serialize};
+
+/// The three simulated tasks (Table 4.1, §4.3.7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Task {
+    /// Bring the gripper to the blue target zone.
+    Reach,
+    /// Push the red disc into the blue target zone.
+    Push,
+    /// Reach the disc, then push it into the target zone.
+    ReachPush,
+}
+
+impl Task {
+    pub const ALL: [Task; 3] = [Task::Reach, Task::Push, Task::ReachPush];
+
+    /// A task by name (`reach-push` too, for the command line).
+    pub fn parse(s: &str) -> Option<Task> {
+        match s {
+            "reach" => Some(Task::Reach),
+            "push" => Some(Task::Push),
+            "reach_push" | "reach-push" => Some(Task::ReachPush),
+            _ => None,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Task::Reach => "reach",
+            Task::Push => "push",
+            Task::ReachPush => "reach_push",
+        }
+    }
+    pub fn has_object(self) -> bool {
+        !matches!(self, Task::Reach)
+    }
+    /// Steps per episode (§4.3.2: 60 for reach, 160 for push).
+    pub fn episode_len_steps(self) -> usize {
+        match self {
+            Task::Reach => 60,
+            Task::Push | Task::ReachPush => 160,
+        }
+    }
+}
+
+/// The domain shifts of Table 4.3, plus the layout shifts of §4.3.6.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Shift {
+    I,
+    V,
+    Obj,
+    ObjV,
+    BG,
+    M,
+    LL,
+    LR,
+}
+
+impl Shift {
+    pub const ALL: [Shift; 8] = [
+        Shift::I,
+        Shift::V,
+        Shift::Obj,
+        Shift::ObjV,
+        Shift::BG,
+        Shift::M,
+        Shift::LL,
+        Shift::LR,
+    ];
+    /// A shift by name, any case, `Obj+V` for `ObjV` (the command line;
+    /// experiment files spell names exactly, see [`Shift::named`]).
+    pub fn parse(s: &str) -> Option<Shift> {
+        Shift::ALL
+            .into_iter()
+            .find(|x| x.name().eq_ignore_ascii_case(s) || (s == "Obj+V" && *x == Shift::ObjV))
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Shift::I => "I",
+            Shift::V => "V",
+            Shift::Obj => "Obj",
+            Shift::ObjV => "ObjV",
+            Shift::BG => "BG",
+            Shift::M => "M",
+            Shift::LL => "LL",
+            Shift::LR => "LR",
+        }
+    }
+
+    /// A shift by its exact name, or `Obj+V` as the thesis writes it.
+    pub fn named(s: &str) -> Option<Shift> {
+        Shift::ALL
+            .into_iter()
+            .find(|x| x.name() == s || (s == "Obj+V" && *x == Shift::ObjV))
+    }
+
+    /// The layout shifts of §4.3.6 (the target on the left or the right),
+    /// which are not domain shifts of Table 4.3.
+    pub fn is_layout(self) -> bool {
+        matches!(self, Shift::LL | Shift::LR)
+    }
+}
+
+impl std::fmt::Display for Task {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::fmt::Display for Shift {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
