@@ -182,13 +182,17 @@ fn tiny_experiment_runs_resumes_and_reproduces() {
             .collect::<String>(),
     )
     .unwrap();
-    let analyzed = run_ok(
-        o2a()
-            .arg("analyze")
+    let analyze = || {
+        let mut c = o2a();
+        c.arg("analyze")
             .arg("--vectors")
             .arg(run_dir.join("vectors_pool5.npy"))
             .arg("--labels")
-            .arg(&labels)
+            .arg(&labels);
+        c
+    };
+    let analyzed = run_ok(
+        analyze()
             .args(["--seeds", "3", "--out"])
             .arg(tmp.path().join("an")),
     );
@@ -198,15 +202,7 @@ fn tiny_experiment_runs_resumes_and_reproduces() {
     // project's reports never read: `o2a report` afterwards does not list it.
     let project = tmp.path().join("project");
     std::fs::create_dir_all(&project).unwrap();
-    run_ok(
-        o2a()
-            .arg("analyze")
-            .arg("--vectors")
-            .arg(run_dir.join("vectors_pool5.npy"))
-            .arg("--labels")
-            .arg(&labels)
-            .current_dir(&project),
-    );
+    run_ok(analyze().current_dir(&project));
     assert!(
         project
             .join("results/adhoc/analyze_vectors_pool5/seed0/table.md")

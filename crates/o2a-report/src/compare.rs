@@ -9,6 +9,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::ReportError;
 
+/// Means over seeds (and steps) per key, ignoring NaN values (a polars
+/// group-by, [`crate::frame::means`]).
+pub fn means(rows: &[MetricRow]) -> Result<BTreeMap<String, f64>, ReportError> {
+    crate::frame::means_by_key(rows).map_err(|e| ReportError::Format {
+        path: PathBuf::from("metrics"),
+        message: format!("polars: {e}"),
+    })
+}
+
 /// One metric in a baseline, with the tolerance it may move by.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BaselineMetric {
@@ -130,29 +139,18 @@ pub fn run_dirs(root: &Path) -> Result<Vec<PathBuf>, ReportError> {
     Ok(out)
 }
 
-/// Means over seeds (and steps) per key, ignoring NaN values.
-pub fn aggregate(rows: &[MetricRow]) -> BTreeMap<String, f64> {
-    let mut acc: BTreeMap<String, (f64, usize)> = BTreeMap::new();
-    for r in rows.iter().filter(|r| r.value.is_finite()) {
-        let e = acc
-            .entry(key(&r.experiment, &r.variant, &r.metric))
-            .or_default();
-        e.0 += r.value;
-        e.1 += 1;
-    }
-    acc.into_iter()
-        .map(|(k, (s, n))| (k, s / n as f64))
-        .collect()
-}
-
 /// Compares `now` with `base`, under the same-machine tolerances when
 /// `machine` is the one that measured the baseline and the cross-machine ones
 /// otherwise; a metric missing now is a failure too; one measured now that the
 /// baseline does not hold is listed as such (it used to be dropped silently),
 /// not compared.
-pub fn compare(now: &[MetricRow], base: &Baseline, machine: &str) -> Vec<CompareRow> {
+pub fn compare(
+    now: &[MetricRow],
+    base: &Baseline,
+    machine: &str,
+) -> Result<Vec<CompareRow>, ReportError> {
     let same = base.machine == machine;
-    let agg = aggregate(now);
+    let agg = means(now)?;
     let mut rows: Vec<CompareRow> = base
         .metrics
         .iter()
@@ -186,7 +184,7 @@ pub fn compare(now: &[MetricRow], base: &Baseline, machine: &str) -> Vec<Compare
             });
         }
     }
-    rows
+    Ok(rows)
 }
 
 /// The default cross-machine tolerance of a metric: `abs + rel * |value|` for
@@ -214,8 +212,8 @@ pub fn make_baseline(
     commit: &str,
     abs: f64,
     rel: f64,
-) -> Baseline {
-    let metrics = aggregate(now)
+) -> Result<Baseline, ReportError> {
+    let metrics = means(now)?
         .into_iter()
         .map(|(k, value)| {
             let mut parts = k.splitn(3, '/');
@@ -229,12 +227,12 @@ pub fn make_baseline(
             }
         })
         .collect();
-    Baseline {
+    Ok(Baseline {
         machine: machine.into(),
         date: date.into(),
         commit: commit.into(),
         metrics,
-    }
+    })
 }
 
 pub fn read_baseline(path: &Path) -> Result<Baseline, ReportError> {
@@ -317,10 +315,11 @@ mod tests {
             "c",
             0.05,
             0.0,
-        );
+        )
+        .unwrap();
         assert_eq!(base.metrics[0].value, 0.6, "seeds averaged");
         // on the baseline's machine the tolerance is tight: 1e-6 is a regression
-        let c = compare(&[row("ari", 0, 0.6 + 1e-6), row("rho", 0, 0.9)], &base, "m");
+        let c = compare(&[row("ari", 0, 0.6 + 1e-6), row("rho", 0, 0.9)], &base, "m").unwrap();
         assert_eq!(c[0].verdict, Verdict::Regression);
         assert!(
             (c[0].tolerance - 1.6e-9).abs() < 1e-15,
@@ -331,31 +330,34 @@ mod tests {
             &[row("ari", 0, 0.6 + 1e-12), row("rho", 0, 0.9)],
             &base,
             "m",
-        );
+        )
+        .unwrap();
         assert!(c.iter().all(|r| r.verdict == Verdict::Pass));
         // elsewhere the cross-machine one applies: 0.05 for ari, 0.3 for rho
         // within tolerance
         let now = [row("ari", 0, 0.64), row("rho", 0, 0.86)];
         assert!(
             compare(&now, &base, "other")
+                .unwrap()
                 .iter()
                 .all(|r| r.verdict == Verdict::Pass)
         );
         // ari moved by 0.1 > 0.05
         let now = [row("ari", 0, 0.5), row("rho", 0, 0.9)];
-        let c = compare(&now, &base, "other");
+        let c = compare(&now, &base, "other").unwrap();
         assert_eq!(c[0].verdict, Verdict::Regression);
         assert_eq!(c[1].verdict, Verdict::Pass);
         assert!(render(&c).contains("REGRESSION"));
         // a metric that disappeared fails
-        let c = compare(&[row("ari", 0, 0.6)], &base, "other");
+        let c = compare(&[row("ari", 0, 0.6)], &base, "other").unwrap();
         assert_eq!(c[1].verdict, Verdict::Missing);
         // and one the baseline does not know is listed, not ignored
         let c = compare(
             &[row("ari", 0, 0.6), row("rho", 0, 0.9), row("new", 0, 1.0)],
             &base,
             "other",
-        );
+        )
+        .unwrap();
         assert_eq!(c.len(), 3);
         assert_eq!(c[2].verdict, Verdict::NotInBaseline);
     }

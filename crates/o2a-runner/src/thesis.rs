@@ -60,15 +60,8 @@ pub fn lmd_class_index(class: &str) -> Option<usize> {
 /// the oracle's rewards and O2A's / the baselines', per task and shift
 /// (I, V, Obj, Obj+V, BG, M). O2A rows are NN:UCF101 pool5 and fc6.
 pub fn pearson_reference(task: Task, shift: Shift, method: &str) -> Option<(f64, f64)> {
-    /// Table 4.5's columns.
-    const SHIFTS: [Shift; 6] = [
-        Shift::I,
-        Shift::V,
-        Shift::Obj,
-        Shift::ObjV,
-        Shift::BG,
-        Shift::M,
-    ];
+    // Table 4.5's columns: the domain shifts, without the layout ones.
+    let shifts = Shift::ALL.iter().filter(|s| !s.is_layout());
     const REACH: [[(f64, f64); 6]; 4] = [
         [
             (0.8567, 0.0079),
@@ -137,7 +130,7 @@ pub fn pearson_reference(task: Task, shift: Shift, method: &str) -> Option<(f64,
             (0.3700, 0.5195),
         ],
     ];
-    let col = SHIFTS.iter().position(|s| *s == shift)?;
+    let col = shifts.clone().position(|s| *s == shift)?;
     let row = ["o2a_pool5", "o2a_fc6", "baseline_1", "baseline_2"]
         .iter()
         .position(|m| *m == method)?;

@@ -377,7 +377,8 @@ pub(super) fn resolve(
     };
 
     let a = raw.analysis.unwrap_or_default();
-    let metrics = a.metrics.unwrap_or_else(|| vec![Metric::Ari]);
+    let defaults = AnalysisSpec::default();
+    let metrics = a.metrics.unwrap_or_else(|| defaults.metrics.clone());
     let wants_checkpoints = metrics.contains(&Metric::CheckpointAri);
     if metrics.is_empty() {
         return Err(r.invalid(
@@ -391,15 +392,20 @@ pub(super) fn resolve(
             .k
             .map(|k| r.range("analysis.kmeans.k", k, 2, 1000))
             .transpose()?,
-        n_init: r.range("analysis.kmeans.n_init", km.n_init.unwrap_or(10), 1, 1000)?,
+        n_init: r.range(
+            "analysis.kmeans.n_init",
+            km.n_init.unwrap_or(defaults.kmeans.n_init),
+            1,
+            1000,
+        )?,
         max_iter: r.range(
             "analysis.kmeans.max_iter",
-            km.max_iter.unwrap_or(300),
+            km.max_iter.unwrap_or(defaults.kmeans.max_iter),
             1,
             100_000,
         )?,
         tol: {
-            let t = km.tol.unwrap_or(1e-4);
+            let t = km.tol.unwrap_or(defaults.kmeans.tol);
             if !t.is_finite() {
                 return Err(r.invalid(
                     "analysis.kmeans.tol",
@@ -411,7 +417,7 @@ pub(super) fn resolve(
     };
     let clustering_seeds = r.range(
         "analysis.clustering_seeds",
-        a.clustering_seeds.unwrap_or(5),
+        a.clustering_seeds.unwrap_or(defaults.clustering_seeds),
         1,
         1000,
     )?;
@@ -429,7 +435,7 @@ pub(super) fn resolve(
             kmeans,
             clustering_seeds,
             pca_variance: match a.pca_variance {
-                None => 0.7,
+                None => defaults.pca_variance,
                 Some(v) if v.is_finite() && v > 0.0 && v <= 1.0 => v,
                 Some(v) => {
                     return Err(
@@ -441,7 +447,7 @@ pub(super) fn resolve(
                 let f = a
                     .anova_fractions
                     .clone()
-                    .unwrap_or_else(|| vec![0.2, 0.4, 0.6, 0.8, 1.0]);
+                    .unwrap_or_else(|| defaults.anova_fractions.clone());
                 if f.is_empty() || f.iter().any(|v| !(v.is_finite() && *v > 0.0 && *v <= 1.0)) {
                     return Err(r.invalid(
                         "analysis.anova_fractions",

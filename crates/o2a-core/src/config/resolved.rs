@@ -217,6 +217,35 @@ pub struct KMeansSpec {
     pub tol: f64,
 }
 
+impl Default for AnalysisSpec {
+    /// What an experiment file that says nothing gets: ARI only, five
+    /// clustering seeds, Table 6.3's PCA variance and Fig 6.2's fractions.
+    fn default() -> Self {
+        AnalysisSpec {
+            metrics: vec![Metric::Ari],
+            kmeans: KMeansSpec::default(),
+            clustering_seeds: 5,
+            pca_variance: table_6_3_pca_variance(),
+            anova_fractions: vec![0.2, 0.4, 0.6, 0.8, 1.0],
+            supplementary: None,
+            checkpoints: None,
+        }
+    }
+}
+
+impl Default for KMeansSpec {
+    /// scikit-learn's `KMeans` defaults, which the thesis's analysis used
+    /// (k-means++, 10 initialisations, 300 iterations, relative tolerance 1e-4).
+    fn default() -> Self {
+        KMeansSpec {
+            k: None,
+            n_init: 10,
+            max_iter: 300,
+            tol: 1e-4,
+        }
+    }
+}
+
 /// Table 6.3's fraction of variance kept by PCA.
 fn table_6_3_pca_variance() -> f64 {
     0.7

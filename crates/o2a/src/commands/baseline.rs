@@ -49,7 +49,7 @@ fn compare_and_print(results: &Path, baseline: &Path) -> Result<ExitCode> {
     let base = o2a_report::compare::read_baseline(baseline)?;
     let now = o2a_report::compare::collect_metrics(results)?;
     let machine = o2a_report::compare::machine_fingerprint();
-    let rows = o2a_report::compare::compare(&now, &base, &machine);
+    let rows = o2a_report::compare::compare(&now, &base, &machine)?;
     println!(
         "baseline {} (machine {}, date {}, commit {})",
         baseline.display(),
@@ -123,7 +123,7 @@ fn run_nightly(
             &o2a_core::results::git_commit(),
             abs_tol,
             rel_tol,
-        );
+        )?;
         if let Some(p) = baseline.parent() {
             std::fs::create_dir_all(p)?;
         }

@@ -65,15 +65,10 @@ fn analyze_vectors(
             metrics: vec![Metric::Ari, Metric::Cosine, Metric::PcaAri],
             kmeans: KMeansSpec {
                 k,
-                n_init: 10,
-                max_iter: 300,
-                tol: 1e-4,
+                ..KMeansSpec::default()
             },
             clustering_seeds: seeds,
-            pca_variance: 0.7,
-            anova_fractions: vec![0.2, 0.4, 0.6, 0.8, 1.0],
-            supplementary: None,
-            checkpoints: None,
+            ..AnalysisSpec::default()
         },
         pretrain: None,
         sim: None,

@@ -1,0 +1,233 @@
+//! Unit tests of `results.rs`.
+
+use super::*;
+
+#[test]
+fn interrupted_run_resumes_and_finished_run_refuses() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("exp/seed0");
+    let (run, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(how, Opened::Fresh);
+    assert!(run.meta.weights_sha256.is_empty());
+    run.save_checkpoint("unit-1", b"done").unwrap();
+    drop(run); // killed here
+
+    let err = RunDir::open(&dir, "exp", "seed0", 0, "a: 2\n").unwrap_err();
+    assert!(matches!(err, ResultsError::ConfigChanged { .. }), "{err}");
+
+    let (mut run, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(how, Opened::Resumed);
+    assert_eq!(run.meta.resumed, 1);
+    assert_eq!(
+        run.load_checkpoint("unit-1").unwrap().as_deref(),
+        Some(&b"done"[..])
+    );
+    assert_eq!(run.load_checkpoint("unit-2").unwrap(), None);
+    let rows = vec![MetricRow {
+        experiment: "exp".into(),
+        variant: "pool5".into(),
+        seed: 0,
+        step: 0,
+        metric: "eval/ari".into(),
+        value: 0.25,
+    }];
+    run.finish(&rows).unwrap();
+    assert_eq!(read_metrics_csv(&dir.join("metrics.csv")).unwrap(), rows);
+    drop(run);
+    let err = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap_err();
+    assert!(
+        err.to_string().contains("already holds a finished run"),
+        "{err}"
+    );
+}
+
+#[test]
+fn metrics_csv_has_the_long_format_header() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("m.csv");
+    write_metrics_csv(
+        &p,
+        &[MetricRow {
+            experiment: "e".into(),
+            variant: "v".into(),
+            seed: 1,
+            step: 2,
+            metric: "m".into(),
+            value: 0.5,
+        }],
+    )
+    .unwrap();
+    assert_eq!(
+        fs::read_to_string(&p).unwrap(),
+        "experiment,variant,seed,step,metric,value\ne,v,1,2,m,0.5\n"
+    );
+}
+
+/// A second writer of a live run folder is refused (it used to treat the
+/// live run as interrupted and redo its work); a killed writer's lock is
+/// taken over.
+#[test]
+fn a_live_run_folder_is_locked() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("exp/seed0");
+    let (first, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    let e = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("being written by another o2a"), "{e}");
+    assert!(e.contains(&format!("pid {}", std::process::id())), "{e}");
+    drop(first);
+    assert!(!dir.join(".lock").exists());
+    // a stale lock: a pid that cannot exist on this host
+    std::fs::write(
+        dir.join(".lock"),
+        format!("pid 4294967 host {} since x\n", host_name()),
+    )
+    .unwrap();
+    let (_again, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(how, Opened::Resumed);
+}
+
+/// Checkpoints (run states, metrics) go through serde_json; a resumed
+/// run must read back exactly what it wrote (without serde_json's
+/// `float_roundtrip` feature, -0.9840412802847753 came back ...752).
+#[test]
+fn json_floats_round_trip_bit_identically() {
+    let mut v = vec![-0.9840412802847753f64];
+    let mut x = 0.123456789f64;
+    for _ in 0..10_000 {
+        x = (x * 3.9 * (1.0 - x)).fract(); // a logistic map: varied mantissas
+        v.push(x - 0.5);
+    }
+    let text = serde_json::to_string(&v).unwrap();
+    let back: Vec<f64> = serde_json::from_str(&text).unwrap();
+    for (a, b) in v.iter().zip(&back) {
+        assert_eq!(a.to_bits(), b.to_bits(), "{a} came back {b}");
+    }
+}
+
+/// A changed source file makes the record dirty; a rewritten result does not.
+#[test]
+fn dirty_means_the_code_differs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let git = |args: &[&str]| {
+        assert!(
+            std::process::Command::new("git")
+                .arg("-C")
+                .arg(d)
+                .args(args)
+                .status()
+                .unwrap()
+                .success()
+        );
+    };
+    git(&["init", "-q"]);
+    std::fs::create_dir_all(d.join("results/x")).unwrap();
+    std::fs::write(d.join("src.rs"), "a").unwrap();
+    std::fs::write(d.join("results/x/run.json"), "1").unwrap();
+    git(&["add", "."]);
+    git(&[
+        "-c",
+        "user.name=t",
+        "-c",
+        "user.email=t@t",
+        "commit",
+        "-qm",
+        "c",
+    ]);
+    assert!(!git_commit_in(d).ends_with("+dirty"));
+    std::fs::remove_file(d.join("results/x/run.json")).unwrap();
+    assert!(
+        !git_commit_in(d).ends_with("+dirty"),
+        "a rewritten result is not dirty code"
+    );
+    std::fs::write(d.join("src.rs"), "b").unwrap();
+    assert!(git_commit_in(d).ends_with("+dirty"));
+}
+
+#[test]
+fn line_diff_shows_changed_lines_only() {
+    let d = line_diff("a: 1\nb: 2\nc: 3\n", "a: 1\nb: 5\nc: 3\nd: 4\n");
+    assert_eq!(d, "- b: 2\n+ b: 5\n+ d: 4");
+}
+
+/// A finished run shown for a changed config would print another
+/// config's table (the run used to exit 0 with the old table).
+#[test]
+fn a_finished_run_of_another_config_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("exp/seed0");
+    let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\nb: 2\n").unwrap();
+    run.finish(&[]).unwrap();
+    check_finished_config(&dir, "a: 1\nb: 2\n").unwrap();
+    let e = check_finished_config(&dir, "a: 1\nb: 3\n")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("finished run of a different configuration"),
+        "{e}"
+    );
+    assert!(e.contains("- b: 2\n+ b: 3"), "{e}");
+    assert!(e.contains("--force"), "{e}");
+}
+
+#[test]
+fn a_resume_refuses_changed_inputs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("exp/seed0");
+    let m = |pairs: &[(&str, &str)]| -> BTreeMap<String, String> {
+        pairs
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect()
+    };
+    {
+        let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+        run.check_and_record(
+            Inputs::Dataset,
+            m(&[("reach/a", "aaaa"), ("push/b", "bbbb")]),
+        )
+        .unwrap();
+        run.check_and_record(Inputs::Weights, m(&[("w.safetensors", "1111")]))
+            .unwrap();
+    } // killed before finishing
+    let (mut run, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(how, Opened::Resumed);
+    // Unchanged inputs resume.
+    run.check_and_record(
+        Inputs::Dataset,
+        m(&[("reach/a", "aaaa"), ("push/b", "bbbb")]),
+    )
+    .unwrap();
+    let e = run
+        .check_and_record(
+            Inputs::Dataset,
+            m(&[("reach/a", "cccc"), ("push/c", "dddd")]),
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("data changed"), "{e}");
+    assert!(e.contains("reach/a: sha256 aaaa -> cccc"), "{e}");
+    assert!(
+        e.contains("push/b removed") && e.contains("push/c added"),
+        "{e}"
+    );
+    assert!(e.contains("--force"), "{e}");
+    let e = run
+        .check_and_record(Inputs::Weights, m(&[("w.safetensors", "2222")]))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("weights changed"), "{e}");
+    assert!(e.contains("w.safetensors: sha256 1111 -> 2222"), "{e}");
+    // Another weights file (a checkpoint) is added to the record.
+    run.check_and_record(Inputs::Weights, m(&[("epoch_001.safetensors", "3333")]))
+        .unwrap();
+    assert_eq!(run.meta.weights_sha256.len(), 2);
+    // The record still names what the run started with.
+    let meta: RunMeta =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    assert_eq!(meta.dataset_checksums["reach/a"], "aaaa");
+    assert_eq!(meta.weights_sha256["w.safetensors"], "1111");
+    assert_eq!(meta.weights_sha256["epoch_001.safetensors"], "3333");
+}

@@ -1,0 +1,357 @@
+//! Chapter 4 in the report: Table 4.5, Fig 4.7's bars, reward curves,
+//! trajectory maps and the graded clips of Figs 4.18-4.19, with the claims of
+//! §4.3.3-4.3.4 they decide.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use o2a_core::results::MetricRow;
+use o2a_core::task::{Shift, Task};
+
+use crate::{
+    METHODS, ReportError, SimRun, Written, metric, metric_at, plots, pm, read_text, write,
+};
+
+/// Writes Chapter 4's files and README section; returns its verdicts.
+pub(crate) fn write_chapter(
+    out: &Path,
+    sims: &[SimRun],
+    graded: &[(String, Vec<MetricRow>, String)],
+    thesis_pearson: &dyn Fn(Task, Shift, &str) -> Option<(f64, f64)>,
+    readme: &mut String,
+    written: &mut Written,
+) -> Result<Vec<(String, String)>, ReportError> {
+    // Chapter 4.
+    readme.push_str("## Chapter 4: observational learning in simulation\n\n");
+    let mut table45 = String::from(
+        "# Table 4.5 — Pearson correlation of per-episode rewards with the oracle (top runs)\n\nOurs (mean ± std over the top runs) / thesis.\n\n",
+    );
+    let mut csv = String::from(
+        "task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std\n",
+    );
+    let mut claims: Vec<(String, String)> = Vec::new();
+    for task in [Task::Reach, Task::Push] {
+        let runs: Vec<&SimRun> = sims
+            .iter()
+            .filter(|s| s.task == task && s.canonical)
+            .collect();
+        let all_runs: Vec<&SimRun> = sims.iter().filter(|s| s.task == task).collect();
+        let shifts: Vec<Shift> = Shift::ALL
+            .into_iter()
+            .filter(|s| runs.iter().any(|r| r.shift == *s))
+            .collect();
+        let methods: Vec<String> = METHODS
+            .iter()
+            .filter(|m| {
+                runs.iter()
+                    .any(|r| metric(&r.rows, m, "completion_mean").is_some())
+            })
+            .map(|m| m.to_string())
+            .collect();
+        if shifts.is_empty() {
+            readme.push_str(&format!(
+                "- {task}: not yet run (`make fig-4.7` runs `experiments/sim_{task}_*.yaml`).\n"
+            ));
+            continue;
+        }
+        table45.push_str(&format!(
+            "## {task}\n\n| method | {} |\n|---|{}\n",
+            shifts
+                .iter()
+                .map(|s| s.name())
+                .collect::<Vec<_>>()
+                .join(" | "),
+            "---|".repeat(shifts.len())
+        ));
+        let mut values = Vec::new();
+        for m in &methods {
+            let mut cells = Vec::new();
+            let mut bars = Vec::new();
+            for sh in &shifts {
+                let r = runs.iter().find(|r| r.shift == *sh);
+                let get = |n: &str| r.and_then(|r| metric(&r.rows, m, n));
+                let rho = get("pearson_mean").zip(get("pearson_std"));
+                let comp = get("completion_mean").zip(get("completion_std"));
+                let th = thesis_pearson(task, *sh, m);
+                cells.push(format!("{} / {}", pm(rho), pm(th)));
+                bars.push(comp);
+                let f = |v: Option<(f64, f64)>| {
+                    v.map(|(a, b)| format!("{a:.6},{b:.6}"))
+                        .unwrap_or_else(|| ",".into())
+                };
+                csv.push_str(&format!(
+                    "{task},{m},{sh},{},{},{}\n",
+                    f(rho),
+                    f(comp),
+                    f(th)
+                ));
+            }
+            table45.push_str(&format!("| {m} | {} |\n", cells.join(" | ")));
+            values.push(bars);
+        }
+        table45.push('\n');
+        let title = format!("Fig 4.7 ({task}): task completion, top runs, mean ± std");
+        let files = plots::bars(
+            &out.join("figures").join(format!("fig_4_7_{task}")),
+            &plots::Bars {
+                title: &title,
+                y_label: "task completion",
+                groups: &shifts.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+                series: &methods,
+                values: &values,
+            },
+        )?;
+        readme.push_str(&format!(
+            "### {task}\n\n![Fig 4.7 {task}](figures/fig_4_7_{task}.png)\n\n"
+        ));
+        written.files.extend(files);
+
+        // Claims (§4.3.3-4.3.4) over the shifts run.
+        let o2a_rhos: Vec<f64> = runs
+            .iter()
+            .filter(|r| !r.shift.is_layout())
+            .filter_map(|r| metric(&r.rows, "o2a_pool5", "pearson_mean"))
+            .collect();
+        if !o2a_rhos.is_empty() {
+            let holds = o2a_rhos.iter().all(|r| *r > 0.5);
+            claims.push((
+                format!("{task}: O2A (pool5) rewards correlate with the oracle, ρ > 0.5 under every shift (Table 4.5)"),
+                format!(
+                    "{} (ours: {} of {} shifts above 0.5)",
+                    if holds { "holds" } else { "does not hold" },
+                    o2a_rhos.iter().filter(|r| **r > 0.5).count(),
+                    o2a_rhos.len()
+                ),
+            ));
+        }
+        let mut wins = 0;
+        let mut total = 0;
+        for r in runs.iter().filter(|r| !r.shift.is_layout()) {
+            let c = |m: &str| metric(&r.rows, m, "completion_mean");
+            if let (Some(o), Some(b1), Some(b2)) =
+                (c("o2a_pool5"), c("baseline_1"), c("baseline_2"))
+            {
+                total += 1;
+                if o > b1 && o > b2 {
+                    wins += 1;
+                }
+            }
+        }
+        if total > 0 {
+            claims.push((
+                format!("{task}: O2A outperforms both baselines in task completion (Fig 4.7)"),
+                format!(
+                    "{} (ours: better than both under {wins} of {total} shifts)",
+                    if wins == total {
+                        "holds"
+                    } else {
+                        "does not hold"
+                    }
+                ),
+            ));
+        }
+
+        // Reward curves: each method's per-episode reward, min-max normalised
+        // within the method and averaged over its runs (rewards of different
+        // extractors have different scales), and the oracle's completion.
+        for r in &all_runs {
+            let text = read_text(&r.dir.join("episodes.csv"))?;
+            let mut acc: BTreeMap<(String, usize), (f64, usize)> = BTreeMap::new();
+            let mut per_method: BTreeMap<String, Vec<(usize, f64)>> = BTreeMap::new();
+            for line in text.lines().skip(1) {
+                let f: Vec<&str> = line.split(',').collect();
+                if f.len() < 4 {
+                    continue;
+                }
+                if let (Ok(ep), Ok(rw)) = (f[2].parse::<usize>(), f[3].parse::<f64>()) {
+                    per_method
+                        .entry(f[0].to_string())
+                        .or_default()
+                        .push((ep, rw));
+                }
+            }
+            for (m, v) in &per_method {
+                let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |(a, b), (_, x)| {
+                    (a.min(*x), b.max(*x))
+                });
+                for (ep, x) in v {
+                    let e = acc.entry((m.clone(), *ep)).or_default();
+                    e.0 += if hi > lo { (x - lo) / (hi - lo) } else { 0.0 };
+                    e.1 += 1;
+                }
+            }
+            let series: Vec<(String, Vec<(f64, f64)>)> = methods
+                .iter()
+                .map(|m| {
+                    let pts = acc
+                        .iter()
+                        .filter(|((mm, _), _)| mm == m)
+                        .map(|((_, ep), (s, n))| (*ep as f64 + 1.0, s / *n as f64))
+                        .collect();
+                    (m.clone(), pts)
+                })
+                .collect();
+            let title = format!(
+                "{}: reward per episode (normalised per method, mean over runs)",
+                r.name
+            );
+            written.files.extend(plots::lines(
+                &out.join("figures").join(format!("rewards_{}", r.name)),
+                &plots::Lines {
+                    title: &title,
+                    x_label: "episode",
+                    y_label: "normalised reward",
+                    series: &series,
+                },
+            )?);
+        }
+        readme.push_str(&format!(
+            "Reward curves: {}\n\n",
+            all_runs
+                .iter()
+                .map(|r| {
+                    let label = if r.canonical { r.shift.name() } else { &r.name };
+                    format!("[{label}](figures/rewards_{}.png)", r.name)
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+
+        // Trajectory maps of the best run of each method (Figs 4.10-4.17).
+        readme.push_str("Trajectory maps (Figs 4.10–4.17: the best run of O2A, and of the oracle for reference; every episode drawn, the top-5 by reward in red):\n\n");
+        for r in &all_runs {
+            let traj = read_text(&r.dir.join("trajectories.csv"))?;
+            let goal = std::fs::read_to_string(r.dir.join("world.json"))
+                .ok()
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                .and_then(|v| Some((v["goal"][0].as_f64()?, v["goal"][1].as_f64()?)));
+            let mut by: BTreeMap<(String, usize, usize), (f64, Vec<(f64, f64)>)> = BTreeMap::new();
+            for line in traj.lines().skip(1) {
+                let f: Vec<&str> = line.split(',').collect();
+                if f.len() != 7 {
+                    continue;
+                }
+                let (Ok(run), Ok(ep), Ok(rw), Ok(x), Ok(y)) = (
+                    f[1].parse::<usize>(),
+                    f[2].parse::<usize>(),
+                    f[3].parse::<f64>(),
+                    f[5].parse::<f64>(),
+                    f[6].parse::<f64>(),
+                ) else {
+                    continue;
+                };
+                let e = by
+                    .entry((f[0].to_string(), run, ep))
+                    .or_insert((rw, vec![]));
+                e.1.push((x, y));
+            }
+            let mut cells = Vec::new();
+            // The thesis draws the maps of O2A (Figs 4.10-4.17); the oracle's for reference.
+            for m in methods
+                .iter()
+                .filter(|m| m.starts_with("o2a_") || *m == "oracle")
+            {
+                let best_run = r
+                    .rows
+                    .iter()
+                    .filter(|x| &x.variant == m && x.metric == "top_completion")
+                    .map(|x| x.seed as usize)
+                    .next();
+                let Some(br) = best_run else { continue };
+                let paths: Vec<(f64, Vec<(f64, f64)>)> = by
+                    .iter()
+                    .filter(|((mm, run, _), _)| mm == m && *run == br)
+                    .map(|(_, v)| v.clone())
+                    .collect();
+                if paths.is_empty() {
+                    continue;
+                }
+                let stem = out.join("figures").join(format!("traj_{}_{m}", r.name));
+                let title = format!("{} {m} (run {br})", r.name);
+                written.files.extend(plots::trajectory_map(
+                    &stem,
+                    &plots::TrajectoryMap {
+                        title: &title,
+                        paths: &paths,
+                        goal,
+                    },
+                )?);
+                cells.push(format!("[{m}](figures/traj_{}_{m}.png)", r.name));
+            }
+            readme.push_str(&format!("- {}: {}\n", r.name, cells.join(", ")));
+        }
+        readme.push('\n');
+    }
+    // Figs 4.18-4.19: rewards of graded clips.
+    for (name, rows, md) in graded {
+        let p = out.join(format!("{name}.md"));
+        write(&p, md)?;
+        written.files.push(p);
+        let mut clips: Vec<(u64, f64)> = rows
+            .iter()
+            .filter(|r| r.variant == "clips" && r.metric == "completion")
+            .map(|r| (r.seed, r.value))
+            .collect();
+        clips.sort_by_key(|c| c.0);
+        let groups: Vec<String> = clips
+            .iter()
+            .map(|(i, c)| format!("clip {} ({c:.2})", i + 1))
+            .collect();
+        let methods: Vec<String> = METHODS
+            .iter()
+            .filter(|m| {
+                rows.iter()
+                    .any(|r| &r.variant == *m && r.metric == "reward")
+            })
+            .map(|m| m.to_string())
+            .collect();
+        let values: Vec<Vec<Option<(f64, f64)>>> = methods
+            .iter()
+            .map(|m| {
+                let rs: Vec<f64> = clips
+                    .iter()
+                    .map(|(i, _)| metric_at(rows, m, "reward", *i).unwrap_or(f64::NAN))
+                    .collect();
+                let (lo, hi) = rs
+                    .iter()
+                    .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+                rs.iter()
+                    .map(|v| (hi > lo).then(|| ((v - lo) / (hi - lo), 0.0)))
+                    .collect()
+            })
+            .collect();
+        let title = format!(
+            "Figs 4.18-4.19 ({name}): reward of graded clips, min-max normalised per method"
+        );
+        written.files.extend(plots::bars(
+            &out.join("figures").join(format!("graded_{name}")),
+            &plots::Bars {
+                title: &title,
+                y_label: "normalised reward",
+                groups: &groups,
+                series: &methods,
+                values: &values,
+            },
+        )?);
+        readme.push_str(&format!(
+            "### Graded clips ({name}, Figs 4.18–4.19)\n\n![graded](figures/graded_{name}.png)\n\n[table]({name}.md)\n\n"
+        ));
+    }
+    let p = out.join("table_4_5.md");
+    write(&p, &table45)?;
+    written.files.push(p);
+    let p = out.join("table_4_5.csv");
+    write(&p, &csv)?;
+    written.files.push(p);
+    readme.push_str(
+        "Tables: [Table 4.5](table_4_5.md) ([CSV](table_4_5.csv)).\n\nPer-experiment tables:\n\n",
+    );
+    for s in sims {
+        let p = out.join(format!("{}.md", s.name));
+        write(&p, &s.table_md)?;
+        written.files.push(p);
+        readme.push_str(&format!("- [{}]({}.md)\n", s.name, s.name));
+    }
+
+    Ok(claims)
+}

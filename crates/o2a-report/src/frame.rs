@@ -1,0 +1,143 @@
+//! Results as a data frame (polars): every complete run's long-format
+//! metrics in one `DataFrame` (`experiment, variant, seed, step, metric,
+//! value`), the group-by queries the reports and baselines share, and the
+//! Parquet file `o2a report` writes for notebooks (`reports/metrics.parquet`).
+//!
+//! polars lives in this crate only: it adds minutes to a cold build, and the
+//! hot crates (runner, model, learners) do not need it.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use o2a_core::results::MetricRow;
+use polars::prelude::*;
+
+use crate::ReportError;
+
+fn perr(path: &Path) -> impl FnOnce(PolarsError) -> ReportError + '_ {
+    move |e| ReportError::Format {
+        path: path.to_path_buf(),
+        message: format!("polars: {e}"),
+    }
+}
+
+/// The long-format rows as a data frame, in their order.
+pub fn metrics_frame(rows: &[MetricRow]) -> PolarsResult<DataFrame> {
+    let text = |f: fn(&MetricRow) -> &str| rows.iter().map(f).collect::<Vec<&str>>();
+    df!(
+        "experiment" => text(|r| &r.experiment),
+        "variant" => text(|r| &r.variant),
+        "seed" => rows.iter().map(|r| r.seed).collect::<Vec<u64>>(),
+        "step" => rows.iter().map(|r| r.step).collect::<Vec<u64>>(),
+        "metric" => text(|r| &r.metric),
+        "value" => rows.iter().map(|r| r.value).collect::<Vec<f64>>(),
+    )
+}
+
+/// Mean of each (experiment, variant, metric) over its seeds and steps,
+/// ignoring NaN and infinite values; sorted by the three keys.
+pub fn means(df: &DataFrame) -> PolarsResult<DataFrame> {
+    df.clone()
+        .lazy()
+        .filter(col("value").is_finite())
+        .group_by([col("experiment"), col("variant"), col("metric")])
+        .agg([col("value").mean()])
+        .sort(
+            ["experiment", "variant", "metric"],
+            SortMultipleOptions::default().with_maintain_order(true),
+        )
+        .collect()
+}
+
+/// [`means`] as `experiment/variant/metric` -> mean, the form baselines use.
+pub fn means_by_key(rows: &[MetricRow]) -> PolarsResult<BTreeMap<String, f64>> {
+    let m = means(&metrics_frame(rows)?)?;
+    let text = |name: &str| -> PolarsResult<Vec<String>> {
+        let c = m.column(name)?.str()?;
+        Ok((0..c.len())
+            .map(|i| c.get(i).unwrap_or_default().to_string())
+            .collect())
+    };
+    let (e, v, k) = (text("experiment")?, text("variant")?, text("metric")?);
+    let values = m.column("value")?.f64()?;
+    Ok((0..m.height())
+        .filter_map(|i| {
+            values
+                .get(i)
+                .map(|x| (crate::compare::key(&e[i], &v[i], &k[i]), x))
+        })
+        .collect())
+}
+
+/// Writes `df` as Parquet to `path`, atomically (a temporary sibling,
+/// renamed), so a reader never sees half a file.
+pub fn write_parquet(df: &mut DataFrame, path: &Path) -> Result<(), ReportError> {
+    let mut bytes = Vec::new();
+    ParquetWriter::new(&mut bytes)
+        .finish(df)
+        .map_err(perr(path))?;
+    o2a_core::atomic::write_atomic(path, &bytes).map_err(ReportError::io(path))
+}
+
+/// Reads a Parquet file written by [`write_parquet`].
+pub fn read_parquet(path: &Path) -> Result<DataFrame, ReportError> {
+    let file = std::fs::File::open(path).map_err(ReportError::io(path))?;
+    ParquetReader::new(file).finish().map_err(perr(path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(experiment: &str, variant: &str, seed: u64, metric: &str, value: f64) -> MetricRow {
+        MetricRow {
+            experiment: experiment.into(),
+            variant: variant.into(),
+            seed,
+            step: 0,
+            metric: metric.into(),
+            value,
+        }
+    }
+
+    #[test]
+    fn means_group_by_run_variant_and_metric_and_skip_nan() {
+        let rows = [
+            row("e", "a", 0, "ari", 0.5),
+            row("e", "a", 1, "ari", 0.7),
+            row("e", "a", 2, "ari", f64::NAN),
+            row("e", "b", 0, "ari", 0.25),
+            row("d", "a", 0, "rho", -1.0),
+            row("d", "a", 1, "rho", f64::INFINITY),
+        ];
+        let m = means_by_key(&rows).unwrap();
+        // worked by hand: (0.5 + 0.7) / 2, 0.25, -1
+        assert_eq!(m.len(), 3);
+        assert!((m["e/a/ari"] - 0.6).abs() < 1e-15);
+        assert_eq!(m["e/b/ari"], 0.25);
+        assert_eq!(m["d/a/rho"], -1.0);
+        // a metric whose every value is NaN has no mean
+        assert!(
+            !means_by_key(&[row("e", "a", 0, "x", f64::NAN)])
+                .unwrap()
+                .contains_key("e/a/x")
+        );
+    }
+
+    #[test]
+    fn parquet_round_trips_the_frame() {
+        let rows = [row("e", "a", 3, "ari", 0.5), row("e", "b", 4, "rho", -0.25)];
+        let mut df = metrics_frame(&rows).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("m.parquet");
+        write_parquet(&mut df, &p).unwrap();
+        let back = read_parquet(&p).unwrap();
+        assert!(back.equals(&df), "{back:?}");
+        // the same frame gives the same bytes (reports are byte-reproducible)
+        let first = std::fs::read(&p).unwrap();
+        write_parquet(&mut df, &p).unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), first);
+        let e = read_parquet(&dir.path().join("none.parquet")).unwrap_err();
+        assert!(e.to_string().contains("none.parquet"), "{e}");
+    }
+}

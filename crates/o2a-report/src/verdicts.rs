@@ -1,0 +1,121 @@
+//! The README's verdicts on the thesis's claims, each computed from the
+//! runs it names.
+
+use std::path::PathBuf;
+
+use o2a_core::results::{MetricRow, read_metrics_csv};
+use o2a_core::task::Task;
+
+use crate::{SimRun, metric};
+
+/// Appends the verdicts table to `readme`: Chapter 4's `claims` first, then
+/// Table 3.6's, Fig 6.2's (`anova_claims`) and Figs 4.18-4.19's.
+pub(crate) fn write_verdicts(
+    sims: &[SimRun],
+    analyses: &[(String, PathBuf, String)],
+    graded: &[(String, Vec<MetricRow>, String)],
+    mut claims: Vec<(String, String)>,
+    anova_claims: Vec<(String, String)>,
+    readme: &mut String,
+) -> Result<(), crate::ReportError> {
+    for (name, dir, _) in analyses {
+        let rows = read_metrics_csv(&dir.join("metrics.csv"))?;
+        let aris: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.variant == "Baseline-R" && r.metric == "eval/ari")
+            .map(|r| r.value)
+            .collect();
+        if !aris.is_empty() {
+            let m = o2a_analysis::mean_std(&aris).0;
+            claims.push((
+                format!("{name}: random weights give action vectors that do not cluster by task (Baseline-R ARI 0.07, Table 3.6)"),
+                format!("{} (ours: ARI {m:.2} over {} clustering seeds)", if m < 0.2 { "holds" } else { "does not hold" }, aris.len()),
+            ));
+        }
+    }
+    // Table 3.6's central comparison: pre-trained pool5 against random weights
+    // of the same network (our CPU-profile control).
+    let ari_of = |run: &str, variant: &str| -> Option<f64> {
+        let (_, dir, _) = analyses.iter().find(|(n, _, _)| n == run)?;
+        let rows = read_metrics_csv(&dir.join("metrics.csv")).ok()?;
+        let v: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.variant == variant && r.metric == "eval/ari")
+            .map(|r| r.value)
+            .collect();
+        (!v.is_empty()).then(|| o2a_analysis::mean_std(&v).0)
+    };
+    if let (Some(p), Some(r)) = (
+        ari_of("table_3_6_synth_lmd_pretrained", "pool5"),
+        ari_of("table_3_6_synth_lmd_cpu_random", "Baseline-R"),
+    ) {
+        claims.push((
+            "pre-training for action recognition makes pool5 cluster the tasks better than random weights (Table 3.6: 0.26 vs 0.07)".to_string(),
+            format!(
+                "{} (ours, SynthLMD, CPU profile pre-trained on the generic set: {p:.2} vs {r:.2} with random weights)",
+                if p > r { "holds" } else { "does not hold" }
+            ),
+        ));
+    }
+    // The same claim with a real pre-trained network, on the real
+    // demonstrations: Kinetics-400 I3D against its own random weights.
+    for tap in ["mixed_5c", "logits"] {
+        if let (Some(p), Some(r)) = (
+            ari_of("table_3_6_thesis_demos_i3d", tap),
+            ari_of(
+                "table_3_6_thesis_demos_i3d_random",
+                &format!("{tap} (random weights)"),
+            ),
+        ) {
+            claims.push((
+                format!("pre-training for action recognition makes the action vector cluster the tasks better than random weights (Table 3.6: 0.26 vs 0.07), I3D {tap}"),
+                format!(
+                    "{} (ours, the 9 real thesis demonstrations, reach vs push, I3D pre-trained on Kinetics-400: {p:.2} vs {r:.2} with random weights)",
+                    if p > r { "holds" } else { "does not hold" }
+                ),
+            ));
+        }
+    }
+    claims.extend(anova_claims);
+    for (name, rows, _) in graded {
+        if let Some(rho) = metric(rows, "o2a_pool5", "pearson") {
+            claims.push((
+                format!("{name}: the O2A reward rises with task completion (Figs 4.18–4.19)"),
+                format!(
+                    "{} (ours: Pearson r = {rho:.2} over the graded clips)",
+                    if rho > 0.5 { "holds" } else { "does not hold" }
+                ),
+            ));
+        }
+    }
+    readme.push_str("\n## Verdicts on the thesis's claims\n\nEach verdict is computed from the runs it names; which network each run used is in **Extractors** above (the Chapter 4 verdicts come from C3D runs, most with seeded random weights).\n\n| claim | verdict |\n|---|---|\n");
+    for (c, v) in &claims {
+        readme.push_str(&format!("| {c} | {v} |\n"));
+    }
+    for task in [Task::Reach, Task::Push] {
+        if !sims.iter().any(|s| s.task == task) {
+            readme.push_str(&format!(
+                "| {task}: O2A vs baselines and oracle (Fig 4.7, Table 4.5) | not yet run |\n"
+            ));
+        }
+    }
+    readme.push_str("| Layout shifts L-L / L-R: O2A fails (§4.3.6) | ");
+    let layout: Vec<f64> = sims
+        .iter()
+        .filter(|s| s.canonical && s.shift.is_layout())
+        .filter_map(|s| metric(&s.rows, "o2a_pool5", "completion_mean"))
+        .collect();
+    readme.push_str(&if layout.is_empty() {
+        "not yet run |\n".to_string()
+    } else {
+        format!(
+            "ours: O2A completion {} |\n",
+            layout
+                .iter()
+                .map(|v| format!("{v:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    });
+    Ok(())
+}
