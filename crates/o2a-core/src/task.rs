@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 /// The three simulated tasks (Table 4.1, §4.3.7).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Task {
     /// Bring the gripper to the blue target zone.
@@ -48,7 +48,7 @@ impl Task {
 }
 
 /// The domain shifts of Table 4.3, plus the layout shifts of §4.3.6.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub enum Shift {
     I,
     V,

@@ -30,6 +30,10 @@ pub(crate) fn write_chapter(
         "task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std\n",
     );
     let mut claims: Vec<(String, String)> = Vec::new();
+    let summary = crate::frame::sim_summary(sims).map_err(|e| ReportError::Format {
+        path: out.join("table_4_5.md"),
+        message: format!("polars: {e}"),
+    })?;
     for task in [Task::Reach, Task::Push] {
         let runs: Vec<&SimRun> = sims
             .iter()
@@ -43,8 +47,9 @@ pub(crate) fn write_chapter(
         let methods: Vec<String> = METHODS
             .iter()
             .filter(|m| {
-                runs.iter()
-                    .any(|r| metric(&r.rows, m, "completion_mean").is_some())
+                runs.iter().any(|r| {
+                    summary.contains_key(&(task, r.shift, m.to_string(), "completion_mean".into()))
+                })
             })
             .map(|m| m.to_string())
             .collect();
@@ -68,8 +73,7 @@ pub(crate) fn write_chapter(
             let mut cells = Vec::new();
             let mut bars = Vec::new();
             for sh in &shifts {
-                let r = runs.iter().find(|r| r.shift == *sh);
-                let get = |n: &str| r.and_then(|r| metric(&r.rows, m, n));
+                let get = |n: &str| summary.get(&(task, *sh, m.clone(), n.to_string())).copied();
                 let rho = get("pearson_mean").zip(get("pearson_std"));
                 let comp = get("completion_mean").zip(get("completion_std"));
                 let th = thesis_pearson(task, *sh, m);

@@ -10,9 +10,10 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use o2a_core::results::MetricRow;
+use o2a_core::task::{Shift, Task};
 use polars::prelude::*;
 
-use crate::ReportError;
+use crate::{ReportError, SimRun};
 
 fn perr(path: &Path) -> impl FnOnce(PolarsError) -> ReportError + '_ {
     move |e| ReportError::Format {
@@ -65,6 +66,68 @@ pub fn means_by_key(rows: &[MetricRow]) -> PolarsResult<BTreeMap<String, f64>> {
             values
                 .get(i)
                 .map(|x| (crate::compare::key(&e[i], &v[i], &k[i]), x))
+        })
+        .collect())
+}
+
+/// The summary metrics Table 4.5 and Fig 4.7 show.
+const SIM_SUMMARY: [&str; 4] = [
+    "pearson_mean",
+    "pearson_std",
+    "completion_mean",
+    "completion_std",
+];
+
+/// One cell of Table 4.5 / Fig 4.7: task, shift, method, summary metric.
+pub(crate) type SimCell = (Task, Shift, String, String);
+
+/// Table 4.5's and Fig 4.7's values, one polars query over the canonical sim
+/// runs (`sim_<task>_<shift>`): per (task, shift, method, summary metric),
+/// the value the run wrote.
+pub(crate) fn sim_summary(sims: &[SimRun]) -> PolarsResult<BTreeMap<SimCell, f64>> {
+    let runs: Vec<&SimRun> = sims.iter().filter(|s| s.canonical).collect();
+    let rows: Vec<(&SimRun, &MetricRow)> = runs
+        .iter()
+        .flat_map(|s| s.rows.iter().map(move |r| (*s, r)))
+        .collect();
+    let text = |f: &dyn Fn(&SimRun, &MetricRow) -> String| {
+        rows.iter().map(|(s, r)| f(s, r)).collect::<Vec<String>>()
+    };
+    let df = df!(
+        "task" => text(&|s, _| s.task.to_string()),
+        "shift" => text(&|s, _| s.shift.to_string()),
+        "variant" => text(&|_, r| r.variant.clone()),
+        "metric" => text(&|_, r| r.metric.clone()),
+        "value" => rows.iter().map(|(_, r)| r.value).collect::<Vec<f64>>(),
+    )?;
+    let wanted = SIM_SUMMARY
+        .iter()
+        .map(|m| col("metric").eq(lit(*m)))
+        .reduce(|a, b| a.or(b))
+        .expect("four metrics");
+    let cells = df
+        .lazy()
+        .filter(wanted)
+        .group_by_stable([col("task"), col("shift"), col("variant"), col("metric")])
+        .agg([col("value").first()])
+        .collect()?;
+    let get = |name: &str| -> PolarsResult<Vec<String>> {
+        let c = cells.column(name)?.str()?;
+        Ok((0..c.len())
+            .map(|i| c.get(i).unwrap_or_default().to_string())
+            .collect())
+    };
+    let (t, sh, v, m) = (get("task")?, get("shift")?, get("variant")?, get("metric")?);
+    let values = cells.column("value")?.f64()?;
+    Ok((0..cells.height())
+        .filter_map(|i| {
+            let key = (
+                Task::parse(&t[i])?,
+                Shift::named(&sh[i])?,
+                v[i].clone(),
+                m[i].clone(),
+            );
+            Some((key, values.get(i)?))
         })
         .collect())
 }
