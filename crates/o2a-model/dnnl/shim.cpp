@@ -44,8 +44,23 @@ struct o2a_dnnl_conv {
     memory scratch;         // this primitive's own scratchpad (see below)
     bool bf16;
     std::string impl;
+    reorder to_half;          // f32 -> bf16 of the input, built once (bf16 only)
+    memory to_half_scratch;   // its own scratchpad
     std::mutex mu;  // one execution at a time per primitive
 };
+
+namespace {
+
+// Reorders get their own scratchpad too: with the library's (shared between
+// threads in Debian's build) two threads reordering at once could overwrite
+// each other's.
+primitive_attr user_scratchpad() {
+    primitive_attr a;
+    a.set_scratchpad_mode(scratchpad_mode::user);
+    return a;
+}
+
+}  // namespace
 
 extern "C" {
 
@@ -112,8 +127,16 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
         // Each primitive gets its own instead.
         attr.set_scratchpad_mode(scratchpad_mode::user);
         convolution_forward::primitive_desc pd(d, attr, cpu());
+        auto user_md = memory::desc(spatial(src), f32, act_tag);
+        reorder to_half;
+        memory to_half_scratch;
+        if (bf16) {
+            reorder::primitive_desc rpd(cpu(), user_md, cpu(), src_md, user_scratchpad());
+            to_half = reorder(rpd);
+            to_half_scratch = memory(rpd.scratchpad_desc(), cpu());
+        }
         auto c = new o2a_dnnl_conv{convolution_forward(pd),
-                                   memory::desc(spatial(src), f32, act_tag),
+                                   user_md,
                                    src_md,
                                    dst_md,
                                    memory(pd.weights_desc(), cpu()),
@@ -122,10 +145,17 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
                                    memory(pd.scratchpad_desc(), cpu()),
                                    bf16 != 0,
                                    pd.impl_info_str(),
+                                   to_half,
+                                   to_half_scratch,
                                    {}};
         memory wuser({wdims, f32, wtag}, cpu(), const_cast<float*>(w));
         stream s(cpu());
-        reorder(wuser, c->weights).execute(s, wuser, c->weights);
+        reorder::primitive_desc wpd(cpu(), wuser.get_desc(), cpu(), c->weights.get_desc(),
+                                    user_scratchpad());
+        memory wscratch(wpd.scratchpad_desc(), cpu());
+        reorder(wpd).execute(s, {{DNNL_ARG_FROM, wuser},
+                                 {DNNL_ARG_TO, c->weights},
+                                 {DNNL_ARG_SCRATCHPAD, wscratch}});
         s.wait();
         std::memcpy(c->bias.get_data_handle(), b, sizeof(float) * oc);
         return c;
@@ -143,7 +173,9 @@ int o2a_dnnl_conv_exec(o2a_dnnl_conv* c, const float* src, float* dst, char* err
         memory user(c->src_user, cpu(), const_cast<float*>(src));
         memory out(c->dst, cpu(), dst);
         if (c->bf16) {
-            reorder(user, c->half).execute(s, user, c->half);
+            c->to_half.execute(s, {{DNNL_ARG_FROM, user},
+                                   {DNNL_ARG_TO, c->half},
+                                   {DNNL_ARG_SCRATCHPAD, c->to_half_scratch}});
             c->prim.execute(s, {{DNNL_ARG_SRC, c->half},
                                 {DNNL_ARG_WEIGHTS, c->weights},
                                 {DNNL_ARG_BIAS, c->bias},
