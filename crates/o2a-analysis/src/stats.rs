@@ -33,6 +33,108 @@ pub fn mean_std(v: &[f64]) -> (f64, f64) {
     (m, var.sqrt())
 }
 
+/// 1-based ranks with ties given their average rank (scipy's
+/// `rankdata(method="average")`); NaN sorts last.
+pub fn ranks(v: &[f64]) -> Vec<f64> {
+    let mut order: Vec<usize> = (0..v.len()).collect();
+    order.sort_by(|&a, &b| v[a].total_cmp(&v[b]));
+    let mut r = vec![0.0; v.len()];
+    let mut i = 0;
+    while i < order.len() {
+        let mut j = i;
+        while j + 1 < order.len() && v[order[j + 1]] == v[order[i]] {
+            j += 1;
+        }
+        // positions i..=j (0-based) share the mean of ranks i+1..=j+1
+        let avg = (i + j) as f64 / 2.0 + 1.0;
+        for &k in &order[i..=j] {
+            r[k] = avg;
+        }
+        i = j + 1;
+    }
+    r
+}
+
+/// Spearman's rank correlation: Pearson's on average ranks (scipy's
+/// `spearmanr`); `None` where either side is constant or lengths differ.
+pub fn spearman(x: &[f64], y: &[f64]) -> Option<f64> {
+    if x.len() != y.len() {
+        return None;
+    }
+    pearson(&ranks(x), &ranks(y))
+}
+
+/// Pairwise ranking accuracy of a reward against a reference (e.g. task
+/// completion): over the pairs whose reference values differ, the fraction
+/// the reward orders the same way, a tie in the reward counting one half.
+/// Without ties it is (Kendall's tau + 1) / 2. `None` with no such pair.
+pub fn ranking_accuracy(reward: &[f64], reference: &[f64]) -> Option<f64> {
+    if reward.len() != reference.len() {
+        return None;
+    }
+    let (mut agree, mut pairs) = (0.0, 0usize);
+    for i in 0..reward.len() {
+        for j in i + 1..reward.len() {
+            let d = reference[i] - reference[j];
+            if d == 0.0 || !d.is_finite() {
+                continue;
+            }
+            pairs += 1;
+            let e = reward[i] - reward[j];
+            if e == 0.0 {
+                agree += 0.5;
+            } else if (e > 0.0) == (d > 0.0) {
+                agree += 1.0;
+            }
+        }
+    }
+    (pairs > 0).then(|| agree / pairs as f64)
+}
+
+/// Percentile bootstrap confidence interval of a paired statistic: `resamples`
+/// resamplings of the pairs with replacement (ChaCha8 from `seed`, so the same
+/// seed gives the same interval), the statistic of each, and the
+/// `(1 - level) / 2` and `(1 + level) / 2` quantiles (linear interpolation, as
+/// numpy's default). Resamples where the statistic is undefined are dropped;
+/// `None` when fewer than half remain.
+pub fn bootstrap_ci(
+    x: &[f64],
+    y: &[f64],
+    statistic: impl Fn(&[f64], &[f64]) -> Option<f64>,
+    resamples: usize,
+    level: f64,
+    seed: u64,
+) -> Option<(f64, f64)> {
+    use rand::{Rng, SeedableRng};
+    if x.len() != y.len() || x.is_empty() || resamples == 0 || !(0.0..1.0).contains(&level) {
+        return None;
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let n = x.len();
+    let (mut bx, mut by) = (vec![0.0; n], vec![0.0; n]);
+    let mut stats: Vec<f64> = Vec::with_capacity(resamples);
+    for _ in 0..resamples {
+        for k in 0..n {
+            let i = rng.random_range(0..n);
+            bx[k] = x[i];
+            by[k] = y[i];
+        }
+        if let Some(v) = statistic(&bx, &by).filter(|v| v.is_finite()) {
+            stats.push(v);
+        }
+    }
+    if stats.len() * 2 < resamples {
+        return None;
+    }
+    stats.sort_by(f64::total_cmp);
+    let q = |p: f64| {
+        let h = p * (stats.len() - 1) as f64;
+        let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+        stats[lo] + (h - lo as f64) * (stats[hi] - stats[lo])
+    };
+    Some((q((1.0 - level) / 2.0), q((1.0 + level) / 2.0)))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -62,6 +164,44 @@ mod tests {
         assert_eq!(pearson(&[1.0, 1.0, 1.0], &[1.0, 2.0, 3.0]), None);
         assert_eq!(pearson(&[1.0], &[1.0]), None);
         assert_eq!(pearson(&[1.0, 2.0], &[1.0]), None);
+    }
+
+    #[test]
+    fn ranks_spearman_and_ranking_accuracy_hand_worked() {
+        assert_eq!(ranks(&[10.0, 30.0, 20.0, 20.0]), vec![1.0, 4.0, 2.5, 2.5]);
+        // a monotone transform keeps Spearman at 1; reversing gives -1
+        let x = [1.0, 2.0, 3.0, 4.0];
+        assert!((spearman(&x, &[1.0, 8.0, 27.0, 64.0]).unwrap() - 1.0).abs() < 1e-15);
+        assert!((spearman(&x, &[4.0, 3.0, 2.0, 1.0]).unwrap() + 1.0).abs() < 1e-15);
+        // reference 0, 0.5, 1 and rewards -3, -1, -2: pairs (0,1) agree,
+        // (0,2) agree, (1,2) disagree -> 2/3
+        let acc = ranking_accuracy(&[-3.0, -1.0, -2.0], &[0.0, 0.5, 1.0]).unwrap();
+        assert!((acc - 2.0 / 3.0).abs() < 1e-15);
+        // a tied reward counts one half; tied references are skipped
+        assert_eq!(ranking_accuracy(&[1.0, 1.0], &[0.0, 1.0]), Some(0.5));
+        assert_eq!(ranking_accuracy(&[1.0, 2.0], &[0.5, 0.5]), None);
+    }
+
+    #[test]
+    fn bootstrap_is_seeded_and_brackets_the_mean() {
+        let mean = |a: &[f64], _: &[f64]| Some(a.iter().sum::<f64>() / a.len() as f64);
+        let x: Vec<f64> = (0..400).map(|i| ((i * 37 % 101) as f64) / 101.0).collect();
+        let a = bootstrap_ci(&x, &x, mean, 2000, 0.95, 7).unwrap();
+        assert_eq!(a, bootstrap_ci(&x, &x, mean, 2000, 0.95, 7).unwrap());
+        assert_ne!(a, bootstrap_ci(&x, &x, mean, 2000, 0.95, 8).unwrap());
+        // normal theory: mean ± 1.96 sd / sqrt(n), to within 15% of the width
+        let (m, sd) = mean_std(&x);
+        let half = 1.96 * sd / (x.len() as f64).sqrt();
+        assert!(a.0 < m && m < a.1, "{a:?} {m}");
+        assert!(
+            ((a.1 - a.0) / (2.0 * half) - 1.0).abs() < 0.15,
+            "{a:?} vs ±{half}"
+        );
+        // undefined statistics: a constant sample has no correlation
+        assert_eq!(
+            bootstrap_ci(&[1.0; 5], &[2.0; 5], pearson, 100, 0.95, 0),
+            None
+        );
     }
 
     #[test]

@@ -8,7 +8,7 @@
 use std::path::Path;
 
 use candle_core::Device;
-use o2a_analysis::stats::pearson;
+use o2a_analysis::stats::{bootstrap_ci, pearson, ranking_accuracy, spearman};
 use o2a_core::Experiment;
 use o2a_envs::Env;
 use o2a_envs::demo::DemoStyle;
@@ -68,8 +68,8 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         t.push_str(&format!(" clip {} (completion {c:.2}) |", i + 1));
         rows.push(row("clips", i as u64, "completion", *c));
     }
-    t.push_str(" Pearson r(reward, completion) |\n|---|");
-    t.push_str(&"---:|".repeat(clips.len() + 1));
+    t.push_str(" Pearson r | Spearman ρ | ranking accuracy |\n|---|");
+    t.push_str(&"---:|".repeat(clips.len() + 3));
     t.push('\n');
     for m in &s.methods {
         let name = m.name();
@@ -87,16 +87,42 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             rs.push(r);
         }
         let cs: Vec<f64> = clips.iter().map(|(_, _, c)| *c).collect();
-        let rho = pearson(&rs, &cs).unwrap_or(f64::NAN);
-        rows.push(row(&name, exp.seed, "pearson", rho));
+        // Each score with a 95% percentile-bootstrap interval over the clips
+        // (2000 resamples, seeded by the experiment), as the leaderboard
+        // protocol asks: with a handful of clips the intervals are wide.
+        let scores: [(&str, fn(&[f64], &[f64]) -> Option<f64>); 3] = [
+            ("pearson", pearson),
+            ("spearman", spearman),
+            ("ranking_accuracy", ranking_accuracy),
+        ];
+        let mut cells = Vec::new();
+        for (metric, f) in scores {
+            let v = f(&rs, &cs).unwrap_or(f64::NAN);
+            rows.push(row(&name, exp.seed, metric, v));
+            let ci = bootstrap_ci(&rs, &cs, f, 2000, 0.95, exp.seed);
+            if let Some((lo, hi)) = ci {
+                rows.push(row(&name, exp.seed, &format!("{metric}_ci95_lo"), lo));
+                rows.push(row(&name, exp.seed, &format!("{metric}_ci95_hi"), hi));
+            }
+            cells.push(match ci {
+                Some((lo, hi)) => format!("{v:.3} [{lo:.2}, {hi:.2}]"),
+                None => format!("{v:.3}"),
+            });
+        }
         t.push_str(&format!(
-            "| {name} | {} | {rho:.3} |\n",
+            "| {name} | {} | {} |\n",
             rs.iter()
                 .map(|r| format!("{r:.4}"))
                 .collect::<Vec<_>>()
-                .join(" | ")
+                .join(" | "),
+            cells.join(" | ")
         ));
     }
+    t.push_str(
+        "\nBrackets: 95% percentile-bootstrap intervals over the clips (2000 resamples of the \
+         (reward, completion) pairs, seeded by the experiment's seed). Ranking accuracy: the fraction \
+         of clip pairs with different completions that the reward orders the same way.\n",
+    );
     rd.write_file("table.md", t.as_bytes())?;
     rd.finish(&rows)?;
     Ok(RunOutcome {
