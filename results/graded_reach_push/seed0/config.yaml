@@ -25,6 +25,8 @@ extractor:
   - - pool5
   mean: null
   scale: null
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari
@@ -67,9 +69,10 @@ sim:
   - Baseline2
   - Oracle
   frame_cnn:
+    arch: efficientnet_lite0
     weights:
       kind: file
-      path: experiments/base/../../weights/vgg_cpu_shapes.safetensors
+      path: /work/main/vendor/weights/efficientnet_lite0.safetensors
     width_div: 8
     size: 112
   ddpg:
