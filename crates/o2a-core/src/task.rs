@@ -19,6 +19,11 @@ pub enum Task {
 impl Task {
     pub const ALL: [Task; 3] = [Task::Reach, Task::Push, Task::ReachPush];
 
+    /// A task by its exact name (experiment files).
+    pub fn named(s: &str) -> Option<Task> {
+        Task::ALL.into_iter().find(|t| t.name() == s)
+    }
+
     /// A task by name (`reach-push` too, for the command line).
     pub fn parse(s: &str) -> Option<Task> {
         match s {

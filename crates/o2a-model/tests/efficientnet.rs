@@ -3,17 +3,11 @@
 //! `fixtures/efficientnet_golden.json`), and an ImageNet sanity check on
 //! three CC0 photographs from scikit-image 0.24.0 that `make setup` installs.
 
-use std::path::PathBuf;
+mod common;
 
 use candle_core::{Device, Tensor};
 use o2a_model::dnnl::Precision;
 use o2a_model::efficientnet::{self, EfficientNetLite0};
-
-fn installed(name: &str) -> PathBuf {
-    let p = o2a_core::installed_weights(name);
-    assert!(p.is_file(), "{} is missing: run `make setup`", p.display());
-    p
-}
 
 fn pattern(kind: &str) -> Tensor {
     let mut v = vec![0f32; 3 * 224 * 224];
@@ -34,25 +28,20 @@ fn pattern(kind: &str) -> Tensor {
     Tensor::from_vec(v, (1, 3, 224, 224), &Device::Cpu).unwrap()
 }
 
-fn rel_err(got: &[f32], want: &[f64]) -> f64 {
-    let scale = want.iter().fold(0f64, |m, v| m.max(v.abs()));
-    got.iter()
-        .zip(want)
-        .fold(0f64, |m, (g, w)| m.max((*g as f64 - w).abs()))
-        / scale
-}
-
 #[test]
 fn matches_the_onnxruntime_reference() {
     let golden: serde_json::Value =
         serde_json::from_str(include_str!("fixtures/efficientnet_golden.json")).unwrap();
-    let loaded =
-        EfficientNetLite0::load(&installed(efficientnet::INSTALLED_FILE), &Device::Cpu).unwrap();
+    let loaded = EfficientNetLite0::load(
+        &common::installed(efficientnet::INSTALLED_FILE),
+        &Device::Cpu,
+    )
+    .unwrap();
     // candle and oneDNN f32 to 1e-4. (bf16 is not offered for this network:
     // measured 1.1e-1 relative on the features, its folded BatchNorm scales
     // and depthwise sums lose too much in 8-bit mantissas.)
     let mut backends = vec![(None, 1e-4)];
-    if onednn_required() {
+    if common::onednn_required() {
         backends.push((Some(Precision::F32), 1e-4));
     }
     for (backend, tol) in backends {
@@ -62,30 +51,14 @@ fn matches_the_onnxruntime_reference() {
             let f = net.features(&pattern(kind)).unwrap();
             let l = net.logits(&f).unwrap();
             for (key, got) in [("features", f), ("logits", l)] {
-                let want: Vec<f64> = case[key]
-                    .as_array()
-                    .unwrap()
-                    .iter()
-                    .map(|v| v.as_f64().unwrap())
-                    .collect();
-                let e = rel_err(&got.flatten_all().unwrap().to_vec1::<f32>().unwrap(), &want);
+                let want: Vec<f64> = common::f64s(&case[key]);
+                let e =
+                    common::rel_err(&got.flatten_all().unwrap().to_vec1::<f32>().unwrap(), &want);
                 eprintln!("{kind} {key} {backend:?}: max relative error {e:.2e}");
                 assert!(e <= tol, "{kind} {key} {backend:?}: {e:.3e} > {tol:e}");
             }
         }
     }
-}
-
-/// oneDNN is in every build after `make setup`; `O2A_NO_DNNL=1` opts out.
-fn onednn_required() -> bool {
-    if std::env::var_os("O2A_NO_DNNL").is_some() {
-        return false;
-    }
-    assert!(
-        o2a_model::dnnl::available(),
-        "no oneDNN in this build: `make setup`, or O2A_NO_DNNL=1"
-    );
-    true
 }
 
 /// The top ImageNet class of each photograph is one a person would name:
@@ -94,9 +67,12 @@ fn onednn_required() -> bool {
 /// (657 missile, 744 projectile, 812 space shuttle).
 #[test]
 fn photographs_get_plausible_imagenet_classes() {
-    let net =
-        EfficientNetLite0::load(&installed(efficientnet::INSTALLED_FILE), &Device::Cpu).unwrap();
-    let dir = installed(efficientnet::INSTALLED_FILE)
+    let net = EfficientNetLite0::load(
+        &common::installed(efficientnet::INSTALLED_FILE),
+        &Device::Cpu,
+    )
+    .unwrap();
+    let dir = common::installed(efficientnet::INSTALLED_FILE)
         .parent()
         .unwrap()
         .parent()
@@ -128,9 +104,11 @@ fn photographs_get_plausible_imagenet_classes() {
 #[test]
 fn a_mismatched_file_is_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let mut t =
-        candle_core::safetensors::load(installed(efficientnet::INSTALLED_FILE), &Device::Cpu)
-            .unwrap();
+    let mut t = candle_core::safetensors::load(
+        common::installed(efficientnet::INSTALLED_FILE),
+        &Device::Cpu,
+    )
+    .unwrap();
     t.remove("_blocks.3._bn1.running_var");
     let bad = dir.path().join("bad.safetensors");
     o2a_model::weights::save_safetensors(&bad, &t).unwrap();

@@ -30,10 +30,7 @@ pub(crate) fn write_chapter(
         "task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std\n",
     );
     let mut claims: Vec<(String, String)> = Vec::new();
-    let summary = crate::frame::sim_summary(sims).map_err(|e| ReportError::Format {
-        path: out.join("table_4_5.md"),
-        message: format!("polars: {e}"),
-    })?;
+    let summary = crate::frame::sim_summary(sims)?;
     for task in [Task::Reach, Task::Push] {
         let runs: Vec<&SimRun> = sims
             .iter()

@@ -1,22 +1,12 @@
 //! Metric comparison against a committed baseline (`results/baselines/*.json`),
 //! for `o2a compare` and `o2a nightly`.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use o2a_core::results::{MetricRow, RunMeta, RunStatus, read_metrics_csv};
 use serde::{Deserialize, Serialize};
 
 use crate::ReportError;
-
-/// Means over seeds (and steps) per key, ignoring NaN values (a polars
-/// group-by, [`crate::frame::means`]).
-pub fn means(rows: &[MetricRow]) -> Result<BTreeMap<String, f64>, ReportError> {
-    crate::frame::means_by_key(rows).map_err(|e| ReportError::Format {
-        path: PathBuf::from("metrics"),
-        message: format!("polars: {e}"),
-    })
-}
 
 /// One metric in a baseline, with the tolerance it may move by.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -150,7 +140,7 @@ pub fn compare(
     machine: &str,
 ) -> Result<Vec<CompareRow>, ReportError> {
     let same = base.machine == machine;
-    let agg = means(now)?;
+    let agg = crate::frame::means_by_key(now)?;
     let mut rows: Vec<CompareRow> = base
         .metrics
         .iter()
@@ -213,7 +203,7 @@ pub fn make_baseline(
     abs: f64,
     rel: f64,
 ) -> Result<Baseline, ReportError> {
-    let metrics = means(now)?
+    let metrics = crate::frame::means_by_key(now)?
         .into_iter()
         .map(|(k, value)| {
             let mut parts = k.splitn(3, '/');

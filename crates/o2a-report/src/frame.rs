@@ -122,7 +122,7 @@ pub(crate) fn sim_summary(sims: &[SimRun]) -> PolarsResult<BTreeMap<SimCell, f64
     Ok((0..cells.height())
         .filter_map(|i| {
             let key = (
-                Task::parse(&t[i])?,
+                Task::named(&t[i])?,
                 Shift::named(&sh[i])?,
                 v[i].clone(),
                 m[i].clone(),

@@ -35,6 +35,9 @@ pub enum ReportError {
     Results(#[from] o2a_core::results::ResultsError),
     #[error(transparent)]
     Config(#[from] o2a_core::config::ConfigError),
+    /// A query on the results data frame failed (a bug, not bad input).
+    #[error("polars: {0}")]
+    Polars(#[from] polars::error::PolarsError),
 }
 
 impl ReportError {
@@ -342,13 +345,7 @@ pub fn generate(
     verdicts::write_verdicts(&sims, &analyses, &graded, claims, anova_claims, &mut readme)?;
     // Every run's metrics in one table, for notebooks (polars, pandas, R).
     let p = out.join("metrics.parquet");
-    frame::write_parquet(
-        &mut frame::metrics_frame(&all_rows).map_err(|e| ReportError::Format {
-            path: p.clone(),
-            message: format!("polars: {e}"),
-        })?,
-        &p,
-    )?;
+    frame::write_parquet(&mut frame::metrics_frame(&all_rows)?, &p)?;
     written.files.push(p);
     readme.push_str(
         "\nAll metrics of these runs, one row per value (`experiment, variant, seed, step, metric, value`): [metrics.parquet](metrics.parquet).\n",

@@ -25,7 +25,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     })?;
     let (mut rd, opened) = crate::open_run(exp, dir)?;
     let (demo, demo_completion) = demonstration(exp)?;
-    let (task, shift) = task_shift(exp)?;
+    let (task, shift) = task_shift(exp);
     let (_, learn_world) = domains(task, shift, s.degree);
     let steps = s.steps.unwrap_or(task.episode_len_steps());
     progress.start("graded clips", s.extents.len() as u64);

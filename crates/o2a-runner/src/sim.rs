@@ -173,7 +173,7 @@ pub(crate) fn encoder(
 /// demonstration domain, or read from `sim.demo`.
 pub fn demonstration(exp: &Experiment) -> Result<(o2a_data::Clip, Option<f64>), RunError> {
     let s = exp.sim.as_ref().expect("sim spec");
-    let (task, shift) = task_shift(exp)?;
+    let (task, shift) = task_shift(exp);
     match &s.demo {
         DemoSource::Simulator => {
             let (demo_world, _) = domains(task, shift, s.degree);
@@ -188,9 +188,9 @@ pub fn demonstration(exp: &Experiment) -> Result<(o2a_data::Clip, Option<f64>), 
     }
 }
 
-pub(crate) fn task_shift(exp: &Experiment) -> Result<(Task, Shift), RunError> {
+pub(crate) fn task_shift(exp: &Experiment) -> (Task, Shift) {
     let s = exp.sim.as_ref().expect("sim spec");
-    Ok((s.task, s.shift))
+    (s.task, s.shift)
 }
 
 fn unit_paths(dir: &Path, method: &str, run: usize) -> (PathBuf, PathBuf) {
@@ -231,7 +231,7 @@ fn run_unit(
         return Ok(r);
     }
     let device = Device::Cpu;
-    let (task, shift) = task_shift(exp)?;
+    let (task, shift) = task_shift(exp);
     let (_, learn_world) = domains(task, shift, s.degree);
     let reward: Box<dyn Reward> = match encoder(exp, method, &device)? {
         Some(enc) => Box::new(PerceptualReward::new(name.clone(), enc, &demo.frames)?),
@@ -523,7 +523,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     }
     rd.write_file("episodes.csv", episodes_csv.as_bytes())?;
     // The learning world's goal, for the trajectory maps.
-    let (task, shift) = task_shift(exp)?;
+    let (task, shift) = task_shift(exp);
     let (_, learn_world) = domains(task, shift, s.degree);
     rd.write_file(
         "world.json",

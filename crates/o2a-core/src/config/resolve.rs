@@ -323,7 +323,7 @@ pub(super) fn resolve(
                     ));
                 }
             };
-            let label = p.label.clone().unwrap_or_else(|| "class".into());
+            let label = p.label.clone().unwrap_or_else(class_label);
             if label.is_empty() || label.contains(char::is_whitespace) {
                 return Err(r.invalid(
                     "pretrain.label",

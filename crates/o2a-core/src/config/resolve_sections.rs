@@ -14,19 +14,16 @@ pub(super) fn resolve_sim(
     let task_name = x
         .task
         .ok_or_else(|| r.missing("sim.task", "set `sim.task` to reach, push or reach_push"))?;
-    let task = Task::ALL
-        .into_iter()
-        .find(|t| t.name() == task_name)
-        .ok_or_else(|| {
-            let names: Vec<String> = Task::ALL.iter().map(|t| t.name().to_string()).collect();
-            r.invalid(
-                "sim.task",
-                format!(
-                    "unknown task '{task_name}'{}",
-                    suggestion(&task_name, &names)
-                ),
-            )
-        })?;
+    let task = Task::named(&task_name).ok_or_else(|| {
+        let names: Vec<String> = Task::ALL.iter().map(|t| t.name().to_string()).collect();
+        r.invalid(
+            "sim.task",
+            format!(
+                "unknown task '{task_name}'{}",
+                suggestion(&task_name, &names)
+            ),
+        )
+    })?;
     let shift_name = x.shift.unwrap_or_else(|| "I".into());
     let shift = Shift::named(&shift_name).ok_or_else(|| {
         let names: Vec<String> = Shift::ALL.iter().map(|s| s.name().to_string()).collect();

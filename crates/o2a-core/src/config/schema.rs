@@ -527,6 +527,7 @@ fn c3d_network() -> PretrainNetwork {
     PretrainNetwork::C3d
 }
 
-fn class_label() -> String {
+/// The `meta.tsv` column that labels a video by default.
+pub(super) fn class_label() -> String {
     "class".into()
 }

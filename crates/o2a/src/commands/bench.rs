@@ -199,20 +199,6 @@ fn bench_c3d(profile: ProfileArg, repeats: usize, out: &Path, export: &Path) -> 
         .to_vec1::<f32>()?;
     o2a_runner::npy::write_array(&export.join("pool5.npy"), &[1, pool5.len()], &pool5)?;
     let rows = o2a_model::bench::time_c3d(&net, &x, repeats)?;
-    let mut csv = String::from("impl,profile,case,shape,median_secs,repeats,threads\n");
-    let threads = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1);
-    for r in &rows {
-        csv.push_str(&format!(
-            "o2a-candle,{profile},{},{},{:.6},{},{threads}\n",
-            r.case, r.shape, r.median_secs, r.repeats
-        ));
-        println!(
-            "{:<12} {:<26} {:>9.4} s  candle",
-            r.case, r.shape, r.median_secs
-        );
-    }
     let onednn = o2a_model::bench::time_onednn(
         &o2a_model::ActionNet::C3d(net),
         &x,
@@ -220,27 +206,33 @@ fn bench_c3d(profile: ProfileArg, repeats: usize, out: &Path, export: &Path) -> 
         &[("clip_pool5", Tap::Pool5), ("clip_fc6", Tap::Fc6)],
         repeats,
     )?;
-    finish_bench(
-        &mut csv,
-        profile,
-        threads,
-        onednn,
-        out,
-        "bench_onnx.py",
-        export,
-    )
+    finish_bench(profile, &rows, onednn, out, "bench_onnx.py", export)
 }
 
-/// Appends the oneDNN rows, writes the CSV atomically and names the peer.
+/// Writes the candle and oneDNN timings of one network as a CSV (atomically)
+/// and names the peer script that appends onnxruntime's.
 fn finish_bench(
-    csv: &mut String,
     profile: &str,
-    threads: usize,
+    candle: &[o2a_model::bench::Timing],
     onednn: Vec<(&str, o2a_model::bench::Timing, f32)>,
     out: &Path,
     peer: &str,
     export: &Path,
 ) -> Result<ExitCode> {
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let mut csv = String::from("impl,profile,case,shape,median_secs,repeats,threads\n");
+    for r in candle {
+        csv.push_str(&format!(
+            "o2a-candle,{profile},{},{},{:.6},{},{threads}\n",
+            r.case, r.shape, r.median_secs, r.repeats
+        ));
+        println!(
+            "{:<16} {:<22} {:>9.4} s  candle",
+            r.case, r.shape, r.median_secs
+        );
+    }
     for (label, r, err) in onednn {
         csv.push_str(&format!(
             "{label},{profile},{},{},{:.6},{},{threads}\n",
@@ -300,20 +292,6 @@ fn bench_i3d(
     }
     let candle = net.clone().with_onednn(None)?;
     let rows = o2a_model::bench::time_i3d(&candle, &x, repeats)?;
-    let threads = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1);
-    let mut csv = String::from("impl,profile,case,shape,median_secs,repeats,threads\n");
-    for r in &rows {
-        csv.push_str(&format!(
-            "o2a-candle,kinetics400,{},{},{:.6},{},{threads}\n",
-            r.case, r.shape, r.median_secs, r.repeats
-        ));
-        println!(
-            "{:<16} {:<22} {:>9.4} s  candle",
-            r.case, r.shape, r.median_secs
-        );
-    }
     let onednn = o2a_model::bench::time_onednn(
         &o2a_model::ActionNet::I3d(net),
         &x,
@@ -325,9 +303,8 @@ fn bench_i3d(
         repeats,
     )?;
     finish_bench(
-        &mut csv,
         "kinetics400",
-        threads,
+        &rows,
         onednn,
         out,
         "bench_onnx_i3d.py",
