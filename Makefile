@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout sim-pretrained reports nightly nightly-baseline pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout sim-pretrained reports leaderboard leaderboard-quick nightly nightly-baseline pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -81,6 +81,17 @@ fig-4.19: fig-4.18
 
 ## Every table and figure in reports/, regenerated from results/ only.
 reports: $(O2A)
+	$(O2A) report --results results --out reports
+
+## The reward-quality leaderboard (experiments/leaderboard.yaml): every
+## extractor over 3 tasks x 8 shifts x the simulator's and the real thesis
+## demonstrations, then reports/leaderboard.md; `leaderboard-quick` is the
+## nightly's grid.
+leaderboard: $(O2A)
+	$(O2A) leaderboard experiments/leaderboard.yaml
+	$(O2A) report --results results --out reports
+leaderboard-quick: $(O2A)
+	$(O2A) leaderboard experiments/leaderboard.yaml --quick
 	$(O2A) report --results results --out reports
 
 ## The fast regression suite (experiments/nightly/, under 30 min on 2 cores)

@@ -123,6 +123,65 @@ pub fn bootstrap_ci(
             stats.push(v);
         }
     }
+    percentile_interval(stats, resamples, level)
+}
+
+/// Percentile bootstrap interval of the mean of a paired statistic over
+/// several cells (the leaderboard's score: mean Spearman over the grid's
+/// cells). Each resample redraws the pairs within every cell with
+/// replacement, takes the statistic per cell and averages over the cells;
+/// the draws depend only on `seed` and the cells' sizes, so two rewards
+/// scored on the same cells see the same resamples (a paired comparison).
+/// Resamples where a cell's statistic is undefined are dropped, `None` when
+/// fewer than half remain. With one cell this is [`bootstrap_ci`].
+pub fn bootstrap_mean_ci(
+    cells: &[(&[f64], &[f64])],
+    statistic: impl Fn(&[f64], &[f64]) -> Option<f64>,
+    resamples: usize,
+    level: f64,
+    seed: u64,
+) -> Option<(f64, f64)> {
+    use rand::{Rng, SeedableRng};
+    if cells.is_empty()
+        || cells
+            .iter()
+            .any(|(x, y)| x.len() != y.len() || x.is_empty())
+        || resamples == 0
+        || !(0.0..1.0).contains(&level)
+    {
+        return None;
+    }
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let (mut bx, mut by) = (Vec::new(), Vec::new());
+    let mut stats: Vec<f64> = Vec::with_capacity(resamples);
+    for _ in 0..resamples {
+        let mut sum = 0.0;
+        let mut defined = true;
+        for (x, y) in cells {
+            let n = x.len();
+            bx.resize(n, 0.0);
+            by.resize(n, 0.0);
+            for k in 0..n {
+                let i = rng.random_range(0..n);
+                bx[k] = x[i];
+                by[k] = y[i];
+            }
+            match statistic(&bx, &by).filter(|v| v.is_finite()) {
+                Some(v) => sum += v,
+                None => defined = false,
+            }
+        }
+        if defined {
+            stats.push(sum / cells.len() as f64);
+        }
+    }
+    percentile_interval(stats, resamples, level)
+}
+
+/// The `(1 - level) / 2` and `(1 + level) / 2` quantiles of the resampled
+/// statistics (linear interpolation, numpy's default); `None` when fewer
+/// than half of the `resamples` gave one.
+fn percentile_interval(mut stats: Vec<f64>, resamples: usize, level: f64) -> Option<(f64, f64)> {
     if stats.len() * 2 < resamples {
         return None;
     }
@@ -209,5 +268,32 @@ mod tests {
         let (m, s) = mean_std(&[1.0, 2.0, 3.0, 4.0]);
         assert_eq!(m, 2.5);
         assert!((s - 1.25f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bootstrap_mean_ci_is_the_one_cell_interval_and_averages_cells() {
+        let x = [0.1, 0.4, 0.35, 0.8, 0.7, 0.95, 0.2, 0.5];
+        let y = [0.0, 0.3, 0.5, 0.7, 0.9, 1.0, 0.1, 0.4];
+        // One cell: exactly the paired bootstrap of the same seed.
+        assert_eq!(
+            bootstrap_mean_ci(&[(&x, &y)], spearman, 500, 0.95, 7),
+            bootstrap_ci(&x, &y, spearman, 500, 0.95, 7)
+        );
+        // A statistic constant within each cell (the mean of a constant x):
+        // every resample averages to (2 + 4 + 9) / 3 = 5, so does the interval.
+        let mean = |a: &[f64], _: &[f64]| Some(a.iter().sum::<f64>() / a.len() as f64);
+        let (c1, c2, c3) = ([2.0; 5], [4.0; 3], [9.0; 7]);
+        let (lo, hi) =
+            bootstrap_mean_ci(&[(&c1, &c1), (&c2, &c2), (&c3, &c3)], mean, 200, 0.9, 1).unwrap();
+        assert!(
+            (lo - 5.0).abs() < 1e-12 && (hi - 5.0).abs() < 1e-12,
+            "{lo} {hi}"
+        );
+        // A cell whose statistic is never defined leaves no interval.
+        let flat = [0.5; 4];
+        assert_eq!(
+            bootstrap_mean_ci(&[(&x, &y), (&flat, &flat)], spearman, 100, 0.95, 3),
+            None
+        );
     }
 }

@@ -510,3 +510,85 @@ fn merged_type_errors_name_the_file() {
     assert!(msg.contains("data.classes.0"), "{msg}");
     assert!(!msg.contains("--set"), "{msg}");
 }
+
+const BOARD: &str = "\
+kind: leaderboard
+leaderboard:
+  shifts: [I, V]
+  quick: {shifts: [I]}
+  extractors:
+    - {name: hog, hog: {}}
+    - name: i3d
+      i3d: {layers: [mixed_5c, logits]}
+";
+
+#[test]
+fn leaderboard_resolves_with_defaults_rows_and_the_quick_profile() {
+    use o2a_core::config::{ClusterSet, LeaderboardDemo, LeaderboardProfile};
+    use o2a_core::task::{Shift, Task};
+    let tmp = tempfile::tempdir().unwrap();
+    let p = write(tmp.path(), "board.yaml", BOARD);
+    let e = load_experiment(&p, &[]).unwrap();
+    let l = e.leaderboard.as_ref().unwrap();
+    assert_eq!(e.name, "board");
+    assert_eq!(l.tasks, Task::ALL.to_vec());
+    assert_eq!(l.shifts, vec![Shift::I, Shift::V]);
+    assert_eq!(
+        l.demos,
+        vec![LeaderboardDemo::Simulator, LeaderboardDemo::Thesis]
+    );
+    assert_eq!(l.extents.len(), 10);
+    assert_eq!(
+        l.clustering,
+        vec![ClusterSet::ThesisDemos, ClusterSet::SynthLmd]
+    );
+    let rows: Vec<String> = l
+        .extractors
+        .iter()
+        .flat_map(|x| x.rows())
+        .map(|r| r.0)
+        .collect();
+    assert_eq!(rows, ["hog", "i3d/mixed_5c", "i3d/logits"]);
+    let q = load_experiment(&p, &["leaderboard.profile=quick".into()]).unwrap();
+    assert_eq!(q.name, "board_quick");
+    let ql = q.leaderboard.unwrap();
+    assert_eq!(
+        (ql.profile, ql.shifts),
+        (LeaderboardProfile::Quick, vec![Shift::I])
+    );
+}
+
+#[test]
+fn leaderboard_mistakes_name_the_field_and_the_fix() {
+    let two = BOARD.replace("hog: {}}", "hog: {}, i3d: {}}");
+    let msg = err_of(&two);
+    assert!(
+        msg.contains("leaderboard.extractors.0") && msg.contains("exactly one network"),
+        "{msg}"
+    );
+    let msg = err_of(&BOARD.replace("[I, V]", "[I, Vv]"));
+    assert!(
+        msg.contains("leaderboard.shifts.1")
+            && msg.contains("'Vv'")
+            && msg.contains("did you mean 'V'"),
+        "{msg}"
+    );
+    let onnx = BOARD.replace(
+        "{name: hog, hog: {}}",
+        "{name: m, onnx: {path: m.onnx, input: {frames: 16}}}",
+    );
+    let msg = err_of(&onnx);
+    assert!(
+        msg.contains("leaderboard.extractors.0.onnx.input.layout") && msg.contains("ncthw"),
+        "{msg}"
+    );
+    let msg = err_of(&BOARD.replace("name: i3d", "name: hog"));
+    assert!(msg.contains("'hog' names two extractors"), "{msg}");
+    let msg = err_of(&BOARD.replace("  quick: {shifts: [I]}\n", "  profile: quick\n"));
+    assert!(msg.contains("leaderboard.quick"), "{msg}");
+    let msg = err_of(&BOARD.replace("layers: [mixed_5c, logits]", "layers: [pool5]"));
+    assert!(
+        msg.contains("leaderboard.extractors.1.i3d.layers.0"),
+        "{msg}"
+    );
+}

@@ -73,6 +73,16 @@ impl ClipEncoder for HogConfig {
     }
 }
 
+impl ClipEncoder for o2a_model::onnx::OnnxNet {
+    fn frames(&self) -> usize {
+        o2a_model::onnx::OnnxNet::frames(self)
+    }
+
+    fn encode(&self, frames: &[RgbImage]) -> Result<Vec<f32>, LearnError> {
+        Ok(self.clip_vector(frames)?)
+    }
+}
+
 /// What a reward sees of an episode (or, dense, of its last steps).
 pub struct Trial<'a> {
     /// The rendered frames (empty for rewards that need none).

@@ -8,7 +8,7 @@
 //! `VarBuilder`), differentiable for training. [`i3d`] is the Kinetics-400
 //! I3D, [`extractor`] picks C3D or I3D for an experiment, [`dnnl`] runs their
 //! inference convolutions on oneDNN, [`efficientnet`] is the ImageNet frame
-//! network of Baseline-1.
+//! network of Baseline-1, [`onnx`] runs any ONNX model a user exports.
 
 pub mod bench;
 pub mod c3d;
@@ -21,6 +21,7 @@ pub mod i3d;
 pub mod init;
 mod legacy_pth;
 pub mod numpy_pickle;
+pub mod onnx;
 pub mod optim;
 pub mod pool3d;
 pub mod preprocess;

@@ -10,6 +10,7 @@ mod chapter3;
 mod chapter4;
 pub mod compare;
 pub mod frame;
+mod leaderboard;
 pub mod plots;
 mod verdicts;
 
@@ -261,6 +262,9 @@ pub fn generate(
     let mut b1_runs: Vec<(String, FrameCnnSpec)> = Vec::new();
     // (run, its extractor) of every run.
     let mut extractors: Vec<(String, Option<ExtractorSpec>)> = Vec::new();
+    let mut leaderboards = Vec::new();
+    // (run, method, network, Pearson, completion) of every DDPG method.
+    let mut learning: Vec<leaderboard::Learning> = Vec::new();
     for dir in compare::run_dirs(results)? {
         let name = dir
             .parent()
@@ -278,6 +282,17 @@ pub fn generate(
             &config_path,
             &read_text(&config_path)?,
         )?;
+        if exp.kind == o2a_core::config::ExperimentKind::Leaderboard {
+            if let Some(spec) = exp.leaderboard.clone() {
+                leaderboards.push(leaderboard::LeaderboardRun {
+                    name,
+                    dir,
+                    spec,
+                    rows: rows_here,
+                });
+            }
+            continue;
+        }
         extractors.push((name.clone(), exp.extractor.clone()));
         if let Some(sim) = exp
             .sim
@@ -297,6 +312,16 @@ pub fn generate(
             let Some(sim) = &exp.sim else {
                 continue;
             };
+            for (method, key) in leaderboard::sim_method_keys(&exp) {
+                let m = |k: &str| metric(&rows_here, &method, k);
+                learning.push((
+                    name.clone(),
+                    method.clone(),
+                    key,
+                    m("pearson_mean"),
+                    m("completion_mean"),
+                ));
+            }
             let (task, shift) = (sim.task, sim.shift);
             sims.push(SimRun {
                 canonical: name == format!("sim_{task}_{shift}"),
@@ -342,6 +367,7 @@ pub fn generate(
         &mut readme,
         &mut written,
     )?;
+    leaderboard::write_leaderboards(out, &leaderboards, &learning, &mut readme, &mut written)?;
     verdicts::write_verdicts(&sims, &analyses, &graded, claims, anova_claims, &mut readme)?;
     // Every run's metrics in one table, for notebooks (polars, pandas, R).
     let p = out.join("metrics.parquet");

@@ -436,3 +436,104 @@ where
 pub fn lines(stem: &Path, l: &Lines) -> Result<Vec<PathBuf>, ReportError> {
     png_and_svg!(stem, (760, 480), draw_lines, l)
 }
+
+/// A table of values in [-1, 1] as coloured cells (the leaderboard's
+/// extractor × shift Spearman): blue for 1, white for 0, red for -1, each
+/// cell labelled with its value.
+pub struct Heatmap<'a> {
+    pub title: &'a str,
+    pub rows: &'a [String],
+    pub cols: &'a [String],
+    /// `values[row][col]`, `None` drawn grey.
+    pub values: &'a [Vec<Option<f64>>],
+}
+
+fn diverging(v: f64) -> RGBColor {
+    let t = v.clamp(-1.0, 1.0);
+    let mix = |a: u8, b: u8, f: f64| (a as f64 + (b as f64 - a as f64) * f).round() as u8;
+    let (end, f) = if t >= 0.0 {
+        (RGBColor(33, 102, 172), t)
+    } else {
+        (RGBColor(178, 24, 43), -t)
+    };
+    RGBColor(mix(255, end.0, f), mix(255, end.1, f), mix(255, end.2, f))
+}
+
+fn draw_heatmap<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    h: &Heatmap,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    area.fill(&WHITE).map_err(|e| e.to_string())?;
+    let (nr, nc) = (h.rows.len().max(1), h.cols.len().max(1));
+    let mut chart = ChartBuilder::on(&area)
+        .caption(h.title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(150)
+        .build_cartesian_2d(0f64..nc as f64, 0f64..nr as f64)
+        .map_err(|e| e.to_string())?;
+    let (cols, rows) = (h.cols.to_vec(), h.rows.to_vec());
+    let label = |names: &[String], x: f64| {
+        let i = x.floor() as usize;
+        if (x - i as f64 - 0.5).abs() < 0.26 {
+            names.get(i).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(nc * 2 + 1)
+        .y_labels(nr * 2 + 1)
+        .x_label_formatter(&|x| label(&cols, *x))
+        // Row 0 at the top.
+        .y_label_formatter(&|y| label(&rows, nr as f64 - *y))
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (ri, row) in h.values.iter().enumerate() {
+        let y1 = (nr - ri) as f64;
+        for (ci, v) in row.iter().enumerate() {
+            let x0 = ci as f64;
+            let fill = v.map_or(RGBColor(200, 200, 200), diverging);
+            chart
+                .draw_series([Rectangle::new(
+                    [(x0, y1 - 1.0), (x0 + 1.0, y1)],
+                    fill.filled(),
+                )])
+                .map_err(|e| e.to_string())?;
+            let text = v.map_or("—".to_string(), |v| format!("{v:.2}"));
+            let ink = if v.is_some_and(|v| v.abs() > 0.6) {
+                WHITE
+            } else {
+                BLACK
+            };
+            chart
+                .draw_series([Text::new(
+                    text,
+                    (x0 + 0.5, y1 - 0.5),
+                    ("sans-serif", 14).into_font().color(&ink).pos(
+                        plotters::style::text_anchor::Pos::new(
+                            plotters::style::text_anchor::HPos::Center,
+                            plotters::style::text_anchor::VPos::Center,
+                        ),
+                    ),
+                )])
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    area.present().map_err(|e| e.to_string())
+}
+
+/// Writes `<stem>.png` and `<stem>.svg`.
+pub fn heatmap(stem: &Path, h: &Heatmap) -> Result<Vec<PathBuf>, ReportError> {
+    let size = (
+        260 + 80 * h.cols.len() as u32,
+        90 + 34 * h.rows.len() as u32,
+    );
+    png_and_svg!(stem, size, draw_heatmap, h)
+}

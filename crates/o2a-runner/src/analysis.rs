@@ -399,7 +399,9 @@ pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError
         ));
         rows.push(row(&variant, exp.seed, "data/dim".into(), m.ncols() as f64));
         if a.metrics.contains(&Metric::Ari) {
-            for (s, ari, inertia) in ari_over_seeds(exp, m.view(), &v.labels, k)? {
+            for (s, ari, inertia) in
+                ari_over_seeds(&exp.analysis, exp.seed, m.view(), &v.labels, k)?
+            {
                 rows.push(row(&variant, s, "eval/ari".into(), ari));
                 rows.push(row(&variant, s, "eval/kmeans_inertia".into(), inertia));
             }
@@ -413,7 +415,7 @@ pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError
                 "data/pca_components".into(),
                 z.ncols() as f64,
             ));
-            for (s, ari, _) in ari_over_seeds(exp, z.view(), &v.labels, k)? {
+            for (s, ari, _) in ari_over_seeds(&exp.analysis, exp.seed, z.view(), &v.labels, k)? {
                 rows.push(row(&variant, s, "eval/pca_ari".into(), ari));
             }
         }
@@ -509,7 +511,7 @@ fn checkpoint_rows(
         };
         rows.push(row("checkpoint", exp.seed, "eval/test_accuracy", acc));
         for (name, m) in &v.layers {
-            for (s, ari, _) in ari_over_seeds(exp, m.view(), &v.labels, k)? {
+            for (s, ari, _) in ari_over_seeds(&exp.analysis, exp.seed, m.view(), &v.labels, k)? {
                 rows.push(row(&format!("checkpoint/{name}"), s, "eval/ari", ari));
             }
         }
@@ -520,16 +522,18 @@ fn checkpoint_rows(
 
 /// K-means (Table 3.5) on `m` for each clustering seed: (seed index, ARI
 /// against `labels`, inertia).
-fn ari_over_seeds(
-    exp: &Experiment,
+/// K-means ARI (Table 3.5's settings in `a`) over `a.clustering_seeds`
+/// centroid seeds derived from `seed`: (seed index, ARI, inertia) each.
+pub(crate) fn ari_over_seeds(
+    a: &o2a_core::config::AnalysisSpec,
+    seed: u64,
     m: ndarray::ArrayView2<f64>,
     labels: &[usize],
     k: usize,
 ) -> Result<Vec<(u64, f64, f64)>, RunError> {
-    let a = &exp.analysis;
     (0..u64::from(a.clustering_seeds))
         .map(|s| {
-            let seed = exp.seed.wrapping_mul(1_000_003).wrapping_add(s);
+            let seed = seed.wrapping_mul(1_000_003).wrapping_add(s);
             let fit = KMeans::params(k)
                 .n_init(a.kmeans.n_init)
                 .max_iter(a.kmeans.max_iter)
@@ -566,7 +570,7 @@ pub fn anova_rows(
                 &features,
                 cols.len() as f64,
             ));
-            for (sd, ari, _) in ari_over_seeds(exp, sub.view(), &v.labels, k)? {
+            for (sd, ari, _) in ari_over_seeds(&exp.analysis, exp.seed, sub.view(), &v.labels, k)? {
                 rows.push(crate::metric_row(
                     exp,
                     &variant,

@@ -7,8 +7,10 @@
 //! draws progress bars.
 
 pub mod analysis;
+pub mod clip_cache;
 pub mod datasets;
 pub mod graded;
+pub mod leaderboard;
 pub mod npy;
 pub mod pretrain;
 pub mod sim;
@@ -87,6 +89,7 @@ pub fn run(
         ExperimentKind::Pretrain => pretrain::run(exp, &dir, progress),
         ExperimentKind::Sim => sim::run(exp, &dir, progress),
         ExperimentKind::Graded => graded::run(exp, &dir, progress),
+        ExperimentKind::Leaderboard => leaderboard::run(exp, &dir, progress),
     };
     // A run this process opened and that stopped on an error says so in
     // its run.json (it said "running" forever). Errors raised before the

@@ -22,7 +22,7 @@ use candle_core::Device;
 use o2a_analysis::stats::{mean_std, pearson};
 use o2a_core::Experiment;
 use o2a_core::config::{
-    DemoSource, FrameArch, RewardMode, SimMethod, SimSpec, StateMode, WeightsSpec,
+    DemoSource, FrameArch, FrameCnnSpec, RewardMode, SimMethod, SimSpec, StateMode, WeightsSpec,
 };
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
@@ -89,8 +89,8 @@ fn ddpg_config(s: &SimSpec) -> Result<DdpgConfig, RunError> {
         .build()?)
 }
 
-fn frame_cnn(s: &SimSpec, device: &Device) -> Result<FrameNet, RunError> {
-    let spec = &s.frame_cnn;
+/// Baseline-1's frame network (and the image state's) as `spec` configures it.
+pub(crate) fn frame_cnn(spec: &FrameCnnSpec, device: &Device) -> Result<FrameNet, RunError> {
     Ok(match (spec.arch, &spec.weights) {
         (FrameArch::EfficientnetLite0, WeightsSpec::File { path }) => {
             FrameNet::EfficientNet(EfficientNetLite0::load(path, device)?)
@@ -163,7 +163,7 @@ pub(crate) fn encoder(
                 device: device.clone(),
             }))
         }
-        SimMethod::Baseline1 => Some(Box::new(frame_cnn(s, device)?)),
+        SimMethod::Baseline1 => Some(Box::new(frame_cnn(&s.frame_cnn, device)?)),
         SimMethod::Baseline2 => Some(Box::new(HogConfig::default())),
         SimMethod::Oracle => None,
     })
@@ -238,7 +238,7 @@ fn run_unit(
         None => Box::new(OracleReward),
     };
     let cnn = match s.state {
-        StateMode::Image => Some(frame_cnn(s, &device)?),
+        StateMode::Image => Some(frame_cnn(&s.frame_cnn, &device)?),
         StateMode::Proprio => None,
     };
     let method_index = SimMethod::NAMES

@@ -22,6 +22,9 @@ pub struct Cli {
 pub enum Command {
     /// Run an experiment file; results go to <out>/<experiment>/seed<N>/.
     Run(RunArgs),
+    /// Score extractors as rewards by one protocol (a `kind: leaderboard`
+    /// experiment; default experiments/leaderboard.yaml).
+    Leaderboard(LeaderboardArgs),
     /// Pre-train an extractor (a `kind: pretrain` experiment) and optionally
     /// install its weights with their training config and sha256.
     Pretrain(PretrainArgs),
@@ -68,6 +71,26 @@ pub struct RunArgs {
     #[arg(long)]
     pub dry_run: bool,
     /// Delete a finished run of this experiment and run it again.
+    #[arg(long)]
+    pub force: bool,
+}
+
+// The arguments of `o2a leaderboard`.
+#[derive(clap::Args, Debug)]
+pub struct LeaderboardArgs {
+    /// The leaderboard file (YAML, `kind: leaderboard`).
+    #[arg(default_value = "experiments/leaderboard.yaml")]
+    pub file: PathBuf,
+    /// The file's `quick:` grid (the nightly's), into `<name>_quick/`.
+    #[arg(long)]
+    pub quick: bool,
+    /// Override a field: --set leaderboard.trials_per_extent=1 (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Results root.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Delete a finished run and run it again (recorded clips stay cached).
     #[arg(long)]
     pub force: bool,
 }

@@ -53,6 +53,7 @@ fn main() -> ExitCode {
 fn dispatch(cmd: Command) -> Result<ExitCode> {
     match cmd {
         Command::Run(a) => experiment::run(a),
+        Command::Leaderboard(a) => experiment::leaderboard(a),
         Command::Pretrain(a) => experiment::pretrain(a),
         Command::Validate(a) => experiment::validate(a),
         Command::List(a) => experiment::list(a),

@@ -18,12 +18,14 @@ use std::path::PathBuf;
 
 use crate::locate::LineCol;
 
+mod leaderboard;
 mod load;
 mod resolve;
 mod resolve_sections;
 mod resolved;
 mod schema;
 
+pub use leaderboard::*;
 pub use load::*;
 use resolve::*;
 pub use resolve_sections::*;

@@ -134,10 +134,12 @@ pub(super) fn resolve(
     let seed = raw.seed.unwrap_or(0);
 
     let data = match (kind, raw.data) {
-        (ExperimentKind::Sim | ExperimentKind::Graded, None) => RawData {
-            source: Some(DataSource::Simulator),
-            ..Default::default()
-        },
+        (ExperimentKind::Sim | ExperimentKind::Graded | ExperimentKind::Leaderboard, None) => {
+            RawData {
+                source: Some(DataSource::Simulator),
+                ..Default::default()
+            }
+        }
         (_, Some(d)) => d,
         (_, None) => return Err(r.missing("data", "add a `data:` section with `source:`")),
     };
@@ -147,7 +149,10 @@ pub(super) fn resolve(
             "set `data.source` to thesis_demos, frame_folders or npy",
         )
     })?;
-    let simulated = matches!(kind, ExperimentKind::Sim | ExperimentKind::Graded);
+    let simulated = matches!(
+        kind,
+        ExperimentKind::Sim | ExperimentKind::Graded | ExperimentKind::Leaderboard
+    );
     if simulated != (source == DataSource::Simulator) {
         return Err(r.invalid(
             "data.source",
@@ -239,14 +244,16 @@ pub(super) fn resolve(
             ));
         }
         (DataSource::Npy, None) => None,
-        (DataSource::Simulator, x) => x.map(|x| resolve_extractor(&r, x)).transpose()?,
+        (DataSource::Simulator, x) => x
+            .map(|x| resolve_extractor(&r, x, "extractor"))
+            .transpose()?,
         (_, None) => {
             return Err(r.missing(
                 "extractor",
                 "add an `extractor:` section (arch, weights, layers)",
             ));
         }
-        (_, Some(x)) => Some(resolve_extractor(&r, x)?),
+        (_, Some(x)) => Some(resolve_extractor(&r, x, "extractor")?),
     };
 
     let pretrain = match (kind, raw.pretrain) {
@@ -376,6 +383,24 @@ pub(super) fn resolve(
         }
     };
 
+    let leaderboard = match (kind, raw.leaderboard) {
+        (ExperimentKind::Leaderboard, l) => Some(resolve_leaderboard(&r, l.unwrap_or_default())?),
+        (_, Some(_)) => {
+            return Err(r.invalid(
+                "leaderboard",
+                "only `kind: leaderboard` experiments take a leaderboard section",
+            ));
+        }
+        (_, None) => None,
+    };
+    // The quick profile is its own run (results/<name>_quick/).
+    let name = match &leaderboard {
+        Some(l) if l.profile == LeaderboardProfile::Quick && !name.ends_with("_quick") => {
+            format!("{name}_quick")
+        }
+        _ => name,
+    };
+
     let a = raw.analysis.unwrap_or_default();
     let defaults = AnalysisSpec::default();
     let metrics = a.metrics.unwrap_or_else(|| defaults.metrics.clone());
@@ -479,6 +504,7 @@ pub(super) fn resolve(
         },
         pretrain,
         sim,
+        leaderboard,
         source_file: main.to_path_buf(),
     })
 }

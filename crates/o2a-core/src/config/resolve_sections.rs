@@ -115,31 +115,7 @@ pub(super) fn resolve_sim(
         methods.push(method);
     }
     let reward = x.reward.unwrap_or(RewardMode::Sparse);
-    let fc = x.frame_cnn.unwrap_or_default();
-    let fc_arch = fc.arch.unwrap_or_default();
-    if fc_arch == FrameArch::EfficientnetLite0 && (fc.width_div.is_some() || fc.size.is_some()) {
-        return Err(r.invalid(
-            "sim.frame_cnn",
-            "width_div and size apply to arch: vgg; EfficientNet-Lite0 runs at its own widths on 224x224 frames",
-        ));
-    }
-    let fc_weights = match (fc.weights.as_deref(), fc_arch) {
-        (None, FrameArch::EfficientnetLite0) => WeightsSpec::File {
-            path: crate::installed_weights(EFFICIENTNET_INSTALLED_FILE),
-        },
-        (Some("random"), FrameArch::EfficientnetLite0) => {
-            return Err(r.invalid(
-                "sim.frame_cnn.weights",
-                "random weights are for arch: vgg; leave weights out for the installed ImageNet EfficientNet-Lite0",
-            ));
-        }
-        (None | Some("random"), FrameArch::Vgg) => WeightsSpec::Random {
-            seed: fc.weights_seed.unwrap_or(0),
-        },
-        (Some(p), _) => WeightsSpec::File {
-            path: r.path("sim.frame_cnn.weights", p),
-        },
-    };
+    let frame_cnn = resolve_frame_cnn(r, x.frame_cnn.unwrap_or_default(), "sim.frame_cnn")?;
     let positive =
         |field: &str, v: Option<f64>, default: f64, hi: f64| -> Result<f64, ConfigError> {
             let v = v.unwrap_or(default);
@@ -218,12 +194,7 @@ pub(super) fn resolve_sim(
         render_size: r.range("sim.render_size", x.render_size.unwrap_or(112), 16, 512)?,
         threads: r.range("sim.threads", x.threads.unwrap_or(2), 1, 256)?,
         methods,
-        frame_cnn: FrameCnnSpec {
-            arch: fc_arch,
-            weights: fc_weights,
-            width_div: r.range("sim.frame_cnn.width_div", fc.width_div.unwrap_or(8), 1, 64)?,
-            size: r.range("sim.frame_cnn.size", fc.size.unwrap_or(112), 32, 512)?,
-        },
+        frame_cnn,
         ddpg,
         extents: {
             let e = x.extents.unwrap_or_else(|| vec![0.2, 0.4, 0.6, 0.8, 1.0]);
@@ -241,12 +212,52 @@ pub(super) fn resolve_sim(
     })
 }
 
+/// A frame CNN section (`sim.frame_cnn`, a leaderboard entry's `frame_cnn`)
+/// at the field path `at`.
+pub(super) fn resolve_frame_cnn(
+    r: &Resolver<'_>,
+    fc: RawFrameCnn,
+    at: &str,
+) -> Result<FrameCnnSpec, ConfigError> {
+    let fc_arch = fc.arch.unwrap_or_default();
+    if fc_arch == FrameArch::EfficientnetLite0 && (fc.width_div.is_some() || fc.size.is_some()) {
+        return Err(r.invalid(
+            at,
+            "width_div and size apply to arch: vgg; EfficientNet-Lite0 runs at its own widths on 224x224 frames",
+        ));
+    }
+    let fc_weights = match (fc.weights.as_deref(), fc_arch) {
+        (None, FrameArch::EfficientnetLite0) => WeightsSpec::File {
+            path: crate::installed_weights(EFFICIENTNET_INSTALLED_FILE),
+        },
+        (Some("random"), FrameArch::EfficientnetLite0) => {
+            return Err(r.invalid(
+                &format!("{at}.weights"),
+                "random weights are for arch: vgg; leave weights out for the installed ImageNet EfficientNet-Lite0",
+            ));
+        }
+        (None | Some("random"), FrameArch::Vgg) => WeightsSpec::Random {
+            seed: fc.weights_seed.unwrap_or(0),
+        },
+        (Some(p), _) => WeightsSpec::File {
+            path: r.path(&format!("{at}.weights"), p),
+        },
+    };
+    Ok(FrameCnnSpec {
+        arch: fc_arch,
+        weights: fc_weights,
+        width_div: r.range(&format!("{at}.width_div"), fc.width_div.unwrap_or(8), 1, 64)?,
+        size: r.range(&format!("{at}.size"), fc.size.unwrap_or(112), 32, 512)?,
+    })
+}
+
 /// The installed Kinetics-400 I3D (`make setup`), the default weights of `arch: i3d`.
 pub const I3D_INSTALLED_FILE: &str = "i3d_kinetics400.safetensors";
 
 pub(super) fn resolve_extractor(
     r: &Resolver<'_>,
     x: RawExtractor,
+    at: &str,
 ) -> Result<ExtractorSpec, ConfigError> {
     let arch = x.arch.unwrap_or(Arch::C3d);
     let weights = match x.weights.as_deref() {
@@ -255,7 +266,7 @@ pub(super) fn resolve_extractor(
         },
         None => {
             return Err(r.missing(
-                "extractor.weights",
+                &format!("{at}.weights"),
                 "set `weights: random` (Baseline-R) or a weights file",
             ));
         }
@@ -265,12 +276,12 @@ pub(super) fn resolve_extractor(
         Some(p) => {
             if x.weights_seed.is_some() {
                 return Err(r.invalid(
-                    "extractor.weights_seed",
+                    &format!("{at}.weights_seed"),
                     "only applies to `weights: random`; remove it",
                 ));
             }
             WeightsSpec::File {
-                path: r.path("extractor.weights", p),
+                path: r.path(&format!("{at}.weights"), p),
             }
         }
     };
@@ -279,7 +290,7 @@ pub(super) fn resolve_extractor(
         .unwrap_or_else(|| vec![default_tap(arch).name().into()]);
     if layer_strs.is_empty() {
         return Err(r.invalid(
-            "extractor.layers",
+            &format!("{at}.layers"),
             format!("list at least one tap such as {}", default_tap(arch).name()),
         ));
     }
@@ -291,14 +302,14 @@ pub(super) fn resolve_extractor(
             let tap = Tap::parse(part).ok_or_else(|| {
                 let names: Vec<String> = Tap::ALL.iter().map(|t| t.name().to_string()).collect();
                 r.invalid(
-                    &format!("extractor.layers.{i}"),
+                    &format!("{at}.layers.{i}"),
                     format!("unknown tap '{part}'{}", suggestion(part, &names)),
                 )
             })?;
             if !Tap::of(arch).contains(&tap) {
                 let names: Vec<&str> = Tap::of(arch).iter().map(|t| t.name()).collect();
                 return Err(r.invalid(
-                    &format!("extractor.layers.{i}"),
+                    &format!("{at}.layers.{i}"),
                     format!(
                         "'{part}' is not a tap of {}; use {}",
                         arch.name(),
@@ -308,7 +319,7 @@ pub(super) fn resolve_extractor(
             }
             if taps.contains(&tap) {
                 return Err(r.invalid(
-                    &format!("extractor.layers.{i}"),
+                    &format!("{at}.layers.{i}"),
                     format!("'{part}' repeated in '{s}'"),
                 ));
             }
@@ -321,7 +332,7 @@ pub(super) fn resolve_extractor(
         profile: x.profile.unwrap_or(Profile::Paper),
         weights,
         num_classes: r.range(
-            "extractor.num_classes",
+            &format!("{at}.num_classes"),
             x.num_classes.unwrap_or(match arch {
                 Arch::C3d => 101,
                 Arch::I3d => 400,
@@ -333,7 +344,7 @@ pub(super) fn resolve_extractor(
         // checks); I3D needs 9 (o2a-model's i3d::MIN_FRAMES). Checked here so
         // `o2a validate` catches it, not the run.
         frames: r.range(
-            "extractor.frames",
+            &format!("{at}.frames"),
             x.frames.unwrap_or(16),
             match arch {
                 Arch::C3d => 16,
@@ -343,19 +354,19 @@ pub(super) fn resolve_extractor(
         )?,
         size: x
             .size
-            .map(|s| r.range("extractor.size", s, 32, 256))
+            .map(|s| r.range(&format!("{at}.size"), s, 32, 256))
             .transpose()?,
         layers,
         mean: match x.mean {
             Some(m) if m.iter().any(|v| !v.is_finite()) => {
-                return Err(r.invalid("extractor.mean", "values must be finite numbers"));
+                return Err(r.invalid(&format!("{at}.mean"), "values must be finite numbers"));
             }
             m => m,
         },
         scale: match x.scale {
             Some(v) if !(v.is_finite() && v > 0.0) => {
                 return Err(r.invalid(
-                    "extractor.scale",
+                    &format!("{at}.scale"),
                     format!("{v} must be a positive number (255 gives pixels in [0, 1])"),
                 ));
             }
@@ -365,7 +376,7 @@ pub(super) fn resolve_extractor(
         precision: match (x.precision.unwrap_or_default(), x.backend) {
             (Precision::Bf16, Some(Backend::Candle)) => {
                 return Err(r.invalid(
-                    "extractor.precision",
+                    &format!("{at}.precision"),
                     "bf16 runs on oneDNN only; use backend: auto or onednn, or precision: f32",
                 ));
             }
@@ -405,6 +416,33 @@ impl Experiment {
                     .map(|l| layer_name(l))
                     .collect::<Vec<_>>()
                     .join(", "),
+            );
+        }
+        if let Some(l) = &self.leaderboard {
+            let names = |v: Vec<&str>| v.join(", ");
+            plan.insert(
+                "leaderboard grid",
+                format!(
+                    "tasks {}; shifts {}; demos {:?}; {} extents x {} trials",
+                    names(l.tasks.iter().map(|t| t.name()).collect()),
+                    names(l.shifts.iter().map(|s| s.name()).collect()),
+                    l.demos,
+                    l.extents.len(),
+                    l.trials_per_extent
+                ),
+            );
+            plan.insert(
+                "leaderboard rows",
+                names(
+                    l.extractors
+                        .iter()
+                        .flat_map(|e| e.rows())
+                        .map(|(n, _)| n)
+                        .collect::<Vec<_>>()
+                        .iter()
+                        .map(String::as_str)
+                        .collect(),
+                ),
             );
         }
         plan.insert(

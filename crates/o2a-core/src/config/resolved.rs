@@ -17,6 +17,9 @@ pub struct Experiment {
     pub analysis: AnalysisSpec,
     pub pretrain: Option<PretrainSpec>,
     pub sim: Option<SimSpec>,
+    /// Absent in configs resolved before `kind: leaderboard` existed.
+    #[serde(default)]
+    pub leaderboard: Option<LeaderboardSpec>,
     /// The file it was loaded from (not part of the experiment's identity).
     #[serde(skip)]
     pub source_file: PathBuf,

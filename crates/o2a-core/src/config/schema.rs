@@ -23,6 +23,9 @@ pub enum ExperimentKind {
     /// The rewards of clips of graded completion against one demonstration
     /// (§4.3.7, Figs 4.18–4.19); uses the `sim:` section, no learning.
     Graded,
+    /// The reward-quality leaderboard: every extractor of `leaderboard:`
+    /// scored over tasks × shifts × demonstrations (no learning).
+    Leaderboard,
 }
 
 /// Where the videos or vectors come from.
@@ -155,6 +158,7 @@ pub struct RawExperiment {
     pub pretrain: Option<RawPretrain>,
     pub sim: Option<RawSim>,
     pub ddpg: Option<RawDdpg>,
+    pub leaderboard: Option<RawLeaderboard>,
 }
 
 /// `sim:` — the simulation protocol of §4.3.2.

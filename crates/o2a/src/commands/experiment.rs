@@ -7,8 +7,35 @@ use anyhow::{Context, Result, bail};
 use o2a_core::config::{ExperimentKind, load_experiment};
 use o2a_runner::RunOptions;
 
-use crate::cli::{ExperimentArgs, ListArgs, PretrainArgs, RunArgs, ValidateArgs};
+use crate::cli::{ExperimentArgs, LeaderboardArgs, ListArgs, PretrainArgs, RunArgs, ValidateArgs};
 use crate::progress::bar;
+
+/// `o2a leaderboard`: `o2a run` on a `kind: leaderboard` file, `--quick`
+/// selecting its `quick:` grid.
+pub fn leaderboard(args: LeaderboardArgs) -> Result<ExitCode> {
+    let mut set = args.set;
+    if args.quick {
+        set.push("leaderboard.profile=quick".into());
+    }
+    let exp = load_experiment(&args.file, &set)?;
+    if exp.kind != ExperimentKind::Leaderboard {
+        bail!(
+            "{}: `kind: {:?}` is not a leaderboard; run it with `o2a run`",
+            args.file.display(),
+            exp.kind
+        );
+    }
+    run(RunArgs {
+        exp: ExperimentArgs {
+            file: args.file,
+            set,
+            out: args.out,
+        },
+        seed: None,
+        dry_run: false,
+        force: args.force,
+    })
+}
 
 pub fn run(args: RunArgs) -> Result<ExitCode> {
     let RunArgs {

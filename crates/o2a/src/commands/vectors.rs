@@ -72,6 +72,7 @@ fn analyze_vectors(
         },
         pretrain: None,
         sim: None,
+        leaderboard: None,
         source_file: vectors.to_path_buf(),
     };
     let opts = RunOptions { results_root: out };
