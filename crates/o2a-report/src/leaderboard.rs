@@ -341,6 +341,7 @@ fn one(
         }
         md.push('\n');
     }
+    md.push('\n');
 
     // The thesis's claim, computed.
     let (claim_md, claim) = claim(&ranked, &shifts, &get);
@@ -405,11 +406,12 @@ fn one(
 }
 
 /// The claim "a generic action network beats frame-wise features under each
-/// shift", per shift: the best pre-trained I3D row against the best
-/// frame-wise row (Baseline-1, Baseline-2) by mean Spearman, *holds* where
-/// the I3D row's interval lies above the frame-wise row's, *fails* where
-/// below, and is *not separated* where they overlap (a conservative test:
-/// the intervals are not of the difference).
+/// shift", per shift and per demonstration kind (all, the simulator's, the
+/// real ones): the best pre-trained I3D row against the best frame-wise row
+/// (Baseline-1, Baseline-2) by mean Spearman; *holds* where the I3D row's
+/// interval lies above the frame-wise row's, *fails* where below, and is
+/// *not separated* where they overlap (a conservative test: the intervals
+/// are not of the difference).
 fn claim(
     ranked: &[&(String, NetKey, bool, bool)],
     shifts: &[&str],
@@ -422,53 +424,76 @@ fn claim(
             get(row, &format!("{m}_ci95_hi"))?,
         ))
     };
-    let best = |framewise: bool, i3d: bool, m: &str| {
+    let best = |framewise: bool, m: &str| {
         ranked
             .iter()
-            .filter(|k| k.2 == framewise && (framewise || k.3 == i3d))
+            .filter(|k| if framewise { k.2 } else { k.3 })
             .filter_map(|k| interval(&k.0, m).map(|v| (k.0.clone(), v)))
             .max_by(|a, b| a.1.0.total_cmp(&b.1.0).then(b.0.cmp(&a.0)))
     };
     let mut md = String::from(
         "## Does a generic action network beat frame-wise features under each shift?\n\n\
-         The thesis's claim (§4.3.2–4.3.6), tested per shift: the best tap of the Kinetics-400 I3D against the best frame-wise \
-         extractor (Baseline-1, Baseline-2) by mean Spearman ρ. *Holds* where the I3D interval lies wholly above, *fails* where wholly \
-         below, *not separated* where the 95% intervals overlap.\n\n| shift | best I3D tap | best frame-wise | verdict |\n|---|---|---|---|\n",
+         The thesis's claim (§4.3.2–4.3.6), tested per shift and demonstration: the best tap of the Kinetics-400 I3D against the best \
+         frame-wise extractor (Baseline-1, Baseline-2) by mean Spearman ρ. *Holds* where the I3D interval lies wholly above, *fails* \
+         where wholly below, *not separated* where the 95% intervals overlap.\n\n\
+         | shift | demonstrations | best I3D tap | best frame-wise | verdict |\n|---|---|---|---|---|\n",
     );
-    let (mut holds, mut fails, mut open) = (Vec::new(), Vec::new(), Vec::new());
-    for s in shifts {
-        let m = format!("shift/{s}/spearman");
-        let (Some((an, a)), Some((fname, f))) = (best(false, true, &m), best(true, false, &m))
-        else {
+    let kinds = [
+        ("all", "shift/{s}/spearman", "every demonstration"),
+        (
+            "simulator",
+            "shift_demo/{s}/simulator/spearman",
+            "the simulator's",
+        ),
+        (
+            "real",
+            "shift_demo/{s}/real/spearman",
+            "the real thesis demonstrations",
+        ),
+    ];
+    let mut sentences = Vec::new();
+    for (kind, pattern, words) in kinds {
+        let (mut holds, mut fails, mut open) = (Vec::new(), Vec::new(), Vec::new());
+        for s in shifts {
+            let m = pattern.replace("{s}", s);
+            let (Some((an, a)), Some((fname, f))) = (best(false, &m), best(true, &m)) else {
+                continue;
+            };
+            let verdict = if a.1 > f.2 {
+                holds.push(*s);
+                "holds"
+            } else if a.2 < f.1 {
+                fails.push(*s);
+                "fails"
+            } else {
+                open.push(*s);
+                "not separated"
+            };
+            md.push_str(&format!(
+                "| {s} | {kind} | {an} {:.3} [{:.2}, {:.2}] | {fname} {:.3} [{:.2}, {:.2}] | {verdict} |\n",
+                a.0, a.1, a.2, f.0, f.1, f.2
+            ));
+        }
+        if holds.is_empty() && fails.is_empty() && open.is_empty() {
             continue;
+        }
+        let list = |v: &[&str]| {
+            if v.is_empty() {
+                "none".to_string()
+            } else {
+                v.join(", ")
+            }
         };
-        let verdict = if a.1 > f.2 {
-            holds.push(*s);
-            "holds"
-        } else if a.2 < f.1 {
-            fails.push(*s);
-            "fails"
-        } else {
-            open.push(*s);
-            "not separated"
-        };
-        md.push_str(&format!(
-            "| {s} | {an} {:.3} [{:.2}, {:.2}] | {fname} {:.3} [{:.2}, {:.2}] | {verdict} |\n",
-            a.0, a.1, a.2, f.0, f.1, f.2
+        sentences.push(format!(
+            "with {words}: holds under {}, fails under {}, not separated under {}",
+            list(&holds),
+            list(&fails),
+            list(&open)
         ));
     }
-    let list = |v: &[&str]| {
-        if v.is_empty() {
-            "none".to_string()
-        } else {
-            v.join(", ")
-        }
-    };
     let sentence = format!(
-        "Generic action network (I3D) above frame-wise features: holds under {}; fails under {}; not separated under {}.",
-        list(&holds),
-        list(&fails),
-        list(&open)
+        "Generic action network (I3D) above frame-wise features — {}.",
+        sentences.join("; ")
     );
     md.push_str(&format!("\n{sentence}\n\n"));
     (md, sentence)

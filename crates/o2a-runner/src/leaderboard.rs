@@ -659,6 +659,17 @@ fn metric_rows(
         for &shift in &l.shifts {
             let sub = cells.iter().filter(|c| c.shift == shift).collect();
             summary(format!("shift/{}", shift.name()), sub, spearman_only);
+            for (kind, real) in [("simulator", false), ("real", true)] {
+                let sub = cells
+                    .iter()
+                    .filter(|c| c.shift == shift && c.real == real)
+                    .collect();
+                summary(
+                    format!("shift_demo/{}/{kind}", shift.name()),
+                    sub,
+                    spearman_only,
+                );
+            }
         }
         for &task in &l.tasks {
             let sub = cells.iter().filter(|c| c.task == task).collect();
