@@ -7,6 +7,7 @@ its pool5 output equals o2a's, and appends its rows to the CSV.
     pip install onnx onnxruntime safetensors numpy
     o2a bench c3d --profile paper          # writes target/bench-c3d/ and results/bench/c3d.csv
     python3 scripts/bench_onnx.py target/bench-c3d results/bench/c3d.csv [repeats]
+    o2a bench onnx                         # o2a's ONNX extractor (tract) on the graph saved here
 """
 import os, sys
 import numpy as np
@@ -67,7 +68,10 @@ for line in open(csv_path).read().splitlines()[1:]:
         o = int(f[3].split("->")[1])
         secs = timed(session(conv_graph(c, t, h, w, o)), {"x": np.random.rand(1, c, t, h, w).astype(np.float32)}, repeats)
         rows.append(f"onnxruntime-{ort.__version__},{profile},{f[2]},{f[3]},{secs:.6f},{repeats},{os.cpu_count()}")
-sess = session(c3d_graph())
+c3d = c3d_graph()
+# Saved for o2a's ONNX extractor (`o2a bench onnx`, tract-onnx) to time the same graph.
+onnx.save(c3d, os.path.join(export, "c3d_pool5.onnx"))
+sess = session(c3d)
 theirs = sess.run(None, {"x": x})[0]
 diff = float(np.abs(theirs - ours).max())
 scale = float(np.abs(ours).max())

@@ -2,29 +2,16 @@
 //! experiment runs to a finished run directory, an interrupted run resumes to
 //! the same metrics, and bad input gives the documented messages.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn o2a() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_o2a"))
-}
+use common::{o2a, run_ok};
+use std::path::{Path, PathBuf};
 
 fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../..")
         .canonicalize()
         .unwrap()
-}
-
-fn run_ok(cmd: &mut Command) -> String {
-    let out = cmd.output().unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "command failed: {cmd:?}\n{text}");
-    text
 }
 
 #[test]

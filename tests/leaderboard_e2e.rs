@@ -7,25 +7,16 @@
 //! records nothing and gives the same bytes; an interrupted run resumes to
 //! the same bytes; the report writes the leaderboard and its heatmap.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
+use std::path::{Path, PathBuf};
+
+use common::{o2a, run_ok};
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
 use o2a_envs::{Env, Shift, Task};
 use o2a_learners::reward::ClipEncoder;
 use o2a_model::frames::HogConfig;
-
-fn run_ok(cmd: &mut Command) -> String {
-    let out = cmd.output().unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "command failed: {cmd:?}\n{text}");
-    text
-}
 
 fn tiny(dir: &Path) -> PathBuf {
     let onnx = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -62,7 +53,7 @@ leaderboard:
 
 fn board(exp: &Path, out: &Path, cache: &Path) -> PathBuf {
     run_ok(
-        Command::new(env!("CARGO_BIN_EXE_o2a"))
+        o2a()
             .arg("leaderboard")
             .arg(exp)
             .arg("--out")
@@ -190,7 +181,7 @@ fn tiny_leaderboard_matches_a_recomputation_caches_and_resumes() {
     // The report: leaderboard page, long-format CSV and heatmap.
     let reports = tmp.path().join("reports");
     run_ok(
-        Command::new(env!("CARGO_BIN_EXE_o2a"))
+        o2a()
             .args(["report", "--results"])
             .arg(tmp.path().join("ra"))
             .arg("--out")

@@ -3,23 +3,11 @@
 //! trajectories whatever the thread count, and an interrupted experiment
 //! resumes to the same results.
 
+mod common;
+
+use common::{o2a, run_ok};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn o2a() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_o2a"))
-}
-
-fn run_ok(cmd: &mut Command) -> String {
-    let out = cmd.output().unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "command failed: {cmd:?}\n{text}");
-    text
-}
 
 const TINY: &str = r#"
 kind: sim

@@ -115,6 +115,12 @@ impl OnnxNet {
         self.len == 0
     }
 
+    /// The model's first (or named) output on `data`, already in the input
+    /// layout and shape (for benchmarks on a given tensor).
+    pub fn forward(&self, data: Vec<f32>) -> Result<Vec<f32>> {
+        self.run(data)
+    }
+
     fn run(&self, data: Vec<f32>) -> Result<Vec<f32>> {
         let shape = input_shape(&self.spec);
         let t = Tensor::from_shape(&shape, &data).map_err(|e| err(&self.spec.path, e))?;

@@ -267,21 +267,32 @@ fn one(
         }
         let entry = name.split('/').next().unwrap_or(name);
         let cost = costs.get(entry).map_or("—".into(), |c| format!("{c:.3}"));
-        let runs: Vec<String> = learning
-            .iter()
-            .filter(|(_, _, k, _, _)| k == key)
-            .map(|(run, method, _, p, c)| {
-                format!("[{run}]({run}.md) `{method}` ({}, {})", fmt(*p), fmt(*c))
-            })
-            .collect();
-        md.push_str(&format!(
-            " {cost} | {} |\n",
-            if runs.is_empty() {
-                "—".to_string()
-            } else {
-                runs.join("; ")
+        let runs: Vec<&Learning> = learning.iter().filter(|l| &l.2 == key).collect();
+        let cell = match runs.as_slice() {
+            [] => "—".to_string(),
+            [_] | [_, _] => runs
+                .iter()
+                .map(|(run, method, _, p, c)| {
+                    format!("[{run}]({run}.md) `{method}` ({}, {})", fmt(*p), fmt(*c))
+                })
+                .collect::<Vec<_>>()
+                .join("; "),
+            _ => {
+                let mean = |f: fn(&Learning) -> Option<f64>| {
+                    let v: Vec<f64> = runs.iter().filter_map(|l| f(l)).collect();
+                    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+                };
+                format!(
+                    "{} runs, mean ({}, {}), e.g. [{}]({}.md)",
+                    runs.len(),
+                    fmt(mean(|l| l.3)),
+                    fmt(mean(|l| l.4)),
+                    runs[0].0,
+                    runs[0].0
+                )
             }
-        ));
+        };
+        md.push_str(&format!(" {cost} | {cell} |\n"));
     }
     md.push_str(
         "\nSeconds per clip: wall-clock encoding time of the entry over every landscape clip (trials and demonstrations), \

@@ -314,6 +314,18 @@ pub enum BenchCommand {
         #[arg(long, default_value = "target/bench-c3d")]
         export: PathBuf,
     },
+    /// Time o2a's ONNX extractor (tract-onnx) on the C3D graph that
+    /// scripts/bench_onnx.py saves (run `bench c3d` and that script first),
+    /// check its pool5 against o2a's, and append its row to the CSV.
+    Onnx {
+        /// The folder `bench c3d` exported and bench_onnx.py wrote `c3d_pool5.onnx` into.
+        #[arg(long, default_value = "target/bench-c3d")]
+        export: PathBuf,
+        #[arg(long, default_value_t = 3)]
+        repeats: usize,
+        #[arg(long, default_value = "results/bench/c3d.csv")]
+        out: PathBuf,
+    },
     /// Time each block of the Kinetics-400 I3D and a whole 16x224x224 clip;
     /// export the folded weights, input and outputs so
     /// scripts/bench_onnx_i3d.py times onnxruntime on the same ones.

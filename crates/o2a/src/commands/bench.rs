@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::Result;
+use anyhow::{Context, Result, bail};
 
 use o2a_core::config::Tap;
 
@@ -24,9 +24,86 @@ pub fn run(cmd: BenchCommand) -> Result<ExitCode> {
             export,
             weights,
         } => bench_i3d(weights, repeats, &out, &export),
+        BenchCommand::Onnx {
+            export,
+            repeats,
+            out,
+        } => bench_onnx(&export, repeats, &out),
         BenchCommand::Env { world, steps, out } => bench_env(&world, steps, &out),
         BenchCommand::Ddpg { repeats, out } => bench_ddpg(repeats, &out),
     }
+}
+
+/// tract-onnx on the exported C3D (the same weights and input as `bench
+/// c3d` and onnxruntime), appended to the C3D CSV as `o2a-tract-onnx`.
+fn bench_onnx(export: &Path, repeats: usize, out: &Path) -> Result<ExitCode> {
+    use o2a_core::config::{OnnxInput, OnnxLayout, OnnxSpec};
+    let model = export.join("c3d_pool5.onnx");
+    let input = o2a_runner::npy::read_matrix(&export.join("input.npy"))
+        .with_context(|| "run `o2a bench c3d` first")?;
+    let expect = o2a_runner::npy::read_matrix(&export.join("pool5.npy"))?;
+    // read_matrix flattens all but the first axis: (1, 3*T*S*S).
+    let (frames, size) = match input.ncols() {
+        n if n == 3 * 16 * 112 * 112 => (16, 112),
+        n if n == 3 * 16 * 56 * 56 => (16, 56),
+        n => bail!(
+            "input.npy holds {n} values per clip: not the paper (16x112x112) or cpu (16x56x56) profile"
+        ),
+    };
+    let spec = OnnxSpec {
+        path: model.clone(),
+        input: OnnxInput {
+            frames,
+            size,
+            layout: OnnxLayout::Ncthw,
+            range: [0.0, 1.0],
+            mean: [0.0; 3],
+            std: [1.0; 3],
+        },
+        output: None,
+    };
+    let net = o2a_model::onnx::OnnxNet::load(&spec).with_context(|| {
+        format!(
+            "{}: run scripts/bench_onnx.py first, it saves the graph",
+            model.display()
+        )
+    })?;
+    let data: Vec<f32> = input.iter().map(|v| *v as f32).collect();
+    let got = net.forward(data.clone())?;
+    let scale = expect.iter().fold(0f64, |m, v| m.max(v.abs())).max(1.0);
+    let err = got
+        .iter()
+        .zip(expect.iter())
+        .fold(0f64, |m, (a, b)| m.max((f64::from(*a) - b).abs()))
+        / scale;
+    let mut times = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let t = std::time::Instant::now();
+        net.forward(data.clone())?;
+        times.push(t.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    let median = times[times.len() / 2];
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let profile = if size == 112 { "paper" } else { "cpu" };
+    let row = format!(
+        "o2a-tract-onnx-0.23.10,{profile},clip_pool5,1x3x{frames}x{size}x{size},{median:.6},{},{threads}\n",
+        times.len()
+    );
+    let mut csv = std::fs::read_to_string(out)
+        .with_context(|| format!("{}: run `o2a bench c3d` first", out.display()))?;
+    csv.push_str(&row);
+    o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
+    println!(
+        "tract-onnx clip_pool5 {median:.4} s (median of {}), max |tract - o2a| / max |pool5| = {err:.1e}",
+        times.len()
+    );
+    if err > 1e-3 {
+        bail!("tract's pool5 differs from o2a's by {err:.1e} (relative)");
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn bench_ddpg(repeats: usize, out: &Path) -> Result<ExitCode> {
