@@ -39,17 +39,17 @@ pub fn run(cmd: BenchCommand) -> Result<ExitCode> {
 fn bench_onnx(export: &Path, repeats: usize, out: &Path) -> Result<ExitCode> {
     use o2a_core::config::{OnnxInput, OnnxLayout, OnnxSpec};
     let model = export.join("c3d_pool5.onnx");
-    let input = o2a_runner::npy::read_matrix(&export.join("input.npy"))
+    let expect = o2a_runner::npy::read_matrix(&export.join("pool5.npy"))
         .with_context(|| "run `o2a bench c3d` first")?;
-    let expect = o2a_runner::npy::read_matrix(&export.join("pool5.npy"))?;
-    // read_matrix flattens all but the first axis: (1, 3*T*S*S).
-    let (frames, size) = match input.ncols() {
-        n if n == 3 * 16 * 112 * 112 => (16, 112),
-        n if n == 3 * 16 * 56 * 56 => (16, 56),
-        n => bail!(
-            "input.npy holds {n} values per clip: not the paper (16x112x112) or cpu (16x56x56) profile"
-        ),
+    // The input `bench c3d` used (and exported), rebuilt the same way.
+    let cfg = match expect.ncols() {
+        8192 => profile_config(ProfileArg::Paper, 101),
+        _ => profile_config(ProfileArg::Cpu, 101),
     };
+    let (frames, size) = (cfg.frames, cfg.size);
+    let data = bench_input(&cfg, &candle_core::Device::Cpu)?
+        .flatten_all()?
+        .to_vec1::<f32>()?;
     let spec = OnnxSpec {
         path: model.clone(),
         input: OnnxInput {
@@ -68,7 +68,6 @@ fn bench_onnx(export: &Path, repeats: usize, out: &Path) -> Result<ExitCode> {
             model.display()
         )
     })?;
-    let data: Vec<f32> = input.iter().map(|v| *v as f32).collect();
     let got = net.forward(data.clone())?;
     let scale = expect.iter().fold(0f64, |m, v| m.max(v.abs())).max(1.0);
     let err = got
@@ -254,19 +253,7 @@ fn bench_c3d(profile: ProfileArg, repeats: usize, out: &Path, export: &Path) -> 
     o2a_model::weights::save_safetensors(&export.join("weights.safetensors"), &tensors)?;
     let vb = candle_nn::VarBuilder::from_tensors(tensors, candle_core::DType::F32, &dev);
     let net = o2a_model::C3d::new(cfg.clone(), vb)?.with_onednn(None)?;
-    // A fixed input: a real demonstration if one is on the search path, else noise.
-    let x = match o2a_data::find_data("thesis-demos") {
-        Ok(root) => {
-            let clip = o2a_data::read_frame_folder(&root.join("push/gripper_0deg"))?;
-            let pre = o2a_model::Preprocess {
-                frames: cfg.frames,
-                size: cfg.size,
-                ..Default::default()
-            };
-            o2a_model::clip_to_tensor(&clip, &pre, &dev)?.unsqueeze(0)?
-        }
-        Err(_) => Tensor::rand(0f32, 1.0, (1, 3, cfg.frames, cfg.size, cfg.size), &dev)?,
-    };
+    let x = bench_input(&cfg, &dev)?;
     let flat = x.flatten_all()?.to_vec1::<f32>()?;
     let dims = x.dims().to_vec();
     o2a_runner::npy::write_array(&export.join("input.npy"), &dims, &flat)?;
@@ -284,6 +271,28 @@ fn bench_c3d(profile: ProfileArg, repeats: usize, out: &Path, export: &Path) -> 
         repeats,
     )?;
     finish_bench(profile, &rows, onednn, out, "bench_onnx.py", export)
+}
+
+/// The C3D benches' fixed input: a real demonstration if one is on the
+/// search path, else noise.
+fn bench_input(
+    cfg: &o2a_model::C3dConfig,
+    dev: &candle_core::Device,
+) -> Result<candle_core::Tensor> {
+    Ok(match o2a_data::find_data("thesis-demos") {
+        Ok(root) => {
+            let clip = o2a_data::read_frame_folder(&root.join("push/gripper_0deg"))?;
+            let pre = o2a_model::Preprocess {
+                frames: cfg.frames,
+                size: cfg.size,
+                ..Default::default()
+            };
+            o2a_model::clip_to_tensor(&clip, &pre, dev)?.unsqueeze(0)?
+        }
+        Err(_) => {
+            candle_core::Tensor::rand(0f32, 1.0, (1, 3, cfg.frames, cfg.size, cfg.size), dev)?
+        }
+    })
 }
 
 /// Writes the candle and oneDNN timings of one network as a CSV (atomically)
