@@ -161,7 +161,7 @@ pub(crate) fn write_leaderboards(
     if runs.is_empty() {
         return Ok(());
     }
-    readme.push_str("## Reward-quality leaderboard\n\n");
+    readme.push_str("\n## Reward-quality leaderboard\n\n");
     for run in runs {
         let (md, csv, claim) = one(out, run, learning, written)?;
         let p = out.join(format!("{}.md", run.name));
