@@ -274,7 +274,10 @@ pub fn generate(
         if name == "baselines" || name.starts_with("nightly") {
             continue;
         }
-        let table_md = std::fs::read_to_string(dir.join("table.md")).unwrap_or_default();
+        // Tables written before runs named data portably keep machine paths.
+        let table_md = o2a_core::results::portable_paths(
+            &std::fs::read_to_string(dir.join("table.md")).unwrap_or_default(),
+        );
         let rows_here = read_metrics_csv(&dir.join("metrics.csv"))?;
         all_rows.extend(rows_here.iter().cloned());
         let config_path = dir.join("config.yaml");

@@ -209,7 +209,7 @@ fn extract(
     let data_note = format!(
         "{} videos from {} ({what}), classes {}",
         videos.len(),
-        root.display(),
+        o2a_core::results::portable_data_path(&root),
         classes.join(", ")
     );
     Ok(Vectors {

@@ -607,11 +607,19 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     let _ = writeln!(md, "# {}\n\n{}\n", exp.name, exp.description.trim());
     let _ = writeln!(
         md,
-        "Data: {} training and {} test clips of {} classes from {} (STAND-IN for UCF101: the generated generic action set).\n",
+        "Data: {} training and {} test clips of {} classes from {} ({}).\n",
         train.labels.len(),
         test.labels.len(),
         classes.len(),
-        root.display()
+        o2a_core::results::portable_data_path(&root),
+        match exp.data.source {
+            DataSource::GenericActions => "STAND-IN for UCF101: the generated generic action set",
+            DataSource::NarrowManipulation => {
+                "STAND-IN for MIME: the generated narrow manipulation set"
+            }
+            DataSource::Ucf101 => "real: UCF101",
+            _ => "user-supplied frame folders",
+        }
     );
     let network = match (&net, &spec.network) {
         (Net::Frames { cnn, .. }, PretrainNetwork::FrameCnn(fc)) => format!(
