@@ -67,3 +67,22 @@ fn a_config_of_another_version_names_the_file_and_the_fix() {
         .to_string();
     assert!(e.contains("r/config.yaml") && e.contains("--force"), "{e}");
 }
+
+/// A schema addition must not change the `config.yaml` of experiments that
+/// do not use it, or every finished run of them would be refused as "run
+/// with another config" (`o2a run` compares the two): the leaderboard
+/// section is written only by leaderboard experiments.
+#[test]
+fn only_leaderboards_write_a_leaderboard_section() {
+    let root = workspace().join("experiments");
+    for f in yaml_files(&root) {
+        let exp = load_experiment(&f, &[]).unwrap();
+        let is_board = exp.leaderboard.is_some();
+        assert_eq!(
+            exp.to_yaml().lines().any(|l| l.starts_with("leaderboard:")),
+            is_board,
+            "{}",
+            f.display()
+        );
+    }
+}

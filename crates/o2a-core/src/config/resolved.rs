@@ -17,8 +17,10 @@ pub struct Experiment {
     pub analysis: AnalysisSpec,
     pub pretrain: Option<PretrainSpec>,
     pub sim: Option<SimSpec>,
-    /// Absent in configs resolved before `kind: leaderboard` existed.
-    #[serde(default)]
+    /// Absent in configs resolved before `kind: leaderboard` existed, and
+    /// not written when absent, so other kinds' `config.yaml` (and the
+    /// check that a finished run had the same config) are as before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub leaderboard: Option<LeaderboardSpec>,
     /// The file it was loaded from (not part of the experiment's identity).
     #[serde(skip)]
