@@ -29,10 +29,8 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-fn time<F: FnMut() -> candle_core::Result<()>>(
-    repeats: usize,
-    mut f: F,
-) -> candle_core::Result<f64> {
+/// Median seconds of `repeats` calls of `f` after one warm-up call.
+pub fn time<E, F: FnMut() -> Result<(), E>>(repeats: usize, mut f: F) -> Result<f64, E> {
     f()?; // warm-up
     let mut t = Vec::with_capacity(repeats);
     for _ in 0..repeats {

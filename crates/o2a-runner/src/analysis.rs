@@ -90,14 +90,8 @@ fn extract(
         (None, _) => o2a_data::find_data("thesis-demos")?,
     };
     // Verify a manifested dataset before reading it.
-    if exp.data.source == DataSource::ThesisDemos
-        && let Ok((mpath, manifest)) = o2a_data::manifest::find("thesis-demos")
-    {
-        let r = manifest.verify_or_err(&root, &mpath)?;
-        tracing::info!(
-            files = r.checked,
-            "thesis-demos verified against its manifest"
-        );
+    if exp.data.source == DataSource::ThesisDemos {
+        crate::datasets::verify_thesis_demos(&root)?;
     }
     let videos = o2a_data::list_labelled(&root, &exp.data.classes)?;
     let classes: Vec<String> = {

@@ -1,6 +1,7 @@
 //! Generated stand-in datasets on demand: found on the data search path, or
 //! generated once into `data/<name>/` (built in a temporary folder and
-//! renamed, so an interrupted generation never looks complete).
+//! renamed, so an interrupted generation never looks complete); the real
+//! thesis demonstrations, checked against their manifest.
 
 use std::path::{Path, PathBuf};
 
@@ -155,4 +156,17 @@ pub fn ensure_generic_actions(progress: &dyn Progress) -> Result<PathBuf, RunErr
     let dest = PathBuf::from("data").join("generic-actions");
     generate_generic_into(&dest, 0, GENERIC_PER_CLASS, progress)?;
     Ok(dest)
+}
+
+/// Checks a copy of the real thesis demonstrations at `root` against the
+/// `thesis-demos` data manifest (sizes and sha256) before it is read.
+pub fn verify_thesis_demos(root: &Path) -> Result<(), RunError> {
+    if let Ok((mpath, manifest)) = o2a_data::manifest::find("thesis-demos") {
+        let r = manifest.verify_or_err(root, &mpath)?;
+        tracing::info!(
+            files = r.checked,
+            "thesis-demos verified against its manifest"
+        );
+    }
+    Ok(())
 }

@@ -191,9 +191,7 @@ fn thesis_demos(l: &LeaderboardSpec) -> Result<BTreeMap<Task, Vec<(String, PathB
         return Ok(out);
     }
     let root = o2a_data::find_data("thesis-demos")?;
-    if let Ok((mpath, manifest)) = o2a_data::manifest::find("thesis-demos") {
-        manifest.verify_or_err(&root, &mpath)?;
-    }
+    crate::datasets::verify_thesis_demos(&root)?;
     for v in o2a_data::list_labelled(&root, &[])? {
         if let Some(task) = Task::named(&v.class) {
             let name = v.id.rsplit('/').next().unwrap_or(&v.id).to_string();

@@ -75,29 +75,21 @@ fn bench_onnx(export: &Path, repeats: usize, out: &Path) -> Result<ExitCode> {
         .zip(expect.iter())
         .fold(0f64, |m, (a, b)| m.max((f64::from(*a) - b).abs()))
         / scale;
-    let mut times = Vec::new();
-    for _ in 0..repeats.max(1) {
-        let t = std::time::Instant::now();
-        net.forward(data.clone())?;
-        times.push(t.elapsed().as_secs_f64());
-    }
-    times.sort_by(f64::total_cmp);
-    let median = times[times.len() / 2];
+    let repeats = repeats.max(1);
+    let median = o2a_model::bench::time(repeats, || net.forward(data.clone()).map(|_| ()))?;
     let threads = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
     let profile = if size == 112 { "paper" } else { "cpu" };
     let row = format!(
-        "o2a-tract-onnx-0.23.10,{profile},clip_pool5,1x3x{frames}x{size}x{size},{median:.6},{},{threads}\n",
-        times.len()
+        "o2a-tract-onnx-0.23.10,{profile},clip_pool5,1x3x{frames}x{size}x{size},{median:.6},{repeats},{threads}\n"
     );
     let mut csv = std::fs::read_to_string(out)
         .with_context(|| format!("{}: run `o2a bench c3d` first", out.display()))?;
     csv.push_str(&row);
     o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
     println!(
-        "tract-onnx clip_pool5 {median:.4} s (median of {}), max |tract - o2a| / max |pool5| = {err:.1e}",
-        times.len()
+        "tract-onnx clip_pool5 {median:.4} s (median of {repeats}), max |tract - o2a| / max |pool5| = {err:.1e}"
     );
     if err > 1e-3 {
         bail!("tract's pool5 differs from o2a's by {err:.1e} (relative)");
