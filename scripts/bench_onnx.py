@@ -29,7 +29,7 @@ POOLS = {"conv1": [1, 2, 2], "conv2": [2, 2, 2], "conv3b": [2, 2, 2], "conv4b": 
 
 
 
-def c3d_graph():
+def c3d_graph(shape):
     nodes, inits, prev = [], [], "x"
     for name in CONVS:
         inits += [numpy_helper.from_array(W[f"{name}.weight"], f"{name}.weight"),
@@ -47,7 +47,7 @@ def c3d_graph():
     nodes.append(helper.make_node("Pad", [prev, "pads"], ["padded"], mode="constant"))
     nodes.append(helper.make_node("MaxPool", ["padded"], ["pool5_5d"], kernel_shape=[2, 2, 2], strides=[2, 2, 2]))
     nodes.append(helper.make_node("Flatten", ["pool5_5d"], ["pool5"], axis=1))
-    g = helper.make_graph(nodes, "c3d", [helper.make_tensor_value_info("x", TensorProto.FLOAT, list(x.shape))],
+    g = helper.make_graph(nodes, "c3d", [helper.make_tensor_value_info("x", TensorProto.FLOAT, shape)],
                           [helper.make_tensor_value_info("pool5", TensorProto.FLOAT, None)], inits)
     return helper.make_model(g, opset_imports=[helper.make_opsetid("", 17)])
 
@@ -68,7 +68,7 @@ for line in open(csv_path).read().splitlines()[1:]:
         o = int(f[3].split("->")[1])
         secs = timed(session(conv_graph(c, t, h, w, o)), {"x": np.random.rand(1, c, t, h, w).astype(np.float32)}, repeats)
         rows.append(f"onnxruntime-{ort.__version__},{profile},{f[2]},{f[3]},{secs:.6f},{repeats},{os.cpu_count()}")
-c3d = c3d_graph()
+c3d = c3d_graph(list(x.shape))
 # Saved for o2a's ONNX extractor (`o2a bench onnx`, tract-onnx) to time the same graph.
 onnx.save(c3d, os.path.join(export, "c3d_pool5.onnx"))
 sess = session(c3d)
@@ -82,6 +82,12 @@ secs = timed(sess, {"x": x}, repeats)
 # read the shape's second number as the time).
 shape = "x".join(str(v) for v in x.shape)
 rows.append(f"onnxruntime-{ort.__version__},{profile},clip_pool5,{shape},{secs:.6f},{repeats},{os.cpu_count()}")
+# Batched extraction (o2a's `clip_pool5_batch8` rows): seconds per clip.
+BATCH = 8
+xb = np.repeat(x, BATCH, axis=0)
+secs = timed(session(c3d_graph(list(xb.shape))), {"x": xb}, repeats) / BATCH
+shape = "x".join(str(v) for v in xb.shape)
+rows.append(f"onnxruntime-{ort.__version__},{profile},clip_pool5_batch{BATCH},{shape},{secs:.6f},{repeats},{os.cpu_count()}")
 with open(csv_path, "a") as f:
     for r in rows:
         f.write(r + "\n")

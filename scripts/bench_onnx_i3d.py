@@ -86,7 +86,7 @@ class Graph:
 BLOCKS = ["Conv3d_1a_7x7", "Conv3d_2b_2c"] + MIXED
 
 
-def whole(final):
+def whole(final, batch=1):
     g = Graph()
     y = "x"
     for b in BLOCKS:
@@ -101,7 +101,7 @@ def whole(final):
         lm = g.name("mean")
         g.nodes.append(helper.make_node("ReduceMean", [lg], [lm], axes=[2, 3, 4], keepdims=0))
         outs.append(lm)
-    return g.model(list(x.shape), outs)
+    return g.model([batch] + list(x.shape)[1:], outs)
 
 
 
@@ -138,6 +138,13 @@ for name, theirs in [("mixed_5c", m5), ("logits", lg)]:
 shape = "x".join(str(v) for v in x.shape)
 rows.append(("clip_logits", shape, timed(sess, {"x": x}, repeats)))
 rows.append(("clip_mixed_5c", shape, timed(session(whole("mixed_5c")), {"x": x}, repeats)))
+# Batched extraction (o2a's `<case>_batch8` rows): seconds per clip.
+BATCH = 8
+xb = np.repeat(x, BATCH, axis=0)
+bshape = "x".join(str(v) for v in xb.shape)
+for tap in ["mixed_5c", "logits"]:
+    secs = timed(session(whole(tap, BATCH)), {"x": xb}, repeats) / BATCH
+    rows.append((f"clip_{tap}_batch{BATCH}", bshape, secs))
 
 with open(csv_path, "a") as f:
     for case, shp, secs in rows:

@@ -1,7 +1,9 @@
 // A C ABI over the few oneDNN 2.6 calls o2a uses: a forward-inference 3D
-// convolution on channels-last (NDHWC) f32 activations, with bias and an
-// optional fused ReLU, computing in f32 or bf16 (AMX where the CPU has it),
-// and 3D max pooling on the same layout.
+// convolution on channels-last (NDHWC) activations, with bias and an
+// optional fused ReLU, computing in f32 or bf16 (AMX where the CPU has it);
+// 3D max pooling on the same layout; reorders (layout and type changes,
+// channel slices) and channel concatenation. Activations are f32, or bf16
+// end to end where a network keeps them so (no conversion between layers).
 //
 // Why a shim and not direct FFI from Rust: oneDNN 2.6's C API passes
 // `dnnl_memory_desc_t` by value, a ~1 KB struct with unions whose layout Rust
@@ -14,6 +16,8 @@
 #include <cstring>
 #include <mutex>
 #include <string>
+#include <unordered_map>
+#include <vector>
 
 using namespace dnnl;
 
@@ -35,14 +39,15 @@ void set_err(char* err, size_t n, const std::string& msg) {
 
 struct o2a_dnnl_conv {
     convolution_forward prim;
-    memory::desc src_user;  // f32 ndhwc, as the caller holds it
+    memory::desc src_user;  // ndhwc as the caller holds it (f32, or bf16 with act_bf16)
     memory::desc src;       // what the primitive reads (f32 or bf16 ndhwc)
-    memory::desc dst;       // f32 ndhwc
+    memory::desc dst;       // ndhwc: f32, or bf16 with act_bf16
     memory weights;         // reordered once into the primitive's layout
     memory bias;
     memory half;            // bf16 copy of the input, allocated once (bf16 only)
     memory scratch;         // this primitive's own scratchpad (see below)
     bool bf16;
+    bool convert;  // bf16 compute on f32 activations: reorder the input first
     std::string impl;
     reorder to_half;          // f32 -> bf16 of the input, built once (bf16 only)
     memory to_half_scratch;   // its own scratchpad
@@ -68,11 +73,13 @@ extern "C" {
 // weights: [oc, ic, kd, kh, kw] f32 (PyTorch layout); bias: [oc] f32.
 // groups: 1, or the channel count for a depthwise convolution (weights then
 // [oc, ic/groups, kd, kh, kw] as PyTorch stores them). act: 0 none, 1 ReLU,
-// 2 ReLU6 (clip to [0, 6]).
+// 2 ReLU6 (clip to [0, 6]). bf16: compute in bf16; act_bf16 (with bf16):
+// the caller's input and output are bf16 too, else f32 (the input is then
+// converted before each run).
 o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const int64_t* kernel,
                                     const int64_t* stride, const int64_t* pad_l,
                                     const int64_t* pad_r, const float* w, const float* b,
-                                    int act, int64_t groups, int bf16, char* err,
+                                    int act, int64_t groups, int bf16, int act_bf16, char* err,
                                     size_t errlen) {
     try {
         memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
@@ -107,8 +114,10 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
         auto act_tag = flat ? memory::format_tag::nhwc : memory::format_tag::ndhwc;
         auto f32 = memory::data_type::f32;
         auto dt = bf16 ? memory::data_type::bf16 : f32;
+        auto io = bf16 && act_bf16 ? memory::data_type::bf16 : f32;
+        bool convert = bf16 && !act_bf16;
         auto src_md = memory::desc(spatial(src), dt, act_tag);
-        auto dst_md = memory::desc(spatial(dst), f32, act_tag);
+        auto dst_md = memory::desc(spatial(dst), io, act_tag);
         auto w_any = memory::desc(wdims, dt, memory::format_tag::any);
         auto b_md = memory::desc({oc}, f32, memory::format_tag::x);
         auto v = [&](const int64_t* a) {
@@ -127,10 +136,10 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
         // Each primitive gets its own instead.
         attr.set_scratchpad_mode(scratchpad_mode::user);
         convolution_forward::primitive_desc pd(d, attr, cpu());
-        auto user_md = memory::desc(spatial(src), f32, act_tag);
+        auto user_md = memory::desc(spatial(src), io, act_tag);
         reorder to_half;
         memory to_half_scratch;
-        if (bf16) {
+        if (convert) {
             reorder::primitive_desc rpd(cpu(), user_md, cpu(), src_md, user_scratchpad());
             to_half = reorder(rpd);
             to_half_scratch = memory(rpd.scratchpad_desc(), cpu());
@@ -141,9 +150,10 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
                                    dst_md,
                                    memory(pd.weights_desc(), cpu()),
                                    memory(b_md, cpu()),
-                                   bf16 ? memory(src_md, cpu()) : memory(),
+                                   convert ? memory(src_md, cpu()) : memory(),
                                    memory(pd.scratchpad_desc(), cpu()),
                                    bf16 != 0,
+                                   convert,
                                    pd.impl_info_str(),
                                    to_half,
                                    to_half_scratch,
@@ -165,14 +175,15 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
     }
 }
 
-// src: f32 ndhwc of the dims given at creation; dst: f32 ndhwc of the output.
-int o2a_dnnl_conv_exec(o2a_dnnl_conv* c, const float* src, float* dst, char* err, size_t errlen) {
+// src: ndhwc of the dims given at creation; dst: ndhwc of the output (each
+// f32, or bf16 with act_bf16).
+int o2a_dnnl_conv_exec(o2a_dnnl_conv* c, const void* src, void* dst, char* err, size_t errlen) {
     try {
         std::lock_guard<std::mutex> lock(c->mu);
         stream s(cpu());
-        memory user(c->src_user, cpu(), const_cast<float*>(src));
+        memory user(c->src_user, cpu(), const_cast<void*>(src));
         memory out(c->dst, cpu(), dst);
-        if (c->bf16) {
+        if (c->convert) {
             c->to_half.execute(s, {{DNNL_ARG_FROM, user},
                                    {DNNL_ARG_TO, c->half},
                                    {DNNL_ARG_SCRATCHPAD, c->to_half_scratch}});
@@ -204,11 +215,11 @@ struct o2a_dnnl_pool {
     std::mutex mu;
 };
 
-// Max pooling on f32 NDHWC; padded cells never win (TF "SAME" semantics).
-// dims: src n, c, d, h, w; kernel, stride, pad_l, pad_r: d, h, w.
+// Max pooling on NDHWC (f32, or bf16); padded cells never win (TF "SAME"
+// semantics). dims: src n, c, d, h, w; kernel, stride, pad_l, pad_r: d, h, w.
 o2a_dnnl_pool* o2a_dnnl_pool_create(const int64_t* src_dims, const int64_t* kernel,
                                     const int64_t* stride, const int64_t* pad_l,
-                                    const int64_t* pad_r, char* err, size_t errlen) {
+                                    const int64_t* pad_r, int bf16, char* err, size_t errlen) {
     try {
         memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
         memory::dims dst = {src_dims[0], src_dims[1], 0, 0, 0};
@@ -220,9 +231,9 @@ o2a_dnnl_pool* o2a_dnnl_pool_create(const int64_t* src_dims, const int64_t* kern
             }
             dst[2 + i] = span / stride[i] + 1;
         }
-        auto f32 = memory::data_type::f32;
-        auto src_md = memory::desc(src, f32, memory::format_tag::ndhwc);
-        auto dst_md = memory::desc(dst, f32, memory::format_tag::ndhwc);
+        auto dt = bf16 ? memory::data_type::bf16 : memory::data_type::f32;
+        auto src_md = memory::desc(src, dt, memory::format_tag::ndhwc);
+        auto dst_md = memory::desc(dst, dt, memory::format_tag::ndhwc);
         pooling_forward::desc d(prop_kind::forward_inference, algorithm::pooling_max, src_md,
                                 dst_md, {stride[0], stride[1], stride[2]},
                                 {kernel[0], kernel[1], kernel[2]}, {pad_l[0], pad_l[1], pad_l[2]},
@@ -238,11 +249,11 @@ o2a_dnnl_pool* o2a_dnnl_pool_create(const int64_t* src_dims, const int64_t* kern
     }
 }
 
-int o2a_dnnl_pool_exec(o2a_dnnl_pool* p, const float* src, float* dst, char* err, size_t errlen) {
+int o2a_dnnl_pool_exec(o2a_dnnl_pool* p, const void* src, void* dst, char* err, size_t errlen) {
     try {
         std::lock_guard<std::mutex> lock(p->mu);
         stream s(cpu());
-        memory in(p->src, cpu(), const_cast<float*>(src));
+        memory in(p->src, cpu(), const_cast<void*>(src));
         memory out(p->dst, cpu(), dst);
         p->prim.execute(s, {{DNNL_ARG_SRC, in}, {DNNL_ARG_DST, out}, {DNNL_ARG_SCRATCHPAD, p->scratch}});
         s.wait();
@@ -254,6 +265,108 @@ int o2a_dnnl_pool_exec(o2a_dnnl_pool* p, const float* src, float* dst, char* err
 }
 
 void o2a_dnnl_pool_destroy(o2a_dnnl_pool* p) { delete p; }
+
+struct o2a_dnnl_reorder {
+    reorder prim;
+    memory::desc src;
+    memory::desc dst;
+    memory scratch;
+    std::mutex mu;
+};
+
+// A copy of an n-d tensor (n <= 12) between two strided layouts, converting
+// the type: NCDHW f32 <-> NDHWC f32/bf16 at a network's ends, one channel
+// range of an NDHWC activation into its own dense one, or a space-to-depth
+// rearrangement (the caller offsets the pointers). Strides in elements;
+// bf16 flags per side.
+o2a_dnnl_reorder* o2a_dnnl_reorder_create(int ndims, const int64_t* dims,
+                                          const int64_t* src_strides, int src_bf16,
+                                          const int64_t* dst_strides, int dst_bf16, char* err,
+                                          size_t errlen) {
+    try {
+        memory::dims d(dims, dims + ndims);
+        auto dt = [](int b) { return b ? memory::data_type::bf16 : memory::data_type::f32; };
+        memory::desc src_md(d, dt(src_bf16), memory::dims(src_strides, src_strides + ndims));
+        memory::desc dst_md(d, dt(dst_bf16), memory::dims(dst_strides, dst_strides + ndims));
+        reorder::primitive_desc pd(cpu(), src_md, cpu(), dst_md, user_scratchpad());
+        return new o2a_dnnl_reorder{reorder(pd), src_md, dst_md,
+                                    memory(pd.scratchpad_desc(), cpu()), {}};
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return nullptr;
+    }
+}
+
+int o2a_dnnl_reorder_exec(o2a_dnnl_reorder* r, const void* src, void* dst, char* err,
+                          size_t errlen) {
+    try {
+        std::lock_guard<std::mutex> lock(r->mu);
+        stream s(cpu());
+        memory in(r->src, cpu(), const_cast<void*>(src));
+        memory out(r->dst, cpu(), dst);
+        r->prim.execute(s, {{DNNL_ARG_FROM, in}, {DNNL_ARG_TO, out}, {DNNL_ARG_SCRATCHPAD, r->scratch}});
+        s.wait();
+        return 0;
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return 1;
+    }
+}
+
+void o2a_dnnl_reorder_destroy(o2a_dnnl_reorder* r) { delete r; }
+
+struct o2a_dnnl_concat {
+    concat prim;
+    std::vector<memory::desc> srcs;
+    memory::desc dst;
+    memory scratch;
+    std::mutex mu;
+};
+
+// Concatenation of n NDHWC activations (dims n x 5, equal but for the
+// channels) along the channels, f32 or bf16.
+o2a_dnnl_concat* o2a_dnnl_concat_create(int64_t n, const int64_t* dims, int bf16, char* err,
+                                        size_t errlen) {
+    try {
+        auto dt = bf16 ? memory::data_type::bf16 : memory::data_type::f32;
+        std::vector<memory::desc> srcs;
+        for (int64_t i = 0; i < n; i++)
+            srcs.emplace_back(memory::dims(dims + 5 * i, dims + 5 * i + 5), dt,
+                              memory::format_tag::ndhwc);
+        memory::dims out(dims, dims + 5);
+        out[1] = 0;
+        for (int64_t i = 0; i < n; i++) out[1] += dims[5 * i + 1];
+        memory::desc dst_md(out, dt, memory::format_tag::ndhwc);
+        concat::primitive_desc pd(dst_md, 1, srcs, cpu(), user_scratchpad());
+        return new o2a_dnnl_concat{concat(pd), srcs, dst_md, memory(pd.scratchpad_desc(), cpu()),
+                                   {}};
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return nullptr;
+    }
+}
+
+int o2a_dnnl_concat_exec(o2a_dnnl_concat* c, const void* const* srcs, void* dst, char* err,
+                         size_t errlen) {
+    try {
+        std::lock_guard<std::mutex> lock(c->mu);
+        stream s(cpu());
+        std::unordered_map<int, memory> args;
+        for (size_t i = 0; i < c->srcs.size(); i++)
+            args.insert({DNNL_ARG_MULTIPLE_SRC + (int)i,
+                         memory(c->srcs[i], cpu(), const_cast<void*>(srcs[i]))});
+        args.insert({DNNL_ARG_DST, memory(c->dst, cpu(), dst)});
+        args.insert({DNNL_ARG_SCRATCHPAD, c->scratch});
+        c->prim.execute(s, args);
+        s.wait();
+        return 0;
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return 1;
+    }
+}
+
+void o2a_dnnl_concat_destroy(o2a_dnnl_concat* c) { delete c; }
 
 // The implementation oneDNN chose, e.g. "brgconv:avx512_core_amx_bf16".
 const char* o2a_dnnl_conv_impl(const o2a_dnnl_conv* c) { return c->impl.c_str(); }

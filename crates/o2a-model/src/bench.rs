@@ -134,10 +134,15 @@ pub fn time_i3d(net: &I3d, x: &Tensor, repeats: usize) -> candle_core::Result<Ve
     Ok(out)
 }
 
+/// Clips per batch in the batched cases of [`time_onednn`] (as analysis
+/// and the leaderboard extract many clips at once).
+pub const BATCH: usize = 8;
+
 /// One row per (oneDNN precision, case): the whole clip to each `cases`
-/// tap on oneDNN f32 and bf16, with the relative difference of `check`
-/// from candle's on the same input (`max |a - b| / max |b|`). Empty where
-/// this build has no oneDNN.
+/// tap on oneDNN f32 and bf16, then the same taps for [`BATCH`] copies of
+/// the clip at once (case `<case>_batch8`, seconds per clip), with the
+/// relative difference of `check` from candle's on the same input
+/// (`max |a - b| / max |b|`). Empty where this build has no oneDNN.
 pub fn time_onednn(
     net: &ActionNet,
     x: &Tensor,
@@ -181,6 +186,25 @@ pub fn time_onednn(
                     case: case.to_string(),
                     shape: shape.clone(),
                     median_secs: secs,
+                    repeats,
+                },
+                err,
+            ));
+        }
+        let batch = Tensor::cat(&vec![x; BATCH], 0)?;
+        for (case, tap) in cases {
+            let secs = time(repeats, || n.forward_taps(&batch, &[*tap]).map(|_| ()))?;
+            out.push((
+                label,
+                Timing {
+                    case: format!("{case}_batch{BATCH}"),
+                    shape: batch
+                        .dims()
+                        .iter()
+                        .map(|d| d.to_string())
+                        .collect::<Vec<_>>()
+                        .join("x"),
+                    median_secs: secs / BATCH as f64,
                     repeats,
                 },
                 err,

@@ -22,7 +22,10 @@ use candle_core::{Module, Tensor};
 use candle_nn::{Linear, VarBuilder};
 
 use crate::conv3d::{Conv3d, Conv3dConfig, conv3d};
-use crate::dnnl::{Act, Activation, Backend, ConvShape, DnnlConv, DnnlMaxPool, Precision};
+use crate::dnnl::{
+    Activation, Backend, ConvShape, DnnlConv, DnnlInputConv, DnnlMaxPool, DnnlReorder, Dt,
+    Precision,
+};
 use crate::pool3d::{MaxPool3d, max_pool3d};
 
 pub use o2a_core::config::Tap;
@@ -218,8 +221,14 @@ pub struct C3d {
 /// bias and ReLU, five pools.
 #[derive(Debug)]
 struct Plan {
+    /// conv1 from the NCDHW f32 input (activations then stay NDHWC, bf16 at
+    /// bf16 precision).
+    conv1: DnnlInputConv,
+    /// conv2 .. conv5b.
     convs: Vec<DnnlConv>,
     pools: Vec<DnnlMaxPool>,
+    /// pool5 back to NCDHW f32.
+    output: DnnlReorder,
 }
 
 impl C3d {
@@ -278,7 +287,8 @@ impl C3d {
 
     fn build_plan(&self, dims: [usize; 5], precision: Precision) -> candle_core::Result<Plan> {
         let msg = candle_core::Error::Msg;
-        let (mut convs, mut pools) = (Vec::new(), Vec::new());
+        let dt = Dt::of(precision);
+        let (mut conv1, mut convs, mut pools) = (None, Vec::new(), Vec::new());
         let mut d = dims;
         for (i, c) in self.convs.iter().enumerate() {
             let shape = ConvShape {
@@ -291,10 +301,17 @@ impl C3d {
                 act: Activation::Relu,
                 groups: 1,
                 precision,
+                io: dt,
             };
-            let conv = DnnlConv::from_tensors(shape, c.weight(), c.bias())?;
-            d = conv.dst_dims;
-            convs.push(conv);
+            if i == 0 {
+                let c = DnnlInputConv::from_tensors(shape, c.weight(), c.bias())?;
+                d = c.conv.dst_dims;
+                conv1 = Some(c);
+            } else {
+                let c = DnnlConv::from_tensors(shape, c.weight(), c.bias())?;
+                d = c.dst_dims;
+                convs.push(c);
+            }
             // pools follow conv1, conv2, conv3b, conv4b, conv5b
             let p = match i {
                 0 => 0,
@@ -306,11 +323,17 @@ impl C3d {
             };
             let k = Self::POOLS[p];
             let lead = if p == 4 { [0, 1, 1] } else { [0, 0, 0] };
-            let pool = DnnlMaxPool::new(d, k, k, lead, [0, 0, 0]).map_err(msg)?;
+            let pool = DnnlMaxPool::new(d, k, k, lead, [0, 0, 0], dt).map_err(msg)?;
             d = pool.dst_dims;
             pools.push(pool);
         }
-        Ok(Plan { convs, pools })
+        let output = DnnlReorder::to_ncdhw(d, dt).map_err(msg)?;
+        Ok(Plan {
+            conv1: conv1.ok_or_else(|| msg("C3D without conv1".into()))?,
+            convs,
+            pools,
+            output,
+        })
     }
 
     /// pool5 on oneDNN: channels-last from the input's one reorder, back to
@@ -318,10 +341,12 @@ impl C3d {
     fn features_onednn(&self, x: &Tensor, precision: Precision) -> candle_core::Result<Tensor> {
         let (n, c, t, h, w) = x.dims5()?;
         let plan = self.plan([n, c, t, h, w], precision)?;
-        let mut a = Act::from_tensor(x)?;
+        let mut a = plan.conv1.apply(x)?;
         let mut pools = plan.pools.iter();
-        for (i, conv) in plan.convs.iter().enumerate() {
-            a = a.conv(conv)?;
+        for i in 0..8 {
+            if i > 0 {
+                a = a.conv(&plan.convs[i - 1])?;
+            }
             if matches!(i, 0 | 1 | 3 | 5 | 7) {
                 let p = pools
                     .next()
@@ -329,7 +354,7 @@ impl C3d {
                 a = a.pool(p)?;
             }
         }
-        a.to_tensor(x.device())?.flatten_from(1)
+        a.to_tensor(&plan.output, x.device())?.flatten_from(1)
     }
 
     /// `x`: `[b, 3, 16, 112, 112]` -> pool5 `[b, 8192]` (paper profile).

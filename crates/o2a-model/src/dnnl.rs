@@ -1,12 +1,127 @@
-//! oneDNN convolutions (Debian's libdnnl 2.6.3) through the C shim in
-//! `dnnl/shim.cpp`: a safe handle per convolution shape, weights reordered
-//! once into the layout the library picks, activations channels-last
-//! (NDHWC) f32, computing in f32 or bf16 (AMX tiles where the CPU has them).
-//! Without libdnnl-dev at build time [`available`] is false and
-//! [`DnnlConv::new`] says so; callers then use candle.
+//! oneDNN primitives (Debian's libdnnl 2.6.3) through the C shim in
+//! `dnnl/shim.cpp`: a safe handle per convolution, pool, reorder and concat
+//! shape, weights reordered once into the layout the library picks,
+//! activations channels-last (NDHWC), computing in f32 or bf16 (AMX tiles
+//! where the CPU has them). Activations between primitives are f32 or, where
+//! a network keeps them so ([`Dt::Bf16`]), bf16 from the input's one reorder
+//! to the taps: no conversion between layers. Without libdnnl-dev at build
+//! time [`available`] is false and the constructors say so; callers then use
+//! candle.
+
+use std::os::raw::c_void;
 
 use candle_core::{Device, Tensor};
 pub use o2a_core::config::Precision;
+
+/// The element type of activations between primitives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Dt {
+    F32,
+    Bf16,
+}
+
+impl Dt {
+    /// bf16 activations for bf16 compute, else f32.
+    pub fn of(precision: Precision) -> Dt {
+        match precision {
+            Precision::F32 => Dt::F32,
+            Precision::Bf16 => Dt::Bf16,
+        }
+    }
+
+    #[cfg(o2a_dnnl)]
+    fn flag(self) -> i32 {
+        (self == Dt::Bf16) as i32
+    }
+}
+
+/// The elements of an activation.
+#[derive(Debug, Clone)]
+pub enum Data {
+    F32(Vec<f32>),
+    /// bf16 bit patterns (the upper half of an f32).
+    Bf16(Vec<u16>),
+}
+
+impl Data {
+    pub fn dt(&self) -> Dt {
+        match self {
+            Data::F32(_) => Dt::F32,
+            Data::Bf16(_) => Dt::Bf16,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        match self {
+            Data::F32(v) => v.len(),
+            Data::Bf16(v) => v.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The elements as f32 (bf16 widened exactly).
+    pub fn to_f32(&self) -> Vec<f32> {
+        match self {
+            Data::F32(v) => v.clone(),
+            Data::Bf16(v) => v.iter().map(|&b| bf16_to_f32(b)).collect(),
+        }
+    }
+
+    #[cfg(o2a_dnnl)]
+    fn ptr(&self) -> *const c_void {
+        match self {
+            Data::F32(v) => v.as_ptr().cast(),
+            Data::Bf16(v) => v.as_ptr().cast(),
+        }
+    }
+
+    /// `len` elements of `dt` written by `write`, which must write every one
+    /// of them (a oneDNN primitive writes its whole dense destination): the
+    /// buffer is not zeroed first, since at a clip's sizes zeroing costs as
+    /// much as the copy primitives themselves.
+    #[cfg(o2a_dnnl)]
+    fn produce(
+        dt: Dt,
+        len: usize,
+        write: impl FnOnce(*mut c_void) -> Result<(), String>,
+    ) -> Result<Data, String> {
+        match dt {
+            Dt::F32 => {
+                let mut v = Vec::<f32>::with_capacity(len);
+                write(v.as_mut_ptr().cast())?;
+                // SAFETY: `write` succeeded, so all `len` elements within the
+                // capacity are initialised (the contract above).
+                unsafe { v.set_len(len) };
+                Ok(Data::F32(v))
+            }
+            Dt::Bf16 => {
+                let mut v = Vec::<u16>::with_capacity(len);
+                write(v.as_mut_ptr().cast())?;
+                // SAFETY: as above.
+                unsafe { v.set_len(len) };
+                Ok(Data::Bf16(v))
+            }
+        }
+    }
+}
+
+/// bf16 bits to f32 (exact).
+pub fn bf16_to_f32(b: u16) -> f32 {
+    f32::from_bits((b as u32) << 16)
+}
+
+/// f32 to bf16 bits, rounding to nearest even (as oneDNN does).
+pub fn f32_to_bf16(x: f32) -> u16 {
+    let b = x.to_bits();
+    if x.is_nan() {
+        return ((b >> 16) | 0x40) as u16;
+    }
+    let round = 0x7fff + ((b >> 16) & 1);
+    ((b + round) >> 16) as u16
+}
 
 /// One convolution: fixed input dims, weights and bias, optional ReLU.
 pub struct DnnlConv {
@@ -16,6 +131,8 @@ pub struct DnnlConv {
     pub src_dims: [usize; 5],
     /// `[n, oc, d, h, w]` of the output.
     pub dst_dims: [usize; 5],
+    /// The element type of its input and output.
+    pub io: Dt,
 }
 
 /// Whether this build has the oneDNN backend.
@@ -114,6 +231,10 @@ pub struct ConvShape {
     /// 1, or the channel count for a depthwise convolution.
     pub groups: usize,
     pub precision: Precision,
+    /// The type of the input and output activations (bf16 only with bf16
+    /// compute; f32 activations with bf16 compute convert the input on
+    /// each run).
+    pub io: Dt,
 }
 
 /// The activation fused after a convolution's bias.
@@ -139,17 +260,17 @@ impl ConvShape {
 
 #[cfg(o2a_dnnl)]
 mod ffi {
-    use std::os::raw::{c_char, c_int};
+    use std::os::raw::{c_char, c_int, c_void};
 
-    #[repr(C)]
-    pub struct Conv {
-        _private: [u8; 0],
+    macro_rules! opaque {
+        ($($name:ident),*) => {$(
+            #[repr(C)]
+            pub struct $name {
+                _private: [u8; 0],
+            }
+        )*};
     }
-
-    #[repr(C)]
-    pub struct Pool {
-        _private: [u8; 0],
-    }
+    opaque!(Conv, Pool, Reorder, Concat);
 
     unsafe extern "C" {
         pub fn o2a_dnnl_conv_create(
@@ -164,13 +285,14 @@ mod ffi {
             act: c_int,
             groups: i64,
             bf16: c_int,
+            act_bf16: c_int,
             err: *mut c_char,
             errlen: usize,
         ) -> *mut Conv;
         pub fn o2a_dnnl_conv_exec(
             c: *mut Conv,
-            src: *const f32,
-            dst: *mut f32,
+            src: *const c_void,
+            dst: *mut c_void,
             err: *mut c_char,
             errlen: usize,
         ) -> c_int;
@@ -182,35 +304,65 @@ mod ffi {
             stride: *const i64,
             pad_l: *const i64,
             pad_r: *const i64,
+            bf16: c_int,
             err: *mut c_char,
             errlen: usize,
         ) -> *mut Pool;
         pub fn o2a_dnnl_pool_exec(
             p: *mut Pool,
-            src: *const f32,
-            dst: *mut f32,
+            src: *const c_void,
+            dst: *mut c_void,
             err: *mut c_char,
             errlen: usize,
         ) -> c_int;
         pub fn o2a_dnnl_pool_destroy(p: *mut Pool);
+        pub fn o2a_dnnl_reorder_create(
+            ndims: c_int,
+            dims: *const i64,
+            src_strides: *const i64,
+            src_bf16: c_int,
+            dst_strides: *const i64,
+            dst_bf16: c_int,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> *mut Reorder;
+        pub fn o2a_dnnl_reorder_exec(
+            r: *mut Reorder,
+            src: *const c_void,
+            dst: *mut c_void,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> c_int;
+        pub fn o2a_dnnl_reorder_destroy(r: *mut Reorder);
+        pub fn o2a_dnnl_concat_create(
+            n: i64,
+            dims: *const i64,
+            bf16: c_int,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> *mut Concat;
+        pub fn o2a_dnnl_concat_exec(
+            c: *mut Concat,
+            srcs: *const *const c_void,
+            dst: *mut c_void,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> c_int;
+        pub fn o2a_dnnl_concat_destroy(c: *mut Concat);
     }
 }
 
-/// The buffers hold exactly the elements of the primitive's dims.
-fn check_buffers(
-    what: &str,
-    src_dims: [usize; 5],
-    dst_dims: [usize; 5],
-    src: &[f32],
-    dst: &[f32],
-) -> Result<(), String> {
-    if src.len() != src_dims.iter().product::<usize>()
-        || dst.len() != dst_dims.iter().product::<usize>()
-    {
+#[cfg(not(o2a_dnnl))]
+const NO_DNNL: &str = "this build has no oneDNN backend (install libdnnl-dev: `make setup`)";
+
+/// `data` holds exactly `dims`' elements of type `dt`.
+fn check_data(what: &str, dims: [usize; 5], dt: Dt, data: &Data) -> Result<(), String> {
+    let want = dims.iter().product::<usize>();
+    if data.len() != want || data.dt() != dt {
         return Err(format!(
-            "oneDNN {what}: buffers of {} and {} for {src_dims:?} -> {dst_dims:?}",
-            src.len(),
-            dst.len()
+            "oneDNN {what}: {} {:?} elements for {dims:?} of {dt:?}",
+            data.len(),
+            data.dt()
         ));
     }
     Ok(())
@@ -227,10 +379,26 @@ fn with_err(
     if rc == 0 { Ok(()) } else { Err(message(&err)) }
 }
 
+/// Runs a shim constructor that reports failure as null with a message.
+#[cfg(o2a_dnnl)]
+fn create<T>(
+    what: impl std::fmt::Debug,
+    f: impl FnOnce(*mut std::os::raw::c_char, usize) -> *mut T,
+) -> Result<std::ptr::NonNull<T>, String> {
+    let mut err = vec![0u8; 512];
+    let ptr = f(err.as_mut_ptr().cast(), err.len());
+    std::ptr::NonNull::new(ptr).ok_or_else(|| format!("oneDNN {what:?}: {}", message(&err)))
+}
+
 #[cfg(o2a_dnnl)]
 fn message(buf: &[u8]) -> String {
     let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
     String::from_utf8_lossy(&buf[..end]).into_owned()
+}
+
+#[cfg(o2a_dnnl)]
+fn dims64(v: &[usize]) -> Vec<i64> {
+    v.iter().map(|&x| x as i64).collect()
 }
 
 impl DnnlConv {
@@ -246,14 +414,16 @@ impl DnnlConv {
                 shape.out_channels
             ));
         }
+        if shape.io == Dt::Bf16 && shape.precision == Precision::F32 {
+            return Err("oneDNN conv: bf16 activations need bf16 compute".into());
+        }
         #[cfg(o2a_dnnl)]
         {
-            let i = |v: &[usize]| v.iter().map(|&x| x as i64).collect::<Vec<i64>>();
-            let mut err = vec![0u8; 512];
+            let i = dims64;
             // SAFETY: every pointer refers to a live buffer of the length the
             // shim reads (5 dims, 3 per kernel/stride/pads, the checked
             // weights and bias); the shim copies what it keeps.
-            let ptr = unsafe {
+            let ptr = create(shape, |err, len| unsafe {
                 ffi::o2a_dnnl_conv_create(
                     i(&shape.src).as_ptr(),
                     shape.out_channels as i64,
@@ -270,23 +440,22 @@ impl DnnlConv {
                     },
                     shape.groups as i64,
                     (shape.precision == Precision::Bf16) as i32,
-                    err.as_mut_ptr().cast(),
-                    err.len(),
+                    shape.io.flag(),
+                    err,
+                    len,
                 )
-            };
-            match std::ptr::NonNull::new(ptr) {
-                Some(ptr) => Ok(DnnlConv {
-                    ptr,
-                    src_dims: shape.src,
-                    dst_dims: shape.dst(),
-                }),
-                None => Err(format!("oneDNN conv {shape:?}: {}", message(&err))),
-            }
+            })?;
+            Ok(DnnlConv {
+                ptr,
+                src_dims: shape.src,
+                dst_dims: shape.dst(),
+                io: shape.io,
+            })
         }
         #[cfg(not(o2a_dnnl))]
         {
             let _ = shape;
-            Err("this build has no oneDNN backend (install libdnnl-dev: `make setup`)".into())
+            Err(NO_DNNL.into())
         }
     }
 
@@ -305,20 +474,44 @@ impl DnnlConv {
         DnnlConv::new(shape, &w, &b).map_err(candle_core::Error::Msg)
     }
 
-    /// Runs on `src` (f32 NDHWC, `src_dims`) into `dst` (f32 NDHWC, `dst_dims`).
-    pub fn run(&self, src: &[f32], dst: &mut [f32]) -> Result<(), String> {
-        check_buffers("conv", self.src_dims, self.dst_dims, src, dst)?;
+    /// The output of this convolution on `src` (NDHWC of `src_dims`, of type `io`).
+    pub fn apply(&self, src: &Data) -> Result<Data, String> {
+        check_data("conv", self.src_dims, self.io, src)?;
         #[cfg(o2a_dnnl)]
         {
-            // SAFETY: the handle is live (owned by self); src and dst hold
-            // exactly the elements of the dims the primitive was created for.
-            with_err(|err, len| unsafe {
-                ffi::o2a_dnnl_conv_exec(self.ptr.as_ptr(), src.as_ptr(), dst.as_mut_ptr(), err, len)
+            Data::produce(self.io, self.dst_dims.iter().product(), |dst| {
+                // SAFETY: the handle is live (owned by self); src holds exactly
+                // the elements of the dims and type the primitive was created
+                // for, dst has room for its whole output.
+                with_err(|err, len| unsafe {
+                    ffi::o2a_dnnl_conv_exec(self.ptr.as_ptr(), src.ptr(), dst, err, len)
+                })
             })
         }
         #[cfg(not(o2a_dnnl))]
         {
-            Err("this build has no oneDNN backend".into())
+            Err(NO_DNNL.into())
+        }
+    }
+
+    /// Runs on `src` (f32 NDHWC, `src_dims`) into `dst` (f32 NDHWC,
+    /// `dst_dims`); for convolutions with f32 activations.
+    pub fn run(&self, src: &[f32], dst: &mut [f32]) -> Result<(), String> {
+        if dst.len() != self.dst_dims.iter().product::<usize>() {
+            return Err(format!(
+                "oneDNN conv: buffers of {} and {} for {:?} -> {:?}",
+                src.len(),
+                dst.len(),
+                self.src_dims,
+                self.dst_dims
+            ));
+        }
+        match self.apply(&Data::F32(src.to_vec()))? {
+            Data::F32(v) => {
+                dst.copy_from_slice(&v);
+                Ok(())
+            }
+            Data::Bf16(_) => Err("oneDNN conv: run() takes f32 activations".into()),
         }
     }
 
@@ -341,35 +534,46 @@ impl DnnlConv {
     }
 }
 
-#[cfg(o2a_dnnl)]
-impl Drop for DnnlConv {
-    fn drop(&mut self) {
-        // SAFETY: created by o2a_dnnl_conv_create, destroyed once here.
-        unsafe { ffi::o2a_dnnl_conv_destroy(self.ptr.as_ptr()) }
-    }
+/// Drop, Send, Sync and Debug of a shim handle: destroyed once by its
+/// `destroy`; Send and Sync because the shim serialises executions of one
+/// primitive with a mutex and oneDNN primitives and memories may be used from
+/// any thread.
+macro_rules! handle {
+    ($t:ty, $destroy:ident) => {
+        #[cfg(o2a_dnnl)]
+        impl Drop for $t {
+            fn drop(&mut self) {
+                // SAFETY: created by the shim's create, destroyed once here.
+                unsafe { ffi::$destroy(self.ptr.as_ptr()) }
+            }
+        }
+        // SAFETY: see the macro's doc.
+        unsafe impl Send for $t {}
+        unsafe impl Sync for $t {}
+        impl std::fmt::Debug for $t {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.debug_struct(stringify!($t))
+                    .field("src_dims", &self.src_dims)
+                    .field("dst_dims", &self.dst_dims)
+                    .finish()
+            }
+        }
+    };
 }
 
-// SAFETY: the shim serialises executions of one primitive with a mutex and
-// oneDNN primitives and memories may be used from any thread.
-unsafe impl Send for DnnlConv {}
-unsafe impl Sync for DnnlConv {}
+handle!(DnnlConv, o2a_dnnl_conv_destroy);
+handle!(DnnlMaxPool, o2a_dnnl_pool_destroy);
+handle!(DnnlReorder, o2a_dnnl_reorder_destroy);
+handle!(DnnlConcat, o2a_dnnl_concat_destroy);
 
-impl std::fmt::Debug for DnnlConv {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("DnnlConv")
-            .field("src_dims", &self.src_dims)
-            .field("dst_dims", &self.dst_dims)
-            .finish()
-    }
-}
-
-/// Max pooling on f32 NDHWC with explicit padding, where padded cells never
+/// Max pooling on NDHWC with explicit padding, where padded cells never
 /// win (TensorFlow's "SAME" with [`crate::conv3d::tf_same_pad`]).
 pub struct DnnlMaxPool {
     #[cfg(o2a_dnnl)]
     ptr: std::ptr::NonNull<ffi::Pool>,
     pub src_dims: [usize; 5],
     pub dst_dims: [usize; 5],
+    pub dt: Dt,
 }
 
 impl DnnlMaxPool {
@@ -379,6 +583,7 @@ impl DnnlMaxPool {
         stride: [usize; 3],
         pad_before: [usize; 3],
         pad_after: [usize; 3],
+        dt: Dt,
     ) -> Result<Self, String> {
         let shape = ConvShape {
             src,
@@ -390,140 +595,522 @@ impl DnnlMaxPool {
             act: Activation::None,
             groups: 1,
             precision: Precision::F32,
+            io: Dt::F32,
         };
         #[cfg(o2a_dnnl)]
         {
-            let i = |v: &[usize]| v.iter().map(|&x| x as i64).collect::<Vec<i64>>();
-            let mut err = vec![0u8; 512];
+            let i = dims64;
             // SAFETY: each pointer refers to a live array of the length the
             // shim reads (5 dims, 3 per window/stride/pads).
-            let ptr = unsafe {
+            let ptr = create(("max pool", shape), |err, len| unsafe {
                 ffi::o2a_dnnl_pool_create(
                     i(&src).as_ptr(),
                     i(&kernel).as_ptr(),
                     i(&stride).as_ptr(),
                     i(&pad_before).as_ptr(),
                     i(&pad_after).as_ptr(),
-                    err.as_mut_ptr().cast(),
-                    err.len(),
+                    dt.flag(),
+                    err,
+                    len,
                 )
-            };
-            match std::ptr::NonNull::new(ptr) {
-                Some(ptr) => Ok(DnnlMaxPool {
-                    ptr,
-                    src_dims: src,
-                    dst_dims: shape.dst(),
-                }),
-                None => Err(format!("oneDNN max pool {shape:?}: {}", message(&err))),
-            }
+            })?;
+            Ok(DnnlMaxPool {
+                ptr,
+                src_dims: src,
+                dst_dims: shape.dst(),
+                dt,
+            })
         }
         #[cfg(not(o2a_dnnl))]
         {
-            let _ = shape;
-            Err("this build has no oneDNN backend (install libdnnl-dev: `make setup`)".into())
+            let _ = (shape, dt);
+            Err(NO_DNNL.into())
+        }
+    }
+
+    /// The pooled `src` (NDHWC of `src_dims`, of type `dt`).
+    pub fn apply(&self, src: &Data) -> Result<Data, String> {
+        check_data("max pool", self.src_dims, self.dt, src)?;
+        #[cfg(o2a_dnnl)]
+        {
+            Data::produce(self.dt, self.dst_dims.iter().product(), |dst| {
+                // SAFETY: the handle is live; src holds exactly the elements
+                // of the primitive's dims and type, dst has room for its output.
+                with_err(|err, len| unsafe {
+                    ffi::o2a_dnnl_pool_exec(self.ptr.as_ptr(), src.ptr(), dst, err, len)
+                })
+            })
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            Err(NO_DNNL.into())
         }
     }
 
     /// Runs on `src` (f32 NDHWC, `src_dims`) into `dst` (f32 NDHWC, `dst_dims`).
     pub fn run(&self, src: &[f32], dst: &mut [f32]) -> Result<(), String> {
-        check_buffers("max pool", self.src_dims, self.dst_dims, src, dst)?;
+        match self.apply(&Data::F32(src.to_vec()))? {
+            Data::F32(v) if v.len() == dst.len() => {
+                dst.copy_from_slice(&v);
+                Ok(())
+            }
+            _ => Err(format!(
+                "oneDNN max pool: buffers of {} and {} for {:?} -> {:?} of f32",
+                src.len(),
+                dst.len(),
+                self.src_dims,
+                self.dst_dims
+            )),
+        }
+    }
+}
+
+/// Strides (in elements) of a dense `[n, c, d, h, w]` tensor stored NCDHW.
+fn ncdhw_strides([_, c, d, h, w]: [usize; 5]) -> [usize; 5] {
+    [c * d * h * w, d * h * w, h * w, w, 1]
+}
+
+/// Strides (in elements) of a dense `[n, c, d, h, w]` tensor stored NDHWC.
+fn ndhwc_strides([_, c, d, h, w]: [usize; 5]) -> [usize; 5] {
+    [d * h * w * c, 1, h * w * c, w * c, c]
+}
+
+/// One side of a reorder: the element type, the strides (in elements) of
+/// each dim, the buffer's whole length and where the tensor starts in it.
+#[derive(Debug, Clone)]
+struct Side {
+    dt: Dt,
+    strides: Vec<usize>,
+    len: usize,
+    offset: usize,
+}
+
+impl Side {
+    fn dense(dt: Dt, dims: [usize; 5], strides: [usize; 5]) -> Side {
+        Side {
+            dt,
+            strides: strides.to_vec(),
+            len: dims.iter().product(),
+            offset: 0,
+        }
+    }
+}
+
+/// A copy between two layouts of a tensor, converting the type: NCDHW f32
+/// to NDHWC at a network's input and back at its taps, one channel range
+/// of an NDHWC activation into its own dense activation, or a
+/// space-to-depth rearrangement ([`DnnlInputConv`]).
+pub struct DnnlReorder {
+    #[cfg(o2a_dnnl)]
+    ptr: std::ptr::NonNull<ffi::Reorder>,
+    /// Dims of the tensor the source buffer holds (all its channels).
+    pub src_dims: [usize; 5],
+    /// Dims of the result.
+    pub dst_dims: [usize; 5],
+    src: Side,
+    dst: Side,
+    /// Whether the destination has cells the copy does not write (padding),
+    /// zeroed first.
+    padded: bool,
+}
+
+impl DnnlReorder {
+    fn new(
+        src_dims: [usize; 5],
+        dst_dims: [usize; 5],
+        dims: &[usize],
+        src: Side,
+        dst: Side,
+    ) -> Result<Self, String> {
+        let padded = dims.iter().product::<usize>() < dst.len;
         #[cfg(o2a_dnnl)]
         {
-            // SAFETY: the handle is live; the buffers hold exactly the
-            // elements of the dims the primitive was created for.
-            with_err(|err, len| unsafe {
-                ffi::o2a_dnnl_pool_exec(self.ptr.as_ptr(), src.as_ptr(), dst.as_mut_ptr(), err, len)
+            let i = dims64;
+            // SAFETY: three live arrays of dims.len() i64 each, read by the shim.
+            let ptr = create(("reorder", dims), |err, len| unsafe {
+                ffi::o2a_dnnl_reorder_create(
+                    dims.len() as i32,
+                    i(dims).as_ptr(),
+                    i(&src.strides).as_ptr(),
+                    src.dt.flag(),
+                    i(&dst.strides).as_ptr(),
+                    dst.dt.flag(),
+                    err,
+                    len,
+                )
+            })?;
+            Ok(DnnlReorder {
+                ptr,
+                src_dims,
+                dst_dims,
+                src,
+                dst,
+                padded,
             })
         }
         #[cfg(not(o2a_dnnl))]
         {
-            Err("this build has no oneDNN backend".into())
+            let _ = (src_dims, dst_dims, dims, src, dst, padded);
+            Err(NO_DNNL.into())
+        }
+    }
+
+    /// NCDHW f32 (a candle tensor's layout) to NDHWC of type `dt`.
+    pub fn from_ncdhw(dims: [usize; 5], dt: Dt) -> Result<Self, String> {
+        Self::new(
+            dims,
+            dims,
+            &dims,
+            Side::dense(Dt::F32, dims, ncdhw_strides(dims)),
+            Side::dense(dt, dims, ndhwc_strides(dims)),
+        )
+    }
+
+    /// NDHWC of type `dt` to NCDHW f32.
+    pub fn to_ncdhw(dims: [usize; 5], dt: Dt) -> Result<Self, String> {
+        Self::new(
+            dims,
+            dims,
+            &dims,
+            Side::dense(dt, dims, ndhwc_strides(dims)),
+            Side::dense(Dt::F32, dims, ncdhw_strides(dims)),
+        )
+    }
+
+    /// Channels `from..from + len` of an NDHWC activation of `dims`, dense.
+    pub fn channels(dims: [usize; 5], from: usize, len: usize, dt: Dt) -> Result<Self, String> {
+        if from + len > dims[1] {
+            return Err(format!(
+                "oneDNN channel slice {from}..{} of {} channels",
+                from + len,
+                dims[1]
+            ));
+        }
+        let out = [dims[0], len, dims[2], dims[3], dims[4]];
+        let mut src = Side::dense(dt, dims, ndhwc_strides(dims));
+        src.offset = from;
+        Self::new(
+            dims,
+            out,
+            &out,
+            src,
+            Side::dense(dt, out, ndhwc_strides(out)),
+        )
+    }
+
+    /// The reordered `src` (of `src_dims` and the source type).
+    pub fn apply(&self, src: &Data) -> Result<Data, String> {
+        if src.len() != self.src.len || src.dt() != self.src.dt {
+            return Err(format!(
+                "oneDNN reorder: {} {:?} elements for {:?} of {:?}",
+                src.len(),
+                src.dt(),
+                self.src_dims,
+                self.src.dt
+            ));
+        }
+        #[cfg(o2a_dnnl)]
+        {
+            let size = |dt| match dt {
+                Dt::F32 => 4,
+                Dt::Bf16 => 2,
+            };
+            let exec = |dst: *mut c_void| {
+                // SAFETY: the handle is live; src holds the whole source
+                // buffer (checked above) and dst the whole destination; the
+                // strided reads from src.offset and writes from dst.offset
+                // stay inside them (each constructor sizes the buffers to
+                // cover its strides' reach).
+                with_err(|err, len| unsafe {
+                    let s = src
+                        .ptr()
+                        .cast::<u8>()
+                        .add(self.src.offset * size(self.src.dt));
+                    let d = dst.cast::<u8>().add(self.dst.offset * size(self.dst.dt));
+                    ffi::o2a_dnnl_reorder_exec(self.ptr.as_ptr(), s.cast(), d.cast(), err, len)
+                })
+            };
+            if self.padded {
+                let mut out = match self.dst.dt {
+                    Dt::F32 => Data::F32(vec![0.0; self.dst.len]),
+                    Dt::Bf16 => Data::Bf16(vec![0; self.dst.len]),
+                };
+                let ptr = match &mut out {
+                    Data::F32(v) => v.as_mut_ptr().cast(),
+                    Data::Bf16(v) => v.as_mut_ptr().cast(),
+                };
+                exec(ptr)?;
+                Ok(out)
+            } else {
+                Data::produce(self.dst.dt, self.dst.len, exec)
+            }
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            Err(NO_DNNL.into())
         }
     }
 }
 
-#[cfg(o2a_dnnl)]
-impl Drop for DnnlMaxPool {
-    fn drop(&mut self) {
-        // SAFETY: created by o2a_dnnl_pool_create, destroyed once here.
-        unsafe { ffi::o2a_dnnl_pool_destroy(self.ptr.as_ptr()) }
+/// A network's first convolution, on its NCDHW f32 input: the input reorder
+/// and the convolution. A bf16 convolution with stride 2 in every dim over
+/// a 3-channel input (I3D's 7x7x7 stem) keeps AMX tiles mostly empty (its
+/// reduction is 3 channels deep); it runs instead as the equivalent stride-1
+/// convolution over the space-to-depth input (each 2x2x2 block of pixels
+/// becomes 8 x 3 = 24 channels, the kernel ceil(k / 2) wide with the
+/// weights rearranged to match), which the reorder writes directly from the
+/// NCDHW input (measured: 25 ms -> 6 ms per 16x224x224 clip here; in f32
+/// the rearranged convolution is slower, 36 -> 56 ms, so f32 keeps the
+/// plain one).
+#[derive(Debug)]
+pub struct DnnlInputConv {
+    pub input: DnnlReorder,
+    pub conv: DnnlConv,
+}
+
+impl DnnlInputConv {
+    /// `weights` `[oc, ic, kd, kh, kw]`, `bias` `[oc]`; `shape.io` is the
+    /// type of the output (and of the convolution's input after the reorder).
+    pub fn new(shape: ConvShape, weights: &[f32], bias: &[f32]) -> Result<Self, String> {
+        if let Some(s2d) = Self::space_to_depth(shape, weights, bias)? {
+            return Ok(s2d);
+        }
+        let input = DnnlReorder::from_ncdhw(shape.src, shape.io)?;
+        Ok(DnnlInputConv {
+            input,
+            conv: DnnlConv::new(shape, weights, bias)?,
+        })
+    }
+
+    /// [`DnnlInputConv::new`] from candle tensors.
+    pub fn from_tensors(
+        shape: ConvShape,
+        weight: &Tensor,
+        bias: Option<&Tensor>,
+    ) -> candle_core::Result<Self> {
+        let w = weight.flatten_all()?.to_vec1::<f32>()?;
+        let b = match bias {
+            Some(b) => b.to_vec1::<f32>()?,
+            None => vec![0.0; shape.out_channels],
+        };
+        DnnlInputConv::new(shape, &w, &b).map_err(candle_core::Error::Msg)
+    }
+
+    /// The space-to-depth form where it applies (bf16 activations, stride 2
+    /// everywhere, at most 4 input channels, even leading pads and even
+    /// input sizes, one group), else `None`.
+    fn space_to_depth(
+        shape: ConvShape,
+        weights: &[f32],
+        bias: &[f32],
+    ) -> Result<Option<Self>, String> {
+        const S: usize = 2;
+        let [n, c, d, h, w] = shape.src;
+        let fits = shape.io == Dt::Bf16
+            && shape.groups == 1
+            && c <= 4
+            && shape.stride == [S; 3]
+            && (0..3).all(|i| shape.pad_before[i] % S == 0 && shape.src[2 + i] % S == 0);
+        let whole = shape.out_channels * c * shape.kernel.iter().product::<usize>();
+        if !fits || weights.len() != whole {
+            return Ok(None); // the plain path reports wrong weights
+        }
+        let out = shape.dst();
+        let k2 = shape.kernel.map(|k| k.div_ceil(S));
+        // The space-to-depth input: blocks of S^3 pixels, as many as the
+        // stride-1 convolution needs for `out` (output + kernel - 1 each).
+        let blocks = [out[2] + k2[0] - 1, out[3] + k2[1] - 1, out[4] + k2[2] - 1];
+        let lead = shape.pad_before.map(|p| p / S);
+        let data = [d / S, h / S, w / S];
+        if (0..3).any(|i| lead[i] + data[i] > blocks[i]) {
+            return Ok(None);
+        }
+        let c2 = c * S * S * S;
+        let s2d_dims = [n, c2, blocks[0], blocks[1], blocks[2]];
+        // Channel (a, b, e, ci) of block (D, H, W) holds input pixel
+        // (S D + a - pad, S H + b - pad, S W + e - pad) of channel ci.
+        let nh = ndhwc_strides(s2d_dims);
+        let nc = ncdhw_strides(shape.src);
+        let dims = [n, data[0], data[1], data[2], S, S, S, c];
+        let src = Side {
+            dt: Dt::F32,
+            strides: vec![nc[0], S * nc[2], S * nc[3], S, nc[2], nc[3], 1, nc[1]],
+            len: shape.src.iter().product(),
+            offset: 0,
+        };
+        let dst = Side {
+            dt: Dt::Bf16,
+            strides: vec![nh[0], nh[2], nh[3], nh[4], S * S * c, S * c, c, 1],
+            len: s2d_dims.iter().product(),
+            offset: lead[0] * nh[2] + lead[1] * nh[3] + lead[2] * nh[4],
+        };
+        let input = DnnlReorder::new(shape.src, s2d_dims, &dims, src, dst)?;
+        // w2[o][(a, b, e, ci)][kd][kh][kw] = w[o][ci][S kd + a][S kh + b][S kw + e]
+        // (zero past the kernel).
+        let [kd, kh, kw] = shape.kernel;
+        let oc = shape.out_channels;
+        let mut w2 = vec![0f32; oc * c2 * k2.iter().product::<usize>()];
+        for o in 0..oc {
+            for ci in 0..c {
+                for z in 0..kd {
+                    for y in 0..kh {
+                        for x in 0..kw {
+                            let ch = (((z % S) * S + y % S) * S + x % S) * c + ci;
+                            let at =
+                                (((o * c2 + ch) * k2[0] + z / S) * k2[1] + y / S) * k2[2] + x / S;
+                            w2[at] = weights[(((o * c + ci) * kd + z) * kh + y) * kw + x];
+                        }
+                    }
+                }
+            }
+        }
+        let conv = DnnlConv::new(
+            ConvShape {
+                src: s2d_dims,
+                kernel: k2,
+                stride: [1; 3],
+                pad_before: [0; 3],
+                pad_after: [0; 3],
+                ..shape
+            },
+            &w2,
+            bias,
+        )?;
+        debug_assert_eq!(conv.dst_dims, out);
+        Ok(Some(DnnlInputConv { input, conv }))
+    }
+
+    /// The convolution of `x` (an NCDHW tensor of `shape.src`).
+    pub fn apply(&self, x: &Tensor) -> candle_core::Result<Act> {
+        Act::from_tensor(x, &self.input)?.conv(&self.conv)
     }
 }
 
-// SAFETY: as for DnnlConv: the shim serialises executions per primitive.
-unsafe impl Send for DnnlMaxPool {}
-unsafe impl Sync for DnnlMaxPool {}
+/// Concatenation of NDHWC activations along the channels.
+pub struct DnnlConcat {
+    #[cfg(o2a_dnnl)]
+    ptr: std::ptr::NonNull<ffi::Concat>,
+    parts: Vec<[usize; 5]>,
+    /// The first part's dims (for Debug).
+    pub src_dims: [usize; 5],
+    pub dst_dims: [usize; 5],
+    pub dt: Dt,
+}
 
-impl std::fmt::Debug for DnnlMaxPool {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("DnnlMaxPool")
-            .field("src_dims", &self.src_dims)
-            .field("dst_dims", &self.dst_dims)
-            .finish()
+impl DnnlConcat {
+    /// Parts of these dims (equal but for the channels), of type `dt`.
+    pub fn new(parts: &[[usize; 5]], dt: Dt) -> Result<Self, String> {
+        let Some(&first) = parts.first() else {
+            return Err("oneDNN concat of no parts".into());
+        };
+        let mut dst = first;
+        dst[1] = parts.iter().map(|p| p[1]).sum();
+        #[cfg(o2a_dnnl)]
+        {
+            let flat: Vec<i64> = parts.iter().flat_map(|p| dims64(p)).collect();
+            // SAFETY: `flat` holds 5 i64 per part, as the shim reads.
+            let ptr = create(("concat", parts), |err, len| unsafe {
+                ffi::o2a_dnnl_concat_create(parts.len() as i64, flat.as_ptr(), dt.flag(), err, len)
+            })?;
+            Ok(DnnlConcat {
+                ptr,
+                parts: parts.to_vec(),
+                src_dims: first,
+                dst_dims: dst,
+                dt,
+            })
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            let _ = (dst, dt);
+            Err(NO_DNNL.into())
+        }
+    }
+
+    /// The parts (NDHWC, of the dims given at creation) side by side.
+    pub fn apply(&self, parts: &[&Data]) -> Result<Data, String> {
+        if parts.len() != self.parts.len() {
+            return Err(format!(
+                "oneDNN concat of {} parts given {}",
+                self.parts.len(),
+                parts.len()
+            ));
+        }
+        for (p, d) in parts.iter().zip(&self.parts) {
+            check_data("concat", *d, self.dt, p)?;
+        }
+        #[cfg(o2a_dnnl)]
+        {
+            let srcs: Vec<*const c_void> = parts.iter().map(|p| p.ptr()).collect();
+            Data::produce(self.dt, self.dst_dims.iter().product(), |dst| {
+                // SAFETY: the handle is live; `srcs` holds one pointer per
+                // part, each to exactly that part's elements; dst has room
+                // for the concatenation.
+                with_err(|err, len| unsafe {
+                    ffi::o2a_dnnl_concat_exec(self.ptr.as_ptr(), srcs.as_ptr(), dst, err, len)
+                })
+            })
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            Err(NO_DNNL.into())
+        }
     }
 }
 
 /// An NDHWC activation and its `[n, c, t, h, w]` dims, as the networks'
 /// oneDNN paths pass them between primitives.
+#[derive(Debug, Clone)]
 pub struct Act {
-    pub v: Vec<f32>,
+    pub v: Data,
     pub d: [usize; 5],
 }
 
+fn msg(e: String) -> candle_core::Error {
+    candle_core::Error::Msg(e)
+}
+
 impl Act {
-    /// From an NCDHW tensor (the one reorder at a network's input).
-    pub fn from_tensor(x: &Tensor) -> candle_core::Result<Act> {
-        let (n, c, t, h, w) = x.dims5()?;
-        let d = [n, c, t, h, w];
+    /// From an NCDHW tensor through `input` (the one reorder at a network's
+    /// input, [`DnnlReorder::from_ncdhw`]).
+    pub fn from_tensor(x: &Tensor, input: &DnnlReorder) -> candle_core::Result<Act> {
+        let v = Data::F32(x.flatten_all()?.to_vec1::<f32>()?);
         Ok(Act {
-            v: to_ndhwc(&x.flatten_all()?.to_vec1::<f32>()?, d),
-            d,
+            v: input.apply(&v).map_err(msg)?,
+            d: input.dst_dims,
         })
     }
 
-    /// Back to an NCDHW tensor.
-    pub fn to_tensor(&self, device: &Device) -> candle_core::Result<Tensor> {
-        let [n, c, t, h, w] = self.d;
-        let vol = t * h * w;
-        let mut nc = vec![0f32; self.v.len()];
-        for b in 0..n {
-            for p in 0..vol {
-                for ch in 0..c {
-                    nc[(b * c + ch) * vol + p] = self.v[(b * vol + p) * c + ch];
-                }
-            }
+    /// Back to an NCDHW f32 tensor through `output` ([`DnnlReorder::to_ncdhw`]).
+    pub fn to_tensor(&self, output: &DnnlReorder, device: &Device) -> candle_core::Result<Tensor> {
+        match output.apply(&self.v).map_err(msg)? {
+            Data::F32(v) => Tensor::from_vec(v, self.d.to_vec(), device),
+            Data::Bf16(_) => candle_core::bail!("oneDNN output reorder must give f32"),
         }
-        Tensor::from_vec(nc, (n, c, t, h, w), device)
     }
 
     /// This activation through a convolution.
     pub fn conv(&self, conv: &DnnlConv) -> candle_core::Result<Act> {
-        let mut v = vec![0f32; conv.dst_dims.iter().product()];
-        conv.run(&self.v, &mut v).map_err(candle_core::Error::Msg)?;
         Ok(Act {
-            v,
+            v: conv.apply(&self.v).map_err(msg)?,
             d: conv.dst_dims,
         })
     }
 
     /// This activation through a max pool.
     pub fn pool(&self, p: &DnnlMaxPool) -> candle_core::Result<Act> {
-        let mut v = vec![0f32; p.dst_dims.iter().product()];
-        p.run(&self.v, &mut v).map_err(candle_core::Error::Msg)?;
-        Ok(Act { v, d: p.dst_dims })
+        Ok(Act {
+            v: p.apply(&self.v).map_err(msg)?,
+            d: p.dst_dims,
+        })
     }
 
-    /// Channels `from..from + len` as their own contiguous activation.
-    pub fn channels(&self, from: usize, len: usize) -> Act {
-        let c = self.d[1];
-        let mut v = Vec::with_capacity(self.v.len() / c * len);
-        for px in self.v.chunks_exact(c) {
-            v.extend_from_slice(&px[from..from + len]);
-        }
-        Act {
-            v,
-            d: [self.d[0], len, self.d[2], self.d[3], self.d[4]],
-        }
+    /// This activation through a reorder (a channel slice).
+    pub fn reorder(&self, r: &DnnlReorder) -> candle_core::Result<Act> {
+        Ok(Act {
+            v: r.apply(&self.v).map_err(msg)?,
+            d: r.dst_dims,
+        })
     }
 
     /// The mean over time and space per channel: `[n, c]`.
@@ -531,11 +1118,24 @@ impl Act {
         let [n, c, t, h, w] = self.d;
         let vol = t * h * w;
         let mut out = vec![0f32; n * c];
+        let mut acc = vec![0f64; c];
         for b in 0..n {
-            let mut acc = vec![0f64; c];
-            for px in self.v[b * vol * c..(b + 1) * vol * c].chunks_exact(c) {
-                for (a, v) in acc.iter_mut().zip(px) {
-                    *a += *v as f64;
+            acc.iter_mut().for_each(|a| *a = 0.0);
+            let range = b * vol * c..(b + 1) * vol * c;
+            match &self.v {
+                Data::F32(v) => {
+                    for px in v[range].chunks_exact(c) {
+                        for (a, v) in acc.iter_mut().zip(px) {
+                            *a += *v as f64;
+                        }
+                    }
+                }
+                Data::Bf16(v) => {
+                    for px in v[range].chunks_exact(c) {
+                        for (a, v) in acc.iter_mut().zip(px) {
+                            *a += bf16_to_f32(*v) as f64;
+                        }
+                    }
                 }
             }
             for (o, a) in out[b * c..(b + 1) * c].iter_mut().zip(&acc) {
@@ -546,23 +1146,16 @@ impl Act {
     }
 }
 
-/// Concatenates NDHWC activations along the channels.
-pub fn concat(parts: &[&Act]) -> Act {
-    let c: usize = parts.iter().map(|p| p.d[1]).sum();
-    let px = parts[0].v.len() / parts[0].d[1];
-    let mut v = Vec::with_capacity(px * c);
-    for i in 0..px {
-        for p in parts {
-            let pc = p.d[1];
-            v.extend_from_slice(&p.v[i * pc..(i + 1) * pc]);
-        }
-    }
-    let mut d = parts[0].d;
-    d[1] = c;
-    Act { v, d }
+/// Concatenates activations along the channels.
+pub fn concat(c: &DnnlConcat, parts: &[&Act]) -> candle_core::Result<Act> {
+    let data: Vec<&Data> = parts.iter().map(|p| &p.v).collect();
+    Ok(Act {
+        v: c.apply(&data).map_err(msg)?,
+        d: c.dst_dims,
+    })
 }
 
-/// `[n, c, d, h, w]` (NCDHW) -> NDHWC.
+/// `[n, c, d, h, w]` (NCDHW) -> NDHWC (the tests' reference layout change).
 pub fn to_ndhwc(x: &[f32], [n, c, d, h, w]: [usize; 5]) -> Vec<f32> {
     let vol = d * h * w;
     let mut out = vec![0f32; x.len()];

@@ -32,7 +32,7 @@ use candle_core::{DType, Device, Tensor};
 use image::RgbImage;
 
 use crate::conv3d::tf_same_pad;
-use crate::dnnl::{Act, Activation, Backend, ConvShape, DnnlConv, Precision};
+use crate::dnnl::{Activation, Backend, ConvShape, Data, DnnlConv, DnnlInputConv, Dt, Precision};
 use crate::preprocess::resize_bilinear;
 use crate::{ModelError, Result};
 
@@ -236,7 +236,10 @@ pub struct EfficientNetLite0 {
 /// oneDNN primitives for one input shape, in graph order.
 #[derive(Debug)]
 struct Plan {
-    stem: DnnlConv,
+    /// The stem from the NCDHW f32 input (activations stay f32 here: the
+    /// residual sums are added in f32; bf16 compute converts each
+    /// convolution's input).
+    stem: DnnlInputConv,
     /// Per block: expand (if any), depthwise, project.
     blocks: Vec<(Option<DnnlConv>, DnnlConv, DnnlConv)>,
     head: DnnlConv,
@@ -251,6 +254,20 @@ impl Conv {
         act: Activation,
         precision: Precision,
     ) -> candle_core::Result<DnnlConv> {
+        DnnlConv::from_tensors(
+            self.shape(src, act, precision)?,
+            &self.weight,
+            Some(&self.bias),
+        )
+    }
+
+    /// Its oneDNN shape on an NDHWC input of `src` dims, TF "SAME" padded.
+    fn shape(
+        &self,
+        src: [usize; 5],
+        act: Activation,
+        precision: Precision,
+    ) -> candle_core::Result<ConvShape> {
         let k = self.weight.dim(2)?;
         let (pt, pb) = tf_same_pad(k, self.stride, src[3]);
         let (pl, pr) = tf_same_pad(k, self.stride, src[4]);
@@ -264,8 +281,9 @@ impl Conv {
             act,
             groups: self.groups,
             precision,
+            io: Dt::F32,
         };
-        DnnlConv::from_tensors(shape, &self.weight, Some(&self.bias))
+        Ok(shape)
     }
 }
 
@@ -377,8 +395,12 @@ impl EfficientNetLite0 {
     }
 
     fn build_plan(&self, dims: [usize; 5], p: Precision) -> candle_core::Result<Plan> {
-        let stem = self.stem.onednn(dims, Activation::Relu6, p)?;
-        let mut d = stem.dst_dims;
+        let stem = DnnlInputConv::from_tensors(
+            self.stem.shape(dims, Activation::Relu6, p)?,
+            &self.stem.weight,
+            Some(&self.stem.bias),
+        )?;
+        let mut d = stem.conv.dst_dims;
         let mut blocks = Vec::new();
         for b in &self.blocks {
             let expand = match &b.expand {
@@ -406,18 +428,18 @@ impl EfficientNetLite0 {
             .backend
             .plans
             .get_or_build([n, c, t, h, w], || self.build_plan([n, c, t, h, w], p))?;
-        let mut a = Act::from_tensor(&x)?.conv(&plan.stem)?;
+        let mut a = plan.stem.apply(&x)?;
         for (blk, (expand, dw, project)) in self.blocks.iter().zip(&plan.blocks) {
             let y = match expand {
                 Some(e) => a.conv(e)?,
-                None => Act {
-                    v: a.v.clone(),
-                    d: a.d,
-                },
+                None => a.clone(),
             };
             let mut y = y.conv(dw)?.conv(project)?;
             if blk.skip {
-                for (o, i) in y.v.iter_mut().zip(&a.v) {
+                let (Data::F32(out), Data::F32(skip)) = (&mut y.v, &a.v) else {
+                    candle_core::bail!("EfficientNet's oneDNN path keeps f32 activations");
+                };
+                for (o, i) in out.iter_mut().zip(skip) {
                     *o += i;
                 }
             }

@@ -31,7 +31,10 @@ use std::sync::Arc;
 use candle_core::{DType, Device, Module, Tensor};
 
 use crate::conv3d::{Conv3d, Conv3dConfig, tf_same_pad};
-use crate::dnnl::{Act, Activation, Backend, ConvShape, DnnlConv, DnnlMaxPool, Precision, concat};
+use crate::dnnl::{
+    Act, Activation, Backend, ConvShape, DnnlConcat, DnnlConv, DnnlInputConv, DnnlMaxPool,
+    DnnlReorder, Dt, Precision, concat,
+};
 use crate::pool3d::max_pool3d_same;
 use crate::{ModelError, Result, Tap};
 
@@ -134,7 +137,9 @@ pub struct I3d {
 /// The oneDNN primitives of one input shape, in graph order.
 #[derive(Debug)]
 struct Plan {
-    stem: DnnlConv,
+    /// Conv3d_1a_7x7 from the NCDHW f32 input (activations then stay NDHWC,
+    /// bf16 at bf16 precision).
+    stem: DnnlInputConv,
     /// MaxPool3d_2a, MaxPool3d_3a, MaxPool3d_4a, MaxPool3d_5a.
     pools: [DnnlMaxPool; 4],
     conv2b: DnnlConv,
@@ -143,6 +148,11 @@ struct Plan {
     mixed: Vec<[DnnlConv; 4]>,
     /// Per mixed module: Branch_3's 3x3x3 max pool.
     branch_pools: Vec<DnnlMaxPool>,
+    /// Per mixed module: Branch_0, Branch_1's and Branch_2's first 1x1 out
+    /// of the fused 1x1's output, and the concatenation of the four branches.
+    splits: Vec<([DnnlReorder; 3], DnnlConcat)>,
+    /// Mixed_5c back to NCDHW f32 (for the logits).
+    output: DnnlReorder,
 }
 
 fn werr(path: &Path, message: impl Into<String>) -> ModelError {
@@ -276,21 +286,30 @@ impl I3d {
             .get_or_build(dims, || self.build_plan(dims, precision))
     }
 
+    /// The oneDNN shape of a unit (conv, folded BatchNorm, ReLU) on an input
+    /// of `d`, TF "SAME" padded.
+    fn unit_shape(u: &Unit, d: [usize; 5], precision: Precision) -> candle_core::Result<ConvShape> {
+        let (k, st) = (u.kernel, u.stride);
+        let pads: Vec<(usize, usize)> = (0..3).map(|i| tf_same_pad(k, st, d[2 + i])).collect();
+        Ok(ConvShape {
+            src: d,
+            out_channels: u.conv.weight().dim(0)?,
+            kernel: [k; 3],
+            stride: [st; 3],
+            pad_before: [pads[0].0, pads[1].0, pads[2].0],
+            pad_after: [pads[0].1, pads[1].1, pads[2].1],
+            act: Activation::Relu,
+            groups: 1,
+            precision,
+            io: Dt::of(precision),
+        })
+    }
+
     fn build_plan(&self, dims: [usize; 5], precision: Precision) -> candle_core::Result<Plan> {
+        let msg = candle_core::Error::Msg;
+        let dt = Dt::of(precision);
         let conv = |u: &Unit, d: [usize; 5]| -> candle_core::Result<(DnnlConv, [usize; 5])> {
-            let (k, st) = (u.kernel, u.stride);
-            let pads: Vec<(usize, usize)> = (0..3).map(|i| tf_same_pad(k, st, d[2 + i])).collect();
-            let shape = ConvShape {
-                src: d,
-                out_channels: u.conv.weight().dim(0)?,
-                kernel: [k; 3],
-                stride: [st; 3],
-                pad_before: [pads[0].0, pads[1].0, pads[2].0],
-                pad_after: [pads[0].1, pads[1].1, pads[2].1],
-                act: Activation::Relu,
-                groups: 1,
-                precision,
-            };
+            let shape = Self::unit_shape(u, d, precision)?;
             let c = DnnlConv::from_tensors(shape, u.conv.weight(), u.conv.bias())?;
             let out = c.dst_dims;
             Ok((c, out))
@@ -305,16 +324,23 @@ impl I3d {
                     st,
                     [pads[0].0, pads[1].0, pads[2].0],
                     [pads[0].1, pads[1].1, pads[2].1],
+                    dt,
                 )
-                .map_err(candle_core::Error::Msg)
+                .map_err(msg)
             };
-        let (stem, d) = conv(&self.stem, dims)?;
+        let stem = DnnlInputConv::from_tensors(
+            Self::unit_shape(&self.stem, dims, precision)?,
+            self.stem.conv.weight(),
+            self.stem.conv.bias(),
+        )?;
+        let d = stem.conv.dst_dims;
         let p2a = pool(d, [1, 3, 3], [1, 2, 2])?;
         let (conv2b, d) = conv(&self.conv2b, p2a.dst_dims)?;
         let (conv2c, d) = conv(&self.conv2c, d)?;
         let p3a = pool(d, [1, 3, 3], [1, 2, 2])?;
         let mut d = p3a.dst_dims;
         let (mut mixed, mut branch_pools, mut later) = (Vec::new(), Vec::new(), Vec::new());
+        let mut splits = Vec::new();
         for (i, m) in self.mixed.iter().enumerate() {
             if i == 2 {
                 later.push(pool(d, [3, 3, 3], [2, 2, 2])?);
@@ -325,14 +351,24 @@ impl I3d {
                 d = later[1].dst_dims;
             }
             let w = &m.widths;
-            let (fused, _) = conv(&m.fused, d)?;
-            let (b1, _) = conv(&m.b1, [d[0], w[1], d[2], d[3], d[4]])?;
-            let (b2, _) = conv(&m.b2, [d[0], w[3], d[2], d[3], d[4]])?;
+            let (fused, fd) = conv(&m.fused, d)?;
+            let slice = |from, len| DnnlReorder::channels(fd, from, len, dt).map_err(msg);
+            let slices = [
+                slice(0, w[0])?,
+                slice(w[0], w[1])?,
+                slice(w[0] + w[1], w[3])?,
+            ];
+            let (b1, b1d) = conv(&m.b1, slices[1].dst_dims)?;
+            let (b2, b2d) = conv(&m.b2, slices[2].dst_dims)?;
             branch_pools.push(pool(d, [3, 3, 3], [1, 1, 1])?);
-            let (b3, _) = conv(&m.b3, d)?;
-            d[1] = mixed_out(w);
+            let (b3, b3d) = conv(&m.b3, d)?;
+            let cat = DnnlConcat::new(&[slices[0].dst_dims, b1d, b2d, b3d], dt).map_err(msg)?;
+            d = cat.dst_dims;
+            debug_assert_eq!(d[1], mixed_out(w));
             mixed.push([fused, b1, b2, b3]);
+            splits.push((slices, cat));
         }
+        let output = DnnlReorder::to_ncdhw(d, dt).map_err(msg)?;
         let [p4a, p5a]: [DnnlMaxPool; 2] = later
             .try_into()
             .map_err(|_| candle_core::Error::Msg("I3D plan: pools 4a and 5a".into()))?;
@@ -343,6 +379,8 @@ impl I3d {
             conv2c,
             mixed,
             branch_pools,
+            splits,
+            output,
         })
     }
 
@@ -362,11 +400,10 @@ impl I3d {
         let pool = |p: &DnnlMaxPool, a: &Act| a.pool(p);
         let deepest = taps.iter().max().copied().unwrap_or(Tap::Mixed4f);
         let mut out = BTreeMap::new();
-        let a = Act::from_tensor(x)?;
-        let a = pool(&plan.pools[0], &run(&plan.stem, &a)?)?;
+        let a = pool(&plan.pools[0], &plan.stem.apply(x)?)?;
         let a = run(&plan.conv2b, &a)?;
         let mut a = pool(&plan.pools[1], &run(&plan.conv2c, &a)?)?;
-        for (i, (m, convs)) in self.mixed.iter().zip(&plan.mixed).enumerate() {
+        for (i, (convs, (slices, cat))) in plan.mixed.iter().zip(&plan.splits).enumerate() {
             if i == 2 {
                 a = pool(&plan.pools[2], &a)?;
             }
@@ -379,13 +416,12 @@ impl I3d {
                 }
                 a = pool(&plan.pools[3], &a)?;
             }
-            let w = &m.widths;
             let f = run(&convs[0], &a)?;
-            let b0 = f.channels(0, w[0]);
-            let b1 = run(&convs[1], &f.channels(w[0], w[1]))?;
-            let b2 = run(&convs[2], &f.channels(w[0] + w[1], w[3]))?;
+            let b0 = f.reorder(&slices[0])?;
+            let b1 = run(&convs[1], &f.reorder(&slices[1])?)?;
+            let b2 = run(&convs[2], &f.reorder(&slices[2])?)?;
             let b3 = run(&convs[3], &pool(&plan.branch_pools[i], &a)?)?;
-            a = concat(&[&b0, &b1, &b2, &b3]);
+            a = concat(cat, &[&b0, &b1, &b2, &b3])?;
         }
         if taps.contains(&Tap::Mixed5c) {
             out.insert(Tap::Mixed5c, a.mean(dev)?);
@@ -394,7 +430,10 @@ impl I3d {
             return Ok(out);
         }
         // The logits from the NCDHW view of Mixed_5c, as the candle path does.
-        out.insert(Tap::Logits, self.logits_of(&a.to_tensor(dev)?)?);
+        out.insert(
+            Tap::Logits,
+            self.logits_of(&a.to_tensor(&plan.output, dev)?)?,
+        );
         Ok(out)
     }
 

@@ -77,6 +77,7 @@ fn matches_candle_conv3d() {
                 act: Activation::Relu,
                 groups: 1,
                 precision,
+                io: Dt::F32,
             };
             let conv = DnnlConv::new(shape, &wt, &b).unwrap();
             assert_eq!(conv.dst_dims.to_vec(), dims);
@@ -126,6 +127,7 @@ fn max_pool_matches_the_same_padding_pool() {
             st,
             [pads[0].0, pads[1].0, pads[2].0],
             [pads[0].1, pads[1].1, pads[2].1],
+            Dt::F32,
         )
         .unwrap();
         assert_eq!(p.dst_dims.to_vec(), wd);
@@ -158,6 +160,7 @@ fn concurrent_convolutions_do_not_interfere() {
                 act: Activation::Relu,
                 groups: 1,
                 precision,
+                io: Dt::F32,
             };
             let c =
                 DnnlConv::new(shape, &seq(oc * src[1] * 27, 5, 0.02), &seq(oc, 3, 0.1)).unwrap();
@@ -198,6 +201,7 @@ fn wrong_buffers_are_errors_not_crashes() {
         act: Activation::None,
         groups: 1,
         precision: Precision::F32,
+        io: Dt::F32,
     };
     assert!(DnnlConv::new(shape, &[0.0; 5], &[0.0; 2]).is_err());
     let conv = DnnlConv::new(shape, &[0.0; 108], &[0.0; 2]).unwrap();
@@ -205,6 +209,242 @@ fn wrong_buffers_are_errors_not_crashes() {
     assert!(
         conv.run(&[0.0; 10], &mut out)
             .unwrap_err()
-            .contains("buffers")
+            .contains("10 F32 elements for [1, 2, 3, 3, 3]")
     );
+}
+
+#[test]
+fn bf16_rounding_matches_hand_worked_values() {
+    // 1 + 2^-8 is halfway between bf16 1.0 and 1 + 2^-7: ties to even (1.0);
+    // 1 + 3 * 2^-8 ties up to 1 + 2^-6 (even mantissa 2).
+    for (x, bits) in [
+        (1.0f32, 0x3f80u16),
+        (1.0 + 1.0 / 256.0, 0x3f80),
+        (1.0 + 3.0 / 256.0, 0x3f82),
+        (-2.5, 0xc020),
+        (0.0, 0x0000),
+    ] {
+        assert_eq!(f32_to_bf16(x), bits, "{x}");
+    }
+    assert_eq!(bf16_to_f32(0x3f82), 1.0 + 1.0 / 64.0);
+    assert!(bf16_to_f32(f32_to_bf16(f32::NAN)).is_nan());
+}
+
+fn bf16s(x: &[f32]) -> Vec<u16> {
+    x.iter().map(|&v| f32_to_bf16(v)).collect()
+}
+
+/// Reorders at a network's ends and channel slices, f32 and bf16, against
+/// `to_ndhwc` and plain indexing.
+#[test]
+fn reorders_change_layout_type_and_slice_channels() {
+    let dims = [2, 5, 3, 4, 3];
+    let x = seq(dims.iter().product(), 7, 0.3);
+    let nh = to_ndhwc(&x, dims);
+    let r = DnnlReorder::from_ncdhw(dims, Dt::F32).unwrap();
+    let Data::F32(got) = r.apply(&Data::F32(x.clone())).unwrap() else {
+        panic!("f32 expected")
+    };
+    assert_eq!(got, nh);
+    let r = DnnlReorder::from_ncdhw(dims, Dt::Bf16).unwrap();
+    let Data::Bf16(got) = r.apply(&Data::F32(x.clone())).unwrap() else {
+        panic!("bf16 expected")
+    };
+    assert_eq!(got, bf16s(&nh));
+    let back = DnnlReorder::to_ncdhw(dims, Dt::Bf16).unwrap();
+    let Data::F32(got) = back.apply(&Data::Bf16(bf16s(&nh))).unwrap() else {
+        panic!("f32 expected")
+    };
+    let want: Vec<f32> = x.iter().map(|&v| bf16_to_f32(f32_to_bf16(v))).collect();
+    assert_eq!(got, want);
+    for dt in [Dt::F32, Dt::Bf16] {
+        let s = DnnlReorder::channels(dims, 1, 3, dt).unwrap();
+        assert_eq!(s.dst_dims, [2, 3, 3, 4, 3]);
+        let want: Vec<f32> = nh
+            .chunks_exact(5)
+            .flat_map(|px| px[1..4].to_vec())
+            .collect();
+        let src = match dt {
+            Dt::F32 => Data::F32(nh.clone()),
+            Dt::Bf16 => Data::Bf16(bf16s(&nh)),
+        };
+        let want = match dt {
+            Dt::F32 => want,
+            Dt::Bf16 => Data::Bf16(bf16s(&want)).to_f32(),
+        };
+        let got = s.apply(&src).unwrap();
+        assert_eq!(got.dt(), dt);
+        assert_eq!(got.to_f32(), want, "{dt:?}");
+    }
+    assert!(DnnlReorder::channels(dims, 3, 3, Dt::F32).is_err());
+    assert!(
+        r.apply(&Data::F32(vec![0.0; 3]))
+            .unwrap_err()
+            .contains("elements")
+    );
+}
+
+#[test]
+fn concat_puts_channels_side_by_side() {
+    let parts = [[1, 2, 2, 3, 1], [1, 3, 2, 3, 1], [1, 1, 2, 3, 1]];
+    let data: Vec<Vec<f32>> = parts
+        .iter()
+        .enumerate()
+        .map(|(i, d)| seq(d.iter().product(), 3 + i, 0.25))
+        .collect();
+    let px = 6;
+    let mut want = Vec::new();
+    for p in 0..px {
+        for (d, v) in parts.iter().zip(&data) {
+            want.extend_from_slice(&v[p * d[1]..(p + 1) * d[1]]);
+        }
+    }
+    for dt in [Dt::F32, Dt::Bf16] {
+        let c = DnnlConcat::new(&parts, dt).unwrap();
+        assert_eq!(c.dst_dims, [1, 6, 2, 3, 1]);
+        let owned: Vec<Data> = data
+            .iter()
+            .map(|v| match dt {
+                Dt::F32 => Data::F32(v.clone()),
+                Dt::Bf16 => Data::Bf16(bf16s(v)),
+            })
+            .collect();
+        let got = c.apply(&owned.iter().collect::<Vec<_>>()).unwrap();
+        let want = match dt {
+            Dt::F32 => Data::F32(want.clone()),
+            Dt::Bf16 => Data::Bf16(bf16s(&want)),
+        };
+        assert_eq!(got.to_f32(), want.to_f32(), "{dt:?}");
+        assert!(c.apply(&owned.iter().take(2).collect::<Vec<_>>()).is_err());
+    }
+}
+
+/// bf16 activations end to end give the bits of bf16 compute on f32
+/// activations rounded once at the output (the same rounding, done by the
+/// primitive instead of the next layer's input conversion), and a bf16 max
+/// pool the rounded f32 pool (max commutes with monotone rounding).
+#[test]
+fn bf16_activations_equal_rounded_f32_activations() {
+    let src = [1, 16, 4, 6, 5];
+    let (oc, n) = (24, src.iter().product::<usize>());
+    let x = seq(n, 7, 0.05);
+    let shape = |io| ConvShape {
+        src,
+        out_channels: oc,
+        kernel: [3, 3, 3],
+        stride: [1, 1, 1],
+        pad_before: [1, 1, 1],
+        pad_after: [1, 1, 1],
+        act: Activation::Relu,
+        groups: 1,
+        precision: Precision::Bf16,
+        io,
+    };
+    let (w, b) = (seq(oc * 16 * 27, 5, 0.02), seq(oc, 3, 0.1));
+    let f = DnnlConv::new(shape(Dt::F32), &w, &b).unwrap();
+    let h = DnnlConv::new(shape(Dt::Bf16), &w, &b).unwrap();
+    let xb: Vec<f32> = x.iter().map(|&v| bf16_to_f32(f32_to_bf16(v))).collect();
+    let Data::F32(yf) = f.apply(&Data::F32(xb)).unwrap() else {
+        panic!()
+    };
+    let Data::Bf16(yh) = h.apply(&Data::Bf16(bf16s(&x))).unwrap() else {
+        panic!()
+    };
+    assert_eq!(yh, bf16s(&yf));
+    assert!(h.apply(&Data::F32(x.clone())).is_err(), "type is checked");
+    let d = h.dst_dims;
+    let pf = DnnlMaxPool::new(d, [2, 2, 2], [2, 2, 2], [0; 3], [0; 3], Dt::F32).unwrap();
+    let ph = DnnlMaxPool::new(d, [2, 2, 2], [2, 2, 2], [0; 3], [0; 3], Dt::Bf16).unwrap();
+    let Data::F32(pooled) = pf.apply(&Data::F32(yf)).unwrap() else {
+        panic!()
+    };
+    let Data::Bf16(got) = ph.apply(&Data::Bf16(yh)).unwrap() else {
+        panic!()
+    };
+    assert_eq!(got, bf16s(&pooled));
+    let shape_f32 = ConvShape {
+        precision: Precision::F32,
+        ..shape(Dt::Bf16)
+    };
+    assert!(DnnlConv::new(shape_f32, &w, &b).is_err());
+}
+
+/// The space-to-depth stem against candle's convolution of the same input:
+/// stride 2 everywhere with TF "SAME" pads (even leading pads, as I3D's
+/// stem on 16x224x224), where it applies, and the plain path where it does
+/// not (an odd size).
+#[test]
+fn space_to_depth_input_conv_matches_candle() {
+    use crate::conv3d::tf_same_pad;
+    for (src, k, s2d) in [
+        ([1, 3, 8, 12, 10], 7, true),
+        ([2, 3, 4, 6, 8], 3, true),
+        ([1, 3, 8, 11, 10], 7, false),
+    ] {
+        let [n, c, d, h, w] = src;
+        let oc = 16;
+        let x = seq(n * c * d * h * w, 7, 0.05);
+        let wt = seq(oc * c * k * k * k, 5, 0.02);
+        let b = seq(oc, 3, 0.1);
+        let pads: Vec<(usize, usize)> = (0..3).map(|i| tf_same_pad(k, 2, src[2 + i])).collect();
+        let (pl, pr) = (
+            [pads[0].0, pads[1].0, pads[2].0],
+            [pads[0].1, pads[1].1, pads[2].1],
+        );
+        let dev = Device::Cpu;
+        let xt = Tensor::from_vec(x.clone(), (n, c, d, h, w), &dev).unwrap();
+        let want = Conv3d::new(
+            Tensor::from_vec(wt.clone(), (oc, c, k, k, k), &dev).unwrap(),
+            Some(Tensor::from_vec(b.clone(), oc, &dev).unwrap()),
+            Conv3dConfig {
+                padding: (pl[0], pl[1], pl[2]),
+                padding_after: Some((pr[0], pr[1], pr[2])),
+                stride: (2, 2, 2),
+            },
+        )
+        .forward(&xt)
+        .unwrap()
+        .relu()
+        .unwrap();
+        let wd: Vec<usize> = want.dims().to_vec();
+        let want = to_ndhwc(
+            &want.flatten_all().unwrap().to_vec1::<f32>().unwrap(),
+            [wd[0], wd[1], wd[2], wd[3], wd[4]],
+        );
+        let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
+        for (precision, tol) in [(Precision::F32, 1e-5), (Precision::Bf16, 2e-2)] {
+            let shape = ConvShape {
+                src,
+                out_channels: oc,
+                kernel: [k; 3],
+                stride: [2; 3],
+                pad_before: pl,
+                pad_after: pr,
+                act: Activation::Relu,
+                groups: 1,
+                precision,
+                io: Dt::of(precision),
+            };
+            let conv = DnnlInputConv::new(shape, &wt, &b).unwrap();
+            let rearranged = conv.conv.src_dims[1] == 8 * c;
+            assert_eq!(
+                rearranged,
+                s2d && precision == Precision::Bf16,
+                "{src:?} {precision:?}"
+            );
+            let got = conv.apply(&xt).unwrap();
+            assert_eq!(got.d.to_vec(), wd);
+            let err = got
+                .v
+                .to_f32()
+                .iter()
+                .zip(&want)
+                .fold(0f32, |m, (g, w)| m.max((g - w).abs()))
+                / scale;
+            assert!(
+                err <= tol,
+                "{src:?} k{k} {precision:?}: relative error {err:.2e}"
+            );
+        }
+    }
 }
