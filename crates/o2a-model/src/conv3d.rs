@@ -103,8 +103,17 @@ impl Module for Conv3d {
             padding_after: self.config.after(),
             stride: self.config.stride,
         };
-        let col = x.contiguous()?.apply_op1(op)?; // [b, ci*kt*kh*kw, t'*h'*w']
         let (to, ho, wo) = op.out_dims(x.dims5()?);
+        let pointwise = (kt, kh, kw) == (1, 1, 1)
+            && op.stride == (1, 1, 1)
+            && op.padding == (0, 0, 0)
+            && op.padding_after == (0, 0, 0);
+        // A 1x1x1 convolution's im2col is the input itself: a plain GEMM.
+        let col = if pointwise {
+            x.reshape((b, ci, to * ho * wo))?
+        } else {
+            x.contiguous()?.apply_op1(op)? // [b, ci*kt*kh*kw, t'*h'*w']
+        };
         let wmat = self.weight.reshape((o, ci * kt * kh * kw))?;
         let y = wmat.broadcast_matmul(&col)?; // [b, o, t'*h'*w']
         let y = match &self.bias {
