@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout sim-pretrained reports leaderboard leaderboard-quick nightly nightly-baseline pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout sim-pretrained reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -10,6 +10,10 @@ setup:
 ## The test suite (CI runs exactly this).
 test:
 	$(CARGO) test --release --locked --workspace
+
+## The Slurm backend of `o2a sweep` on a real one-node cluster (root; CI runs it).
+test-slurm: $(O2A)
+	scripts/test_slurm.sh
 
 $(O2A): $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.lock
 	$(CARGO) build --release --locked -p o2a

@@ -14,6 +14,7 @@ pub mod leaderboard;
 pub mod npy;
 pub mod pretrain;
 pub mod sim;
+pub mod sweep;
 pub mod thesis;
 
 use std::path::{Path, PathBuf};

@@ -57,6 +57,99 @@ pub enum Command {
     Compare(CompareArgs),
     /// Run the fast suite (experiments/nightly/*.yaml) and compare it with the committed baseline.
     Nightly(NightlyArgs),
+    /// Sweeps (experiments/sweeps/*.yaml): a base experiment crossed with a
+    /// matrix of overrides, one `o2a run` per cell, on this machine or Slurm.
+    #[command(subcommand)]
+    Sweep(SweepCommand),
+}
+
+#[derive(Subcommand, Debug)]
+pub enum SweepCommand {
+    /// Run every cell that is not done: as local worker processes, or as one
+    /// `sbatch --array` job (one array task per cell).
+    Run {
+        #[command(flatten)]
+        sweep: SweepArgs,
+        #[arg(long, value_enum, default_value = "local")]
+        backend: SweepBackend,
+        /// Local backend: worker processes at once.
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        #[command(flatten)]
+        slurm: SlurmArgs,
+    },
+    /// Cells done / running / pending / failed / not started, from the run
+    /// folders and `squeue`.
+    Status {
+        #[command(flatten)]
+        sweep: SweepArgs,
+    },
+    /// Combine the done cells' metrics into <root>/sweeps/<name>/metrics.csv
+    /// and summary.md, and draw one metric per cell and variant.
+    Collect {
+        #[command(flatten)]
+        sweep: SweepArgs,
+        /// The metric drawn (<name>.png/.svg; `<x>_std` gives the error bars
+        /// of `<x>_mean`).
+        #[arg(long, default_value = "completion_mean")]
+        metric: String,
+    },
+    /// Submit again, to Slurm, the cells that failed (killed, crashed or
+    /// interrupted: they resume from their checkpoints).
+    Resubmit {
+        #[command(flatten)]
+        sweep: SweepArgs,
+        /// Only the failed cells (required: say what to resubmit).
+        #[arg(long)]
+        failed: bool,
+        #[command(flatten)]
+        slurm: SlurmArgs,
+    },
+    /// Run one cell (what each worker and array task runs).
+    Cell {
+        /// The sweep file.
+        file: PathBuf,
+        /// The cell's index (Slurm's $SLURM_ARRAY_TASK_ID).
+        index: usize,
+        /// Results root (the cells go under <root>/sweeps/<name>/).
+        #[arg(long, default_value = "results")]
+        root: PathBuf,
+    },
+}
+
+#[derive(clap::Args, Debug)]
+pub struct SweepArgs {
+    /// The sweep file (YAML).
+    pub file: PathBuf,
+    /// Results root (the cells go under <root>/sweeps/<name>/); on a cluster,
+    /// a folder of the shared filesystem.
+    #[arg(long, default_value = "results")]
+    pub root: PathBuf,
+}
+
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SweepBackend {
+    Local,
+    Slurm,
+}
+
+#[derive(clap::Args, Debug, Default)]
+pub struct SlurmArgs {
+    /// sbatch --partition.
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// sbatch --time (e.g. 02:00:00).
+    #[arg(long)]
+    pub time: Option<String>,
+    /// sbatch --cpus-per-task.
+    #[arg(long)]
+    pub cpus_per_task: Option<usize>,
+    /// sbatch --mem (e.g. 8G).
+    #[arg(long)]
+    pub mem: Option<String>,
+    /// At most this many array tasks at once (overrides the file's throttle).
+    #[arg(long)]
+    pub throttle: Option<usize>,
 }
 
 // The arguments of `o2a run`.

@@ -15,7 +15,7 @@ mod commands;
 mod progress;
 
 use cli::{Cli, Command};
-use commands::{baseline, bench, data, env, experiment, model, vectors};
+use commands::{baseline, bench, data, env, experiment, model, sweep, vectors};
 
 /// Keeps freed tensor memory in the process. candle allocates and frees
 /// large tensors every step, and glibc's default returns each to the kernel
@@ -67,6 +67,7 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
         Command::Report(a) => baseline::report(a),
         Command::Compare(a) => baseline::compare(a),
         Command::Nightly(a) => baseline::nightly(a),
+        Command::Sweep(c) => sweep::run(c),
     }
 }
 

@@ -39,11 +39,35 @@ pub(super) fn read_source(path: &Path) -> Result<SourceFile, ConfigError> {
 
 /// Stage 1 on one file: located errors for syntax, unknown keys and types.
 pub(super) fn parse_raw(path: &Path, text: &str) -> Result<RawExperiment, ConfigError> {
+    parse_located(path, text)
+}
+
+/// `text` (the file at `path`) as a `T`, with the located errors of
+/// experiment files (unknown keys with a suggestion, wrong types, each with
+/// file:line:column and field path): for the project's other YAML files
+/// (sweep files). An empty file is `T::default()`.
+pub fn parse_located<T: serde::de::DeserializeOwned + Default>(
+    path: &Path,
+    text: &str,
+) -> Result<T, ConfigError> {
     if text.trim().is_empty() {
-        return Ok(RawExperiment::default());
+        return Ok(T::default());
+    }
+    // Syntax first, so a broken document is not reported as a type error.
+    if let Err(e) = yaml_serde::from_str::<yaml_serde::Value>(text) {
+        return Err(ConfigError::Syntax {
+            at: Location {
+                file: path.to_path_buf(),
+                line_col: e.location().map(|l| LineCol {
+                    line: l.line(),
+                    column: l.column(),
+                }),
+            },
+            message: strip_location(&e.to_string()),
+        });
     }
     let de = yaml_serde::Deserializer::from_str(text);
-    serde_path_to_error::deserialize::<_, RawExperiment>(de)
+    serde_path_to_error::deserialize::<_, T>(de)
         .map_err(|e| classify(path, text, e.path().to_string(), e.inner()))
 }
 

@@ -7,4 +7,5 @@ pub mod data;
 pub mod env;
 pub mod experiment;
 pub mod model;
+pub mod sweep;
 pub mod vectors;
