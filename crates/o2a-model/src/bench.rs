@@ -41,6 +41,14 @@ pub fn time<E, F: FnMut() -> Result<(), E>>(repeats: usize, mut f: F) -> Result<
     Ok(median(t))
 }
 
+/// `1x3x16x112x112`, as the CSVs write shapes.
+fn shape_name(dims: &[usize]) -> String {
+    dims.iter()
+        .map(|d| d.to_string())
+        .collect::<Vec<_>>()
+        .join("x")
+}
+
 /// Input shape (c, t, h, w) of each conv layer.
 pub fn conv_input_shapes(cfg: &C3dConfig) -> Vec<(usize, usize, usize, usize)> {
     let c = cfg.channels;
@@ -83,12 +91,7 @@ pub fn time_c3d(net: &C3d, x: &Tensor, repeats: usize) -> candle_core::Result<Ve
         let secs = time(repeats, || net.forward_taps(x, &taps).map(|_| ()))?;
         out.push(Timing {
             case: name.to_string(),
-            shape: x
-                .dims()
-                .iter()
-                .map(|d| d.to_string())
-                .collect::<Vec<_>>()
-                .join("x"),
+            shape: shape_name(x.dims()),
             median_secs: secs,
             repeats,
         });
@@ -99,12 +102,7 @@ pub fn time_c3d(net: &C3d, x: &Tensor, repeats: usize) -> candle_core::Result<Ve
 /// Times each block of `net` (median over `repeats` forwards after a
 /// warm-up), then the whole clip to mixed_5c and to the logits.
 pub fn time_i3d(net: &I3d, x: &Tensor, repeats: usize) -> candle_core::Result<Vec<Timing>> {
-    let shape = |d: &[usize]| {
-        d.iter()
-            .map(|v| v.to_string())
-            .collect::<Vec<_>>()
-            .join("x")
-    };
+    let shape = shape_name;
     net.forward_timed(x)?; // warm-up
     let mut runs = Vec::with_capacity(repeats);
     for _ in 0..repeats {
@@ -158,12 +156,7 @@ pub fn time_onednn(
         .flatten_all()?
         .to_vec1::<f32>()?;
     let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
-    let shape = x
-        .dims()
-        .iter()
-        .map(|d| d.to_string())
-        .collect::<Vec<_>>()
-        .join("x");
+    let shape = shape_name(x.dims());
     let mut out = Vec::new();
     for (p, label) in [
         (Precision::F32, "o2a-onednn-f32"),
@@ -198,12 +191,7 @@ pub fn time_onednn(
                 label,
                 Timing {
                     case: format!("{case}_batch{BATCH}"),
-                    shape: batch
-                        .dims()
-                        .iter()
-                        .map(|d| d.to_string())
-                        .collect::<Vec<_>>()
-                        .join("x"),
+                    shape: shape_name(batch.dims()),
                     median_secs: secs / BATCH as f64,
                     repeats,
                 },

@@ -401,6 +401,21 @@ fn dims64(v: &[usize]) -> Vec<i64> {
     v.iter().map(|&x| x as i64).collect()
 }
 
+/// A network's weight and bias tensors as the flat f32 arrays the
+/// convolutions take (no bias: zeros).
+fn weights_of(
+    shape: &ConvShape,
+    weight: &Tensor,
+    bias: Option<&Tensor>,
+) -> candle_core::Result<(Vec<f32>, Vec<f32>)> {
+    let w = weight.flatten_all()?.to_vec1::<f32>()?;
+    let b = match bias {
+        Some(b) => b.to_vec1::<f32>()?,
+        None => vec![0.0; shape.out_channels],
+    };
+    Ok((w, b))
+}
+
 impl DnnlConv {
     /// `weights` `[oc, ic, kd, kh, kw]` (PyTorch layout), `bias` `[oc]`.
     pub fn new(shape: ConvShape, weights: &[f32], bias: &[f32]) -> Result<Self, String> {
@@ -466,11 +481,7 @@ impl DnnlConv {
         weight: &Tensor,
         bias: Option<&Tensor>,
     ) -> candle_core::Result<Self> {
-        let w = weight.flatten_all()?.to_vec1::<f32>()?;
-        let b = match bias {
-            Some(b) => b.to_vec1::<f32>()?,
-            None => vec![0.0; shape.out_channels],
-        };
+        let (w, b) = weights_of(&shape, weight, bias)?;
         DnnlConv::new(shape, &w, &b).map_err(candle_core::Error::Msg)
     }
 
@@ -888,11 +899,7 @@ impl DnnlInputConv {
         weight: &Tensor,
         bias: Option<&Tensor>,
     ) -> candle_core::Result<Self> {
-        let w = weight.flatten_all()?.to_vec1::<f32>()?;
-        let b = match bias {
-            Some(b) => b.to_vec1::<f32>()?,
-            None => vec![0.0; shape.out_channels],
-        };
+        let (w, b) = weights_of(&shape, weight, bias)?;
         DnnlInputConv::new(shape, &w, &b).map_err(candle_core::Error::Msg)
     }
 

@@ -17,17 +17,7 @@ pub(super) struct SourceFile {
 pub(super) fn read_source(path: &Path) -> Result<SourceFile, ConfigError> {
     let text = std::fs::read_to_string(path).map_err(ConfigError::io(path))?;
     // Syntax first, so a broken document is not reported as a type error.
-    let value =
-        yaml_serde::from_str::<yaml_serde::Value>(&text).map_err(|e| ConfigError::Syntax {
-            at: Location {
-                file: path.to_path_buf(),
-                line_col: e.location().map(|l| LineCol {
-                    line: l.line(),
-                    column: l.column(),
-                }),
-            },
-            message: strip_location(&e.to_string()),
-        })?;
+    let value = yaml_serde::from_str::<yaml_serde::Value>(&text).map_err(|e| syntax(path, &e))?;
     let raw = parse_raw(path, &text)?;
     Ok(SourceFile {
         path: path.to_path_buf(),
@@ -35,6 +25,20 @@ pub(super) fn read_source(path: &Path) -> Result<SourceFile, ConfigError> {
         value,
         raw,
     })
+}
+
+/// A YAML syntax error, located.
+fn syntax(path: &Path, e: &yaml_serde::Error) -> ConfigError {
+    ConfigError::Syntax {
+        at: Location {
+            file: path.to_path_buf(),
+            line_col: e.location().map(|l| LineCol {
+                line: l.line(),
+                column: l.column(),
+            }),
+        },
+        message: strip_location(&e.to_string()),
+    }
 }
 
 /// Stage 1 on one file: located errors for syntax, unknown keys and types.
@@ -55,16 +59,7 @@ pub fn parse_located<T: serde::de::DeserializeOwned + Default>(
     }
     // Syntax first, so a broken document is not reported as a type error.
     if let Err(e) = yaml_serde::from_str::<yaml_serde::Value>(text) {
-        return Err(ConfigError::Syntax {
-            at: Location {
-                file: path.to_path_buf(),
-                line_col: e.location().map(|l| LineCol {
-                    line: l.line(),
-                    column: l.column(),
-                }),
-            },
-            message: strip_location(&e.to_string()),
-        });
+        return Err(syntax(path, &e));
     }
     let de = yaml_serde::Deserializer::from_str(text);
     serde_path_to_error::deserialize::<_, T>(de)
