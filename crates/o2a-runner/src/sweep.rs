@@ -94,9 +94,10 @@ pub enum SweepError {
     Config(#[from] ConfigError),
     #[error("{at}: {message}")]
     Invalid { at: Location, message: String },
-    #[error("{file}: cell {index} ({label}) is not a valid experiment: {source}")]
+    #[error("{at}: cell {index} ({label}) is not a valid experiment: {source}")]
     Cell {
-        file: PathBuf,
+        /// The matrix line of the axis the error names (else `matrix:`'s).
+        at: Location,
         index: usize,
         label: String,
         #[source]
@@ -238,11 +239,27 @@ pub fn load(path: &Path) -> Result<Sweep, SweepError> {
             experiment: String::new(),
             run_id: String::new(),
         };
-        let exp = cell_experiment(&sweep, &cell).map_err(|source| SweepError::Cell {
-            file: path.to_path_buf(),
-            index,
-            label: cell.label(&sweep),
-            source,
+        let exp = cell_experiment(&sweep, &cell).map_err(|source| {
+            // The axis the error is about: named in full, else by its last
+            // part (an unknown key is reported by its own name); not from
+            // the list of every override a `--set` error repeats.
+            let text_of = match &source {
+                ConfigError::Set { message, .. } => message.clone(),
+                other => other.to_string(),
+            };
+            let keys = || sweep.axes.iter().map(|(k, _)| k.as_str());
+            let axis = keys()
+                .find(|k| text_of.contains(k))
+                .or_else(|| keys().find(|k| text_of.contains(k.rsplit('.').next().unwrap_or(k))));
+            SweepError::Cell {
+                at: match axis {
+                    Some(k) => at(&["matrix", k]),
+                    None => at(&["matrix"]),
+                },
+                index,
+                label: cell.label(&sweep),
+                source,
+            }
         })?;
         cell.experiment = exp.name.clone();
         cell.run_id = crate::run_id(&exp);

@@ -59,15 +59,19 @@ fn errors_name_the_file_line_and_fix() {
         ),
         (
             "name: a\nbase: BASE\nmatrix:\n  sim.shift: [I, Q]\n",
-            vec!["cell 1 (sim.shift=Q)", "sim.shift"],
+            vec!["s.yaml:4", "cell 1 (sim.shift=Q)", "sim.shift"],
         ),
         (
             "name: a\nbase: BASE\nmatrix:\n  sim.nothing: [1]\n",
-            vec!["cell 0 (sim.nothing=1)", "nothing"],
+            vec!["s.yaml:4", "cell 0 (sim.nothing=1)", "nothing"],
         ),
         (
             "name: a b\nbase: BASE\nmatrix:\n  seed: [0]\n",
             vec!["s.yaml:1", "letters, digits"],
+        ),
+        (
+            "name: a\nbase: BASE\nmatrix:\n  seed: [0]\n  sim.episodes: [2, x]\n",
+            vec!["s.yaml:5", "cell 1 (seed=0 sim.episodes=x)"],
         ),
         (
             "name: a\nbase: BASE\nmatrix:\n  seed: [0, 0]\n",
