@@ -505,27 +505,6 @@ impl DnnlConv {
         }
     }
 
-    /// Runs on `src` (f32 NDHWC, `src_dims`) into `dst` (f32 NDHWC,
-    /// `dst_dims`); for convolutions with f32 activations.
-    pub fn run(&self, src: &[f32], dst: &mut [f32]) -> Result<(), String> {
-        if dst.len() != self.dst_dims.iter().product::<usize>() {
-            return Err(format!(
-                "oneDNN conv: buffers of {} and {} for {:?} -> {:?}",
-                src.len(),
-                dst.len(),
-                self.src_dims,
-                self.dst_dims
-            ));
-        }
-        match self.apply(&Data::F32(src.to_vec()))? {
-            Data::F32(v) => {
-                dst.copy_from_slice(&v);
-                Ok(())
-            }
-            Data::Bf16(_) => Err("oneDNN conv: run() takes f32 activations".into()),
-        }
-    }
-
     /// The implementation oneDNN chose (e.g. `brgconv:avx512_core_amx_bf16`).
     pub fn implementation(&self) -> String {
         #[cfg(o2a_dnnl)]
@@ -655,23 +634,6 @@ impl DnnlMaxPool {
         #[cfg(not(o2a_dnnl))]
         {
             Err(NO_DNNL.into())
-        }
-    }
-
-    /// Runs on `src` (f32 NDHWC, `src_dims`) into `dst` (f32 NDHWC, `dst_dims`).
-    pub fn run(&self, src: &[f32], dst: &mut [f32]) -> Result<(), String> {
-        match self.apply(&Data::F32(src.to_vec()))? {
-            Data::F32(v) if v.len() == dst.len() => {
-                dst.copy_from_slice(&v);
-                Ok(())
-            }
-            _ => Err(format!(
-                "oneDNN max pool: buffers of {} and {} for {:?} -> {:?} of f32",
-                src.len(),
-                dst.len(),
-                self.src_dims,
-                self.dst_dims
-            )),
         }
     }
 }

@@ -10,6 +10,61 @@ fn seq(n: usize, k: usize, scale: f32) -> Vec<f32> {
         .collect()
 }
 
+/// candle's convolution of `x` (NCDHW of `src`) followed by ReLU, as NDHWC,
+/// with its output dims: the reference the oneDNN convolutions are checked
+/// against (candle's im2col is checked against the definition in conv3d.rs).
+#[allow(clippy::too_many_arguments)]
+fn candle_conv_ndhwc(
+    x: &[f32],
+    src: [usize; 5],
+    wt: &[f32],
+    b: &[f32],
+    k: [usize; 3],
+    s: [usize; 3],
+    pl: [usize; 3],
+    pr: [usize; 3],
+) -> (Vec<f32>, Vec<usize>) {
+    let [n, c, d, h, w] = src;
+    let dev = Device::Cpu;
+    let conv = Conv3d::new(
+        Tensor::from_vec(wt.to_vec(), (b.len(), c, k[0], k[1], k[2]), &dev).unwrap(),
+        Some(Tensor::from_vec(b.to_vec(), b.len(), &dev).unwrap()),
+        Conv3dConfig {
+            padding: (pl[0], pl[1], pl[2]),
+            padding_after: Some((pr[0], pr[1], pr[2])),
+            stride: (s[0], s[1], s[2]),
+        },
+    );
+    let want = conv
+        .forward(&Tensor::from_vec(x.to_vec(), (n, c, d, h, w), &dev).unwrap())
+        .unwrap()
+        .relu()
+        .unwrap();
+    let dims: Vec<usize> = want.dims().to_vec();
+    let want = to_ndhwc(
+        &want.flatten_all().unwrap().to_vec1::<f32>().unwrap(),
+        [dims[0], dims[1], dims[2], dims[3], dims[4]],
+    );
+    (want, dims)
+}
+
+/// `max |got - want| / max |want|`.
+fn rel_err(got: &[f32], want: &[f32]) -> f32 {
+    let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
+    got.iter()
+        .zip(want)
+        .fold(0f32, |m, (g, w)| m.max((g - w).abs()))
+        / scale
+}
+
+/// The elements of f32 data.
+fn f32s(d: Data) -> Vec<f32> {
+    match d {
+        Data::F32(v) => v,
+        Data::Bf16(_) => panic!("f32 data expected"),
+    }
+}
+
 /// oneDNN against the candle im2col convolution (itself checked against
 /// the naive definition in conv3d.rs), f32 and bf16, strided and padded
 /// asymmetrically as I3D's stem is.
@@ -45,27 +100,7 @@ fn matches_candle_conv3d() {
         let x = seq(n * c * d * h * w, 7, 0.05);
         let wt = seq(oc * c * k.iter().product::<usize>(), 5, 0.02);
         let b = seq(oc, 3, 0.1);
-        let dev = Device::Cpu;
-        let conv = Conv3d::new(
-            Tensor::from_vec(wt.clone(), (oc, c, k[0], k[1], k[2]), &dev).unwrap(),
-            Some(Tensor::from_vec(b.clone(), oc, &dev).unwrap()),
-            Conv3dConfig {
-                padding: (pl[0], pl[1], pl[2]),
-                padding_after: Some((pr[0], pr[1], pr[2])),
-                stride: (s[0], s[1], s[2]),
-            },
-        );
-        let want = conv
-            .forward(&Tensor::from_vec(x.clone(), (n, c, d, h, w), &dev).unwrap())
-            .unwrap()
-            .relu()
-            .unwrap();
-        let dims: Vec<usize> = want.dims().to_vec();
-        let want = to_ndhwc(
-            &want.flatten_all().unwrap().to_vec1::<f32>().unwrap(),
-            [dims[0], dims[1], dims[2], dims[3], dims[4]],
-        );
-        let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
+        let (want, dims) = candle_conv_ndhwc(&x, src, &wt, &b, k, s, pl, pr);
         for (precision, tol) in [(Precision::F32, 1e-5), (Precision::Bf16, 2e-2)] {
             let shape = ConvShape {
                 src,
@@ -81,13 +116,8 @@ fn matches_candle_conv3d() {
             };
             let conv = DnnlConv::new(shape, &wt, &b).unwrap();
             assert_eq!(conv.dst_dims.to_vec(), dims);
-            let mut got = vec![0f32; want.len()];
-            conv.run(&to_ndhwc(&x, src), &mut got).unwrap();
-            let err = got
-                .iter()
-                .zip(&want)
-                .fold(0f32, |m, (g, w)| m.max((g - w).abs()))
-                / scale;
+            let got = f32s(conv.apply(&Data::F32(to_ndhwc(&x, src))).unwrap());
+            let err = rel_err(&got, &want);
             assert!(
                 err <= tol,
                 "{precision:?} {src:?} k{k:?}: relative error {err:.2e} ({})",
@@ -131,8 +161,7 @@ fn max_pool_matches_the_same_padding_pool() {
         )
         .unwrap();
         assert_eq!(p.dst_dims.to_vec(), wd);
-        let mut got = vec![0f32; want.len()];
-        p.run(&to_ndhwc(&x, src), &mut got).unwrap();
+        let got = f32s(p.apply(&Data::F32(to_ndhwc(&x, src))).unwrap());
         assert_eq!(got, want, "{src:?} {k:?} {st:?}");
     }
 }
@@ -170,18 +199,13 @@ fn concurrent_convolutions_do_not_interfere() {
         .collect();
     let alone: Vec<Vec<f32>> = convs
         .iter()
-        .map(|(c, x)| {
-            let mut y = vec![0f32; c.dst_dims.iter().product()];
-            c.run(x, &mut y).unwrap();
-            y
-        })
+        .map(|(c, x)| f32s(c.apply(&Data::F32(x.clone())).unwrap()))
         .collect();
     std::thread::scope(|s| {
         for ((c, x), want) in convs.iter().zip(&alone) {
             s.spawn(move || {
                 for _ in 0..20 {
-                    let mut y = vec![0f32; c.dst_dims.iter().product()];
-                    c.run(x, &mut y).unwrap();
+                    let y = f32s(c.apply(&Data::F32(x.clone())).unwrap());
                     assert_eq!(&y, want);
                 }
             });
@@ -205,9 +229,8 @@ fn wrong_buffers_are_errors_not_crashes() {
     };
     assert!(DnnlConv::new(shape, &[0.0; 5], &[0.0; 2]).is_err());
     let conv = DnnlConv::new(shape, &[0.0; 108], &[0.0; 2]).unwrap();
-    let mut out = vec![0f32; 54];
     assert!(
-        conv.run(&[0.0; 10], &mut out)
+        conv.apply(&Data::F32(vec![0.0; 10]))
             .unwrap_err()
             .contains("10 F32 elements for [1, 2, 3, 3, 3]")
     );
@@ -391,27 +414,8 @@ fn space_to_depth_input_conv_matches_candle() {
             [pads[0].0, pads[1].0, pads[2].0],
             [pads[0].1, pads[1].1, pads[2].1],
         );
-        let dev = Device::Cpu;
-        let xt = Tensor::from_vec(x.clone(), (n, c, d, h, w), &dev).unwrap();
-        let want = Conv3d::new(
-            Tensor::from_vec(wt.clone(), (oc, c, k, k, k), &dev).unwrap(),
-            Some(Tensor::from_vec(b.clone(), oc, &dev).unwrap()),
-            Conv3dConfig {
-                padding: (pl[0], pl[1], pl[2]),
-                padding_after: Some((pr[0], pr[1], pr[2])),
-                stride: (2, 2, 2),
-            },
-        )
-        .forward(&xt)
-        .unwrap()
-        .relu()
-        .unwrap();
-        let wd: Vec<usize> = want.dims().to_vec();
-        let want = to_ndhwc(
-            &want.flatten_all().unwrap().to_vec1::<f32>().unwrap(),
-            [wd[0], wd[1], wd[2], wd[3], wd[4]],
-        );
-        let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
+        let xt = Tensor::from_vec(x.clone(), (n, c, d, h, w), &Device::Cpu).unwrap();
+        let (want, wd) = candle_conv_ndhwc(&x, src, &wt, &b, [k; 3], [2; 3], pl, pr);
         for (precision, tol) in [(Precision::F32, 1e-5), (Precision::Bf16, 2e-2)] {
             let shape = ConvShape {
                 src,
@@ -434,13 +438,7 @@ fn space_to_depth_input_conv_matches_candle() {
             );
             let got = conv.apply(&xt).unwrap();
             assert_eq!(got.d.to_vec(), wd);
-            let err = got
-                .v
-                .to_f32()
-                .iter()
-                .zip(&want)
-                .fold(0f32, |m, (g, w)| m.max((g - w).abs()))
-                / scale;
+            let err = rel_err(&got.v.to_f32(), &want);
             assert!(
                 err <= tol,
                 "{src:?} k{k} {precision:?}: relative error {err:.2e}"
