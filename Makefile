@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 sim-reach sim-push sim-layout sim-pretrained reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 real-robot sim-reach sim-push sim-layout sim-pretrained reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -82,6 +82,17 @@ fig-4.18: $(O2A)
 	$(O2A) run experiments/graded_reach_push.yaml
 	$(O2A) report --results results --out reports
 fig-4.19: fig-4.18
+
+## §4.4 in simulation: push, hammer, sweep and strike learned by STO on the
+## UR5-like arm from the real demonstrations (thesis-real-robot-demos/),
+## under the thesis's shifts (6 for push and hammer, I/V/M for sweep and
+## strike), then Figs 4.23-4.24 in reports/real_robot.md.
+REAL_ROBOT := $(foreach s,I V Obj ObjV BG M,experiments/real_push_$(s).yaml experiments/real_hammer_$(s).yaml) \
+	$(foreach t,sweep strike,$(foreach s,I V M,experiments/real_$(t)_$(s).yaml))
+real-robot: $(O2A)
+	for f in $(REAL_ROBOT); do $(O2A) run $$f || exit 1; done
+	$(O2A) report --results results --out reports
+fig-4.23 fig-4.24: real-robot
 
 ## Every table and figure in reports/, regenerated from results/ only.
 reports: $(O2A)

@@ -121,3 +121,63 @@ impl std::fmt::Display for Shift {
         f.write_str(self.name())
     }
 }
+
+/// The real-robot tasks of §4.4 (Table 4.1, Fig 4.20), learned by STO on a
+/// UR5-like arm seen from above.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RobotTask {
+    /// Push the red disc into the blue target zone with a gripper tool.
+    Push,
+    /// Hammer the target block.
+    Hammer,
+    /// Sweep crumpled pieces into the tray with a brush.
+    Sweep,
+    /// Strike down a stack of cubes with a stick.
+    Strike,
+}
+
+impl RobotTask {
+    pub const ALL: [RobotTask; 4] = [
+        RobotTask::Push,
+        RobotTask::Hammer,
+        RobotTask::Sweep,
+        RobotTask::Strike,
+    ];
+
+    pub fn named(s: &str) -> Option<RobotTask> {
+        RobotTask::ALL.into_iter().find(|t| t.name() == s)
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            RobotTask::Push => "push",
+            RobotTask::Hammer => "hammer",
+            RobotTask::Sweep => "sweep",
+            RobotTask::Strike => "strike",
+        }
+    }
+
+    /// The shifts §4.4 ran: "All six domain shifts ... for the pushing and
+    /// hammering tasks ... only three domain shifts (I, V and M) ... for the
+    /// sweeping and striking tasks".
+    pub fn shifts(self) -> &'static [Shift] {
+        match self {
+            RobotTask::Push | RobotTask::Hammer => &[
+                Shift::I,
+                Shift::V,
+                Shift::Obj,
+                Shift::ObjV,
+                Shift::BG,
+                Shift::M,
+            ],
+            RobotTask::Sweep | RobotTask::Strike => &[Shift::I, Shift::V, Shift::M],
+        }
+    }
+}
+
+impl std::fmt::Display for RobotTask {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}

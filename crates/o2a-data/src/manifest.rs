@@ -296,6 +296,12 @@ mod tests {
             let r = demos.verify_or_err(&root, &path).unwrap();
             assert_eq!((r.checked, r.unpinned.len()), (1052, 0));
         }
+        let (path, robot) = find("thesis-real-robot-demos").unwrap();
+        assert_eq!(robot.files.len(), 222); // thesis-real-robot-demos/README.md
+        if let Some(root) = crate::search::data_for_tests("thesis-real-robot-demos") {
+            let r = robot.verify_or_err(&root, &path).unwrap();
+            assert_eq!((r.checked, r.unpinned.len()), (222, 0));
+        }
     }
 
     #[test]

@@ -49,7 +49,13 @@ pub fn find_in(name: &str, roots: &[PathBuf]) -> Result<PathBuf, DataError> {
 /// with a loud note on stderr when this checkout has no `../shared/data`
 /// beside it (set `O2A_REQUIRE_DATA=1` to make that a failure instead).
 pub fn thesis_demos_for_tests() -> Option<PathBuf> {
-    match find_data("thesis-demos") {
+    data_for_tests("thesis-demos")
+}
+
+/// As [`thesis_demos_for_tests`], for any folder on the data search path
+/// (e.g. `thesis-real-robot-demos`).
+pub fn data_for_tests(name: &str) -> Option<PathBuf> {
+    match find_data(name) {
         Ok(p) => Some(p),
         Err(e) if std::env::var_os("O2A_REQUIRE_DATA").is_some() => panic!("{e}"),
         Err(e) => {

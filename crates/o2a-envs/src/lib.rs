@@ -11,6 +11,7 @@ pub mod generic;
 pub mod kinematics;
 pub mod narrow;
 pub mod record;
+pub mod robot;
 pub mod world;
 
 pub use env::{Env, Info, Observation};

@@ -6,8 +6,10 @@
 pub mod bench;
 pub mod ddpg;
 pub mod nn;
+pub mod optimiser;
 pub mod protocol;
 pub mod reward;
+pub mod sto;
 
 use std::path::PathBuf;
 

@@ -162,6 +162,10 @@ pub fn time_onednn(
         (Precision::F32, "o2a-onednn-f32"),
         (Precision::Bf16, "o2a-onednn-bf16"),
     ] {
+        if p == Precision::Bf16 && !crate::dnnl::bf16_supported() {
+            tracing::warn!("{}; no bf16 rows", crate::dnnl::BF16_UNSUPPORTED);
+            continue;
+        }
         let n = net.clone().with_onednn(Some(p))?;
         let got = n.forward_taps(x, &[check])?[&check]
             .flatten_all()?

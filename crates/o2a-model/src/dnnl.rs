@@ -140,12 +140,40 @@ pub fn available() -> bool {
     cfg!(o2a_dnnl)
 }
 
-/// `precision` when this build can honour it (`None`, candle, always can).
+/// What a bf16 network on a CPU without bf16 kernels is told.
+pub const BF16_UNSUPPORTED: &str = "extractor.precision: bf16, but oneDNN 2.6 has no bf16 kernels on this CPU (they need AVX-512, avx512_core, and run fast on AMX); set `precision: f32` (the default)";
+
+/// Whether oneDNN can run bf16 convolutions on this CPU: oneDNN 2.6 has bf16
+/// kernels only from AVX-512 (avx512_core) up, so an AVX2 machine has none.
+/// Probed once, by creating a small bf16 convolution.
+pub fn bf16_supported() -> bool {
+    static SUPPORTED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *SUPPORTED.get_or_init(|| {
+        let shape = ConvShape {
+            src: [1, 16, 2, 4, 4],
+            out_channels: 16,
+            kernel: [1, 1, 1],
+            stride: [1, 1, 1],
+            pad_before: [0; 3],
+            pad_after: [0; 3],
+            act: Activation::None,
+            groups: 1,
+            precision: Precision::Bf16,
+            io: Dt::Bf16,
+        };
+        available() && DnnlConv::new(shape, &[0.0; 256], &[0.0; 16]).is_ok()
+    })
+}
+
+/// `precision` when this build and CPU can honour it (`None`, candle, always can).
 pub fn require(precision: Option<Precision>) -> crate::Result<Option<Precision>> {
     if precision.is_some() && !available() {
         return Err(crate::ModelError::Config(
             "extractor.backend: onednn, but this build has no oneDNN (install libdnnl-dev: `make setup`, then rebuild)".into(),
         ));
+    }
+    if precision == Some(Precision::Bf16) && !bf16_supported() {
+        return Err(crate::ModelError::Config(BF16_UNSUPPORTED.into()));
     }
     Ok(precision)
 }

@@ -408,7 +408,15 @@ fn onednn_matches_candle_on_pool5_and_fc6() {
         .collect();
     let x = Tensor::from_vec(v, (1, 3, 16, 112, 112), &Device::Cpu).unwrap();
     let want = candle.forward_taps(&x, &[Tap::Pool5, Tap::Fc6]).unwrap();
-    for (p, tol) in [(Precision::F32, 1e-4f32), (Precision::Bf16, 1e-2)] {
+    let mut precisions = vec![(Precision::F32, 1e-4f32)];
+    if o2a_model::dnnl::bf16_supported() {
+        precisions.push((Precision::Bf16, 1e-2));
+    } else {
+        // the refusal on such a CPU: src/dnnl/tests.rs checks it
+        eprintln!("NOTE: this CPU has no oneDNN bf16 kernels; bf16 not compared here");
+        assert!(candle.clone().with_onednn(Some(Precision::Bf16)).is_err());
+    }
+    for (p, tol) in precisions {
         let net = candle.clone().with_onednn(Some(p)).unwrap();
         let got = net.forward_taps(&x, &[Tap::Pool5, Tap::Fc6]).unwrap();
         for tap in [Tap::Pool5, Tap::Fc6] {

@@ -60,7 +60,12 @@ fn matches_the_flax_reference() {
         let mut backends = vec![(None, 1e-4)];
         if common::onednn_required() {
             backends.push((Some(Precision::F32), 1e-4));
-            backends.push((Some(Precision::Bf16), 2e-2));
+            if o2a_model::dnnl::bf16_supported() {
+                backends.push((Some(Precision::Bf16), 2e-2));
+            } else {
+                eprintln!("NOTE: this CPU has no oneDNN bf16 kernels; bf16 not compared here");
+                assert!(net.clone().with_onednn(Some(Precision::Bf16)).is_err());
+            }
         }
         let mut out = None;
         for (backend, tol) in backends {

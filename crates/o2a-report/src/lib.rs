@@ -8,6 +8,7 @@
 
 mod chapter3;
 mod chapter4;
+mod chapter4_robot;
 pub mod compare;
 pub mod frame;
 mod leaderboard;
@@ -263,6 +264,7 @@ pub fn generate(
     // (run, its extractor) of every run.
     let mut extractors: Vec<(String, Option<ExtractorSpec>)> = Vec::new();
     let mut leaderboards = Vec::new();
+    let mut robots = Vec::new();
     // (run, method, network, Pearson, completion) of every DDPG method.
     let mut learning: Vec<leaderboard::Learning> = Vec::new();
     for dir in compare::run_dirs(results)? {
@@ -285,6 +287,15 @@ pub fn generate(
             &config_path,
             &read_text(&config_path)?,
         )?;
+        if let Some(spec) = exp.sto.clone() {
+            robots.push(chapter4_robot::RobotRun {
+                name,
+                spec,
+                rows: rows_here,
+                dir,
+            });
+            continue;
+        }
         if exp.kind == o2a_core::config::ExperimentKind::Leaderboard {
             if let Some(spec) = exp.leaderboard.clone() {
                 leaderboards.push(leaderboard::LeaderboardRun {
@@ -370,6 +381,13 @@ pub fn generate(
         &mut readme,
         &mut written,
     )?;
+    let mut claims = claims;
+    claims.extend(chapter4_robot::write_chapter(
+        out,
+        &robots,
+        &mut readme,
+        &mut written,
+    )?);
     leaderboard::write_leaderboards(out, &leaderboards, &learning, &mut readme, &mut written)?;
     verdicts::write_verdicts(&sims, &analyses, &graded, claims, anova_claims, &mut readme)?;
     // Every run's metrics in one table, for notebooks (polars, pandas, R).

@@ -73,7 +73,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     t.push('\n');
     for m in &s.methods {
         let name = m.name();
-        let reward: Box<dyn Reward> = match encoder(exp, m, &device)? {
+        let reward: Box<dyn Reward> = match encoder(exp, m, &s.frame_cnn, &device)? {
             Some(enc) => Box::new(PerceptualReward::new(name.clone(), enc, &demo.frames)?),
             None => Box::new(OracleReward),
         };

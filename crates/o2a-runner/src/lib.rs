@@ -14,8 +14,10 @@ pub mod leaderboard;
 pub mod npy;
 pub mod pretrain;
 pub mod sim;
+pub mod sto;
 pub mod sweep;
 pub mod thesis;
+pub mod units;
 
 use std::path::{Path, PathBuf};
 
@@ -91,6 +93,7 @@ pub fn run(
         ExperimentKind::Sim => sim::run(exp, &dir, progress),
         ExperimentKind::Graded => graded::run(exp, &dir, progress),
         ExperimentKind::Leaderboard => leaderboard::run(exp, &dir, progress),
+        ExperimentKind::Sto => sto::run(exp, &dir, progress),
     };
     // A run this process opened and that stopped on an error says so in
     // its run.json (it said "running" forever). Errors raised before the

@@ -15,8 +15,6 @@
 //! to differ in their last bits (below 1e-9); the cause is not found yet.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc;
 
 use candle_core::Device;
 use o2a_analysis::stats::{mean_std, pearson};
@@ -28,6 +26,7 @@ use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
 use o2a_envs::{Env, Shift, Task, WorldSpec};
 use o2a_learners::ddpg::DdpgConfig;
+use o2a_learners::optimiser::Episodes;
 use o2a_learners::protocol::{
     EpisodeRecord, Learner, RunSettings, RunState, StateKind, stream_seed,
 };
@@ -149,9 +148,9 @@ fn action_net(
 pub(crate) fn encoder(
     exp: &Experiment,
     m: &SimMethod,
+    frame_cnn_spec: &FrameCnnSpec,
     device: &Device,
 ) -> Result<Option<Box<dyn ClipEncoder>>, RunError> {
-    let s = exp.sim.as_ref().expect("sim spec");
     Ok(match m {
         SimMethod::O2a(taps) | SimMethod::BaselineR(taps) => {
             let (model, preprocess) =
@@ -163,10 +162,32 @@ pub(crate) fn encoder(
                 device: device.clone(),
             }))
         }
-        SimMethod::Baseline1 => Some(Box::new(frame_cnn(&s.frame_cnn, device)?)),
+        SimMethod::Baseline1 => Some(Box::new(frame_cnn(frame_cnn_spec, device)?)),
         SimMethod::Baseline2 => Some(Box::new(HogConfig::default())),
         SimMethod::Oracle => None,
     })
+}
+
+/// The weights a run's methods read: the frame CNN's, the extractor's, and
+/// the installed Kinetics-400 I3D's where I3D methods stand beside another
+/// extractor (what a resume must see unchanged).
+pub(crate) fn method_weights(
+    exp: &Experiment,
+    methods: &[SimMethod],
+    frame_cnn: &FrameCnnSpec,
+) -> Vec<WeightsSpec> {
+    let mut weights = vec![frame_cnn.weights.clone()];
+    if let Some(x) = &exp.extractor {
+        weights.push(x.weights.clone());
+    }
+    if methods.iter().any(|m| {
+        matches!(m, SimMethod::O2a(t) | SimMethod::BaselineR(t)
+            if t.iter().all(|t| t.arch() == o2a_core::config::Arch::I3d))
+    }) && exp.extractor.as_ref().map(|x| x.arch) != Some(o2a_core::config::Arch::I3d)
+    {
+        weights.push(o2a_core::config::ExtractorSpec::kinetics_i3d(exp.extractor.as_ref()).weights);
+    }
+    weights
 }
 
 /// The demonstration clip: recorded by the scripted demonstrator in the
@@ -233,7 +254,7 @@ fn run_unit(
     let device = Device::Cpu;
     let (task, shift) = task_shift(exp);
     let (_, learn_world) = domains(task, shift, s.degree);
-    let reward: Box<dyn Reward> = match encoder(exp, method, &device)? {
+    let reward: Box<dyn Reward> = match encoder(exp, method, &s.frame_cnn, &device)? {
         Some(enc) => Box::new(PerceptualReward::new(name.clone(), enc, &demo.frames)?),
         None => Box::new(OracleReward),
     };
@@ -264,25 +285,14 @@ fn run_unit(
         reward: reward.as_ref(),
         settings,
     };
-    let mut state: RunState = match std::fs::read(&ckpt) {
-        Ok(bytes) => bincode::deserialize(&bytes).map_err(|e| RunError::Input {
-            path: ckpt.clone(),
-            message: format!("corrupt checkpoint ({e}); delete it to restart the unit"),
-        })?,
-        Err(_) => learner.new_state()?,
-    };
-    for _ in 0..state.episodes.len().min(s.episodes) {
-        tick();
-    }
-    while state.episodes.len() < s.episodes {
-        learner.episode(&mut state)?;
-        let bytes = bincode::serialize(&state).map_err(|e| RunError::Input {
-            path: ckpt.clone(),
-            message: e.to_string(),
-        })?;
-        o2a_core::atomic::write_atomic(&ckpt, &bytes).map_err(io(&ckpt))?;
-        tick();
-    }
+    let mut state: RunState = crate::units::checkpointed(
+        &mut Episodes {
+            learner: &mut learner,
+            episodes: s.episodes,
+        },
+        &ckpt,
+        tick,
+    )?;
     let (best_reward, best_episode, actor) = state.best.clone().expect("at least one episode");
     let (eval_reward, eval_completion, eval_path) = learner.evaluate(&mut state, &actor)?;
     let result = UnitResult {
@@ -366,21 +376,13 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
             [(p.display().to_string(), demo_sha)].into(),
         )?;
     }
-    let kinetics = o2a_core::config::ExtractorSpec::kinetics_i3d(exp.extractor.as_ref());
-    let mut weights = vec![&s.frame_cnn.weights];
-    if let Some(x) = &exp.extractor {
-        weights.push(&x.weights);
-    }
-    if s.methods.iter().any(|m| {
-        matches!(m, SimMethod::O2a(t) | SimMethod::BaselineR(t)
-            if t.iter().all(|t| t.arch() == o2a_core::config::Arch::I3d))
-    }) && exp.extractor.as_ref().map(|x| x.arch) != Some(o2a_core::config::Arch::I3d)
-    {
-        weights.push(&kinetics.weights);
-    }
     rd.check_and_record(
         o2a_core::results::Inputs::Weights,
-        crate::weights_checksums(&weights)?,
+        crate::weights_checksums(
+            &method_weights(exp, &s.methods, &s.frame_cnn)
+                .iter()
+                .collect::<Vec<_>>(),
+        )?,
     )?;
     let units: Vec<(SimMethod, usize)> = s
         .methods
@@ -388,58 +390,10 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         .flat_map(|m| (0..s.runs).map(move |r| (m.clone(), r)))
         .collect();
     progress.start("episodes", (units.len() * s.episodes) as u64);
-    let next = AtomicUsize::new(0);
-    let (tx, rx) = mpsc::channel::<()>();
-    let mut results: Vec<Option<Result<UnitResult, RunError>>> =
-        (0..units.len()).map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let mut handles = vec![];
-        for _ in 0..s.threads.min(units.len()) {
-            let tx = tx.clone();
-            let (units, next, demo) = (&units, &next, &demo);
-            handles.push(scope.spawn(move || {
-                let mut out = vec![];
-                loop {
-                    let i = next.fetch_add(1, Ordering::SeqCst);
-                    if i >= units.len() {
-                        break;
-                    }
-                    let (m, r) = &units[i];
-                    let tick = || {
-                        let _ = tx.send(());
-                    };
-                    let res = run_unit(exp, dir, m, *r, demo, &tick);
-                    let failed = res.is_err();
-                    out.push((i, res));
-                    if failed {
-                        // stop taking work; others finish their unit
-                        next.store(units.len(), Ordering::SeqCst);
-                    }
-                }
-                out
-            }));
-        }
-        drop(tx);
-        for () in rx {
-            progress.inc();
-        }
-        for h in handles {
-            for (i, r) in h.join().expect("worker panicked") {
-                results[i] = Some(r);
-            }
-        }
-    });
+    let done = crate::units::map_units(&units, s.threads, progress, |(m, r), tick| {
+        run_unit(exp, dir, m, *r, &demo, tick)
+    })?;
     progress.finish();
-    let mut done = Vec::new();
-    for r in results.into_iter().flatten() {
-        done.push(r?);
-    }
-    if done.len() != units.len() {
-        return Err(RunError::Input {
-            path: dir.to_path_buf(),
-            message: "some units did not run".into(),
-        });
-    }
 
     // Aggregate.
     let mut rows = Vec::new();

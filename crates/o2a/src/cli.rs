@@ -497,6 +497,36 @@ pub enum EnvCommand {
         #[command(flatten)]
         world: WorldArgs,
     },
+    /// §4.4's worlds: execute a task's scripted motion on the UR5-like arm
+    /// (or with the hand-held tool) and write its frames as numbered PNGs.
+    Robot {
+        /// push, hammer, sweep or strike.
+        #[arg(long)]
+        task: String,
+        /// The shift the world carries (I, V, Obj, ObjV, BG; M = the
+        /// hand-held tool).
+        #[arg(long, default_value = "I")]
+        shift: String,
+        #[arg(long)]
+        out: PathBuf,
+        /// Aim the motion off its target by (x, y) metres, like STO's
+        /// initial candidate, e.g. `--offset 0,0.06`.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            allow_hyphen_values = true,
+            default_value = "0,0"
+        )]
+        offset: Vec<f64>,
+        /// Control steps (one frame each).
+        #[arg(long, default_value_t = 32)]
+        steps: usize,
+        #[arg(long, default_value_t = 112)]
+        size: usize,
+        /// Print the world's MJCF instead.
+        #[arg(long)]
+        xml: bool,
+    },
 }
 
 #[derive(Subcommand, Debug)]

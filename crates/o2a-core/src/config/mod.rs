@@ -24,6 +24,7 @@ mod resolve;
 mod resolve_sections;
 mod resolved;
 mod schema;
+mod sto;
 
 pub use leaderboard::*;
 pub use load::*;
@@ -31,6 +32,7 @@ use resolve::*;
 pub use resolve_sections::*;
 pub use resolved::*;
 pub use schema::*;
+pub use sto::*;
 
 /// Where in which file something was written.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -134,12 +134,16 @@ pub(super) fn resolve(
     let seed = raw.seed.unwrap_or(0);
 
     let data = match (kind, raw.data) {
-        (ExperimentKind::Sim | ExperimentKind::Graded | ExperimentKind::Leaderboard, None) => {
-            RawData {
-                source: Some(DataSource::Simulator),
-                ..Default::default()
-            }
-        }
+        (
+            ExperimentKind::Sim
+            | ExperimentKind::Graded
+            | ExperimentKind::Leaderboard
+            | ExperimentKind::Sto,
+            None,
+        ) => RawData {
+            source: Some(DataSource::Simulator),
+            ..Default::default()
+        },
         (_, Some(d)) => d,
         (_, None) => return Err(r.missing("data", "add a `data:` section with `source:`")),
     };
@@ -151,7 +155,10 @@ pub(super) fn resolve(
     })?;
     let simulated = matches!(
         kind,
-        ExperimentKind::Sim | ExperimentKind::Graded | ExperimentKind::Leaderboard
+        ExperimentKind::Sim
+            | ExperimentKind::Graded
+            | ExperimentKind::Leaderboard
+            | ExperimentKind::Sto
     );
     if simulated != (source == DataSource::Simulator) {
         return Err(r.invalid(
@@ -393,6 +400,21 @@ pub(super) fn resolve(
         }
         (_, None) => None,
     };
+    let sto = match (kind, raw.sto) {
+        (ExperimentKind::Sto, Some(x)) => {
+            Some(resolve_sto(&r, x, extractor.as_ref().map(|x| x.arch))?)
+        }
+        (ExperimentKind::Sto, None) => {
+            return Err(r.missing(
+                "sto",
+                "add a `sto:` section with at least `task:` (push, hammer, sweep or strike)",
+            ));
+        }
+        (_, Some(_)) => {
+            return Err(r.invalid("sto", "only `kind: sto` experiments take an sto section"));
+        }
+        (_, None) => None,
+    };
     // The quick profile is its own run (results/<name>_quick/).
     let name = match &leaderboard {
         Some(l) if l.profile == LeaderboardProfile::Quick && !name.ends_with("_quick") => {
@@ -505,6 +527,7 @@ pub(super) fn resolve(
         pretrain,
         sim,
         leaderboard,
+        sto,
         source_file: main.to_path_buf(),
     })
 }

@@ -45,7 +45,6 @@ pub(super) fn resolve_sim(
         None | Some("simulator") => DemoSource::Simulator,
         Some(p) => DemoSource::Path(r.path("sim.demo", p)),
     };
-    let names: Vec<String> = SimMethod::NAMES.iter().map(|s| s.to_string()).collect();
     let method_strs = x.methods.unwrap_or_else(|| {
         let o2a = match extractor_arch {
             Some(Arch::I3d) => ["o2a_mixed_5c", "o2a_logits"],
@@ -56,64 +55,7 @@ pub(super) fn resolve_sim(
             .map(|s| s.to_string())
             .collect()
     });
-    if method_strs.is_empty() {
-        return Err(r.invalid(
-            "sim.methods",
-            "list at least one method such as o2a_pool5 or oracle",
-        ));
-    }
-    let mut methods = Vec::new();
-    for (i, m) in method_strs.iter().enumerate() {
-        let method = SimMethod::parse(m).ok_or_else(|| {
-            r.invalid(
-                &format!("sim.methods.{i}"),
-                format!("unknown method '{m}'{}", suggestion(m, &names)),
-            )
-        })?;
-        let method = match (method, extractor_arch) {
-            // I3D taps need no section: the installed Kinetics-400 I3D scores them.
-            (SimMethod::O2a(t) | SimMethod::BaselineR(t), _)
-                if t.iter().all(|t| t.arch() == Arch::I3d) && extractor_arch != Some(Arch::I3d) =>
-            {
-                if m.starts_with("baseline_r") {
-                    SimMethod::BaselineR(t)
-                } else {
-                    SimMethod::O2a(t)
-                }
-            }
-            (SimMethod::O2a(_) | SimMethod::BaselineR(_), None) => {
-                return Err(r.missing(
-                    "extractor",
-                    format!("method '{m}' needs an `extractor:` section (arch, profile, weights)"),
-                ));
-            }
-            // `baseline_r` is the architecture's first action-vector tap with random weights.
-            (SimMethod::BaselineR(_), Some(arch)) if m == "baseline_r" => {
-                SimMethod::BaselineR(vec![default_tap(arch)])
-            }
-            (SimMethod::O2a(t) | SimMethod::BaselineR(t), Some(arch))
-                if t.iter().any(|t| !Tap::of(arch).contains(t)) =>
-            {
-                let names: Vec<&str> = Tap::of(arch).iter().map(|t| t.name()).collect();
-                return Err(r.invalid(
-                    &format!("sim.methods.{i}"),
-                    format!(
-                        "'{m}' uses a tap the extractor ({}) does not have; its taps are {}",
-                        arch.name(),
-                        names.join(", ")
-                    ),
-                ));
-            }
-            (method, _) => method,
-        };
-        if methods.contains(&method) {
-            return Err(r.invalid(
-                &format!("sim.methods.{i}"),
-                format!("'{m}' is listed twice"),
-            ));
-        }
-        methods.push(method);
-    }
+    let methods = resolve_methods(r, "sim.methods", &method_strs, extractor_arch)?;
     let reward = x.reward.unwrap_or(RewardMode::Sparse);
     let frame_cnn = resolve_frame_cnn(r, x.frame_cnn.unwrap_or_default(), "sim.frame_cnn")?;
     let positive =
@@ -210,6 +152,74 @@ pub(super) fn resolve_sim(
             e
         },
     })
+}
+
+/// The reward methods listed at `field` (`sim.methods`, `sto.methods`):
+/// names checked, I3D taps without an I3D extractor scored by the installed
+/// Kinetics-400 I3D, taps checked against the extractor, no duplicates.
+pub(super) fn resolve_methods(
+    r: &Resolver<'_>,
+    field: &str,
+    method_strs: &[String],
+    extractor_arch: Option<Arch>,
+) -> Result<Vec<SimMethod>, ConfigError> {
+    let names: Vec<String> = SimMethod::NAMES.iter().map(|s| s.to_string()).collect();
+    if method_strs.is_empty() {
+        return Err(r.invalid(
+            field,
+            "list at least one method such as o2a_pool5 or oracle",
+        ));
+    }
+    let mut methods = Vec::new();
+    for (i, m) in method_strs.iter().enumerate() {
+        let method = SimMethod::parse(m).ok_or_else(|| {
+            r.invalid(
+                &format!("{field}.{i}"),
+                format!("unknown method '{m}'{}", suggestion(m, &names)),
+            )
+        })?;
+        let method = match (method, extractor_arch) {
+            // I3D taps need no section: the installed Kinetics-400 I3D scores them.
+            (SimMethod::O2a(t) | SimMethod::BaselineR(t), _)
+                if t.iter().all(|t| t.arch() == Arch::I3d) && extractor_arch != Some(Arch::I3d) =>
+            {
+                if m.starts_with("baseline_r") {
+                    SimMethod::BaselineR(t)
+                } else {
+                    SimMethod::O2a(t)
+                }
+            }
+            (SimMethod::O2a(_) | SimMethod::BaselineR(_), None) => {
+                return Err(r.missing(
+                    "extractor",
+                    format!("method '{m}' needs an `extractor:` section (arch, profile, weights)"),
+                ));
+            }
+            // `baseline_r` is the architecture's first action-vector tap with random weights.
+            (SimMethod::BaselineR(_), Some(arch)) if m == "baseline_r" => {
+                SimMethod::BaselineR(vec![default_tap(arch)])
+            }
+            (SimMethod::O2a(t) | SimMethod::BaselineR(t), Some(arch))
+                if t.iter().any(|t| !Tap::of(arch).contains(t)) =>
+            {
+                let names: Vec<&str> = Tap::of(arch).iter().map(|t| t.name()).collect();
+                return Err(r.invalid(
+                    &format!("{field}.{i}"),
+                    format!(
+                        "'{m}' uses a tap the extractor ({}) does not have; its taps are {}",
+                        arch.name(),
+                        names.join(", ")
+                    ),
+                ));
+            }
+            (method, _) => method,
+        };
+        if methods.contains(&method) {
+            return Err(r.invalid(&format!("{field}.{i}"), format!("'{m}' is listed twice")));
+        }
+        methods.push(method);
+    }
+    Ok(methods)
 }
 
 /// A frame CNN section (`sim.frame_cnn`, a leaderboard entry's `frame_cnn`)

@@ -22,6 +22,9 @@ pub struct Experiment {
     /// check that a finished run had the same config) are as before.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub leaderboard: Option<LeaderboardSpec>,
+    /// As `leaderboard`: absent for every other kind.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sto: Option<StoSpec>,
     /// The file it was loaded from (not part of the experiment's identity).
     #[serde(skip)]
     pub source_file: PathBuf,

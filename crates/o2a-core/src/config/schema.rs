@@ -26,6 +26,10 @@ pub enum ExperimentKind {
     /// The reward-quality leaderboard: every extractor of `leaderboard:`
     /// scored over tasks × shifts × demonstrations (no learning).
     Leaderboard,
+    /// The real-robot chapter in simulation (§4.4): per reward method,
+    /// Stochastic Trajectory Optimisation runs of one task of Table 4.1 on
+    /// the UR5-like arm, from one demonstration (`sto:`).
+    Sto,
 }
 
 /// Where the videos or vectors come from.
@@ -159,6 +163,7 @@ pub struct RawExperiment {
     pub sim: Option<RawSim>,
     pub ddpg: Option<RawDdpg>,
     pub leaderboard: Option<RawLeaderboard>,
+    pub sto: Option<RawSto>,
 }
 
 /// `sim:` — the simulation protocol of §4.3.2.

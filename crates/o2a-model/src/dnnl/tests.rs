@@ -101,7 +101,7 @@ fn matches_candle_conv3d() {
         let wt = seq(oc * c * k.iter().product::<usize>(), 5, 0.02);
         let b = seq(oc, 3, 0.1);
         let (want, dims) = candle_conv_ndhwc(&x, src, &wt, &b, k, s, pl, pr);
-        for (precision, tol) in [(Precision::F32, 1e-5), (Precision::Bf16, 2e-2)] {
+        for (precision, tol) in conv_precisions(1e-5, 2e-2) {
             let shape = ConvShape {
                 src,
                 out_channels: oc,
@@ -172,8 +172,8 @@ fn max_pool_matches_the_same_padding_pool() {
 #[test]
 fn concurrent_convolutions_do_not_interfere() {
     let shapes = [
-        ([1, 64, 8, 28, 28], 96, Precision::Bf16),
-        ([1, 96, 4, 14, 14], 128, Precision::Bf16),
+        ([1, 64, 8, 28, 28], 96, bf16_or_f32()),
+        ([1, 96, 4, 14, 14], 128, bf16_or_f32()),
         ([1, 64, 8, 28, 28], 64, Precision::F32),
     ];
     let convs: Vec<(DnnlConv, Vec<f32>)> = shapes
@@ -364,6 +364,13 @@ fn bf16_activations_equal_rounded_f32_activations() {
         io,
     };
     let (w, b) = (seq(oc * 16 * 27, 5, 0.02), seq(oc, 3, 0.1));
+    if !bf16_supported() {
+        // Nothing to compare on a CPU without bf16 kernels; what such a
+        // CPU must do instead is checked by
+        // `bf16_is_refused_exactly_where_the_cpu_lacks_avx512_core`.
+        eprintln!("NOTE: this CPU has no oneDNN bf16 kernels; bf16 activations not compared here");
+        return;
+    }
     let f = DnnlConv::new(shape(Dt::F32), &w, &b).unwrap();
     let h = DnnlConv::new(shape(Dt::Bf16), &w, &b).unwrap();
     let xb: Vec<f32> = x.iter().map(|&v| bf16_to_f32(f32_to_bf16(v))).collect();
@@ -416,7 +423,7 @@ fn space_to_depth_input_conv_matches_candle() {
         );
         let xt = Tensor::from_vec(x.clone(), (n, c, d, h, w), &Device::Cpu).unwrap();
         let (want, wd) = candle_conv_ndhwc(&x, src, &wt, &b, [k; 3], [2; 3], pl, pr);
-        for (precision, tol) in [(Precision::F32, 1e-5), (Precision::Bf16, 2e-2)] {
+        for (precision, tol) in conv_precisions(1e-5, 2e-2) {
             let shape = ConvShape {
                 src,
                 out_channels: oc,
@@ -445,4 +452,53 @@ fn space_to_depth_input_conv_matches_candle() {
             );
         }
     }
+}
+
+/// f32, and bf16 where this CPU has oneDNN's bf16 kernels (elsewhere a bf16
+/// convolution must be refused, which
+/// `bf16_is_refused_exactly_where_the_cpu_lacks_avx512_core` checks).
+fn conv_precisions(f32_tol: f32, bf16_tol: f32) -> Vec<(Precision, f32)> {
+    let mut v = vec![(Precision::F32, f32_tol)];
+    if bf16_supported() {
+        v.push((Precision::Bf16, bf16_tol));
+    } else {
+        eprintln!("NOTE: this CPU has no oneDNN bf16 kernels; bf16 cases not compared here");
+    }
+    v
+}
+
+fn bf16_or_f32() -> Precision {
+    if bf16_supported() {
+        Precision::Bf16
+    } else {
+        Precision::F32
+    }
+}
+
+/// oneDNN 2.6 has bf16 convolutions from AVX-512 (avx512_core: F, BW, VL,
+/// DQ) up: the probe must agree with the CPU's own flags, and where they are
+/// missing a bf16 network is refused with the message that names the fix.
+#[test]
+fn bf16_is_refused_exactly_where_the_cpu_lacks_avx512_core() {
+    #[cfg(target_arch = "x86_64")]
+    let core = std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512bw")
+        && std::arch::is_x86_feature_detected!("avx512vl")
+        && std::arch::is_x86_feature_detected!("avx512dq");
+    #[cfg(not(target_arch = "x86_64"))]
+    let core = false;
+    assert_eq!(
+        bf16_supported(),
+        core,
+        "probe vs CPU flags (avx512_core {core})"
+    );
+    match crate::dnnl::require(Some(Precision::Bf16)) {
+        Ok(p) => assert!(core && p == Some(Precision::Bf16)),
+        Err(e) => {
+            assert!(!core);
+            let m = e.to_string();
+            assert!(m.contains("precision: f32") && m.contains("AVX-512"), "{m}");
+        }
+    }
+    assert!(crate::dnnl::require(Some(Precision::F32)).is_ok());
 }

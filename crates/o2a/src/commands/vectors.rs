@@ -73,6 +73,7 @@ fn analyze_vectors(
         pretrain: None,
         sim: None,
         leaderboard: None,
+        sto: None,
         source_file: vectors.to_path_buf(),
     };
     let opts = RunOptions { results_root: out };
