@@ -143,6 +143,80 @@ fn tiny_sto_run_matches_a_replay_is_deterministic_and_resumes() {
     assert!(readme.contains("§4.4: O2A's reward"), "{readme}");
 }
 
+/// A run killed (SIGKILL) while a unit's per-iteration checkpoint exists
+/// resumes from it to the bytes of a run never interrupted.
+#[test]
+fn a_killed_sto_run_resumes_from_its_checkpoint_bit_identically() {
+    let tmp = tempfile::tempdir().unwrap();
+    let slow = TINY
+        .replace("iterations: 2", "iterations: 6")
+        .replace("patience: 5", "patience: 50")
+        .replace("methods: [baseline_2, oracle]", "methods: [baseline_2]")
+        .replace("THREADS", "1");
+    let write = |root: &Path| {
+        std::fs::create_dir_all(root).unwrap();
+        let p = root.join("tiny_sto.yaml");
+        std::fs::write(&p, &slow).unwrap();
+        p
+    };
+    let whole = tmp.path().join("whole");
+    run_ok(
+        o2a()
+            .arg("run")
+            .arg(write(&whole))
+            .arg("--out")
+            .arg(whole.join("results")),
+    );
+    let killed = tmp.path().join("killed");
+    let exp = write(&killed);
+    let dir = killed.join("results/real_push_V/seed5");
+    let ckpt = dir.join("checkpoints/baseline_2/run0.bin");
+    let mut child = o2a()
+        .arg("run")
+        .arg(&exp)
+        .arg("--out")
+        .arg(killed.join("results"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !ckpt.exists() {
+        assert!(
+            t0.elapsed().as_secs() < 120,
+            "no checkpoint appeared in 120 s"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "finished before a checkpoint was seen"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !dir.join("checkpoints/baseline_2/run1.json").exists(),
+        "killed too late to test a resume"
+    );
+    run_ok(
+        o2a()
+            .arg("run")
+            .arg(&exp)
+            .arg("--out")
+            .arg(killed.join("results")),
+    );
+    let meta = std::fs::read_to_string(dir.join("run.json")).unwrap();
+    assert!(meta.contains("\"resumed\": 1"), "{meta}");
+    let whole_dir = whole.join("results/real_push_V/seed5");
+    for f in ["metrics.csv", "iterations.csv"] {
+        assert_eq!(
+            std::fs::read(whole_dir.join(f)).unwrap(),
+            std::fs::read(dir.join(f)).unwrap(),
+            "{f}: resumed run differs"
+        );
+    }
+}
+
 #[test]
 fn sto_sections_get_located_errors() {
     let tmp = tempfile::tempdir().unwrap();

@@ -2,7 +2,8 @@
 //! a white table that reaches a blue target zone or pushes a red disc into it,
 //! the domain shifts of Table 4.3 as configuration, headless rendering through
 //! EGL, the task completion measures of Table 4.1 (the oracle reward), and
-//! scripted demonstrators.
+//! scripted demonstrators; and the real-robot tasks of §4.4 on a UR5-like
+//! arm (`robot`).
 
 pub mod demo;
 pub mod env;

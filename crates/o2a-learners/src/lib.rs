@@ -1,7 +1,9 @@
 //! Observational learning (thesis Chapter 4): the rewards every learner uses
 //! (O2A's action-vector distance, Eq 4.1; the frame-wise baselines; the
 //! oracle of Table 4.1), DDPG (appendix 6.7, Table 4.4) and the simulation
-//! protocol of §4.3.2.
+//! protocol of §4.3.2, Stochastic Trajectory Optimisation (§4.4.1) for the
+//! real-robot tasks, and the `Optimiser` trait the two share for
+//! checkpointing.
 
 pub mod bench;
 pub mod ddpg;

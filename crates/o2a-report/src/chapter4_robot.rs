@@ -80,7 +80,11 @@ pub(crate) fn write_chapter(
     let (mut improved, mut beat_random, mut cells) = (0, 0, 0);
     let mut lines = Vec::new();
     for r in &runs {
+        let simulated = r.rows.iter().any(|x| x.variant == "demonstration");
         let demo = match &r.spec.demo {
+            o2a_core::config::RobotDemo::Thesis if simulated => {
+                "simulator (hand-held tool; no real recording)".to_string()
+            }
             o2a_core::config::RobotDemo::Thesis => "real".to_string(),
             o2a_core::config::RobotDemo::Simulator => "simulator".to_string(),
             o2a_core::config::RobotDemo::Path(p) => p.display().to_string(),

@@ -31,23 +31,27 @@ use crate::{Progress, RunError, RunOutcome};
 /// `thesis-real-robot-demos/` (reasons in experiments/README.md): the
 /// gripper-tool push recorded at 0° (`push/v1`) for every push shift but M,
 /// which is the human hand (`push/v1_human`); the first layout of hammer,
-/// sweep and strike for all of theirs.
-pub fn thesis_demo(task: RobotTask, shift: Shift) -> &'static str {
-    match (task, shift) {
+/// sweep and strike. `None` for hammer, sweep and strike under M: the
+/// recordings hold no second morphology for them, so their M demonstration
+/// is the simulator's hand-held tool without the arm.
+pub fn thesis_demo(task: RobotTask, shift: Shift) -> Option<&'static str> {
+    Some(match (task, shift) {
         (RobotTask::Push, Shift::M) => "push/v1_human",
         (RobotTask::Push, _) => "push/v1",
+        (_, Shift::M) => return None,
         (RobotTask::Hammer, _) => "hammer/hammer_v1",
         (RobotTask::Sweep, _) => "sweep/sweep_v1",
         (RobotTask::Strike, _) => "strike/v1",
-    }
+    })
 }
 
 /// The demonstration's folder, where it is read from a path.
 pub fn demo_path(s: &StoSpec) -> Result<Option<PathBuf>, RunError> {
     Ok(match &s.demo {
-        RobotDemo::Thesis => {
-            Some(o2a_data::find_data("thesis-real-robot-demos")?.join(thesis_demo(s.task, s.shift)))
-        }
+        RobotDemo::Thesis => match thesis_demo(s.task, s.shift) {
+            Some(rel) => Some(o2a_data::find_data("thesis-real-robot-demos")?.join(rel)),
+            None => None,
+        },
         RobotDemo::Path(p) => Some(p.clone()),
         RobotDemo::Simulator => None,
     })
@@ -394,12 +398,17 @@ fn table(
         exp.seed
     );
     t.push_str(&match (&s.demo, demo_completion) {
-        (RobotDemo::Simulator, Some(c)) => format!(
-            "Demonstration: the simulator's scripted demonstrator in the demonstration domain, completion {c:.3}.\n"
+        (RobotDemo::Simulator | RobotDemo::Thesis, Some(c)) => format!(
+            "Demonstration: the simulator's scripted demonstrator in the demonstration domain{}, completion {c:.3}.\n",
+            if s.demo == RobotDemo::Thesis {
+                " (the real recordings hold no other morphology for this task)"
+            } else {
+                ""
+            }
         ),
-        (RobotDemo::Thesis, _) => format!(
+        (RobotDemo::Thesis, None) => format!(
             "Demonstration: thesis-real-robot-demos/{} (real video frames).\n",
-            thesis_demo(s.task, s.shift)
+            thesis_demo(s.task, s.shift).unwrap_or("?")
         ),
         (RobotDemo::Path(p), _) => format!("Demonstration: {} (video frames).\n", p.display()),
         _ => String::new(),
