@@ -163,14 +163,8 @@ impl RobotTask {
     /// sweeping and striking tasks".
     pub fn shifts(self) -> &'static [Shift] {
         match self {
-            RobotTask::Push | RobotTask::Hammer => &[
-                Shift::I,
-                Shift::V,
-                Shift::Obj,
-                Shift::ObjV,
-                Shift::BG,
-                Shift::M,
-            ],
+            // the six of Table 4.3: every shift but the layout ones
+            RobotTask::Push | RobotTask::Hammer => &Shift::ALL[..6],
             RobotTask::Sweep | RobotTask::Strike => &[Shift::I, Shift::V, Shift::M],
         }
     }

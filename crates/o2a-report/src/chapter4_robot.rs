@@ -160,7 +160,7 @@ pub(crate) fn write_chapter(
     Ok(vec![(
         "§4.4: O2A's reward, optimised by STO, achieves good task completion for push, hammer, sweep and strike under the domain shifts (Fig 4.24)".to_string(),
         format!(
-            "{verdict} (simulated UR5, real demonstrations: the optimal sequence completes the task better than the initial one in {improved} of {cells} task × shift cells, and better than Baseline-R's in {beat_random}; {})",
+            "{verdict} (simulated UR5; the real demonstrations, but the simulator's hand-held tool for hammer, sweep and strike under M: the optimal sequence completes the task better than the initial one in {improved} of {cells} task × shift cells, and better than Baseline-R's in {beat_random}; {})",
             lines.join("; ")
         ),
     )])

@@ -384,11 +384,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
                 .collect::<Vec<_>>(),
         )?,
     )?;
-    let units: Vec<(SimMethod, usize)> = s
-        .methods
-        .iter()
-        .flat_map(|m| (0..s.runs).map(move |r| (m.clone(), r)))
-        .collect();
+    let units = crate::units::method_runs(&s.methods, s.runs);
     progress.start("episodes", (units.len() * s.episodes) as u64);
     let done = crate::units::map_units(&units, s.threads, progress, |(m, r), tick| {
         run_unit(exp, dir, m, *r, &demo, tick)

@@ -300,11 +300,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         o2a_core::results::Inputs::Weights,
         crate::weights_checksums(&weights.iter().collect::<Vec<_>>())?,
     )?;
-    let units: Vec<(SimMethod, usize)> = s
-        .methods
-        .iter()
-        .flat_map(|m| (0..s.runs).map(move |r| (m.clone(), r)))
-        .collect();
+    let units = crate::units::method_runs(&s.methods, s.runs);
     progress.start("STO iterations", (units.len() * (s.iterations + 1)) as u64);
     let results = crate::units::map_units(&units, s.threads, progress, |(m, r), tick| {
         run_unit(exp, dir, m, *r, &demo, tick)

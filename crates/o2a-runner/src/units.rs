@@ -11,6 +11,14 @@ use o2a_learners::optimiser::Optimiser;
 
 use crate::{Progress, RunError};
 
+/// The (method, run) units of an experiment, method by method.
+pub fn method_runs<M: Clone>(methods: &[M], runs: usize) -> Vec<(M, usize)> {
+    methods
+        .iter()
+        .flat_map(|m| (0..runs).map(move |r| (m.clone(), r)))
+        .collect()
+}
+
 /// Runs `opt` to its end from the checkpoint at `ckpt` (or from a fresh
 /// state), writing the whole state there atomically after every step and
 /// ticking once per step (steps done before a resume included).
