@@ -165,12 +165,7 @@ fn tiny_leaderboard_matches_a_recomputation_caches_and_resumes() {
 
     // Interrupt: forget one finished cell and mark the run unfinished.
     std::fs::remove_file(b.join("checkpoints/group__reach__V.json")).unwrap();
-    let meta = std::fs::read_to_string(b.join("run.json")).unwrap();
-    std::fs::write(
-        b.join("run.json"),
-        meta.replace("\"complete\"", "\"running\""),
-    )
-    .unwrap();
+    common::mark_unfinished(&b);
     board(&exp, &tmp.path().join("rb"), &cache);
     assert_eq!(
         std::fs::read(a.join("metrics.csv")).unwrap(),

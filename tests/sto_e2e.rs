@@ -112,12 +112,7 @@ fn tiny_sto_run_matches_a_replay_is_deterministic_and_resumes() {
 
     // interrupt: forget one finished unit and mark the run unfinished
     std::fs::remove_file(b.join("checkpoints/baseline_2/run1.json")).unwrap();
-    let meta = std::fs::read_to_string(b.join("run.json")).unwrap();
-    std::fs::write(
-        b.join("run.json"),
-        meta.replace("\"complete\"", "\"running\""),
-    )
-    .unwrap();
+    common::mark_unfinished(&b);
     run(&tmp.path().join("b"), 1);
     assert_eq!(
         std::fs::read(a.join("metrics.csv")).unwrap(),

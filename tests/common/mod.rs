@@ -19,3 +19,14 @@ pub fn run_ok(cmd: &mut Command) -> String {
     assert!(out.status.success(), "command failed: {cmd:?}\n{text}");
     text
 }
+
+/// Marks the finished run in `dir` as interrupted (`run.json` back to
+/// running), so the next `o2a run` resumes it.
+pub fn mark_unfinished(dir: &std::path::Path) {
+    let meta = std::fs::read_to_string(dir.join("run.json")).unwrap();
+    std::fs::write(
+        dir.join("run.json"),
+        meta.replace("\"complete\"", "\"running\""),
+    )
+    .unwrap();
+}

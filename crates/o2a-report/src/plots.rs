@@ -148,7 +148,9 @@ where
 
 /// Writes `<stem>.png` and `<stem>.svg`.
 pub fn bars(stem: &Path, b: &Bars) -> Result<Vec<PathBuf>, ReportError> {
-    png_and_svg!(stem, (900, 520), draw_bars, b)
+    // 900 px, or 80 per group where more groups would crowd their labels.
+    let width = (80 * b.groups.len() as u32).max(900);
+    png_and_svg!(stem, (width, 520), draw_bars, b)
 }
 
 /// A trajectory map (Figs 4.10–4.17): every episode's path; the top-5 by
