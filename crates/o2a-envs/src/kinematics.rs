@@ -39,26 +39,35 @@ pub fn ik(arm: &Chain, target: [f64; 2], q0: &[f64]) -> Vec<f64> {
     ik_pose(arm, target, None, q0)
 }
 
-fn solve3(mut a: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
-    // Gaussian elimination with partial pivoting on a damped (so regular) system.
-    for c in 0..3 {
-        let p = (c..3)
+/// Solves `a x = b` by Gaussian elimination with partial pivoting (the
+/// damped systems of both IKs: the planar arms' 3x3 and the UR5's 6x6); a
+/// vanishing pivot leaves its unknown at 0.
+pub(crate) fn solve<const N: usize>(mut a: [[f64; N]; N], mut b: [f64; N]) -> [f64; N] {
+    for c in 0..N {
+        let p = (c..N)
             .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
             .unwrap_or(c);
         a.swap(c, p);
         b.swap(c, p);
-        for r in c + 1..3 {
+        if a[c][c].abs() < 1e-300 {
+            continue;
+        }
+        for r in c + 1..N {
             let f = a[r][c] / a[c][c];
-            for k in c..3 {
+            for k in c..N {
                 a[r][k] -= f * a[c][k];
             }
             b[r] -= f * b[c];
         }
     }
-    let mut x = [0.0; 3];
-    for c in (0..3).rev() {
-        let s: f64 = (c + 1..3).map(|k| a[c][k] * x[k]).sum();
-        x[c] = (b[c] - s) / a[c][c];
+    let mut x = [0.0; N];
+    for c in (0..N).rev() {
+        let s: f64 = (c + 1..N).map(|k| a[c][k] * x[k]).sum();
+        x[c] = if a[c][c].abs() < 1e-300 {
+            0.0
+        } else {
+            (b[c] - s) / a[c][c]
+        };
     }
     x
 }
@@ -116,7 +125,7 @@ pub fn ik_weighted(
                 row[c] += jac.iter().map(|col| col[r] * col[c]).sum::<f64>();
             }
         }
-        let y = solve3(m, e);
+        let y = solve(m, e);
         for (qi, c) in q.iter_mut().zip(&jac) {
             *qi += (c[0] * y[0] + c[1] * y[1] + c[2] * y[2]).clamp(-0.3, 0.3);
         }

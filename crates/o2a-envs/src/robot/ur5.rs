@@ -112,38 +112,6 @@ pub fn forward(q: &[f64; 6], tool: f64) -> ([f64; 3], [f64; 3]) {
     )
 }
 
-/// Solves `a x = b` (6x6) by Gaussian elimination with partial pivoting.
-fn solve6(mut a: [[f64; 6]; 6], mut b: [f64; 6]) -> [f64; 6] {
-    for c in 0..6 {
-        let p = (c..6)
-            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
-            .unwrap_or(c);
-        a.swap(c, p);
-        b.swap(c, p);
-        let d = a[c][c];
-        if d.abs() < 1e-300 {
-            continue;
-        }
-        for r in c + 1..6 {
-            let f = a[r][c] / d;
-            for k in c..6 {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut x = [0.0; 6];
-    for c in (0..6).rev() {
-        let s: f64 = (c + 1..6).map(|k| a[c][k] * x[k]).sum();
-        x[c] = if a[c][c].abs() < 1e-300 {
-            0.0
-        } else {
-            (b[c] - s) / a[c][c]
-        };
-    }
-    x
-}
-
 /// Joint angles that put the tool point at `target` (base frame) with the
 /// tool pointing straight down and the flange's x axis along the base's x
 /// (so a brush or hammer head lies across the base's y), starting from
@@ -192,7 +160,7 @@ pub fn inverse(target: [f64; 3], seed: [f64; 6], tool: f64) -> ([f64; 6], f64) {
             }
             jjt[i][i] += LAMBDA * LAMBDA;
         }
-        let y = solve6(jjt, e);
+        let y = crate::kinematics::solve(jjt, e);
         for j in 0..6 {
             let dq: f64 = (0..6).map(|i| jac[i][j] * y[i]).sum();
             q[j] = (q[j] + dq).clamp(-JOINT_LIMIT, JOINT_LIMIT);
