@@ -42,5 +42,18 @@ for x in env:
         s = float(x["us_per_env_step"])
         p = peer.get(x["case"])
         print(f"| simulator, {x['case']} ({x['task']} {x['shift']}) | {x['impl']} | {s / 1e6:.6f} | {p / 1e6:.6f} (MuJoCo Python) | {s / p:.2f} |")
+serve = rows("serve.csv")
+local = {x["method"]: float(x["median_secs"]) for x in serve if x["impl"] == "in-process"}
+for x in serve:
+    if x["impl"] != "o2a-serve":
+        continue
+    what = f"{x['method']}, {x['frames']} frames of {x['size']}x{x['size']}"
+    s = float(x["median_secs"])
+    if x["case"] == "reward_latency":
+        p = local.get(x["method"])
+        print(f"| reward service, one reward over HTTP ({what}) | o2a-serve | {s:.4f} | {p:.4f} (in-process reward) | {s / p:.2f} |")
+    elif x["case"].startswith("throughput"):
+        unit = "rewards" if x["case"] == "throughput_rewards" else "requests"
+        print(f"| reward service, {x['clients']} clients at once ({what}) | o2a-serve | {s:.4f} per {unit[:-1]} | {float(x['per_sec']):.1f} {unit}/s | — |")
 for x in rows("ddpg.csv"):
     print(f"| DDPG / rewards, {x['case']} | o2a | {float(x['ms']) / 1e3:.4f} | — (no peer) | — |")

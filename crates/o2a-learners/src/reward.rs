@@ -141,6 +141,28 @@ impl PerceptualReward {
     }
 }
 
+impl PerceptualReward {
+    /// The reward of a trial's frames, −‖x_D − x_R‖₂ (Eq 4.1), and the
+    /// trial's action vector x_R.
+    pub fn score_frames(&self, frames: &[RgbImage]) -> Result<(f64, Vec<f32>), LearnError> {
+        if frames.is_empty() {
+            return Err(LearnError::Input {
+                path: self.name.clone().into(),
+                message: "a perceptual reward needs the trial's frames".into(),
+            });
+        }
+        let x = self.encoder.encode(frames)?;
+        if x.len() != self.demo.len() {
+            return Err(LearnError::Shape {
+                what: "trial action vector",
+                want: self.demo.len(),
+                got: x.len(),
+            });
+        }
+        Ok((-l2(&self.demo, Some(&x)), x))
+    }
+}
+
 /// ‖a − b‖₂ (or ‖a‖₂).
 pub fn l2(a: &[f32], b: Option<&[f32]>) -> f64 {
     match b {
@@ -165,21 +187,7 @@ impl Reward for PerceptualReward {
         self.encoder.frames()
     }
     fn score(&self, trial: &Trial) -> Result<f64, LearnError> {
-        if trial.frames.is_empty() {
-            return Err(LearnError::Input {
-                path: self.name.clone().into(),
-                message: "a perceptual reward needs the trial's frames".into(),
-            });
-        }
-        let x = self.encoder.encode(trial.frames)?;
-        if x.len() != self.demo.len() {
-            return Err(LearnError::Shape {
-                what: "trial action vector",
-                want: self.demo.len(),
-                got: x.len(),
-            });
-        }
-        Ok(-l2(&self.demo, Some(&x)))
+        Ok(self.score_frames(trial.frames)?.0)
     }
     fn learning_scale(&self) -> f64 {
         if self.demo_norm > 0.0 {

@@ -13,9 +13,9 @@ use o2a_core::Experiment;
 use o2a_envs::Env;
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
-use o2a_learners::reward::{OracleReward, PerceptualReward, Reward, Trial};
+use o2a_learners::reward::Trial;
 
-use crate::sim::{demonstration, domains, encoder, task_shift};
+use crate::sim::{demonstration, domains, task_shift};
 use crate::{Progress, RunError, RunOutcome};
 
 pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
@@ -73,10 +73,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     t.push('\n');
     for m in &s.methods {
         let name = m.name();
-        let reward: Box<dyn Reward> = match encoder(exp, m, &s.frame_cnn, &device)? {
-            Some(enc) => Box::new(PerceptualReward::new(name.clone(), enc, &demo.frames)?),
-            None => Box::new(OracleReward),
-        };
+        let reward = crate::sim::method_reward(exp, &s.frame_cnn, m, &demo.frames, &device)?;
         let mut rs = Vec::new();
         for (i, (_, clip, c)) in clips.iter().enumerate() {
             let r = reward.score(&Trial {

@@ -95,9 +95,30 @@ pub fn run(
         ExperimentKind::Leaderboard => leaderboard::run(exp, &dir, progress),
         ExperimentKind::Sto => sto::run(exp, &dir, progress),
     };
-    // A run this process opened and that stopped on an error says so in
-    // its run.json (it said "running" forever). Errors raised before the
-    // folder was ours (another writer, another config) leave it alone.
+    record_failure(&dir, result)
+}
+
+/// Runs a `kind: sto` experiment with its rewards from `rewards` (a reward
+/// server, §4.4.2), resuming an interrupted run.
+pub fn run_remote_sto(
+    exp: &Experiment,
+    opts: &RunOptions,
+    progress: &dyn Progress,
+    rewards: &dyn sto::RewardSource,
+) -> Result<RunOutcome, RunError> {
+    let dir = run_dir(exp, opts);
+    let result =
+        open_run(exp, &dir).and_then(|open| sto::run_with(exp, &dir, progress, rewards, open));
+    record_failure(&dir, result)
+}
+
+/// A run this process opened and that stopped on an error says so in its
+/// run.json (it said "running" forever). Errors raised before the folder
+/// was ours (another writer, another config) leave it alone.
+fn record_failure(
+    dir: &Path,
+    result: Result<RunOutcome, RunError>,
+) -> Result<RunOutcome, RunError> {
     if let Err(e) = &result {
         use o2a_core::results::ResultsError as R;
         let not_ours = matches!(
@@ -109,7 +130,7 @@ pub fn run(
                     | R::FinishedWithOtherConfig { .. }
             )
         );
-        if !not_ours && let Err(m) = o2a_core::results::mark_failed(&dir, &e.to_string()) {
+        if !not_ours && let Err(m) = o2a_core::results::mark_failed(dir, &e.to_string()) {
             tracing::warn!(dir = %dir.display(), error = %m, "could not record the failure");
         }
     }

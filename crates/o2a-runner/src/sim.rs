@@ -20,7 +20,8 @@ use candle_core::Device;
 use o2a_analysis::stats::{mean_std, pearson};
 use o2a_core::Experiment;
 use o2a_core::config::{
-    DemoSource, FrameArch, FrameCnnSpec, RewardMode, SimMethod, SimSpec, StateMode, WeightsSpec,
+    DemoSource, ExtractorSpec, FrameArch, FrameCnnSpec, RewardMode, SimMethod, SimSpec, StateMode,
+    WeightsSpec,
 };
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
@@ -117,22 +118,22 @@ pub(crate) fn frame_cnn(spec: &FrameCnnSpec, device: &Device) -> Result<FrameNet
 /// The network a method's taps belong to: the experiment's extractor, or,
 /// for I3D taps beside a C3D extractor, the installed Kinetics-400 I3D; for
 /// Baseline-R its architecture with seeded random weights (the extractor's
-/// own seed when it is random, else 0).
+/// own seed when it is random, else 0). `source` names the file that
+/// configured it, for errors.
 fn action_net(
-    exp: &Experiment,
+    extractor: Option<&ExtractorSpec>,
+    source: &Path,
     taps: &[o2a_core::config::Tap],
     random: bool,
     device: &Device,
 ) -> Result<(ActionNet, o2a_model::Preprocess), RunError> {
     let arch = taps.first().map(|t| t.arch());
-    let x = match &exp.extractor {
+    let x = match extractor {
         Some(x) if Some(x.arch) == arch => x.clone(),
-        other if arch == Some(o2a_core::config::Arch::I3d) => {
-            o2a_core::config::ExtractorSpec::kinetics_i3d(other.as_ref())
-        }
+        other if arch == Some(o2a_core::config::Arch::I3d) => ExtractorSpec::kinetics_i3d(other),
         _ => {
             return Err(RunError::Input {
-                path: exp.source_file.clone(),
+                path: source.to_path_buf(),
                 message: "the experiment has no extractor section for these taps".into(),
             });
         }
@@ -144,17 +145,20 @@ fn action_net(
     Ok(o2a_model::extractor::build(&x, seed, device)?)
 }
 
-/// The encoder a method scores clips with (`None` for the oracle).
-pub(crate) fn encoder(
-    exp: &Experiment,
+/// The encoder a method scores clips with (`None` for the oracle), from the
+/// extractor and frame-CNN sections of the file `source` (Baseline-1 needs
+/// the latter).
+pub fn method_encoder(
+    extractor: Option<&ExtractorSpec>,
+    frame_cnn_spec: Option<&FrameCnnSpec>,
+    source: &Path,
     m: &SimMethod,
-    frame_cnn_spec: &FrameCnnSpec,
     device: &Device,
 ) -> Result<Option<Box<dyn ClipEncoder>>, RunError> {
     Ok(match m {
         SimMethod::O2a(taps) | SimMethod::BaselineR(taps) => {
-            let (model, preprocess) =
-                action_net(exp, taps, matches!(m, SimMethod::BaselineR(_)), device)?;
+            let random = matches!(m, SimMethod::BaselineR(_));
+            let (model, preprocess) = action_net(extractor, source, taps, random, device)?;
             Some(Box::new(ActionNetEncoder {
                 model,
                 taps: taps.clone(),
@@ -162,30 +166,58 @@ pub(crate) fn encoder(
                 device: device.clone(),
             }))
         }
-        SimMethod::Baseline1 => Some(Box::new(frame_cnn(frame_cnn_spec, device)?)),
+        SimMethod::Baseline1 => {
+            let spec = frame_cnn_spec.ok_or_else(|| RunError::Input {
+                path: source.to_path_buf(),
+                message: "baseline_1 needs a frame_cnn section".into(),
+            })?;
+            Some(Box::new(frame_cnn(spec, device)?))
+        }
         SimMethod::Baseline2 => Some(Box::new(HogConfig::default())),
         SimMethod::Oracle => None,
+    })
+}
+
+/// The reward `m` scores trials with against the demonstration `demo`:
+/// Eq 4.1 under its encoder, or the oracle.
+pub(crate) fn method_reward(
+    exp: &Experiment,
+    frame_cnn_spec: &FrameCnnSpec,
+    m: &SimMethod,
+    demo: &[image::RgbImage],
+    device: &Device,
+) -> Result<Box<dyn Reward>, RunError> {
+    let enc = method_encoder(
+        exp.extractor.as_ref(),
+        Some(frame_cnn_spec),
+        &exp.source_file,
+        m,
+        device,
+    )?;
+    Ok(match enc {
+        Some(enc) => Box::new(PerceptualReward::new(m.name(), enc, demo)?),
+        None => Box::new(OracleReward),
     })
 }
 
 /// The weights a run's methods read: the frame CNN's, the extractor's, and
 /// the installed Kinetics-400 I3D's where I3D methods stand beside another
 /// extractor (what a resume must see unchanged).
-pub(crate) fn method_weights(
-    exp: &Experiment,
+pub fn method_weights(
+    extractor: Option<&ExtractorSpec>,
     methods: &[SimMethod],
     frame_cnn: &FrameCnnSpec,
 ) -> Vec<WeightsSpec> {
     let mut weights = vec![frame_cnn.weights.clone()];
-    if let Some(x) = &exp.extractor {
+    if let Some(x) = extractor {
         weights.push(x.weights.clone());
     }
     if methods.iter().any(|m| {
         matches!(m, SimMethod::O2a(t) | SimMethod::BaselineR(t)
             if t.iter().all(|t| t.arch() == o2a_core::config::Arch::I3d))
-    }) && exp.extractor.as_ref().map(|x| x.arch) != Some(o2a_core::config::Arch::I3d)
+    }) && extractor.map(|x| x.arch) != Some(o2a_core::config::Arch::I3d)
     {
-        weights.push(o2a_core::config::ExtractorSpec::kinetics_i3d(exp.extractor.as_ref()).weights);
+        weights.push(ExtractorSpec::kinetics_i3d(extractor).weights);
     }
     weights
 }
@@ -254,10 +286,7 @@ fn run_unit(
     let device = Device::Cpu;
     let (task, shift) = task_shift(exp);
     let (_, learn_world) = domains(task, shift, s.degree);
-    let reward: Box<dyn Reward> = match encoder(exp, method, &s.frame_cnn, &device)? {
-        Some(enc) => Box::new(PerceptualReward::new(name.clone(), enc, &demo.frames)?),
-        None => Box::new(OracleReward),
-    };
+    let reward = method_reward(exp, &s.frame_cnn, method, &demo.frames, &device)?;
     let cnn = match s.state {
         StateMode::Image => Some(frame_cnn(&s.frame_cnn, &device)?),
         StateMode::Proprio => None,
@@ -379,7 +408,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     rd.check_and_record(
         o2a_core::results::Inputs::Weights,
         crate::weights_checksums(
-            &method_weights(exp, &s.methods, &s.frame_cnn)
+            &method_weights(exp.extractor.as_ref(), &s.methods, &s.frame_cnn)
                 .iter()
                 .collect::<Vec<_>>(),
         )?,

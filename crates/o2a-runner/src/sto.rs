@@ -21,7 +21,7 @@ use o2a_core::task::{RobotTask, Shift};
 use o2a_envs::robot::{self, Performer, RobotEnv, ur5};
 use o2a_learners::optimiser::StoRun;
 use o2a_learners::protocol::stream_seed;
-use o2a_learners::reward::{OracleReward, PerceptualReward, Reward, Trial};
+use o2a_learners::reward::{Reward, Trial};
 use o2a_learners::sto::{IterationRecord, Outcome, Sequence, Sto, StoState, cost_of};
 use serde::{Deserialize, Serialize};
 
@@ -88,6 +88,105 @@ pub fn demonstration(s: &StoSpec) -> Result<(o2a_data::Clip, Option<f64>), RunEr
     ))
 }
 
+/// Where an STO run's rewards come from: the extractors of this process
+/// ([`LocalRewards`], `o2a run`), or the reward server of §4.4.2 that holds
+/// the extractor and the demonstration (`o2a-serve`'s client, `o2a
+/// execute`). Everything else of a run (the arm, STO, its checkpoints and
+/// results) is the same code either way.
+pub trait RewardSource: Sync {
+    /// The demonstration, where this process holds it, and its completion
+    /// when the simulator recorded it.
+    fn demonstration(&self) -> Option<(&o2a_data::Clip, Option<f64>)>;
+    /// The sentence of table.md that names the demonstration.
+    fn describe(&self, s: &StoSpec) -> String;
+    /// The demonstration's and the weights' checksums, which a resumed run
+    /// must find unchanged.
+    fn inputs(&self) -> Result<(Checksums, Checksums), RunError>;
+    /// The reward one learning run (`run`) of `method` scores its trials with.
+    fn reward(&self, method: &SimMethod, run: usize) -> Result<Box<dyn Reward + '_>, RunError>;
+}
+
+/// Checksums by name (a path, or a server's address).
+pub type Checksums = std::collections::BTreeMap<String, String>;
+
+/// Rewards computed here: the experiment's extractors against its
+/// demonstration.
+pub struct LocalRewards<'a> {
+    exp: &'a Experiment,
+    demo: o2a_data::Clip,
+    completion: Option<f64>,
+}
+
+impl<'a> LocalRewards<'a> {
+    pub fn new(exp: &'a Experiment) -> Result<Self, RunError> {
+        let s = sto_spec(exp)?;
+        let (demo, completion) = demonstration(s)?;
+        Ok(LocalRewards {
+            exp,
+            demo,
+            completion,
+        })
+    }
+}
+
+impl RewardSource for LocalRewards<'_> {
+    fn demonstration(&self) -> Option<(&o2a_data::Clip, Option<f64>)> {
+        Some((&self.demo, self.completion))
+    }
+
+    fn describe(&self, s: &StoSpec) -> String {
+        match (&s.demo, self.completion) {
+            (RobotDemo::Simulator | RobotDemo::Thesis, Some(c)) => format!(
+                "Demonstration: the simulator's scripted demonstrator in the demonstration domain{}, completion {c:.3}.\n",
+                if s.demo == RobotDemo::Thesis {
+                    " (the real recordings hold no other morphology for this task)"
+                } else {
+                    ""
+                }
+            ),
+            (RobotDemo::Thesis, None) => format!(
+                "Demonstration: thesis-real-robot-demos/{} (real video frames).\n",
+                thesis_demo(s.task, s.shift).unwrap_or("?")
+            ),
+            (RobotDemo::Path(p), _) => format!("Demonstration: {} (video frames).\n", p.display()),
+            _ => String::new(),
+        }
+    }
+
+    fn inputs(&self) -> Result<(Checksums, Checksums), RunError> {
+        let s = sto_spec(self.exp)?;
+        let mut demo = Checksums::new();
+        if let Some(p) = demo_path(s)? {
+            demo.insert(
+                o2a_core::results::portable_paths(&p.display().to_string()),
+                o2a_data::dataset::video_sha256(&p)?,
+            );
+        }
+        let weights =
+            crate::sim::method_weights(self.exp.extractor.as_ref(), &s.methods, &s.frame_cnn);
+        let weights = crate::weights_checksums(&weights.iter().collect::<Vec<_>>())?;
+        Ok((demo, weights))
+    }
+
+    fn reward(&self, method: &SimMethod, _run: usize) -> Result<Box<dyn Reward + '_>, RunError> {
+        let s = sto_spec(self.exp)?;
+        crate::sim::method_reward(
+            self.exp,
+            &s.frame_cnn,
+            method,
+            &self.demo.frames,
+            &Device::Cpu,
+        )
+    }
+}
+
+fn sto_spec(exp: &Experiment) -> Result<&StoSpec, RunError> {
+    exp.sto.as_ref().ok_or_else(|| RunError::Input {
+        path: exp.source_file.clone(),
+        message: "kind: sto needs an sto section".into(),
+    })
+}
+
 /// A finished unit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UnitResult {
@@ -142,21 +241,17 @@ fn run_unit(
     dir: &Path,
     method: &SimMethod,
     run: usize,
-    demo: &o2a_data::Clip,
+    rewards: &dyn RewardSource,
     tick: &dyn Fn(),
 ) -> Result<(UnitResult, Vec<RgbImage>), RunError> {
-    let s = exp.sto.as_ref().expect("sto spec");
+    let s = sto_spec(exp)?;
     let name = method.name();
     let base = dir.join("checkpoints").join(&name);
     let (ckpt, done) = (
         base.join(format!("run{run}.bin")),
         base.join(format!("run{run}.json")),
     );
-    let device = Device::Cpu;
-    let reward: Box<dyn Reward> = match crate::sim::encoder(exp, method, &s.frame_cnn, &device)? {
-        Some(enc) => Box::new(PerceptualReward::new(name.clone(), enc, &demo.frames)?),
-        None => Box::new(OracleReward),
-    };
+    let reward = rewards.reward(method, run)?;
     let (_, learn_world) = robot::domains(s.task, s.shift);
     let mut env = RobotEnv::new(learn_world)?;
     let render = Some(s.render_size);
@@ -275,35 +370,34 @@ fn write_png(rd: &o2a_core::results::RunDir, name: &str, img: &RgbImage) -> Resu
     Ok(())
 }
 
-/// Runs an STO experiment into `dir`.
+/// Runs an STO experiment into `dir`, its rewards computed here.
 pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
-    let s = exp.sto.as_ref().ok_or_else(|| RunError::Input {
-        path: exp.source_file.clone(),
-        message: "kind: sto needs an sto section".into(),
-    })?;
-    let (mut rd, opened) = crate::open_run(exp, dir)?;
-    let (demo, demo_completion) = demonstration(s)?;
+    sto_spec(exp)?;
+    let (rd, opened) = crate::open_run(exp, dir)?;
+    run_with(exp, dir, progress, &LocalRewards::new(exp)?, (rd, opened))
+}
+
+/// Runs an STO experiment into `dir` with rewards from `rewards` (a
+/// reward server's, say), from the run folder `open` (`crate::open_run`).
+pub fn run_with(
+    exp: &Experiment,
+    dir: &Path,
+    progress: &dyn Progress,
+    rewards: &dyn RewardSource,
+    open: (o2a_core::results::RunDir, o2a_core::results::Opened),
+) -> Result<RunOutcome, RunError> {
+    let s = sto_spec(exp)?;
+    let (mut rd, opened) = open;
     // A resumed run must see the demonstration and weights it started with.
-    if let Some(p) = demo_path(s)? {
-        let demo_sha = o2a_data::dataset::video_sha256(&p)?;
-        rd.check_and_record(
-            o2a_core::results::Inputs::Dataset,
-            [(
-                o2a_core::results::portable_paths(&p.display().to_string()),
-                demo_sha,
-            )]
-            .into(),
-        )?;
+    let (demo_sums, weight_sums) = rewards.inputs()?;
+    if !demo_sums.is_empty() {
+        rd.check_and_record(o2a_core::results::Inputs::Dataset, demo_sums)?;
     }
-    let weights = crate::sim::method_weights(exp, &s.methods, &s.frame_cnn);
-    rd.check_and_record(
-        o2a_core::results::Inputs::Weights,
-        crate::weights_checksums(&weights.iter().collect::<Vec<_>>())?,
-    )?;
+    rd.check_and_record(o2a_core::results::Inputs::Weights, weight_sums)?;
     let units = crate::units::method_runs(&s.methods, s.runs);
     progress.start("STO iterations", (units.len() * (s.iterations + 1)) as u64);
     let results = crate::units::map_units(&units, s.threads, progress, |(m, r), tick| {
-        run_unit(exp, dir, m, *r, &demo, tick)
+        run_unit(exp, dir, m, *r, rewards, tick)
     })?;
     progress.finish();
 
@@ -311,10 +405,11 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     let row = |variant: &str, seed: u64, metric: &str, value: f64| {
         crate::metric_row(exp, variant, seed, metric, value)
     };
-    if let Some(c) = demo_completion {
+    let demo = rewards.demonstration();
+    if let Some(c) = demo.and_then(|(_, c)| c) {
         rows.push(row("demonstration", exp.seed, "completion", c));
     }
-    if let Some(img) = strip(&demo.frames, 4) {
+    if let Some(img) = demo.and_then(|(d, _)| strip(&d.frames, 4)) {
         write_png(&rd, "snapshots/demonstration.png", &img)?;
     }
     let mut csv = String::from("method,run,iteration,candidate,cost,completion,accepted\n");
@@ -363,7 +458,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         summaries.push((name, cm, cs, im));
     }
     rd.write_file("iterations.csv", csv.as_bytes())?;
-    let table_md = table(exp, s, &summaries, demo_completion);
+    let table_md = table(exp, s, &summaries, &rewards.describe(s));
     rd.write_file("table.md", table_md.as_bytes())?;
     rd.finish(&rows)?;
     Ok(RunOutcome {
@@ -377,7 +472,7 @@ fn table(
     exp: &Experiment,
     s: &StoSpec,
     sums: &[(String, f64, f64, f64)],
-    demo_completion: Option<f64>,
+    demo_line: &str,
 ) -> String {
     let mut t = format!(
         "# {} — {} under shift {} (§4.4, STO)\n\n{} runs per method; {} iterations of {} candidates at most (noise std {} rad, patience {}), {} waypoints over {} control steps; seed {}.\n",
@@ -393,22 +488,7 @@ fn table(
         s.steps,
         exp.seed
     );
-    t.push_str(&match (&s.demo, demo_completion) {
-        (RobotDemo::Simulator | RobotDemo::Thesis, Some(c)) => format!(
-            "Demonstration: the simulator's scripted demonstrator in the demonstration domain{}, completion {c:.3}.\n",
-            if s.demo == RobotDemo::Thesis {
-                " (the real recordings hold no other morphology for this task)"
-            } else {
-                ""
-            }
-        ),
-        (RobotDemo::Thesis, None) => format!(
-            "Demonstration: thesis-real-robot-demos/{} (real video frames).\n",
-            thesis_demo(s.task, s.shift).unwrap_or("?")
-        ),
-        (RobotDemo::Path(p), _) => format!("Demonstration: {} (video frames).\n", p.display()),
-        _ => String::new(),
-    });
+    t.push_str(demo_line);
     t.push_str("\n| method | completion of the optimal sequence (Fig 4.24) | initial sequence's completion |\n|---|---|---|\n");
     for (name, cm, cs, im) in sums {
         t.push_str(&format!("| {name} | {cm:.3} ± {cs:.3} | {im:.3} |\n"));

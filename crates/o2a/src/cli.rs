@@ -61,6 +61,12 @@ pub enum Command {
     /// matrix of overrides, one `o2a run` per cell, on this machine or Slurm.
     #[command(subcommand)]
     Sweep(SweepCommand),
+    /// The reward server of §4.4.2: holds the extractor and the
+    /// demonstration, answers each trial's frames with its reward (HTTP).
+    Serve(crate::cli_serve::ServeArgs),
+    /// The execution side of §4.4.2: run STO in the simulator with the
+    /// rewards of a reward server (`o2a serve`).
+    Execute(crate::cli_serve::ExecuteArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -375,6 +381,9 @@ impl WorldArgs {
 
 #[derive(Subcommand, Debug)]
 pub enum BenchCommand {
+    /// The reward service on loopback: reward latency per clip against the
+    /// in-process reward, and throughput of concurrent clients.
+    Serve(crate::cli_serve::ServeBenchArgs),
     /// Time one DDPG update (Table 4.4 sizes) and the per-episode costs of
     /// each reward (render the sampled frames, encode the clip).
     Ddpg {

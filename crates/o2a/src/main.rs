@@ -11,11 +11,12 @@ use anyhow::Result;
 use clap::Parser;
 
 mod cli;
+mod cli_serve;
 mod commands;
 mod progress;
 
 use cli::{Cli, Command};
-use commands::{baseline, bench, data, env, experiment, model, sweep, vectors};
+use commands::{baseline, bench, data, env, experiment, model, serve, sweep, vectors};
 
 /// Keeps freed tensor memory in the process. candle allocates and frees
 /// large tensors every step, and glibc's default returns each to the kernel
@@ -68,6 +69,8 @@ fn dispatch(cmd: Command) -> Result<ExitCode> {
         Command::Compare(a) => baseline::compare(a),
         Command::Nightly(a) => baseline::nightly(a),
         Command::Sweep(c) => sweep::run(c),
+        Command::Serve(a) => serve::serve(a),
+        Command::Execute(a) => serve::execute(a),
     }
 }
 

@@ -31,6 +31,7 @@ pub fn run(cmd: BenchCommand) -> Result<ExitCode> {
         } => bench_onnx(&export, repeats, &out),
         BenchCommand::Env { world, steps, out } => bench_env(&world, steps, &out),
         BenchCommand::Ddpg { repeats, out } => bench_ddpg(repeats, &out),
+        BenchCommand::Serve(a) => crate::commands::serve::bench(a),
     }
 }
 

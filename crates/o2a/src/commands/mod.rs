@@ -7,5 +7,6 @@ pub mod data;
 pub mod env;
 pub mod experiment;
 pub mod model;
+pub mod serve;
 pub mod sweep;
 pub mod vectors;
