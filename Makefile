@@ -150,6 +150,7 @@ bench: $(O2A)
 	$(O2A) bench ddpg
 	$(O2A) bench serve --extractor hog,i3d
 	python3 scripts/bench_table.py results/bench
+	python3 scripts/bench_table.py results/bench serve
 
 clean:
 	$(CARGO) clean

@@ -13,6 +13,9 @@ import os
 import sys
 
 root = sys.argv[1] if len(sys.argv) > 1 else "results/bench"
+# `serve`: only the reward service's table (results/bench/serve.csv, from
+# `o2a bench serve`), which the README gives in its own section.
+only_serve = len(sys.argv) > 2 and sys.argv[2] == "serve"
 
 
 def rows(name):
@@ -22,6 +25,30 @@ def rows(name):
     with open(p) as f:
         return list(csv.DictReader(f))
 
+
+def serve_table():
+    serve = rows("serve.csv")
+    local = {x["method"]: float(x["median_secs"]) for x in serve if x["impl"] == "in-process"}
+    print("| reward method, trial | case | o2a-serve, median s | in-process reward s (same run) | ratio |")
+    print("|---|---|---:|---:|---:|")
+    for x in serve:
+        if x["impl"] != "o2a-serve":
+            continue
+        what = f"{x['method']}, {x['frames']} frames of {x['size']}x{x['size']}"
+        s = float(x["median_secs"])
+        if x["case"] == "reward_latency":
+            p = local[x["method"]]
+            print(f"| {what} | one reward over HTTP, one client | {s:.4f} | {p:.4f} | {s / p:.2f} |")
+        elif x["case"] == "server_extract":
+            print(f"| {what} | of which the extractor, in the server | {s:.4f} | — | — |")
+        else:
+            unit = "reward" if x["case"] == "throughput_rewards" else "request"
+            print(f"| {what} | {x['clients']} clients at once, {x['trials']} trials: s per {unit} ({float(x['per_sec']):.1f} {unit}s/s) | {s:.4f} | — | — |")
+
+
+if only_serve:
+    serve_table()
+    sys.exit(0)
 
 print("| network, case | implementation | median s | onnxruntime s (same run) | ratio o2a / onnxruntime |")
 print("|---|---|---:|---:|---:|")
@@ -42,18 +69,5 @@ for x in env:
         s = float(x["us_per_env_step"])
         p = peer.get(x["case"])
         print(f"| simulator, {x['case']} ({x['task']} {x['shift']}) | {x['impl']} | {s / 1e6:.6f} | {p / 1e6:.6f} (MuJoCo Python) | {s / p:.2f} |")
-serve = rows("serve.csv")
-local = {x["method"]: float(x["median_secs"]) for x in serve if x["impl"] == "in-process"}
-for x in serve:
-    if x["impl"] != "o2a-serve":
-        continue
-    what = f"{x['method']}, {x['frames']} frames of {x['size']}x{x['size']}"
-    s = float(x["median_secs"])
-    if x["case"] == "reward_latency":
-        p = local.get(x["method"])
-        print(f"| reward service, one reward over HTTP ({what}) | o2a-serve | {s:.4f} | {p:.4f} (in-process reward) | {s / p:.2f} |")
-    elif x["case"].startswith("throughput"):
-        unit = "rewards" if x["case"] == "throughput_rewards" else "requests"
-        print(f"| reward service, {x['clients']} clients at once ({what}) | o2a-serve | {s:.4f} per {unit[:-1]} | {float(x['per_sec']):.1f} {unit}/s | — |")
 for x in rows("ddpg.csv"):
     print(f"| DDPG / rewards, {x['case']} | o2a | {float(x['ms']) / 1e3:.4f} | — (no peer) | — |")

@@ -452,10 +452,19 @@ async fn ready(State(s): State<Arc<Shared>>) -> ApiResult<Ready> {
     }
 }
 
-/// Reads a whole body of at most `limit` bytes: 413 above it (from
-/// Content-Length before reading, or while reading), 400 when the client
-/// stops sending before the end.
-async fn read_body(headers: &HeaderMap, body: Body, limit: usize) -> Result<Bytes, ApiError> {
+/// Reads a whole body of at most `limit` bytes: 413 above it, 400 when the
+/// client stops sending before the end. An oversized body is read to its
+/// end and dropped (up to `Limits::video_bytes`, the largest body any
+/// endpoint takes) before the 413, so the client, still sending, reads the
+/// answer instead of a reset connection; one declared larger than that is
+/// refused at once.
+async fn read_body(
+    s: &Shared,
+    headers: &HeaderMap,
+    body: Body,
+    limit: usize,
+) -> Result<Bytes, ApiError> {
+    use http_body_util::BodyExt;
     let too_large = || {
         ApiError(
             StatusCode::PAYLOAD_TOO_LARGE,
@@ -463,29 +472,42 @@ async fn read_body(headers: &HeaderMap, body: Body, limit: usize) -> Result<Byte
             format!("the body exceeds this endpoint's limit of {limit} bytes"),
         )
     };
+    let drain_cap = s.limits.video_bytes.max(limit);
     let declared = headers
         .get(header::CONTENT_LENGTH)
         .and_then(|v| v.to_str().ok())
         .and_then(|v| v.parse::<usize>().ok());
-    if declared.is_some_and(|n| n > limit) {
+    if declared.is_some_and(|n| n > drain_cap) {
         return Err(too_large());
     }
-    match axum::body::to_bytes(body, limit).await {
-        Ok(b) => Ok(b),
-        Err(e) => {
-            let mut src: Option<&(dyn std::error::Error + 'static)> = Some(&e);
-            while let Some(c) = src {
-                if c.is::<http_body_util::LengthLimitError>() {
-                    return Err(too_large());
-                }
-                src = c.source();
-            }
-            Err(ApiError(
+    let mut over = declared.is_some_and(|n| n > limit);
+    let (mut buf, mut total) = (Vec::new(), 0usize);
+    let mut body = body;
+    while let Some(frame) = body.frame().await {
+        let frame = frame.map_err(|e| {
+            ApiError(
                 StatusCode::BAD_REQUEST,
                 "incomplete_upload",
                 format!("the body ended before its end ({e}); nothing was stored, send it again"),
-            ))
+            )
+        })?;
+        if let Ok(data) = frame.into_data() {
+            total += data.len();
+            if total > drain_cap {
+                return Err(too_large());
+            }
+            over |= total > limit;
+            if over {
+                buf = Vec::new();
+            } else {
+                buf.extend_from_slice(&data);
+            }
         }
+    }
+    if over {
+        Err(too_large())
+    } else {
+        Ok(buf.into())
     }
 }
 
@@ -526,7 +548,7 @@ async fn new_run(
     headers: HeaderMap,
     body: Body,
 ) -> ApiResult<RunCreated> {
-    let bytes = read_body(&headers, body, s.limits.json_bytes).await?;
+    let bytes = read_body(&s, &headers, body, s.limits.json_bytes).await?;
     let req: NewRun = parse_json(&bytes, "POST /v1/runs")?;
     check_schema(req.schema)?;
     let run = s.next_run.fetch_add(1, Ordering::Relaxed);
@@ -608,7 +630,7 @@ async fn new_trial(
     body: Body,
 ) -> ApiResult<TrialCreated> {
     let run = parse_id(&run, "run")?;
-    let bytes = read_body(&headers, body, s.limits.json_bytes).await?;
+    let bytes = read_body(&s, &headers, body, s.limits.json_bytes).await?;
     #[derive(serde::Deserialize)]
     #[serde(deny_unknown_fields)]
     struct NewTrial {
@@ -738,14 +760,17 @@ async fn frames(
     body: Body,
 ) -> ApiResult<FramesAccepted> {
     let (run, trial) = (parse_id(&run, "run")?, parse_id(&trial, "trial")?);
-    let kind = media_type(&headers)?;
-    // refuse early, before reading a body for nothing
-    open_trial_frames(&s, run, trial)?;
+    // The body is read (and, when refused, dropped) before any answer, so
+    // a client still sending reads the answer rather than a reset.
+    let kind = media_type(&headers);
     let limit = match kind {
-        Upload::Image => s.limits.frame_bytes,
-        Upload::Video(_) => s.limits.video_bytes,
+        Ok(Upload::Image) => s.limits.frame_bytes,
+        Ok(Upload::Video(_)) => s.limits.video_bytes,
+        Err(_) => s.limits.json_bytes,
     };
-    let bytes = read_body(&headers, body, limit).await?;
+    let bytes = read_body(&s, &headers, body, limit).await?;
+    let kind = kind?;
+    open_trial_frames(&s, run, trial)?;
     s.metrics
         .upload_bytes
         .fetch_add(bytes.len() as u64, Ordering::Relaxed);
@@ -758,12 +783,7 @@ async fn frames(
     .map_err(|e| ApiError(StatusCode::INTERNAL_SERVER_ERROR, "internal", e.to_string()))??;
     let added_bytes: usize = decoded.iter().map(|f| f.as_raw().len()).sum();
     let mut runs = s.runs.lock().expect("runs lock");
-    let st = runs
-        .get_mut(&run)
-        .ok_or_else(|| unknown_run(run))?
-        .trials
-        .get_mut(&trial)
-        .ok_or_else(|| unknown_trial(run, trial))?;
+    let st = trial_mut(&mut runs, run, trial)?;
     let TrialState::Open { frames, bytes } = st else {
         return Err(trial_closed(run, trial));
     };
@@ -826,17 +846,23 @@ fn trial_closed(run: u64, trial: u64) -> ApiError {
     )
 }
 
-fn open_trial_frames(s: &Shared, run: u64, trial: u64) -> Result<(), ApiError> {
-    let runs = s.runs.lock().expect("runs lock");
-    match runs
-        .get(&run)
+/// Trial `trial` of run `run`, or the 404 that says which is unknown.
+fn trial_mut(
+    runs: &mut HashMap<u64, RunEntry>,
+    run: u64,
+    trial: u64,
+) -> Result<&mut TrialState, ApiError> {
+    runs.get_mut(&run)
         .ok_or_else(|| unknown_run(run))?
         .trials
-        .get(&trial)
-    {
-        None => Err(unknown_trial(run, trial)),
-        Some(TrialState::Open { .. }) => Ok(()),
-        Some(_) => Err(trial_closed(run, trial)),
+        .get_mut(&trial)
+        .ok_or_else(|| unknown_trial(run, trial))
+}
+
+fn open_trial_frames(s: &Shared, run: u64, trial: u64) -> Result<(), ApiError> {
+    match trial_mut(&mut s.runs.lock().expect("runs lock"), run, trial)? {
+        TrialState::Open { .. } => Ok(()),
+        _ => Err(trial_closed(run, trial)),
     }
 }
 
@@ -847,12 +873,7 @@ async fn completed(
     let (run, trial) = (parse_id(&run, "run")?, parse_id(&trial, "trial")?);
     let frames = {
         let mut runs = s.runs.lock().expect("runs lock");
-        let st = runs
-            .get_mut(&run)
-            .ok_or_else(|| unknown_run(run))?
-            .trials
-            .get_mut(&trial)
-            .ok_or_else(|| unknown_trial(run, trial))?;
+        let st = trial_mut(&mut runs, run, trial)?;
         match st {
             // Action_completed again: the same Reward (a retry is safe)
             TrialState::Done(r) => return Ok(axum::Json(r.clone())),

@@ -97,6 +97,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
     }
     let outcome = o2a_runner::run(&exp, &opts, &bar())
         .with_context(|| format!("running {}", file.display()))?;
+    print_outcome(&outcome);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A finished run's table, and where it is.
+pub fn print_outcome(outcome: &o2a_runner::RunOutcome) {
     println!("{}", outcome.table_md);
     println!(
         "{} {}",
@@ -107,7 +113,6 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         },
         outcome.dir.display()
     );
-    Ok(ExitCode::SUCCESS)
 }
 
 pub fn pretrain(args: PretrainArgs) -> Result<ExitCode> {

@@ -192,16 +192,7 @@ pub fn execute(a: ExecuteArgs) -> Result<ExitCode> {
     };
     let outcome = o2a_runner::run_remote_sto(&exp, &opts, &bar(), &rewards)
         .with_context(|| format!("executing {} against {}", file.display(), a.server))?;
-    println!("{}", outcome.table_md);
-    println!(
-        "{} {}",
-        if outcome.resumed {
-            "resumed and finished:"
-        } else {
-            "finished:"
-        },
-        outcome.dir.display()
-    );
+    crate::commands::experiment::print_outcome(&outcome);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -333,36 +324,38 @@ fn bench_one(a: &ServeBenchArgs, extractor: &str) -> Result<String> {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let ex = &ready.method;
     let (f, s) = (a.frames, a.size);
-    let mut csv = String::new();
-    let lm = median(local_t);
-    let rm = median(remote_t);
-    csv.push_str(&format!(
-        "in-process,{ex},reward_latency,1,{},{f},{s},{lm:.6},{:.3},{threads}\n",
-        a.trials,
-        1.0 / lm
-    ));
-    csv.push_str(&format!(
-        "o2a-serve,{ex},reward_latency,1,{},{f},{s},{rm:.6},{:.3},{threads}\n",
-        a.trials,
-        1.0 / rm
-    ));
-    let em = median(extract_t);
-    csv.push_str(&format!(
-        "o2a-serve,{ex},server_extract,1,{},{f},{s},{em:.6},{:.3},{threads}\n",
-        a.trials,
-        1.0 / em
-    ));
-    csv.push_str(&format!(
-        "o2a-serve,{ex},throughput_rewards,{},{n},{f},{s},{:.6},{:.3},{threads}\n",
-        a.clients,
-        wall / n as f64,
-        n as f64 / wall
-    ));
-    csv.push_str(&format!(
-        "o2a-serve,{ex},throughput_requests,{},{n},{f},{s},{:.6},{:.3},{threads}\n",
-        a.clients,
-        wall / requests as f64,
-        requests as f64 / wall
-    ));
+    // one row: implementation, case, clients, trials, seconds per unit
+    let row = |imp: &str, case: &str, clients: usize, trials: usize, secs: f64| {
+        format!(
+            "{imp},{ex},{case},{clients},{trials},{f},{s},{secs:.6},{:.3},{threads}\n",
+            1.0 / secs
+        )
+    };
+    let csv = [
+        row("in-process", "reward_latency", 1, a.trials, median(local_t)),
+        row("o2a-serve", "reward_latency", 1, a.trials, median(remote_t)),
+        row(
+            "o2a-serve",
+            "server_extract",
+            1,
+            a.trials,
+            median(extract_t),
+        ),
+        row(
+            "o2a-serve",
+            "throughput_rewards",
+            a.clients,
+            n,
+            wall / n as f64,
+        ),
+        row(
+            "o2a-serve",
+            "throughput_requests",
+            a.clients,
+            n,
+            wall / requests as f64,
+        ),
+    ]
+    .concat();
     Ok(csv)
 }
