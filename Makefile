@@ -148,7 +148,7 @@ bench: $(O2A)
 	$(O2A) env xml --task push --shift I > target/bench-env.xml
 	python3 scripts/bench_mujoco_py.py target/bench-env.xml results/bench/env.csv 2000 push I
 	$(O2A) bench ddpg
-	$(O2A) bench serve --extractor hog,i3d
+	$(O2A) bench serve --extractor hog,i3d --trials 20
 	python3 scripts/bench_table.py results/bench
 	python3 scripts/bench_table.py results/bench serve
 
