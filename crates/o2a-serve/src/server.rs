@@ -363,11 +363,16 @@ fn spawn_extractor(shared: Arc<Shared>, loader: Loader) {
             drop(shared);
             while let Ok(job) = rx.recv() {
                 let t = Instant::now();
-                let out = loaded
-                    .reward
-                    .score_frames(&job.frames)
-                    .map(|(r, x)| (r, l2(&x, None), t.elapsed().as_secs_f64()))
-                    .map_err(|e| e.to_string());
+                // a panic inside the network fails this trial, not the server
+                let scored = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    loaded.reward.score_frames(&job.frames)
+                }));
+                let out = match scored {
+                    Ok(r) => r
+                        .map(|(r, x)| (r, l2(&x, None), t.elapsed().as_secs_f64()))
+                        .map_err(|e| e.to_string()),
+                    Err(_) => Err("the extractor panicked on these frames".to_string()),
+                };
                 let _ = job.reply.send(out);
             }
         });
@@ -902,6 +907,25 @@ async fn completed(
             }
         }
     };
+    // Scored in a task of its own: a client that disconnects while waiting
+    // drops this handler, not the scoring, so its retry finds the Reward.
+    let s2 = s.clone();
+    let scoring = tokio::spawn(async move { score(&s2, run, trial, frames).await });
+    match scoring.await {
+        Ok(Ok(msg)) => Ok(axum::Json(msg)),
+        Ok(Err(e)) => Err(extractor_failed(run, trial, &e)),
+        Err(e) => Err(extractor_failed(run, trial, &e.to_string())),
+    }
+}
+
+/// Sends a trial's frames to the extractor and records the outcome on the
+/// trial: its Reward, or why it failed.
+async fn score(
+    s: &Shared,
+    run: u64,
+    trial: u64,
+    frames: Vec<RgbImage>,
+) -> Result<RewardMessage, String> {
     let n = frames.len();
     let (reply, rx) = tokio::sync::oneshot::channel();
     let sent = s
@@ -930,7 +954,7 @@ async fn completed(
     };
     let mut runs = s.runs.lock().expect("runs lock");
     let entry = runs.get_mut(&run).and_then(|e| e.trials.get_mut(&trial));
-    match result {
+    match &result {
         Ok(msg) => {
             s.metrics.rewards.fetch_add(1, Ordering::Relaxed);
             s.metrics
@@ -940,8 +964,7 @@ async fn completed(
                 *st = TrialState::Done(msg.clone());
             }
             drop(runs);
-            log_reward(&s.state_dir, &msg);
-            Ok(axum::Json(msg))
+            log_reward(&s.state_dir, msg);
         }
         Err(e) => {
             // the frames are gone; the trial stays, closed, and says why
@@ -951,9 +974,9 @@ async fn completed(
                     message: e.clone(),
                 };
             }
-            Err(extractor_failed(run, trial, &e))
         }
     }
+    result
 }
 
 fn extractor_failed(run: u64, trial: u64, e: &str) -> ApiError {

@@ -489,3 +489,106 @@ fn it_binds_beyond_loopback_only_when_told_and_checks_its_token() {
     assert_eq!(t.len(), 64);
     assert_ne!(t, o2a_serve::server::generate_token());
 }
+
+/// A test encoder: the mean of the first pixel's red over the frames, after
+/// a pause; it fails on frames 17 pixels wide and panics on 13.
+struct Picky;
+
+impl o2a_learners::reward::ClipEncoder for Picky {
+    fn frames(&self) -> usize {
+        16
+    }
+    fn encode(&self, frames: &[RgbImage]) -> Result<Vec<f32>, o2a_learners::LearnError> {
+        std::thread::sleep(Duration::from_millis(300));
+        match frames[0].width() {
+            13 => panic!("picky encoder"),
+            17 => Err(o2a_learners::LearnError::Input {
+                path: "picky".into(),
+                message: "17 pixels wide".into(),
+            }),
+            _ => Ok(vec![
+                frames
+                    .iter()
+                    .map(|f| f.get_pixel(0, 0)[0] as f32)
+                    .sum::<f32>()
+                    / frames.len() as f32,
+            ]),
+        }
+    }
+}
+
+#[test]
+fn a_failing_a_panicking_or_a_slow_extractor_never_wedges_a_trial() {
+    let tmp = tempfile::tempdir().unwrap();
+    let demo = vec![RgbImage::from_pixel(8, 8, image::Rgb([10, 0, 0]))];
+    let server = Server::start(
+        ServeConfig {
+            listen: "127.0.0.1:0".parse().unwrap(),
+            allow_remote: false,
+            token: TOKEN.into(),
+            state_dir: tmp.path().join("state"),
+            limits: Limits::default(),
+        },
+        Box::new(move || {
+            let reward =
+                o2a_learners::reward::PerceptualReward::new("picky", Box::new(Picky), &demo)
+                    .unwrap();
+            let ready = o2a_serve::protocol::Ready {
+                schema: 1,
+                method: "picky".into(),
+                extractor: "test".into(),
+                frames: 16,
+                dim: 1,
+                demonstration: o2a_serve::protocol::Demonstration {
+                    source: "test".into(),
+                    sha256: "0".repeat(64),
+                    frames: 1,
+                    norm: 10.0,
+                },
+                weights: Default::default(),
+            };
+            Ok(o2a_serve::Loaded { reward, ready })
+        }),
+        false,
+    )
+    .unwrap();
+    server.wait_ready(Duration::from_secs(10)).unwrap();
+    let c = Client::new(&server.url(), TOKEN);
+    let run = c.new_run(None).unwrap();
+    let px = |w: u32, v: u8| RgbImage::from_pixel(w, 8, image::Rgb([v, 0, 0]));
+    // an error, then a panic: each trial says why, again on a retry
+    for w in [17, 13] {
+        let t = c.new_trial(run).unwrap();
+        c.send(run, t, "image/png", &png(&px(w, 1))).unwrap();
+        assert_eq!(
+            status_code(c.complete(run, t)),
+            (422, "extractor_failed".into()),
+            "{w}"
+        );
+        assert_eq!(
+            status_code(c.complete(run, t)),
+            (422, "extractor_failed".into()),
+            "{w}"
+        );
+    }
+    // a client that hangs up while its trial is scored: the retry gets the Reward
+    let t = c.new_trial(run).unwrap();
+    c.send(run, t, "image/png", &png(&px(8, 4))).unwrap();
+    {
+        let mut s = TcpStream::connect(server.addr()).unwrap();
+        write!(
+            s,
+            "POST /v1/runs/{run}/trials/{t}/completed HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer {TOKEN}\r\nContent-Length: 0\r\n\r\n"
+        )
+        .unwrap();
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    std::thread::sleep(Duration::from_millis(600));
+    let m = c.complete(run, t).unwrap();
+    // hand-worked: x_D = (10), x_R = (4): r = -6
+    assert_eq!(m.reward, -6.0);
+    assert_eq!(m.norm, 4.0);
+    // and the server still scores new trials
+    assert_eq!(c.reward_of(run, &[px(8, 10)]).unwrap().reward, 0.0);
+    server.shutdown().unwrap();
+}
