@@ -27,7 +27,7 @@ pub(crate) fn schema() -> u32 {
 }
 
 /// `GET /health`, the one call that needs no token.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct Health {
     pub schema: u32,
     pub status: String,
@@ -36,7 +36,7 @@ pub struct Health {
 }
 
 /// The demonstration the server holds.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct Demonstration {
     /// Where the server read it (as given on its command line).
     pub source: String,
@@ -48,7 +48,7 @@ pub struct Demonstration {
 }
 
 /// *Ready*: the extractor is loaded and the demonstration encoded.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct Ready {
     pub schema: u32,
     /// The reward method, as experiment files name it (`o2a_mixed_5c`, `baseline_r`, ...).
@@ -65,7 +65,7 @@ pub struct Ready {
 }
 
 /// `POST /v1/runs`: one learning run of one client.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct NewRun {
     #[serde(default = "schema")]
@@ -75,13 +75,13 @@ pub struct NewRun {
     pub label: Option<String>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct RunCreated {
     pub schema: u32,
     pub run: u64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct TrialCreated {
     pub schema: u32,
     pub run: u64,
@@ -89,7 +89,7 @@ pub struct TrialCreated {
 }
 
 /// The answer to *Image*.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct FramesAccepted {
     pub schema: u32,
     pub run: u64,
@@ -101,7 +101,7 @@ pub struct FramesAccepted {
 }
 
 /// *Reward*, the answer to *Action_completed*.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct RewardMessage {
     pub schema: u32,
     pub run: u64,
@@ -116,7 +116,7 @@ pub struct RewardMessage {
     pub seconds: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct TrialSummary {
     pub trial: u64,
     pub frames: usize,
@@ -125,7 +125,7 @@ pub struct TrialSummary {
 }
 
 /// `GET /v1/runs/{run}`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct RunSummary {
     pub schema: u32,
     pub run: u64,
@@ -134,7 +134,7 @@ pub struct RunSummary {
 }
 
 /// Every error: a stable code, and a sentence that says what to do.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct ErrorBody {
     pub schema: u32,
     /// `unauthorized`, `not_found`, `bad_json`, `bad_schema`, `bad_frame`,
@@ -144,3 +144,8 @@ pub struct ErrorBody {
     pub error: String,
     pub message: String,
 }
+
+/// A frame (PNG or JPEG) or a video file, as the body's bytes.
+#[derive(utoipa::ToSchema)]
+#[schema(value_type = String, format = Binary)]
+pub struct FrameBytes(pub Vec<u8>);

@@ -592,3 +592,90 @@ fn a_failing_a_panicking_or_a_slow_extractor_never_wedges_a_trial() {
     assert_eq!(c.reward_of(run, &[px(8, 10)]).unwrap().reward, 0.0);
     server.shutdown().unwrap();
 }
+
+#[test]
+fn the_openapi_description_lists_every_route_the_server_answers() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (server, _) = start(tmp.path(), Limits::default());
+    let (st, _) = raw(
+        server.addr(),
+        "GET /v1/openapi.json HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
+        b"",
+    );
+    assert_eq!(st, 401);
+    let url = format!("{}/v1/openapi.json", server.url());
+    let mut r = ureq::get(&url)
+        .header("Authorization", &format!("Bearer {TOKEN}"))
+        .call()
+        .unwrap();
+    let doc: serde_json::Value =
+        serde_json::from_str(&r.body_mut().read_to_string().unwrap()).unwrap();
+    let mut paths: Vec<String> = doc["paths"]
+        .as_object()
+        .unwrap()
+        .iter()
+        .flat_map(|(p, ops)| {
+            ops.as_object()
+                .unwrap()
+                .keys()
+                .map(move |m| format!("{m} {p}"))
+        })
+        .collect();
+    paths.sort();
+    assert_eq!(
+        paths,
+        [
+            "delete /v1/runs/{run}",
+            "get /health",
+            "get /metrics",
+            "get /v1/ready",
+            "get /v1/runs/{run}",
+            "post /v1/runs",
+            "post /v1/runs/{run}/trials",
+            "post /v1/runs/{run}/trials/{trial}/completed",
+            "post /v1/runs/{run}/trials/{trial}/frames",
+        ]
+    );
+    for schema in [
+        "Ready",
+        "RewardMessage",
+        "ErrorBody",
+        "NewRun",
+        "FramesAccepted",
+    ] {
+        assert!(doc["components"]["schemas"][schema].is_object(), "{schema}");
+    }
+    assert_eq!(
+        doc["components"]["securitySchemes"]["bearer"]["scheme"],
+        "bearer"
+    );
+    let frames =
+        &doc["paths"]["/v1/runs/{run}/trials/{trial}/frames"]["post"]["requestBody"]["content"];
+    assert!(
+        frames["image/png"].is_object() && frames["video/mp4"].is_object(),
+        "{frames}"
+    );
+    // every documented route answers (with the token): none falls through to 404
+    let c = Client::new(&server.url(), TOKEN);
+    let run = c.new_run(None).unwrap();
+    let trial = c.new_trial(run).unwrap();
+    for p in &paths {
+        let (method, path) = p.split_once(' ').unwrap();
+        let path = path
+            .replace("{run}", &run.to_string())
+            .replace("{trial}", &trial.to_string());
+        if method == "delete" {
+            continue;
+        }
+        let (st, body) = raw(
+            server.addr(),
+            &format!(
+                "{} {path} HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer {TOKEN}\r\nContent-Type: application/json\r\nContent-Length: 2\r\nConnection: close\r\n\r\n",
+                method.to_uppercase()
+            ),
+            b"{}",
+        );
+        assert!(!body.contains("no such endpoint"), "{p}: {st} {body}");
+    }
+    server.shutdown().unwrap();
+}

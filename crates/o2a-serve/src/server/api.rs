@@ -12,10 +12,13 @@ use axum::extract::{Path as UrlPath, Request, State};
 use axum::http::{HeaderMap, StatusCode, header};
 use axum::middleware::{self, Next};
 use axum::response::{IntoResponse, Response};
-use axum::routing::{get, post};
+use axum::routing::get;
 use image::RgbImage;
 use sha2::{Digest, Sha256};
 use subtle::ConstantTimeEq;
+use utoipa::OpenApi;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
 
 use super::upload::{
     Upload, bad_frame, check_schema, decode_image, decode_video, media_type, parse_json, read_body,
@@ -47,22 +50,60 @@ pub(super) fn not_found(what: String) -> ApiError {
     ApiError(StatusCode::NOT_FOUND, "not_found", what)
 }
 
+/// The routes, and the OpenAPI description utoipa generates from these
+/// same routes and their handlers (served at `/v1/openapi.json`).
 pub(super) fn router(shared: Arc<Shared>) -> Router {
-    let v1 = Router::new()
-        .route("/v1/ready", get(ready))
-        .route("/v1/runs", post(new_run))
-        .route("/v1/runs/{run}", get(run_summary).delete(delete_run))
-        .route("/v1/runs/{run}/trials", post(new_trial))
-        .route("/v1/runs/{run}/trials/{trial}/frames", post(frames))
-        .route("/v1/runs/{run}/trials/{trial}/completed", post(completed))
-        .route("/metrics", get(metrics))
+    let (v1, api) = OpenApiRouter::with_openapi(ApiDoc::openapi())
+        .routes(routes!(ready))
+        .routes(routes!(new_run))
+        .routes(routes!(run_summary, delete_run))
+        .routes(routes!(new_trial))
+        .routes(routes!(frames))
+        .routes(routes!(completed))
+        .routes(routes!(metrics))
+        .split_for_parts();
+    let (open, api_open) = OpenApiRouter::new()
+        .routes(routes!(health))
+        .split_for_parts();
+    let mut api = api;
+    api.merge(api_open);
+    let api = Arc::new(api);
+    let v1 = v1
+        .route(
+            "/v1/openapi.json",
+            get(move || {
+                let api = api.clone();
+                async move { axum::Json((*api).clone()) }
+            }),
+        )
         .layer(middleware::from_fn_with_state(shared.clone(), auth));
-    Router::new()
-        .route("/health", get(health))
-        .merge(v1)
+    open.merge(v1)
         .fallback(|| async { not_found("no such endpoint; see the README's API table".into()) })
         .layer(middleware::from_fn_with_state(shared.clone(), count))
         .with_state(shared)
+}
+
+/// The document-level part of the OpenAPI description: title, version, the
+/// bearer scheme. Paths and schemas come from the handlers.
+#[derive(utoipa::OpenApi)]
+#[openapi(
+    info(title = "o2a reward service", description = "Thesis §4.4.2's server: Ready, Image, Action_completed and Reward over HTTP; JSON bodies of schema 1."),
+    modifiers(&BearerScheme)
+)]
+struct ApiDoc;
+
+struct BearerScheme;
+
+impl utoipa::Modify for BearerScheme {
+    fn modify(&self, api: &mut utoipa::openapi::OpenApi) {
+        use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
+        api.components
+            .get_or_insert_with(Default::default)
+            .add_security_scheme(
+                "bearer",
+                SecurityScheme::Http(HttpBuilder::new().scheme(HttpAuthScheme::Bearer).build()),
+            );
+    }
 }
 
 pub(super) async fn count(State(s): State<Arc<Shared>>, req: Request, next: Next) -> Response {
@@ -99,6 +140,8 @@ pub(super) async fn auth(State(s): State<Arc<Shared>>, req: Request, next: Next)
     }
 }
 
+#[utoipa::path(get, path = "/health", tag = "service",
+    responses((status = 200, description = "Alive; `ready` once the extractor is loaded", body = Health)))]
 pub(super) async fn health(State(s): State<Arc<Shared>>) -> axum::Json<Health> {
     axum::Json(Health {
         schema: SCHEMA,
@@ -107,6 +150,10 @@ pub(super) async fn health(State(s): State<Arc<Shared>>) -> axum::Json<Health> {
     })
 }
 
+#[utoipa::path(get, path = "/v1/ready", tag = "messages", security(("bearer" = [])),
+    responses((status = 200, description = "Ready: the extractor is loaded", body = Ready),
+        (status = 503, description = "still loading", body = ErrorBody),
+        (status = 500, description = "the extractor failed to load", body = ErrorBody)))]
 pub(super) async fn ready(State(s): State<Arc<Shared>>) -> ApiResult<Ready> {
     match &*s.ready.lock().expect("ready lock") {
         Ok(Some(r)) => Ok(axum::Json(r.clone())),
@@ -128,6 +175,9 @@ pub(super) fn parse_id(text: &str, what: &str) -> Result<u64, ApiError> {
         .map_err(|_| not_found(format!("{what} '{text}' is not a number")))
 }
 
+#[utoipa::path(post, path = "/v1/runs", tag = "runs", security(("bearer" = [])),
+    request_body = NewRun,
+    responses((status = 200, body = RunCreated), (status = 400, body = ErrorBody)))]
 pub(super) async fn new_run(
     State(s): State<Arc<Shared>>,
     headers: HeaderMap,
@@ -159,6 +209,9 @@ pub(super) fn unknown_run(run: u64) -> ApiError {
     ))
 }
 
+#[utoipa::path(get, path = "/v1/runs/{run}", tag = "runs", security(("bearer" = [])),
+    params(("run" = u64, Path, description = "the run's id")),
+    responses((status = 200, body = RunSummary), (status = 404, body = ErrorBody)))]
 pub(super) async fn run_summary(
     State(s): State<Arc<Shared>>,
     UrlPath(run): UrlPath<String>,
@@ -189,6 +242,9 @@ pub(super) async fn run_summary(
     }))
 }
 
+#[utoipa::path(delete, path = "/v1/runs/{run}", tag = "runs", security(("bearer" = [])),
+    params(("run" = u64, Path, description = "the run's id")),
+    responses((status = 204, description = "deleted"), (status = 404, body = ErrorBody)))]
 pub(super) async fn delete_run(
     State(s): State<Arc<Shared>>,
     UrlPath(run): UrlPath<String>,
@@ -208,6 +264,9 @@ pub(super) async fn delete_run(
     Ok(StatusCode::NO_CONTENT)
 }
 
+#[utoipa::path(post, path = "/v1/runs/{run}/trials", tag = "runs", security(("bearer" = [])),
+    params(("run" = u64, Path, description = "the run's id")),
+    responses((status = 200, body = TrialCreated), (status = 400, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub(super) async fn new_trial(
     State(s): State<Arc<Shared>>,
     UrlPath(run): UrlPath<String>,
@@ -242,6 +301,18 @@ pub(super) async fn new_trial(
     }))
 }
 
+#[utoipa::path(post, path = "/v1/runs/{run}/trials/{trial}/frames", tag = "messages", security(("bearer" = [])),
+    params(("run" = u64, Path, description = "the run's id"), ("trial" = u64, Path, description = "the trial's id")),
+    request_body(description = "Image: one frame, or a video file with all its frames",
+        content((FrameBytes = "image/png"), (FrameBytes = "image/jpeg"), (FrameBytes = "video/mp4"),
+            (FrameBytes = "video/x-msvideo"), (FrameBytes = "video/x-matroska"), (FrameBytes = "video/webm"),
+            (FrameBytes = "video/quicktime"))),
+    responses((status = 200, body = FramesAccepted),
+        (status = 400, description = "the upload ended early", body = ErrorBody),
+        (status = 404, body = ErrorBody), (status = 409, body = ErrorBody),
+        (status = 413, description = "too large, or too many frames", body = ErrorBody),
+        (status = 415, body = ErrorBody), (status = 422, description = "not a decodable frame", body = ErrorBody),
+        (status = 503, description = "too many frames buffered", body = ErrorBody)))]
 pub(super) async fn frames(
     State(s): State<Arc<Shared>>,
     UrlPath((run, trial)): UrlPath<(String, String)>,
@@ -355,6 +426,11 @@ pub(super) fn open_trial_frames(s: &Shared, run: u64, trial: u64) -> Result<(), 
     }
 }
 
+#[utoipa::path(post, path = "/v1/runs/{run}/trials/{trial}/completed", tag = "messages", security(("bearer" = [])),
+    params(("run" = u64, Path, description = "the run's id"), ("trial" = u64, Path, description = "the trial's id")),
+    responses((status = 200, description = "Reward, the answer to Action_completed", body = RewardMessage),
+        (status = 404, body = ErrorBody), (status = 409, body = ErrorBody),
+        (status = 422, description = "no frames, or the extractor failed", body = ErrorBody)))]
 pub(super) async fn completed(
     State(s): State<Arc<Shared>>,
     UrlPath((run, trial)): UrlPath<(String, String)>,
@@ -489,6 +565,8 @@ pub(super) fn log_reward(state: &Path, msg: &RewardMessage) {
     }
 }
 
+#[utoipa::path(get, path = "/metrics", tag = "service", security(("bearer" = [])),
+    responses((status = 200, description = "Prometheus text format", content_type = "text/plain")))]
 /// Prometheus' text format, written by hand: seven series do not need a
 /// metrics registry crate.
 pub(super) async fn metrics(State(s): State<Arc<Shared>>) -> Response {
