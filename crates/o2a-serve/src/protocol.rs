@@ -69,6 +69,7 @@ pub struct Ready {
 #[serde(deny_unknown_fields)]
 pub struct NewRun {
     #[serde(default = "schema")]
+    #[schema(minimum = 1, maximum = 1)]
     pub schema: u32,
     /// A name for logs (say `real_push_V/o2a_mixed_5c/run0`).
     #[serde(default)]

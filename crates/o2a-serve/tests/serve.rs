@@ -237,10 +237,18 @@ fn bad_inputs_get_their_error_change_nothing_and_the_server_keeps_serving() {
         ("{\"schema\": 2}", "bad_schema"),
         ("{\"schema\": 1, \"lable\": \"x\"}", "bad_json"),
         ("[1, 2]", "bad_json"),
+        ("[]", "bad_json"),
+        ("\"schema\"", "bad_json"),
     ] {
         let (st, text) = json(body);
         assert_eq!(st, 400, "{body}: {text}");
         assert!(text.contains(&format!("\"{code}\"")), "{body}: {text}");
+    }
+
+    // no body, `null` and `{}` all mean the defaults
+    for body in ["", "null", "{}"] {
+        let (st, text) = json(body);
+        assert_eq!(st, 200, "{body:?}: {text}");
     }
 
     // frames that are not images, or not these

@@ -67,6 +67,8 @@ pub(super) fn router(shared: Arc<Shared>) -> Router {
         .split_for_parts();
     let mut api = api;
     api.merge(api_open);
+    // after the routes are in: it documents their 401s
+    utoipa::Modify::modify(&BearerScheme, &mut api);
     let api = Arc::new(api);
     let v1 = v1
         .route(
@@ -86,10 +88,10 @@ pub(super) fn router(shared: Arc<Shared>) -> Router {
 /// The document-level part of the OpenAPI description: title, version, the
 /// bearer scheme. Paths and schemas come from the handlers.
 #[derive(utoipa::OpenApi)]
-#[openapi(
-    info(title = "o2a reward service", description = "Thesis §4.4.2's server: Ready, Image, Action_completed and Reward over HTTP; JSON bodies of schema 1."),
-    modifiers(&BearerScheme)
-)]
+#[openapi(info(
+    title = "o2a reward service",
+    description = "Thesis §4.4.2's server: Ready, Image, Action_completed and Reward over HTTP; JSON bodies of schema 1."
+))]
 struct ApiDoc;
 
 struct BearerScheme;
@@ -97,12 +99,37 @@ struct BearerScheme;
 impl utoipa::Modify for BearerScheme {
     fn modify(&self, api: &mut utoipa::openapi::OpenApi) {
         use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
+        use utoipa::openapi::{RefOr, ResponseBuilder, content::ContentBuilder};
         api.components
             .get_or_insert_with(Default::default)
             .add_security_scheme(
                 "bearer",
                 SecurityScheme::Http(HttpBuilder::new().scheme(HttpAuthScheme::Bearer).build()),
             );
+        // every call that needs the token may answer 401
+        let unauthorized = ResponseBuilder::new()
+            .description("no token, or not the server's")
+            .content(
+                "application/json",
+                ContentBuilder::new()
+                    .schema(Some(RefOr::Ref(utoipa::openapi::Ref::from_schema_name(
+                        "ErrorBody",
+                    ))))
+                    .build(),
+            )
+            .build();
+        for item in api.paths.paths.values_mut() {
+            for op in [&mut item.get, &mut item.post, &mut item.delete]
+                .into_iter()
+                .flatten()
+            {
+                if op.security.as_ref().is_some_and(|s| !s.is_empty()) {
+                    op.responses
+                        .responses
+                        .insert("401".into(), RefOr::T(unauthorized.clone()));
+                }
+            }
+        }
     }
 }
 
@@ -176,7 +203,7 @@ pub(super) fn parse_id(text: &str, what: &str) -> Result<u64, ApiError> {
 }
 
 #[utoipa::path(post, path = "/v1/runs", tag = "runs", security(("bearer" = [])),
-    request_body = NewRun,
+    request_body(content = Option<NewRun>, description = "optional: an empty body is `{\"schema\": 1}`"),
     responses((status = 200, body = RunCreated), (status = 400, body = ErrorBody)))]
 pub(super) async fn new_run(
     State(s): State<Arc<Shared>>,

@@ -80,13 +80,26 @@ pub(super) fn parse_json<T: serde::de::DeserializeOwned>(
     } else {
         bytes
     };
-    serde_json::from_slice(text).map_err(|e| {
+    let bad = |e: String| {
         ApiError(
             StatusCode::BAD_REQUEST,
             "bad_json",
-            format!("{what}: not a valid body ({e}); send JSON such as {{\"schema\": {SCHEMA}}}"),
+            format!(
+                "{what}: not a valid body ({e}); send a JSON object such as {{\"schema\": {SCHEMA}}}"
+            ),
         )
-    })
+    };
+    // an object only: serde would also read a struct from an array
+    let mut value: serde_json::Value =
+        serde_json::from_slice(text).map_err(|e| bad(e.to_string()))?;
+    if value.is_null() {
+        // `null`, as an empty body: every field its default
+        value = serde_json::json!({});
+    }
+    if !value.is_object() {
+        return Err(bad("the body is not a JSON object".into()));
+    }
+    serde_json::from_value(value).map_err(|e| bad(e.to_string()))
 }
 
 pub(super) fn check_schema(schema: u32) -> Result<(), ApiError> {
