@@ -24,7 +24,8 @@ pub struct Timing {
     pub repeats: usize,
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+/// The median (the upper one of an even count).
+pub fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
 }

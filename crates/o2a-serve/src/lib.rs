@@ -92,20 +92,15 @@ pub fn load(m: &ServedMethod) -> Result<Loaded, ServeError> {
     let sha256 = o2a_data::dataset::video_sha256(&m.demo).map_err(o2a_runner::RunError::from)?;
     let reward = PerceptualReward::new(name.clone(), encoder, &demo.frames)
         .map_err(o2a_runner::RunError::from)?;
-    let mut weights = vec![];
-    if let Some(fc) = &m.frame_cnn {
-        weights = o2a_runner::sim::method_weights(
-            m.extractor.as_ref(),
-            std::slice::from_ref(&m.method),
-            fc,
-        );
-        if m.method != SimMethod::Baseline1 {
-            // the frame CNN's, listed first, is read by Baseline-1 only
-            weights.remove(0);
-        }
-    } else if let Some(x) = m.served_extractor() {
-        weights.push(x.weights);
-    }
+    // the one file this method reads: the frame CNN's, or its 3D CNN's
+    let weights: Vec<_> = match &m.method {
+        SimMethod::Baseline1 => m.frame_cnn.iter().map(|f| f.weights.clone()).collect(),
+        _ => m
+            .served_extractor()
+            .map(|x| x.weights)
+            .into_iter()
+            .collect(),
+    };
     let weights = o2a_runner::weights_checksums(&weights.iter().collect::<Vec<_>>())?;
     let extractor = match (&m.method, &m.extractor) {
         (SimMethod::Baseline1, _) => match &m.frame_cnn {

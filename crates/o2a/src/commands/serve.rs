@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use o2a_core::config::{ExperimentKind, ExtractorSpec, SimMethod, load_experiment};
+use o2a_model::bench::median;
 use o2a_serve::server::{generate_token, read_token};
 use o2a_serve::{Client, Limits, RemoteRewards, ServeConfig, ServedMethod, Server};
 
@@ -203,11 +204,6 @@ fn noise_clip(seed: u64, n: usize, size: u32) -> Vec<image::RgbImage> {
     (0..n)
         .map(|_| image::RgbImage::from_fn(size, size, |_, _| image::Rgb(rng.random())))
         .collect()
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
 }
 
 /// `o2a bench serve`: reward latency per clip in this process (the peer)
