@@ -122,6 +122,45 @@ impl std::fmt::Display for Shift {
     }
 }
 
+/// The scene the simulated worlds are built in.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, Serialize, Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Scene {
+    /// The thesis's own scene (`thesis-sim`'s `3link_gripper_push_2d_real_exp1*.xml`
+    /// and `pusher3dofreal.py`): joint ranges enforced, the reference start
+    /// pose, motors without gear, the camera at distance 3 and frames rendered
+    /// at 360x640, then resized, as the real demonstrations were framed.
+    #[default]
+    Thesis,
+    /// This project's first scene, in which every committed simulation result
+    /// up to issue 18's rerun was computed: unlimited joints, gear 10, the
+    /// camera at distance 6.5 rendering 112x112 directly.
+    Wide,
+}
+
+impl Scene {
+    pub const ALL: [Scene; 2] = [Scene::Thesis, Scene::Wide];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Scene::Thesis => "thesis",
+            Scene::Wide => "wide",
+        }
+    }
+
+    pub fn named(s: &str) -> Option<Scene> {
+        Scene::ALL.into_iter().find(|x| x.name() == s)
+    }
+}
+
+impl std::fmt::Display for Scene {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The real-robot tasks of §4.4 (Table 4.1, Fig 4.20), learned by STO on a
 /// UR5-like arm seen from above.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]

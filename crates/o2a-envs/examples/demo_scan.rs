@@ -1,12 +1,15 @@
 //! Prints the scripted and searched demonstrator completion of every task
-//! and shift, with the search's time: `cargo run --release -p o2a-envs --example demo_scan`.
+//! and shift, with the search's time, in a scene (thesis or wide):
+//! `cargo run --release -p o2a-envs --example demo_scan -- thesis`.
 use o2a_envs::demo::{DemoStyle, Plan, plan_for, run_plan};
-use o2a_envs::{Env, Shift, Task, WorldSpec};
+use o2a_envs::{Env, Scene, Shift, Task, WorldSpec};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let arg = std::env::args().nth(1).unwrap_or_else(|| "thesis".into());
+    let scene = Scene::named(&arg).ok_or("scene: thesis or wide")?;
     for task in [Task::Reach, Task::Push, Task::ReachPush] {
         for shift in Shift::ALL {
-            let mut env = Env::new(WorldSpec::new(task).with_shift(shift))?;
+            let mut env = Env::new(WorldSpec::in_scene(task, scene).with_shift(shift))?;
             let len = task.episode_len_steps();
             let plain = DemoStyle {
                 plan_search: false,

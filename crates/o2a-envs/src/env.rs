@@ -267,21 +267,37 @@ impl Env {
         self.data.forward();
     }
 
-    /// Renders the current state from `camera` at `width` x `height` (at most 512).
+    /// Renders the current state from `camera` at `width` x `height`. A
+    /// world with a `viewport` is rendered at the viewport's size and resized
+    /// (bilinear with a support widened to the scale, as PIL's `BILINEAR`,
+    /// which `scipy.misc.imresize` called in the thesis's scripts).
     pub fn render(
         &mut self,
         camera: &CameraSpec,
         width: usize,
         height: usize,
     ) -> Result<RgbImage, EnvError> {
-        render_with(
+        let (rw, rh) = match self.spec.viewport {
+            Some([vw, vh]) if width > 0 && height > 0 => (vw, vh),
+            _ => (width, height),
+        };
+        let img = render_with(
             &mut self.renderer,
             &self.model,
             &mut self.data,
             camera,
-            width,
-            height,
-        )
+            rw,
+            rh,
+        )?;
+        if (rw, rh) == (width, height) {
+            return Ok(img);
+        }
+        Ok(image::imageops::resize(
+            &img,
+            width as u32,
+            height as u32,
+            image::imageops::FilterType::Triangle,
+        ))
     }
 
     /// Renders with the world's own camera at the default 112x112.
@@ -305,9 +321,10 @@ pub(crate) fn render_with(
     height: usize,
 ) -> Result<RgbImage, EnvError> {
     let rerr = |e: &dyn std::fmt::Display| EnvError::Render(e.to_string());
-    if width == 0 || height == 0 || width > 512 || height > 512 {
+    let max = crate::world::MAX_RENDER_SIDE;
+    if width == 0 || height == 0 || width > max || height > max {
         return Err(EnvError::Render(format!(
-            "{width}x{height}: sizes must be 1..=512"
+            "{width}x{height}: sizes must be 1..={max}"
         )));
     }
     let rebuild = !matches!(slot, Some((_, w, h)) if *w == width && *h == height);

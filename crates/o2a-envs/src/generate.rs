@@ -96,9 +96,9 @@ pub fn synth_lmd_world(task: Task, i: usize, rng: &mut ChaCha8Rng) -> (WorldSpec
         }
         "morphology" => {
             w.arm = if rng.random_bool(0.5) {
-                ArmSpec::four_joint()
+                ArmSpec::wide_four_joint()
             } else {
-                let mut a = ArmSpec::thesis();
+                let mut a = ArmSpec::wide();
                 a.radius = rng.random_range(0.03..0.07);
                 a.colour = [rng.random_range(0.0..0.5); 3];
                 a.gripper = Gripper::Paddle {

@@ -12,6 +12,8 @@ pub struct Chain<'a> {
     pub links: &'a [f64],
     pub offsets: &'a [f64],
     pub tip_offset: f64,
+    /// Joint ranges the IK keeps to; `None` = unlimited.
+    pub ranges: Option<&'a [[f64; 2]]>,
 }
 
 impl Chain<'_> {
@@ -128,6 +130,11 @@ pub fn ik_weighted(
         let y = solve(m, e);
         for (qi, c) in q.iter_mut().zip(&jac) {
             *qi += (c[0] * y[0] + c[1] * y[1] + c[2] * y[2]).clamp(-0.3, 0.3);
+        }
+        if let Some(r) = arm.ranges {
+            for (qi, [lo, hi]) in q.iter_mut().zip(r) {
+                *qi = qi.clamp(*lo, *hi);
+            }
         }
     }
     q

@@ -16,7 +16,7 @@ pub mod robot;
 pub mod world;
 
 pub use env::{Env, Info, Observation};
-pub use world::{Shift, Task, WorldSpec};
+pub use world::{Scene, Shift, Task, WorldSpec};
 
 #[derive(Debug, thiserror::Error)]
 pub enum EnvError {

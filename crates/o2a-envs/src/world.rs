@@ -15,19 +15,34 @@
 //! goal box 0.2 x 0.2 x 0.01 (half-sizes) at (0, -1, -0.145) without contact; a
 //! white floor at z = -0.15; light from above; frame skip 5.
 //!
-//! **Deviation, measured**: with the joint ranges 1.5-3.0, 1.5-3.5 and 0.5-2.0
-//! rad enforced, neither the goal (0, -1) nor the object (0, 3) is reachable
-//! by this chain (closest tip distances 0.94 and 0.90 over a 31x41x31 grid of
-//! the ranges). The reach XML of appendix 6.6 does not set `limited`, which in
-//! the MuJoCo 1.x the thesis used meant the ranges were not enforced; we
-//! follow that: joints are unlimited, and the ranges' midpoints are the start
-//! configuration.
+//! Two scenes ([`Scene`]). **Thesis** ([`WorldSpec::thesis`]) follows the
+//! thesis author's own files in `thesis-sim` (read as a specification, not
+//! copied): `3link_gripper_push_2d_real_exp1*.xml` for the bodies and
+//! `pusher3dofreal.py` for the start pose and the camera. The first link is
+//! turned by 0.785 rad (a line appendix 6.6's listing lost), the joint ranges
+//! are enforced (`limited="true"` in the files' defaults) and the start pose is
+//! `reset_model`'s (1.7, 3.0, 1.5); with these the manipulator centre reaches
+//! the goal (0, -1) exactly (grid over the ranges). **Wide** ([`WorldSpec::new`])
+//! is this project's first scene, built before those files were at hand: the
+//! first link unturned, so that the goal lay 0.94 outside the ranges, hence
+//! unlimited joints, midpoint start, gear 10 and a camera at distance 6.5.
+//! Every simulation result committed before issue 18's rerun was computed in it.
+//!
+//! **Kept deviation, measured**: the files' disc (`size="0.1 0.0001"`, density
+//! 1e-5) sits at z 0, 0.075 above the links' plane, where no link can touch it
+//! (their capsules reach z -0.045): in those files a push is impossible, and
+//! they park it out of sight at (0, 3), so they are the reach world. The
+//! thesis scene's push puts the disc in the links' plane, 0.02 high
+//! ([`DISC_HALF_HEIGHT`]), starting in the gripper's V as the real push
+//! demonstrations do. Motors keep the files' gear 1: the scripted
+//! demonstrators complete reach and push within §4.3.2's 60 and 160 steps
+//! (0.996 and 0.995, `examples/demo_scan.rs`).
 
 use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-pub use o2a_core::task::{Shift, Task};
+pub use o2a_core::task::{Scene, Shift, Task};
 
 pub type Rgb = [f64; 3];
 
@@ -38,6 +53,38 @@ pub struct CameraSpec {
     pub distance: f64,
     pub azimuth_deg: f64,
     pub elevation_deg: f64,
+}
+
+impl CameraSpec {
+    /// `pusher3dofreal.py`'s `viewer_setup`: distance 3, elevation -90,
+    /// azimuth -90, looking at the model's centre (`stat.center` of
+    /// `3link_gripper_push_2d_real_exp1.xml`, 1.5189/1.0519/-0.075 by MuJoCo
+    /// 3.17, `scripts/thesis_scene_fixtures.py`) moved by (-1.5, -1.7).
+    pub fn thesis() -> Self {
+        CameraSpec {
+            lookat: [
+                1.518_933_032_596_819_6 - 1.5,
+                1.051_902_873_571_834 - 1.7,
+                -0.075,
+            ],
+            distance: 3.0,
+            azimuth_deg: -90.0,
+            elevation_deg: -90.0,
+        }
+    }
+
+    /// The same for the 4-joint world (`..._m4dof.xml`, centre 1.2515/0.9467,
+    /// moved by (-1.15, -1.7) as `viewer_setup` says for it).
+    pub fn thesis_four_joint() -> Self {
+        CameraSpec {
+            lookat: [
+                1.251_487_223_880_859_6 - 1.15,
+                0.946_732_244_044_199_9 - 1.7,
+                -0.075,
+            ],
+            ..Self::thesis()
+        }
+    }
 }
 
 impl Default for CameraSpec {
@@ -58,14 +105,35 @@ impl Default for CameraSpec {
 /// Gripper at the end of the last link.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Gripper {
-    /// Two fingers of two capsules each (base 0.15 long, splayed, then `finger` long).
-    TwoFinger { finger: f64, spread: f64 },
+    /// Two fingers of two capsules each: from the hand's origin splayed to
+    /// (`base`, ±`spread`), then `finger` long straight on.
+    TwoFinger {
+        /// Absent in worlds written before the thesis scene: the wide scene's 0.1.
+        #[serde(default = "wide_finger_base")]
+        base: f64,
+        finger: f64,
+        spread: f64,
+    },
     /// A flat paddle across the end of the last link (a different morphology
     /// for shift M): a capsule of `width` on a short stem.
     Paddle { width: f64 },
 }
 
-/// Where the disc rests in the two-finger V, behind the manipulator centre: with spread 0.15, capsule radius 0.03 and disc
+/// The largest side a frame is rendered at (the thesis's window is 640 wide).
+pub const MAX_RENDER_SIDE: usize = 640;
+
+/// The wide scene's finger base (the thesis's is 0.15).
+pub const WIDE_FINGER_BASE: f64 = 0.1;
+
+fn wide_finger_base() -> f64 {
+    WIDE_FINGER_BASE
+}
+
+fn wide_scene() -> Scene {
+    Scene::Wide
+}
+
+/// Where the disc rests in the wide scene's two-finger V, behind the manipulator centre: with spread 0.15, capsule radius 0.03 and disc
 /// radius 0.1 the disc touches both V bases with its centre 0.156 along the
 /// hand, 0.044 short of the centre point at 0.2.
 pub const HOLD_OFFSET: f64 = 0.044;
@@ -85,6 +153,29 @@ pub const PADDLE_STEM: f64 = 0.1;
 /// best 0.62 completion. Gear 10 makes the episode lengths of §4.3.2 feasible.
 pub const DEFAULT_GEAR: f64 = 10.0;
 
+/// The thesis's fixed palm: a capsule standing at the base, the links below
+/// its top (`3link_gripper_push_2d_real_exp1.xml`: radius 0.12 from z -0.1 to
+/// 0.1, the first link's body at z -0.075).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Palm {
+    pub radius: f64,
+    pub colour: Rgb,
+    /// Height of the plane the links (and the thesis scene's disc) move in.
+    pub link_z: f64,
+}
+
+impl Palm {
+    pub fn thesis() -> Self {
+        Palm {
+            radius: 0.12,
+            // The file writes "0.14117647 0.17647059 0.0. 0. 0. 1."; MuJoCo
+            // reads the first three numbers.
+            colour: [0.141_176_47, 0.176_470_59, 0.0],
+            link_z: -0.075,
+        }
+    }
+}
+
 /// A planar serial arm: revolute joints about z.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ArmSpec {
@@ -100,11 +191,52 @@ pub struct ArmSpec {
     pub gripper: Gripper,
     /// Motor gear (torque = gear x control, control in -3..3).
     pub gear: f64,
+    /// Joint ranges (rad), enforced; `None` = unlimited joints.
+    #[serde(default)]
+    pub ranges: Option<Vec<[f64; 2]>>,
+    /// A fixed palm at the base; `None` = the first link's body is the base.
+    #[serde(default)]
+    pub palm: Option<Palm>,
 }
 
 impl ArmSpec {
-    /// The thesis's 3-joint arm (appendix 6.6).
+    /// The thesis's 3-joint arm as `3link_gripper_push_2d_real_exp1.xml`
+    /// builds it and `pusher3dofreal.py`'s `reset_model` starts it.
     pub fn thesis() -> Self {
+        ArmSpec {
+            base: [1.0, 2.1],
+            links: vec![1.0, 1.1, 1.2],
+            offsets: vec![0.785, -0.785, -1.57],
+            init_q: vec![1.7, 3.0, 1.5],
+            radius: 0.03,
+            colour: [0.0, 0.0, 0.0],
+            gripper: Gripper::TwoFinger {
+                base: 0.15,
+                finger: 0.15,
+                spread: 0.15,
+            },
+            // The files' motors have no gear.
+            gear: 1.0,
+            ranges: Some(vec![[1.5, 3.0], [1.5, 3.5], [0.5, 2.0]]),
+            palm: Some(Palm::thesis()),
+        }
+    }
+
+    /// Shift M's 4-joint arm of `..._m4dof.xml`: links 0.95, 0.75, 0.75, 0.9,
+    /// the fourth joint unturned with range 0.5-2.0. `reset_model` sets only
+    /// the first three angles, so the fourth starts at 0, outside its range,
+    /// where MuJoCo's limit pushes it; we start it at the range's edge, 0.5.
+    pub fn thesis_four_joint() -> Self {
+        let mut a = Self::thesis();
+        a.links = vec![0.95, 0.75, 0.75, 0.9];
+        a.offsets = vec![0.785, -0.785, -1.57, 0.0];
+        a.init_q = vec![1.7, 3.0, 1.5, 0.5];
+        a.ranges = Some(vec![[1.5, 3.0], [1.5, 3.5], [0.5, 2.0], [0.5, 2.0]]);
+        a
+    }
+
+    /// The wide scene's 3-joint arm.
+    pub fn wide() -> Self {
         ArmSpec {
             base: [1.0, 2.1],
             links: vec![1.0, 1.1, 1.2],
@@ -114,16 +246,19 @@ impl ArmSpec {
             radius: 0.03,
             colour: [0.0, 0.0, 0.0],
             gripper: Gripper::TwoFinger {
+                base: WIDE_FINGER_BASE,
                 finger: 0.2,
                 spread: 0.15,
             },
             gear: DEFAULT_GEAR,
+            ranges: None,
+            palm: None,
         }
     }
 
-    /// Shift M's default: a 4-joint arm with other lengths, thicker links and
-    /// a rod end effector.
-    pub fn four_joint() -> Self {
+    /// The wide scene's shift M: a 4-joint arm with other lengths, thicker
+    /// links and a rod end effector.
+    pub fn wide_four_joint() -> Self {
         ArmSpec {
             base: [1.0, 2.1],
             links: vec![0.9, 0.8, 0.8, 0.8],
@@ -133,6 +268,8 @@ impl ArmSpec {
             colour: [0.25, 0.25, 0.25],
             gripper: Gripper::Paddle { width: 0.3 },
             gear: DEFAULT_GEAR,
+            ranges: None,
+            palm: None,
         }
     }
 
@@ -144,7 +281,7 @@ impl ArmSpec {
     /// manipulator's centre point (between the fingers / at the rod's middle).
     pub fn tip_offset(&self) -> f64 {
         match self.gripper {
-            Gripper::TwoFinger { finger, .. } => 0.1 + finger / 2.0,
+            Gripper::TwoFinger { base, finger, .. } => base + finger / 2.0,
             Gripper::Paddle { .. } => PADDLE_STEM,
         }
     }
@@ -184,7 +321,13 @@ impl ArmSpec {
     /// Where a pushed disc of radius `r` rests ahead of the manipulator centre.
     pub fn hold_offset(&self, r: f64) -> f64 {
         match self.gripper {
-            Gripper::TwoFinger { .. } => -HOLD_OFFSET,
+            // The wide scene's results used the rounded figure.
+            Gripper::TwoFinger { base, .. } if base == WIDE_FINGER_BASE => -HOLD_OFFSET,
+            // The disc touches both splayed bases: its centre lies
+            // (r + link radius) / sin(splay) along the hand.
+            Gripper::TwoFinger { base, spread, .. } => {
+                (r + self.radius) / spread.atan2(base).sin() - self.tip_offset()
+            }
             Gripper::Paddle { .. } => r + self.radius + 0.02,
         }
     }
@@ -201,6 +344,7 @@ impl ArmSpec {
             links: &self.links,
             offsets: &self.offsets,
             tip_offset: self.tip_offset(),
+            ranges: self.ranges.as_deref(),
         }
     }
 }
@@ -240,6 +384,9 @@ pub enum ClutterKind {
 /// Everything that makes one world.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WorldSpec {
+    /// Absent in worlds written before the thesis scene: wide.
+    #[serde(default = "wide_scene")]
+    pub scene: Scene,
     pub task: Task,
     pub arm: ArmSpec,
     pub object: ObjectSpec,
@@ -250,6 +397,10 @@ pub struct WorldSpec {
     pub camera: CameraSpec,
     /// Physics steps per environment step (appendix 6.6: 5).
     pub frame_skip: usize,
+    /// The window (width, height) frames are rendered at before being
+    /// resized to the size asked for; `None` = rendered at that size.
+    #[serde(default)]
+    pub viewport: Option<[usize; 2]>,
 }
 
 /// Parameter ranges of each shift, for sweeps (§5.2).
@@ -277,8 +428,9 @@ impl WorldSpec {
     /// from the middle of the joint ranges.
     pub fn new(task: Task) -> Self {
         let mut w = WorldSpec {
+            scene: Scene::Wide,
             task,
-            arm: ArmSpec::thesis(),
+            arm: ArmSpec::wide(),
             object: ObjectSpec {
                 shape: Shape::Cylinder,
                 size: 0.1,
@@ -291,9 +443,53 @@ impl WorldSpec {
             clutter: vec![],
             camera: CameraSpec::default(),
             frame_skip: 5,
+            viewport: None,
         };
         w.place_for_task();
         w
+    }
+
+    /// The demonstration domain of a task in the thesis's scene (module doc):
+    /// a red disc (radius 0.1) and the blue goal box at (0, -1) on a white
+    /// floor, seen from distance 3 in a 640x360 window (`pusher3dofreal.py`'s
+    /// `viewersize`, (72*5, 128*5) as height, width). For reach the disc is
+    /// parked out of sight, as the files park it at (0, 3); for push it
+    /// starts in the gripper's V, as in the real demonstrations
+    /// (`thesis-demos/push/gripper_0deg`).
+    pub fn thesis(task: Task) -> Self {
+        let mut w = WorldSpec {
+            scene: Scene::Thesis,
+            task,
+            arm: ArmSpec::thesis(),
+            object: ObjectSpec {
+                shape: Shape::Cylinder,
+                size: 0.1,
+                colour: [1.0, 0.0, 0.0],
+                start: [0.0, 3.0],
+            },
+            goal: [0.0, -1.0],
+            goal_colour: [0.0, 0.0, 1.0],
+            floor_colour: [1.0, 1.0, 1.0],
+            clutter: vec![],
+            camera: CameraSpec::thesis(),
+            frame_skip: 5,
+            viewport: Some([640, 360]),
+        };
+        w.place_for_task();
+        w
+    }
+
+    /// The demonstration domain of `task` in `scene`.
+    pub fn in_scene(task: Task, scene: Scene) -> Self {
+        match scene {
+            Scene::Thesis => Self::thesis(task),
+            Scene::Wide => Self::new(task),
+        }
+    }
+
+    /// Height of the disc's centre: in the plane of the links.
+    pub fn object_z(&self) -> f64 {
+        self.arm.palm.map_or(0.0, |p| p.link_z)
     }
 
     /// Lays out the task after the arm changed: for reach-push the disc lies
@@ -314,7 +510,14 @@ impl WorldSpec {
     /// For push, sets the start configuration to [`Self::hold_configuration`].
     pub fn place_arm_behind_object(&mut self) {
         // Reach-push starts away from the disc: reaching it is half the task.
-        if self.task == Task::Push {
+        if self.task == Task::Push && self.scene == Scene::Thesis {
+            // The thesis's start pose stays; the disc goes into the hand.
+            let q = &self.arm.init_q;
+            let t = self.arm.tip(q);
+            let a: f64 = self.arm.offsets.iter().zip(q).map(|(o, v)| o + v).sum();
+            let h = self.arm.hold_offset(self.object.size);
+            self.object.start = [t[0] + h * a.cos(), t[1] + h * a.sin()];
+        } else if self.task == Task::Push {
             self.arm.init_q = self.hold_configuration();
         }
     }
@@ -356,6 +559,9 @@ impl WorldSpec {
 
     /// This world under `shift`, at the shift's default degree.
     pub fn with_shift(mut self, shift: Shift) -> Self {
+        if self.scene == Scene::Thesis {
+            return self.with_thesis_shift(shift);
+        }
         match shift {
             Shift::I => {}
             // §4.3.2: the viewpoint shift used elevations -48 and -38.
@@ -382,11 +588,56 @@ impl WorldSpec {
                 self.floor_colour = [0.93, 0.87, 0.75];
             }
             Shift::M => {
-                self.arm = ArmSpec::four_joint();
+                self.arm = ArmSpec::wide_four_joint();
                 self.place_for_task();
             }
             Shift::LL => self.goal[0] -= 1.0,
             Shift::LR => self.goal[0] += 1.0,
+        }
+        self
+    }
+
+    /// The thesis scene's shifts, from the variants of its files where one
+    /// exists: Obj as `..._Obj1.xml` (green instead of the task's red or blue),
+    /// BG as `..._BG.xml` (a green box and a black ellipsoid, floor still
+    /// white), M as `..._m4dof.xml` with its own camera, V and Obj+V at the
+    /// elevations -48 and -38 of `viewer_setup`, and L-L / L-R with the goal at
+    /// (1, -0.8) / (-1, -0.8), the two target positions `..._reward_eval_*.xml`
+    /// note, left and right of the image. Within the joint ranges the
+    /// manipulator centre reaches (1, -0.8) but comes only within 0.13 of
+    /// (-1, -0.8).
+    fn with_thesis_shift(mut self, shift: Shift) -> Self {
+        const GREEN: Rgb = [0.0, 1.0, 0.0];
+        match shift {
+            Shift::I => {}
+            Shift::V => self.camera.elevation_deg = -48.0,
+            Shift::Obj => self.shift_object_colour(GREEN),
+            Shift::ObjV => {
+                self.shift_object_colour(GREEN);
+                self.camera.elevation_deg = -38.0;
+            }
+            Shift::BG => {
+                self.clutter = vec![
+                    ClutterSpec {
+                        kind: ClutterKind::Box([0.1, 0.1, 0.1]),
+                        pos: [1.2, -0.9],
+                        colour: GREEN,
+                    },
+                    ClutterSpec {
+                        kind: ClutterKind::Ellipsoid([0.1, 0.1, 0.1]),
+                        pos: [1.9, -0.6],
+                        colour: [0.0, 0.0, 0.0],
+                    },
+                ];
+            }
+            Shift::M => {
+                self.arm = ArmSpec::thesis_four_joint();
+                self.camera.lookat = CameraSpec::thesis_four_joint().lookat;
+                self.place_for_task();
+            }
+            // The camera looks down with -y up, so +x is the image's left.
+            Shift::LL => self.goal = [1.0, -0.8],
+            Shift::LR => self.goal = [-1.0, -0.8],
         }
         self
     }
@@ -441,7 +692,10 @@ impl WorldSpec {
             }
             Shift::M => {
                 if d >= 0.5 {
-                    w.arm = ArmSpec::four_joint();
+                    w.arm = match w.scene {
+                        Scene::Thesis => ArmSpec::thesis_four_joint(),
+                        Scene::Wide => ArmSpec::wide_four_joint(),
+                    };
                 }
                 w.arm.radius = lerp1(ranges::LINK_RADIUS, d);
                 w.place_for_task();
@@ -481,6 +735,21 @@ impl WorldSpec {
                 "lengths and sizes must be positive".into(),
             ));
         }
+        if let Some(r) = &a.ranges {
+            if r.len() != n || r.iter().any(|[lo, hi]| !(lo < hi)) {
+                return Err(crate::EnvError::Spec(format!(
+                    "arm has {n} joints and {} ranges; give one [low, high] with low < high per joint",
+                    r.len()
+                )));
+            }
+        }
+        if let Some([w, h]) = self.viewport {
+            if w == 0 || h == 0 || w > MAX_RENDER_SIDE || h > MAX_RENDER_SIDE {
+                return Err(crate::EnvError::Spec(format!(
+                    "viewport {w}x{h}: sides must be 1..={MAX_RENDER_SIDE}"
+                )));
+            }
+        }
         if self.frame_skip == 0 {
             return Err(crate::EnvError::Spec(
                 "frame_skip must be at least 1".into(),
@@ -496,24 +765,52 @@ impl WorldSpec {
         let _ = writeln!(x, "<mujoco model=\"o2a_{}\">", self.task.name());
         x.push_str("  <compiler inertiafromgeom=\"true\" angle=\"radian\" autolimits=\"true\"/>\n");
         x.push_str("  <option timestep=\"0.01\" gravity=\"0 0 0\" iterations=\"20\" integrator=\"Euler\"/>\n");
-        // Shadows and multisampling off: 40x faster on llvmpipe.
-        x.push_str("  <visual>\n    <global offwidth=\"512\" offheight=\"512\"/>\n    <quality shadowsize=\"0\" offsamples=\"0\"/>\n    <headlight ambient=\"0.4 0.4 0.4\" diffuse=\"0.5 0.5 0.5\" specular=\"0 0 0\"/>\n  </visual>\n");
+        // Shadows and multisampling off: 40x faster on llvmpipe. The thesis
+        // scene keeps MuJoCo's default headlight, as its files do.
+        match self.scene {
+            Scene::Wide => x.push_str("  <visual>\n    <global offwidth=\"512\" offheight=\"512\"/>\n    <quality shadowsize=\"0\" offsamples=\"0\"/>\n    <headlight ambient=\"0.4 0.4 0.4\" diffuse=\"0.5 0.5 0.5\" specular=\"0 0 0\"/>\n  </visual>\n"),
+            Scene::Thesis => {
+                let _ = writeln!(
+                    x,
+                    "  <visual>\n    <global offwidth=\"{MAX_RENDER_SIDE}\" offheight=\"{MAX_RENDER_SIDE}\"/>\n    <quality shadowsize=\"0\" offsamples=\"0\"/>\n  </visual>"
+                );
+            }
+        }
         x.push_str("  <default>\n    <joint armature=\"0.04\" damping=\"1\"/>\n    <geom friction=\".8 .1 .1\" density=\"300\" margin=\"0.002\" condim=\"1\" contype=\"1\" conaffinity=\"1\"/>\n  </default>\n");
         x.push_str("  <worldbody>\n");
         x.push_str(
             "    <light diffuse=\".9 .9 .9\" pos=\"0 0 5\" dir=\"0 0 -1\" castshadow=\"false\"/>\n",
         );
+        // The thesis's floor is 4 x 4 (half-sizes) about (0, 0.5).
+        let floor = match self.scene {
+            Scene::Wide => 8,
+            Scene::Thesis => 4,
+        };
         let _ = writeln!(
             x,
-            "    <geom name=\"floor\" type=\"plane\" pos=\"0 0.5 -0.15\" size=\"8 8 0.1\" rgba=\"{}\" contype=\"0\" conaffinity=\"0\"/>",
+            "    <geom name=\"floor\" type=\"plane\" pos=\"0 0.5 -0.15\" size=\"{floor} {floor} 0.1\" rgba=\"{}\" contype=\"0\" conaffinity=\"0\"/>",
             c(self.floor_colour)
         );
         // The arm.
         let a = &self.arm;
         let mut indent = String::from("    ");
+        if let Some(p) = a.palm {
+            let _ = writeln!(
+                x,
+                "{indent}<body name=\"palm\" pos=\"{} {} 0\">\n{indent}  <geom name=\"palm_geom\" type=\"capsule\" fromto=\"0 0 -0.1 0 0 0.1\" size=\"{}\" rgba=\"{}\"/>",
+                a.base[0],
+                a.base[1],
+                p.radius,
+                c(p.colour)
+            );
+            indent.push_str("  ");
+        }
         for i in 0..a.links.len() {
             let (pos, name) = if i == 0 {
-                (format!("{} {} 0", a.base[0], a.base[1]), "palm".to_string())
+                match a.palm {
+                    Some(p) => (format!("0 0 {}", p.link_z), "link0".to_string()),
+                    None => (format!("{} {} 0", a.base[0], a.base[1]), "palm".to_string()),
+                }
             } else {
                 (format!("{} 0 0", a.links[i - 1]), format!("link{i}"))
             };
@@ -522,9 +819,13 @@ impl WorldSpec {
                 "{indent}<body name=\"{name}\" pos=\"{pos}\" axisangle=\"0 0 1 {}\">",
                 a.offsets[i]
             );
+            let range = match &a.ranges {
+                Some(r) => format!(" range=\"{} {}\"", r[i][0], r[i][1]),
+                None => String::new(),
+            };
             let _ = writeln!(
                 x,
-                "{indent}  <joint name=\"j{i}\" type=\"hinge\" pos=\"0 0 0\" axis=\"0 0 1\"/>"
+                "{indent}  <joint name=\"j{i}\" type=\"hinge\" pos=\"0 0 0\" axis=\"0 0 1\"{range}/>"
             );
             let _ = writeln!(
                 x,
@@ -539,18 +840,22 @@ impl WorldSpec {
         let _ = writeln!(x, "{indent}<body name=\"hand\" pos=\"{last} 0 0\">");
         let r = a.radius;
         match a.gripper {
-            Gripper::TwoFinger { finger, spread } => {
+            Gripper::TwoFinger {
+                base,
+                finger,
+                spread,
+            } => {
                 for (k, s) in [(0, 1.0), (1, -1.0)] {
                     let y = s * spread;
                     let _ = writeln!(
                         x,
-                        "{indent}  <geom name=\"finger{k}_base\" type=\"capsule\" fromto=\"0 0 0 0.1 {y} 0\" size=\"{r}\" rgba=\"{}\"/>",
+                        "{indent}  <geom name=\"finger{k}_base\" type=\"capsule\" fromto=\"0 0 0 {base} {y} 0\" size=\"{r}\" rgba=\"{}\"/>",
                         c(a.colour)
                     );
                     let _ = writeln!(
                         x,
-                        "{indent}  <geom name=\"finger{k}_tip\" type=\"capsule\" fromto=\"0.1 {y} 0 {} {y} 0\" size=\"{r}\" rgba=\"{}\"/>",
-                        0.1 + finger,
+                        "{indent}  <geom name=\"finger{k}_tip\" type=\"capsule\" fromto=\"{base} {y} 0 {} {y} 0\" size=\"{r}\" rgba=\"{}\"/>",
+                        base + finger,
                         c(a.colour)
                     );
                 }
@@ -576,7 +881,7 @@ impl WorldSpec {
             a.tip_offset()
         );
         let _ = writeln!(x, "{indent}</body>");
-        for _ in 0..a.links.len() {
+        for _ in 0..a.links.len() + usize::from(a.palm.is_some()) {
             indent.truncate(indent.len() - 2);
             let _ = writeln!(x, "{indent}</body>");
         }
@@ -590,8 +895,10 @@ impl WorldSpec {
         };
         let _ = writeln!(
             x,
-            "    <body name=\"object\" pos=\"{} {} 0\">",
-            start[0], start[1]
+            "    <body name=\"object\" pos=\"{} {} {}\">",
+            start[0],
+            start[1],
+            self.object_z()
         );
         let geom = match o.shape {
             Shape::Cylinder => format!("type=\"cylinder\" size=\"{} {DISC_HALF_HEIGHT}\"", o.size),

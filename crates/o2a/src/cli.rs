@@ -354,6 +354,10 @@ pub struct WorldArgs {
     /// without it the shift's default of Table 4.3 is used.
     #[arg(long)]
     pub degree: Option<f64>,
+    /// Scene: thesis (the thesis's own, as its files build it) or wide (the
+    /// one the simulation results before issue 18's rerun used).
+    #[arg(long, default_value = "thesis")]
+    pub scene: String,
 }
 
 impl WorldArgs {
@@ -370,7 +374,9 @@ impl WorldArgs {
                 self.shift
             )
         })?;
-        let base = o2a_envs::WorldSpec::new(task);
+        let scene = o2a_envs::Scene::named(&self.scene)
+            .with_context(|| format!("unknown --scene '{}'; use thesis or wide", self.scene))?;
+        let base = o2a_envs::WorldSpec::in_scene(task, scene);
         Ok(match self.degree {
             Some(d) if (0.0..=1.0).contains(&d) => base.with_shift_degree(shift, d),
             Some(d) => bail!("--degree {d} must be in 0..=1"),
