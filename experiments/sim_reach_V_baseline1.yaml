@@ -8,6 +8,10 @@ description: |
   self-trained VGG16/8 stand-in; compare their Pearson r with the oracle.
 produces: ["Baseline-1 on ImageNet EfficientNet-Lite0 (reduced)"]
 sim:
+  # As its committed results were run, before issue 18's rerun: the wide
+  # scene and the scripted demonstrator.
+  scene: wide
+  demo: simulator
   task: reach
   shift: V
   runs: 3

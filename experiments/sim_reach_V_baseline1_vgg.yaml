@@ -7,6 +7,10 @@ description: |
   Everything else as sim_reach_V_baseline1 (3 runs x 10 episodes).
 produces: ["Baseline-1 on the VGG16/8 stand-in (reduced)"]
 sim:
+  # As its committed results were run, before issue 18's rerun: the wide
+  # scene and the scripted demonstrator.
+  scene: wide
+  demo: simulator
   task: reach
   shift: V
   runs: 3

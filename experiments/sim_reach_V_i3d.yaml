@@ -16,6 +16,10 @@ extractor:
   weights_seed: null
   num_classes: null
 sim:
+  # As its committed results were run, before issue 18's rerun: the wide
+  # scene and the scripted demonstrator.
+  scene: wide
+  demo: simulator
   task: reach
   shift: V
   methods: [o2a_mixed_5c, o2a_logits, baseline_r, oracle]

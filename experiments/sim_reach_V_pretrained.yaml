@@ -12,6 +12,10 @@ extractor:
   weights: ../weights/c3d_cpu_generic20.safetensors
   weights_seed: null   # the base sets one for its random weights
 sim:
+  # As its committed results were run, before issue 18's rerun: the wide
+  # scene and the scripted demonstrator.
+  scene: wide
+  demo: simulator
   task: reach
   shift: V
   methods: [o2a_pool5, o2a_fc6, oracle]

@@ -15,7 +15,7 @@ use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
 use o2a_learners::reward::Trial;
 
-use crate::sim::{demonstration, domains, task_shift};
+use crate::sim::{demonstration, worlds};
 use crate::{Progress, RunError, RunOutcome};
 
 pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
@@ -25,8 +25,8 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     })?;
     let (mut rd, opened) = crate::open_run(exp, dir)?;
     let (demo, demo_completion) = demonstration(exp)?;
-    let (task, shift) = task_shift(exp);
-    let (_, learn_world) = domains(task, shift, s.degree);
+    let task = s.task;
+    let (_, learn_world) = worlds(s);
     let steps = s.steps.unwrap_or(task.episode_len_steps());
     progress.start("graded clips", s.extents.len() as u64);
     let mut clips = Vec::new();

@@ -25,7 +25,7 @@ use o2a_core::config::{
 };
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
-use o2a_envs::{Env, Shift, Task, WorldSpec};
+use o2a_envs::{Env, Scene, Shift, Task, WorldSpec};
 use o2a_learners::ddpg::DdpgConfig;
 use o2a_learners::optimiser::Episodes;
 use o2a_learners::protocol::{
@@ -44,8 +44,13 @@ use crate::{Progress, RunError, RunOutcome};
 /// clutter, target layout) and the demonstration is recorded in world I;
 /// for M the demonstrator has the other morphology (the thesis's human hand;
 /// here the 4-joint arm) and the learner is the thesis's 3-joint arm.
-pub fn domains(task: Task, shift: Shift, degree: Option<f64>) -> (WorldSpec, WorldSpec) {
-    let base = WorldSpec::new(task);
+pub fn domains(
+    scene: Scene,
+    task: Task,
+    shift: Shift,
+    degree: Option<f64>,
+) -> (WorldSpec, WorldSpec) {
+    let base = WorldSpec::in_scene(task, scene);
     let shifted = match degree {
         Some(d) => base.clone().with_shift_degree(shift, d),
         None => base.clone().with_shift(shift),
@@ -55,6 +60,67 @@ pub fn domains(task: Task, shift: Shift, degree: Option<f64>) -> (WorldSpec, Wor
     } else {
         (base, shifted)
     }
+}
+
+/// The demonstration and learning worlds of a `sim:` section. With the
+/// thesis's real demonstration the learner's world keeps only the part of
+/// the shift the recording does not already carry ([`thesis_demo`]).
+pub fn worlds(s: &SimSpec) -> (WorldSpec, WorldSpec) {
+    let shift = match s.demo {
+        DemoSource::Thesis => thesis_demo(s.task, s.shift).map_or(s.shift, |(_, l)| l),
+        _ => s.shift,
+    };
+    domains(s.scene, s.task, shift, s.degree)
+}
+
+/// The real demonstration of `../shared/data/thesis-demos` a simulated task
+/// learns from under `shift`, and the shift its learner's world keeps
+/// (`experiments/README.md` gives the reasons):
+/// - I, Obj, BG, L-L, L-R: the hand-held gripper tool at 0°, the recording
+///   the thesis scene frames (gripper below, blue target above); the learner's
+///   world carries the shift, as Table 4.3 puts it in the learning domain;
+/// - V: a recording the demos' README marks as another viewpoint (push: the
+///   camera turned by 45°; reach: the tool seen from the side), against the
+///   learner's unshifted view; Obj+V: the same with the learner's object
+///   recoloured (push: the 90° recording);
+/// - M: the bare human hand (§4.3.2: "demonstrations with a human hand (reaching
+///   and pushing tasks)") against the learner's 3-joint arm.
+///
+/// Reach-push has no recording (§4.3.7 used its own clips): `None`.
+pub fn thesis_demo(task: Task, shift: Shift) -> Option<(&'static str, Shift)> {
+    let (zero, side, other, hand) = match task {
+        Task::Reach => (
+            "reach/gripper_0deg",
+            "reach/gripper_side_0deg",
+            "reach/gripper_side_0deg",
+            "reach/human_0deg",
+        ),
+        Task::Push => (
+            "push/gripper_0deg",
+            "push/gripper_45deg",
+            "push/gripper_90deg",
+            "push/human_0deg",
+        ),
+        Task::ReachPush => return None,
+    };
+    Some(match shift {
+        Shift::V => (side, Shift::I),
+        Shift::ObjV => (other, Shift::Obj),
+        Shift::M => (hand, Shift::I),
+        s => (zero, s),
+    })
+}
+
+/// The folder of the thesis's real demonstration for `s`.
+pub fn thesis_demo_path(s: &SimSpec, source: &Path) -> Result<(PathBuf, &'static str), RunError> {
+    let (rel, _) = thesis_demo(s.task, s.shift).ok_or_else(|| RunError::Input {
+        path: source.to_path_buf(),
+        message: format!(
+            "sim.demo: thesis has no real demonstration of {}; set sim.demo to simulator or to a recording",
+            s.task
+        ),
+    })?;
+    Ok((o2a_data::find_data("thesis-demos")?.join(rel), rel))
 }
 
 /// A finished unit.
@@ -226,10 +292,10 @@ pub fn method_weights(
 /// demonstration domain, or read from `sim.demo`.
 pub fn demonstration(exp: &Experiment) -> Result<(o2a_data::Clip, Option<f64>), RunError> {
     let s = exp.sim.as_ref().expect("sim spec");
-    let (task, shift) = task_shift(exp);
+    let task = s.task;
     match &s.demo {
         DemoSource::Simulator => {
-            let (demo_world, _) = domains(task, shift, s.degree);
+            let (demo_world, _) = worlds(s);
             let mut env = Env::new(demo_world)?;
             let cam = env.spec.camera;
             let steps = s.steps.unwrap_or(task.episode_len_steps());
@@ -237,13 +303,12 @@ pub fn demonstration(exp: &Experiment) -> Result<(o2a_data::Clip, Option<f64>), 
                 record_demo(&mut env, DemoStyle::default(), steps, &cam, s.render_size)?;
             Ok((clip, Some(completion)))
         }
+        DemoSource::Thesis => {
+            let (p, _) = thesis_demo_path(s, &exp.source_file)?;
+            Ok((o2a_data::read_frame_folder(&p)?, None))
+        }
         DemoSource::Path(p) => Ok((o2a_data::read_frame_folder(p)?, None)),
     }
-}
-
-pub(crate) fn task_shift(exp: &Experiment) -> (Task, Shift) {
-    let s = exp.sim.as_ref().expect("sim spec");
-    (s.task, s.shift)
 }
 
 fn unit_paths(dir: &Path, method: &str, run: usize) -> (PathBuf, PathBuf) {
@@ -284,8 +349,8 @@ fn run_unit(
         return Ok(r);
     }
     let device = Device::Cpu;
-    let (task, shift) = task_shift(exp);
-    let (_, learn_world) = domains(task, shift, s.degree);
+    let task = s.task;
+    let (_, learn_world) = worlds(s);
     let reward = method_reward(exp, &s.frame_cnn, method, &demo.frames, &device)?;
     let cnn = match s.state {
         StateMode::Image => Some(frame_cnn(&s.frame_cnn, &device)?),
@@ -398,11 +463,19 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     let (mut rd, opened) = crate::open_run(exp, dir)?;
     let (demo, demo_completion) = demonstration(exp)?;
     // A resumed run must see the demonstration and weights it started with.
-    if let DemoSource::Path(p) = &s.demo {
-        let demo_sha = o2a_data::dataset::video_sha256(p)?;
+    let recorded = match &s.demo {
+        DemoSource::Path(p) => Some((p.clone(), p.display().to_string())),
+        DemoSource::Thesis => {
+            let (p, rel) = thesis_demo_path(s, &exp.source_file)?;
+            Some((p, format!("thesis-demos/{rel}")))
+        }
+        DemoSource::Simulator => None,
+    };
+    if let Some((p, name)) = recorded {
+        let demo_sha = o2a_data::dataset::video_sha256(&p)?;
         rd.check_and_record(
             o2a_core::results::Inputs::Dataset,
-            [(p.display().to_string(), demo_sha)].into(),
+            [(name, demo_sha)].into(),
         )?;
     }
     rd.check_and_record(
@@ -502,8 +575,8 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     }
     rd.write_file("episodes.csv", episodes_csv.as_bytes())?;
     // The learning world's goal, for the trajectory maps.
-    let (task, shift) = task_shift(exp);
-    let (_, learn_world) = domains(task, shift, s.degree);
+    let task = s.task;
+    let (_, learn_world) = worlds(s);
     rd.write_file(
         "world.json",
         format!(
@@ -543,6 +616,13 @@ fn table(exp: &Experiment, sums: &[MethodSummary], demo_completion: Option<f64>)
             "Demonstration: the simulator's scripted demonstrator in the demonstration domain (a stand-in for the thesis's real demonstration), completion {c:.3}.\n"
         ),
         (DemoSource::Path(p), _) => format!("Demonstration: {} (real video frames).\n", p.display()),
+        (DemoSource::Thesis, _) => match thesis_demo(s.task, s.shift) {
+            Some((rel, learner)) => format!(
+                "Demonstration: the thesis's real recording `thesis-demos/{rel}` (§4.3.2); the learner's world is under shift {learner} of the {} scene.\n",
+                s.scene
+            ),
+            None => String::new(),
+        },
         _ => String::new(),
     });
     if let Some(x) = &exp.extractor {

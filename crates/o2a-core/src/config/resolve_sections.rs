@@ -43,7 +43,17 @@ pub(super) fn resolve_sim(
     };
     let demo = match x.demo.as_deref() {
         None | Some("simulator") => DemoSource::Simulator,
+        Some("thesis") => DemoSource::Thesis,
         Some(p) => DemoSource::Path(r.path("sim.demo", p)),
+    };
+    let scene = match x.scene.as_deref() {
+        None => crate::task::Scene::default(),
+        Some(name) => crate::task::Scene::named(name).ok_or_else(|| {
+            r.invalid(
+                "sim.scene",
+                format!("unknown scene '{name}'; use thesis (the thesis's own) or wide"),
+            )
+        })?,
     };
     let method_strs = x.methods.unwrap_or_else(|| {
         let o2a = match extractor_arch {
@@ -123,6 +133,7 @@ pub(super) fn resolve_sim(
         shift,
         degree,
         demo,
+        scene,
         runs,
         episodes,
         steps: x

@@ -174,9 +174,12 @@ pub struct RawSim {
     pub shift: Option<String>,
     /// Degree of the shift in [0, 1] (sweeps); absent = the shift's default.
     pub degree: Option<f64>,
-    /// `simulator` (the scripted demonstrator in the demonstration domain)
-    /// or a frame folder / video of a real demonstration.
+    /// `simulator` (the scripted demonstrator in the demonstration domain),
+    /// `thesis` (the real demonstration of `thesis-demos` chosen for the task
+    /// and shift) or a frame folder / video of a real demonstration.
     pub demo: Option<String>,
+    /// `thesis` (default: the thesis's own scene) or `wide`.
+    pub scene: Option<String>,
     pub runs: Option<usize>,
     pub episodes: Option<usize>,
     pub steps: Option<usize>,
@@ -331,8 +334,15 @@ impl SimMethod {
 pub enum DemoSource {
     /// The scripted demonstrator in the demonstration domain.
     Simulator,
+    /// The thesis's real demonstration for the task and shift
+    /// (`o2a_runner::sim::thesis_demo`).
+    Thesis,
     /// A recorded demonstration (frame folder or video file).
     Path(PathBuf),
+}
+
+fn wide_scene() -> crate::task::Scene {
+    crate::task::Scene::Wide
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -368,6 +378,9 @@ pub struct SimSpec {
     pub shift: crate::task::Shift,
     pub degree: Option<f64>,
     pub demo: DemoSource,
+    /// Absent in configs resolved before scenes existed: wide, their scene.
+    #[serde(default = "wide_scene")]
+    pub scene: crate::task::Scene,
     pub runs: usize,
     pub episodes: usize,
     /// Steps per episode; `None` = the task's (60 reach, 160 push).
