@@ -154,7 +154,7 @@ fn graded_clips_score_against_the_demonstration() {
     let p = tmp.path().join("tiny_graded.yaml");
     std::fs::write(
         &p,
-        "kind: graded\nsim:\n  task: reach\n  shift: V\n  steps: 15\n  render_size: 48\n  extents: [0.0, 1.0]\n  methods: [baseline_2, oracle]\n",
+        "kind: graded\nsim:\n  task: reach\n  shift: V\n  render_size: 48\n  extents: [0.0, 1.0]\n  methods: [baseline_2, oracle]\n",
     )
     .unwrap();
     let out = tmp.path().join("r");
@@ -219,4 +219,57 @@ fn compare_exits_non_zero_on_a_regression() {
     let bad = o2a().arg("compare").arg(&results).arg(&b).output().unwrap();
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stdout).contains("REGRESSION"));
+}
+
+#[test]
+fn a_real_demonstration_drives_the_thesis_scene() {
+    // The human-hand recording under M (§4.3.2), a reduced protocol.
+    if o2a_data::search::thesis_demos_for_tests().is_none() {
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("tiny_real.yaml");
+    let body = TINY
+        .replace("THREADS", "2")
+        .replace(
+            "  shift: V\n",
+            "  shift: M\n  demo: thesis\n  scene: thesis\n",
+        )
+        .replace(
+            "  methods: [o2a_pool5, o2a_fc6, baseline_1, baseline_2, oracle]",
+            "  methods: [o2a_pool5, baseline_2, oracle]",
+        );
+    std::fs::write(&p, body).unwrap();
+    let out = tmp.path().join("r");
+    run_ok(o2a().arg("run").arg(&p).arg("--out").arg(&out));
+    let dir = out.join("tiny_real").join("seed3");
+    let table = std::fs::read_to_string(dir.join("table.md")).unwrap();
+    assert!(
+        table.contains("thesis-demos/reach/human_0deg")
+            && table.contains("shift I of the thesis scene"),
+        "{table}"
+    );
+    // No scripted demonstration, so no demonstration completion row.
+    let metrics = std::fs::read_to_string(dir.join("metrics.csv")).unwrap();
+    assert!(!metrics.contains("demonstration,"), "{metrics}");
+    // The recording's checksum is recorded under its data-relative name.
+    let meta = std::fs::read_to_string(dir.join("run.json")).unwrap();
+    assert!(meta.contains("\"thesis-demos/reach/human_0deg\""), "{meta}");
+    let cfg = std::fs::read_to_string(dir.join("config.yaml")).unwrap();
+    assert!(
+        cfg.contains("scene: thesis") && cfg.contains("demo: Thesis"),
+        "{cfg}"
+    );
+
+    // Reach-push has no recording: the error names the file and the fix.
+    std::fs::write(
+        &p,
+        "kind: sim\nsim:\n  task: reach_push\n  demo: thesis\n  methods: [oracle]\n  runs: 1\n  top_k: 1\n  episodes: 1\n  steps: 4\n",
+    )
+    .unwrap();
+    let err = both(o2a().arg("run").arg(&p).arg("--out").arg(&out));
+    assert!(
+        err.contains("tiny_real.yaml") && err.contains("reach_push") && err.contains("simulator"),
+        "{err}"
+    );
 }

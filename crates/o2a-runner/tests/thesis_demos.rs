@@ -1,0 +1,97 @@
+//! The real demonstration each simulated task and shift learns from
+//! (`o2a_runner::sim::thesis_demo`, `experiments/README.md`): every choice is a
+//! recording in `../shared/data/thesis-demos`, and the learner's world keeps
+//! only the part of the shift the recording does not carry.
+
+use std::io::Write as _;
+
+use o2a_core::config::{DemoSource, load_experiment};
+use o2a_envs::{Shift, Task};
+use o2a_runner::sim::{thesis_demo, worlds};
+
+#[test]
+fn every_choice_is_a_recording_of_the_task() {
+    let Some(root) = o2a_data::search::thesis_demos_for_tests() else {
+        return;
+    };
+    for task in [Task::Reach, Task::Push] {
+        for shift in Shift::ALL {
+            let (rel, learner) = thesis_demo(task, shift).unwrap();
+            assert!(rel.starts_with(task.name()), "{task} {shift}: {rel}");
+            let clip = o2a_data::read_frame_folder(&root.join(rel)).unwrap();
+            assert!(
+                clip.frames.len() >= 70,
+                "{rel}: {} frames",
+                clip.frames.len()
+            );
+            assert_eq!(clip.frames[0].dimensions(), (112, 112), "{rel}");
+            // The viewpoint and the morphology come with the recording;
+            // the other shifts stay in the learner's world (Table 4.3).
+            let want = match shift {
+                Shift::V | Shift::M => Shift::I,
+                Shift::ObjV => Shift::Obj,
+                s => s,
+            };
+            assert_eq!(learner, want, "{task} {shift}");
+        }
+    }
+    assert_eq!(
+        thesis_demo(Task::Push, Shift::M).unwrap().0,
+        "push/human_0deg"
+    );
+    assert_eq!(thesis_demo(Task::ReachPush, Shift::I), None);
+}
+
+fn sim_spec(body: &str) -> o2a_core::config::SimSpec {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("s.yaml");
+    let mut f = std::fs::File::create(&p).unwrap();
+    write!(
+        f,
+        "kind: sim\nsim:\n  task: reach\n  methods: [oracle]\n{body}"
+    )
+    .unwrap();
+    load_experiment(&p, &[]).unwrap().sim.unwrap()
+}
+
+#[test]
+fn the_learner_keeps_the_shift_the_recording_does_not_carry() {
+    // The scripted demonstrator: the learner's camera is V's (-48).
+    let s = sim_spec("  shift: V\n");
+    assert_eq!(s.demo, DemoSource::Simulator);
+    let (demo, learner) = worlds(&s);
+    assert_eq!(
+        (demo.camera.elevation_deg, learner.camera.elevation_deg),
+        (-90.0, -48.0)
+    );
+    // The real V recording carries the viewpoint: the learner looks down.
+    let s = sim_spec("  shift: V\n  demo: thesis\n");
+    assert_eq!(s.demo, DemoSource::Thesis);
+    assert_eq!(worlds(&s).1.camera.elevation_deg, -90.0);
+    // Obj+V: the object colour stays with the learner.
+    let s = sim_spec("  shift: ObjV\n  demo: thesis\n");
+    let (_, learner) = worlds(&s);
+    assert_eq!(learner.camera.elevation_deg, -90.0);
+    assert_eq!(learner.goal_colour, [0.0, 1.0, 0.0]);
+    // M: the human hand demonstrates, the 3-joint arm learns.
+    let s = sim_spec("  shift: M\n  demo: thesis\n");
+    assert_eq!(worlds(&s).1.arm.n_joints(), 3);
+    // L-L: the layout is the learner's.
+    let s = sim_spec("  shift: LL\n  demo: thesis\n");
+    assert_eq!(worlds(&s).1.goal, [1.0, -0.8]);
+}
+
+#[test]
+fn a_bad_scene_names_the_field_and_the_choices() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("s.yaml");
+    std::fs::write(&p, "kind: sim\nsim:\n  task: reach\n  scene: thesys\n").unwrap();
+    let e = load_experiment(&p, &[]).unwrap_err().to_string();
+    assert!(
+        e.contains("s.yaml")
+            && e.contains("sim.scene")
+            && e.contains("thesis")
+            && e.contains("wide"),
+        "{e}"
+    );
+}

@@ -1,0 +1,8 @@
+extends: base/sim.yaml
+name: sim_reach_LL_simdemo
+description: "sim_reach_LL learning from the simulator's scripted demonstrator, recorded in the demonstration domain of the thesis scene, instead of the thesis's real demonstration."
+produces: ["Table 4.5 (simulated demonstration)", "Fig 4.7 (simulated demonstration)"]
+sim:
+  task: reach
+  shift: LL
+  demo: simulator
