@@ -9,6 +9,7 @@ pub mod installed;
 pub mod locate;
 pub mod results;
 pub mod task;
+pub mod thesis;
 
 pub use config::{Experiment, load_experiment};
 pub use installed::installed_weights;

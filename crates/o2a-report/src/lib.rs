@@ -13,6 +13,7 @@ pub mod compare;
 pub mod frame;
 mod leaderboard;
 pub mod plots;
+mod thesis_tables;
 mod verdicts;
 
 use std::path::{Path, PathBuf};
@@ -54,7 +55,9 @@ impl ReportError {
 
 /// Shifts in the order of Fig 4.7 / Table 4.5, then the layout shifts.
 /// Methods in the order of Fig 4.7.
-pub const METHODS: [&str; 6] = [
+pub const METHODS: [&str; 8] = [
+    "o2a_mixed_5c",
+    "o2a_logits",
     "o2a_pool5",
     "o2a_fc6",
     "baseline_r",
@@ -120,6 +123,44 @@ fn baseline1_note(runs: &[(String, FrameCnnSpec)], accuracy: Option<f64>) -> Str
     }
     s.push_str("\n\n");
     s
+}
+
+/// A run's O2A method for the verdicts: the first of [`METHODS`] it ran
+/// (the Kinetics-400 I3D's `o2a_mixed_5c` before C3D's `o2a_pool5`).
+fn primary_o2a(rows: &[MetricRow]) -> Option<&'static str> {
+    METHODS
+        .iter()
+        .copied()
+        .filter(|m| m.starts_with("o2a_"))
+        .find(|m| rows.iter().any(|r| r.variant == *m))
+}
+
+/// The networks behind a run's action-vector methods: its extractor, and
+/// the installed Kinetics-400 I3D where I3D taps sit beside a C3D one.
+fn networks(exp: &o2a_core::config::Experiment) -> Option<String> {
+    use o2a_core::config::{Arch, SimMethod};
+    let x = exp.extractor.as_ref()?;
+    let taps = exp
+        .sim
+        .as_ref()
+        .map(|s| s.methods.as_slice())
+        .unwrap_or(&[]);
+    let foreign = taps.iter().any(|m| match m {
+        SimMethod::O2a(t) => t.iter().all(|t| t.arch() == Arch::I3d) && x.arch != Arch::I3d,
+        _ => false,
+    });
+    let own = taps
+        .iter()
+        .any(|m| matches!(m, SimMethod::O2a(t) | SimMethod::BaselineR(t) if t.iter().all(|t| t.arch() == x.arch)));
+    Some(match (foreign, own || taps.is_empty()) {
+        (true, true) => format!(
+            "O2A: {}; Baseline-R and the other taps: {}",
+            ExtractorSpec::kinetics_i3d(Some(x)).describe(),
+            x.describe()
+        ),
+        (true, false) => ExtractorSpec::kinetics_i3d(Some(x)).describe(),
+        (false, _) => x.describe(),
+    })
 }
 
 fn metric(rows: &[MetricRow], variant: &str, name: &str) -> Option<f64> {
@@ -212,7 +253,7 @@ pub struct Written {
 /// O2A numbers, read from each run's resolved `config.yaml`.
 fn extractor_note(
     results: &Path,
-    runs: &[(String, Option<ExtractorSpec>)],
+    runs: &[(String, Option<String>)],
 ) -> Result<String, ReportError> {
     let m = results.join("pretrain_cpu_generic/seed0/metrics.csv");
     let mut s = String::from(
@@ -240,7 +281,7 @@ fn extractor_note(
     s.push_str("\n\n| run | extractor |\n|---|---|\n");
     for (name, x) in runs {
         if let Some(x) = x {
-            s.push_str(&format!("| {name} | {} |\n", x.describe()));
+            s.push_str(&format!("| {name} | {x} |\n"));
         }
     }
     s.push('\n');
@@ -262,7 +303,7 @@ pub fn generate(
     // (run, Baseline-1 weights file) of every run that configures Baseline-1.
     let mut b1_runs: Vec<(String, FrameCnnSpec)> = Vec::new();
     // (run, its extractor) of every run.
-    let mut extractors: Vec<(String, Option<ExtractorSpec>)> = Vec::new();
+    let mut extractors: Vec<(String, Option<String>)> = Vec::new();
     let mut leaderboards = Vec::new();
     let mut robots = Vec::new();
     // (run, method, network, Pearson, completion) of every DDPG method.
@@ -307,7 +348,7 @@ pub fn generate(
             }
             continue;
         }
-        extractors.push((name.clone(), exp.extractor.clone()));
+        extractors.push((name.clone(), networks(&exp)));
         if let Some(sim) = exp
             .sim
             .as_ref()
@@ -373,6 +414,12 @@ pub fn generate(
     }
 
     let anova_claims = chapter3::write_chapter(out, &analyses, &mut readme, &mut written)?;
+    readme.push_str(&thesis_tables::write_tables(
+        results,
+        out,
+        &analyses,
+        &mut written,
+    )?);
     let claims = chapter4::write_chapter(
         out,
         &sims,

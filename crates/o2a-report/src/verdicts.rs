@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use o2a_core::results::{MetricRow, read_metrics_csv};
-use o2a_core::task::Task;
+use o2a_core::task::{Shift, Task};
 
 use crate::{SimRun, metric};
 
@@ -78,7 +78,7 @@ pub(crate) fn write_verdicts(
     }
     claims.extend(anova_claims);
     for (name, rows, _) in graded {
-        if let Some(rho) = metric(rows, "o2a_pool5", "pearson") {
+        if let Some(rho) = crate::primary_o2a(rows).and_then(|m| metric(rows, m, "pearson")) {
             claims.push((
                 format!("{name}: the O2A reward rises with task completion (Figs 4.18–4.19)"),
                 format!(
@@ -88,7 +88,7 @@ pub(crate) fn write_verdicts(
             ));
         }
     }
-    readme.push_str("\n## Verdicts on the thesis's claims\n\nEach verdict is computed from the runs it names; which network each run used is in **Extractors** above (the Chapter 4 verdicts come from C3D runs, most with seeded random weights).\n\n| claim | verdict |\n|---|---|\n");
+    readme.push_str("\n## Verdicts on the thesis's claims\n\nEach verdict is computed from the runs it names; which network each run used is in **Extractors** above, and each Chapter 4 verdict names the O2A method it read.\n\n| claim | verdict |\n|---|---|\n");
     for (c, v) in &claims {
         readme.push_str(&format!("| {c} | {v} |\n"));
     }
@@ -99,20 +99,38 @@ pub(crate) fn write_verdicts(
             ));
         }
     }
-    readme.push_str("| Layout shifts L-L / L-R: O2A fails (§4.3.6) | ");
-    let layout: Vec<f64> = sims
+    // §4.3.6: under a changed layout the demonstration shows another task, so
+    // O2A should fail: we call a run a failure where O2A's completion is
+    // below half the oracle's under the same layout.
+    let layout: Vec<(Shift, &str, f64, f64)> = sims
         .iter()
         .filter(|s| s.canonical && s.shift.is_layout())
-        .filter_map(|s| metric(&s.rows, "o2a_pool5", "completion_mean"))
+        .filter_map(|s| {
+            let m = crate::primary_o2a(&s.rows)?;
+            Some((
+                s.shift,
+                m,
+                metric(&s.rows, m, "completion_mean")?,
+                metric(&s.rows, "oracle", "completion_mean")?,
+            ))
+        })
         .collect();
+    readme.push_str("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | ");
     readme.push_str(&if layout.is_empty() {
         "not yet run |\n".to_string()
     } else {
+        let fails = layout.iter().filter(|(_, _, o, k)| *o < 0.5 * k).count();
         format!(
-            "ours: O2A completion {} |\n",
+            "{} (ours: {fails} of {} fail; {}) |\n",
+            if fails == layout.len() {
+                "holds"
+            } else {
+                "does not hold"
+            },
+            layout.len(),
             layout
                 .iter()
-                .map(|v| format!("{v:.3}"))
+                .map(|(s, m, o, k)| format!("{s} {m} {o:.3} vs oracle {k:.3}"))
                 .collect::<Vec<_>>()
                 .join(", ")
         )

@@ -114,7 +114,27 @@ fn fake_analysis_run(root: &Path) {
     )
     .unwrap();
     std::fs::write(dir.join("table.md"), "# table_x\n| Layer | ARI |\n").unwrap();
-    write_metrics_csv(&dir.join("metrics.csv"), &[]).unwrap();
+    let row = |variant: &str, seed: u64, metric: &str, value: f64| MetricRow {
+        experiment: "table_x".into(),
+        variant: variant.into(),
+        seed,
+        step: 0,
+        metric: metric.into(),
+        value,
+    };
+    // Two clustering seeds (ARI 0.05, 0.07: 0.06 ± 0.01); reach is nearer
+    // push (0.95) than itself (0.9): intra > inter fails.
+    let rows = vec![
+        row("Baseline-R", 0, "data/dim", 8192.0),
+        row("Baseline-R", 0, "eval/ari", 0.05),
+        row("Baseline-R", 1, "eval/ari", 0.07),
+        row("Baseline-R", 0, "eval/cosine/reach/reach", 0.9),
+        row("Baseline-R", 0, "eval/cosine/reach/push", 0.95),
+        row("Baseline-R", 0, "eval/cosine/push/reach", 0.95),
+        row("Baseline-R", 0, "eval/cosine/push/push", 0.97),
+        row("fc6+fc7 (random weights)", 0, "eval/ari", 0.2),
+    ];
+    write_metrics_csv(&dir.join("metrics.csv"), &rows).unwrap();
     std::fs::write(
         dir.join("pca_pool5.csv"),
         "id,class,pc1,pc2,pc3\n# explained variance ratio: 0.5 0.3 0.1\na,reach,1,2,3\nb,push,-1,0.5,2\nc,reach,0.3,-2,1\n",
@@ -163,18 +183,42 @@ fn reports_are_deterministic_and_judge_the_claims() {
     let readme = std::fs::read_to_string(a.join("README.md")).unwrap();
     // rho 0.8 under I but 0.3 under V: the ρ > 0.5 claim does not hold, 1 of 2
     assert!(
-        readme.contains("does not hold (ours: 1 of 2 shifts above 0.5)"),
+        readme.contains("does not hold (ours, o2a_pool5: 1 of 2 shifts above 0.5; I 0.80, V 0.30)"),
         "{readme}"
     );
     // o2a 0.6 vs baseline_2 0.7: not better than both under any shift
     assert!(
-        readme.contains("better than both under 0 of 2 shifts"),
+        readme.contains("(ours, o2a_pool5: better than both under 0 of 2 shifts)"),
         "{readme}"
     );
     assert!(
         readme.contains("push: O2A vs baselines and oracle (Fig 4.7, Table 4.5) | not yet run"),
         "{readme}"
     );
+    // One file per thesis table, the thesis's numbers first.
+    let t36 = std::fs::read_to_string(a.join("table_3_6.md")).unwrap();
+    assert!(t36.contains("| Baseline-R | 8192 | 0.07 |"), "{t36}");
+    assert!(
+        t36.contains("| table_x | thesis-demos (real): reach, push | C3D (paper profile, 16 frames), seeded random weights (seed 0): Baseline-R, no pre-training | Baseline-R (pool5, random weights) | 8192 | 0.06 ± 0.01 | 0.07 |"),
+        "{t36}"
+    );
+    assert!(
+        !t36.contains("fc6+fc7"),
+        "concatenations are Table 3.7's: {t36}"
+    );
+    let t37 = std::fs::read_to_string(a.join("table_3_7.md")).unwrap();
+    assert!(
+        t37.contains("| fc6+fc7 (random weights) | — | 0.20 ± 0.00 | — |"),
+        "{t37}"
+    );
+    let t38 = std::fs::read_to_string(a.join("table_3_8.md")).unwrap();
+    assert!(
+        t38.contains("| reach | 0.9873 | 0.9870 | 0.9870 |"),
+        "{t38}"
+    );
+    assert!(t38.contains("intra > inter does not hold"), "{t38}");
+    assert!(t38.contains("| reach | 0.9000 | 0.9500 |"), "{t38}");
+    assert!(readme.contains("[Table 3.6](table_3_6.md)"), "{readme}");
     let t45 = std::fs::read_to_string(a.join("table_4_5.md")).unwrap();
     assert!(
         t45.contains("| o2a_pool5 | 0.800 ± 0.050 / 0.857 ± 0.008 | 0.300 ± 0.050 / — |"),

@@ -14,7 +14,8 @@ use o2a_core::results::{Inputs, MetricRow, Opened, RunDir};
 use o2a_model::c3d::C3dConfig;
 use o2a_model::{ActionNet, Preprocess, clip_to_tensor};
 
-use crate::{Progress, RunError, RunOutcome, npy, thesis};
+use crate::{Progress, RunError, RunOutcome, npy};
+use o2a_core::thesis;
 
 /// Vectors ready for analysis: one matrix per layer (or concatenation).
 pub struct Vectors {

@@ -16,7 +16,7 @@ pub mod pretrain;
 pub mod sim;
 pub mod sto;
 pub mod sweep;
-pub mod thesis;
+
 pub mod units;
 
 use std::path::{Path, PathBuf};

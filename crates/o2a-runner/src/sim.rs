@@ -643,7 +643,7 @@ fn table(exp: &Experiment, sums: &[MethodSummary], demo_completion: Option<f64>)
     }
     t.push_str("\n| method | task completion (Fig 4.7: best episode of each top run) | kept actor without noise | Pearson r(reward, oracle) | thesis Pearson (Table 4.5) |\n|---|---|---|---|---|\n");
     for m in sums {
-        let thesis = crate::thesis::pearson_reference(s.task, s.shift, &m.method)
+        let thesis = o2a_core::thesis::pearson_reference(s.task, s.shift, &m.method)
             .map(|(a, b)| format!("{a:.4} ± {b:.4}"))
             .unwrap_or_else(|| "—".into());
         t.push_str(&format!(

@@ -12,7 +12,7 @@ use crate::cli::{CompareArgs, NightlyArgs, ReportArgs};
 use crate::progress::bar;
 
 pub fn report(ReportArgs { results, out }: ReportArgs) -> Result<ExitCode> {
-    let w = o2a_report::generate(&results, &out, &o2a_runner::thesis::pearson_reference)?;
+    let w = o2a_report::generate(&results, &out, &o2a_core::thesis::pearson_reference)?;
     println!("wrote {} files under {}", w.files.len(), out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -1,6 +1,6 @@
 //! The thesis's own numbers, to print beside ours.
 
-use o2a_core::task::{Shift, Task};
+use crate::task::{Shift, Task};
 
 /// Table 3.6 (ARI on LMD, NN:UCF101) and Table 3.7 (concatenations).
 pub fn ari_reference(layer: &str, random_weights: bool) -> Option<(&'static str, f64)> {
@@ -58,8 +58,16 @@ pub fn lmd_class_index(class: &str) -> Option<usize> {
 
 /// Table 4.5: Pearson correlation (mean ± std over the top-2 runs) between
 /// the oracle's rewards and O2A's / the baselines', per task and shift
-/// (I, V, Obj, Obj+V, BG, M). O2A rows are NN:UCF101 pool5 and fc6.
+/// (I, V, Obj, Obj+V, BG, M). O2A rows are NN:UCF101 pool5 and fc6; the
+/// Kinetics-400 I3D's taps stand where they stood (mixed_5c, the last
+/// convolutional block, for pool5; the logits for fc6), so their rows are
+/// set beside those numbers.
 pub fn pearson_reference(task: Task, shift: Shift, method: &str) -> Option<(f64, f64)> {
+    let method = match method {
+        "o2a_mixed_5c" => "o2a_pool5",
+        "o2a_logits" => "o2a_fc6",
+        m => m,
+    };
     // Table 4.5's columns: the domain shifts, without the layout ones.
     let shifts = Shift::ALL.iter().filter(|s| !s.is_layout());
     const REACH: [[(f64, f64); 6]; 4] = [
