@@ -625,9 +625,6 @@ fn table(exp: &Experiment, sums: &[MethodSummary], demo_completion: Option<f64>)
         },
         _ => String::new(),
     });
-    if let Some(x) = &exp.extractor {
-        t.push_str(&format!("O2A extractor: {}.\n", x.describe()));
-    }
     let foreign_i3d = s.methods.iter().any(|m| match m {
         SimMethod::O2a(t) | SimMethod::BaselineR(t) => {
             t.iter().all(|t| t.arch() == o2a_core::config::Arch::I3d)
@@ -635,6 +632,14 @@ fn table(exp: &Experiment, sums: &[MethodSummary], demo_completion: Option<f64>)
         }
         _ => false,
     });
+    if let Some(x) = &exp.extractor {
+        let role = if foreign_i3d {
+            "C3D taps (Baseline-R and any O2A pool5/fc6)"
+        } else {
+            "O2A extractor"
+        };
+        t.push_str(&format!("{role}: {}.\n", x.describe()));
+    }
     if foreign_i3d {
         t.push_str(&format!(
             "I3D methods (mixed_4f, mixed_5c, logits): {}.\n",
