@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 real-robot sim-reach sim-push sim-layout sim-pretrained reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 table-4.7 thesis real-robot sim-reach sim-push sim-layout sim-pretrained reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -58,9 +58,10 @@ fig-6.2: $(O2A)
 	$(O2A) run experiments/fig_6_2_anova_synth_lmd.yaml
 	$(O2A) report --results results --out reports
 
-## Chapter 4 (§4.3): every task x domain shift at the full protocol
-## (10 runs x 20 episodes x 5 methods each; about 8 min per reach file and
-## 25 min per push file on 2 cores), then Table 4.5 and Fig 4.7 in reports/.
+## Chapter 4 (§4.3): every task x domain shift at the full protocol in the
+## thesis scene from the real demonstrations (10 runs x 20 episodes x 6
+## methods each; measured times in reports/README.md's run list), then Table
+## 4.5 and Fig 4.7 in reports/.
 SIM_REACH := $(foreach s,I V Obj ObjV BG M,experiments/sim_reach_$(s).yaml)
 SIM_PUSH := $(foreach s,I V Obj ObjV BG M,experiments/sim_push_$(s).yaml)
 SIM_LAYOUT := $(foreach t,reach push,$(foreach s,LL LR,experiments/sim_$(t)_$(s).yaml))
@@ -94,6 +95,16 @@ real-robot: $(O2A)
 	$(O2A) report --results results --out reports
 fig-4.23 fig-4.24: real-robot
 
+## Table 4.7: pre-training on the MIME stand-in (the narrow manipulation set).
+table-4.7: $(O2A)
+	$(O2A) run experiments/pretrain_cpu_narrow.yaml
+	$(O2A) report --results results --out reports
+## Every table and figure of the thesis: the runs of the targets above in
+## order (finished runs are kept), then reports/, and the time it took.
+thesis: $(O2A)
+	@start=$$(date +%s); \
+	$(MAKE) table-3.6 table-3.9 fig-6.2 table-4.7 sim-reach sim-push sim-layout fig-4.18 real-robot reports && \
+	echo "make thesis: $$(( ($$(date +%s) - start) / 60 )) min on $$(nproc) cores"
 ## Every table and figure in reports/, regenerated from results/ only.
 reports: $(O2A)
 	$(O2A) report --results results --out reports
