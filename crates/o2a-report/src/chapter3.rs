@@ -8,6 +8,28 @@ use o2a_core::results::read_metrics_csv;
 
 use crate::{ReportError, Written, pca_files, plots, read_pca, write};
 
+/// Figs 3.11-3.12's classes: reach and push as one class ("reach+push"),
+/// the others as they were; `None` unless both are there beside another.
+fn merge_reach_push(
+    classes: &[String],
+    points: &[(usize, [f64; 3])],
+) -> Option<(Vec<String>, Vec<(usize, [f64; 3])>)> {
+    let reach = classes.iter().position(|c| c == "reach")?;
+    let push = classes.iter().position(|c| c == "push")?;
+    if classes.len() < 3 {
+        return None;
+    }
+    let mut merged = vec!["reach+push".to_string()];
+    let mut map = vec![0; classes.len()];
+    for (i, c) in classes.iter().enumerate() {
+        if i != reach && i != push {
+            map[i] = merged.len();
+            merged.push(c.clone());
+        }
+    }
+    Some((merged, points.iter().map(|(c, p)| (map[*c], *p)).collect()))
+}
+
 /// Writes Chapter 3's files and README section; returns Fig 6.2's verdicts.
 pub(crate) fn write_chapter(
     out: &Path,
@@ -63,6 +85,25 @@ pub(crate) fn write_chapter(
                     },
                 )?);
                 figs.push(format!("[{layer} 2D](figures/pca_{name}_{layer}_2d.png) / [3D](figures/pca_{name}_{layer}_3d.png)"));
+                // Figs 3.11-3.12: the same projection with reach and push
+                // merged into one class, where a third class stands apart.
+                if let Some((merged, remapped)) = merge_reach_push(&classes, &points) {
+                    let stem = out
+                        .join("figures")
+                        .join(format!("pca_{name}_{layer}_merged"));
+                    written.files.extend(plots::scatter(
+                        &stem,
+                        &plots::Scatter {
+                            title: &format!("{title}, reach and push merged"),
+                            classes: &merged,
+                            points: &remapped,
+                            axis_labels: [label(0), label(1), label(2)],
+                        },
+                    )?);
+                    figs.push(format!(
+                        "[{layer} merged 2D](figures/pca_{name}_{layer}_merged_2d.png)"
+                    ));
+                }
             }
             if !figs.is_empty() {
                 readme.push_str(&format!(
@@ -197,4 +238,27 @@ pub(crate) fn write_chapter(
     }
 
     Ok(anova_claims)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::merge_reach_push;
+
+    #[test]
+    fn reach_and_push_merge_into_one_class_beside_the_third() {
+        let classes: Vec<String> = ["push", "reach_push", "reach"].map(String::from).to_vec();
+        let p = |c: usize| (c, [c as f64, 0.0, 0.0]);
+        let (merged, points) = merge_reach_push(&classes, &[p(0), p(1), p(2)]).unwrap();
+        assert_eq!(merged, ["reach+push", "reach_push"]);
+        assert_eq!(
+            points.iter().map(|(c, _)| *c).collect::<Vec<_>>(),
+            [0, 1, 0]
+        );
+        // The coordinates stay.
+        assert_eq!(points[2].1, [2.0, 0.0, 0.0]);
+        // Two classes only: nothing to merge against.
+        assert!(merge_reach_push(&classes[..1], &[]).is_none());
+        let two: Vec<String> = ["reach", "push"].map(String::from).to_vec();
+        assert!(merge_reach_push(&two, &[]).is_none());
+    }
 }
