@@ -237,3 +237,38 @@ fn model_summary_prints_the_thesis_count() {
     let text = run_ok(o2a().args(["model", "summary", "--classes", "20"]));
     assert!(text.contains("78077716"), "{text}");
 }
+
+#[test]
+fn anova_selection_reads_a_second_dataset_and_resumes() {
+    // Fig 6.2 fits the ANOVA selection on a supplementary set: both sets'
+    // checksums are recorded in one run, each checked against its own.
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tiny_experiment(tmp.path());
+    let sup = tmp.path().join("sup");
+    make_dataset(&sup);
+    let text = std::fs::read_to_string(&file).unwrap().replace(
+        "  metrics: [ari, cosine]\n",
+        &format!(
+            "  metrics: [ari, anova_ari]\n  anova_fractions: [0.5, 1.0]\n  supplementary: {}\n",
+            sup.display()
+        ),
+    );
+    std::fs::write(&file, text).unwrap();
+    let out = tmp.path().join("results");
+    run_ok(o2a().args(["run", "--out"]).arg(&out).arg(&file));
+    let run_dir = out.join("tiny/seed1");
+    let meta = std::fs::read_to_string(run_dir.join("run.json")).unwrap();
+    assert!(
+        meta.contains("\"across/v0\"") && meta.contains("\"supplementary/across/v0\""),
+        "{meta}"
+    );
+    let metrics = std::fs::read_to_string(run_dir.join("metrics.csv")).unwrap();
+    assert!(metrics.contains("anova"), "{metrics}");
+    // Interrupted and resumed: both records still match.
+    common::mark_unfinished(&run_dir);
+    run_ok(o2a().args(["run", "--out"]).arg(&out).arg(&file));
+    assert_eq!(
+        metrics,
+        std::fs::read_to_string(run_dir.join("metrics.csv")).unwrap()
+    );
+}

@@ -60,9 +60,15 @@ pub enum ResultsError {
 pub enum Inputs {
     /// The dataset's items (`dataset_checksums`).
     Dataset,
+    /// A second dataset of the same run (Fig 6.2's supplementary set), its
+    /// items recorded in `dataset_checksums` under [`SUPPLEMENTARY`].
+    Supplementary,
     /// Weights files (`weights_sha256`).
     Weights,
 }
+
+/// The prefix of the supplementary dataset's items in `dataset_checksums`.
+pub const SUPPLEMENTARY: &str = "supplementary/";
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> ResultsError + '_ {
     move |source| ResultsError::Io {
@@ -435,22 +441,44 @@ impl RunDir {
         which: Inputs,
         now: BTreeMap<String, String>,
     ) -> Result<(), ResultsError> {
-        let (recorded, what) = match which {
-            Inputs::Dataset => (&mut self.meta.dataset_checksums, "data"),
-            Inputs::Weights => (&mut self.meta.weights_sha256, "weights"),
+        // The part of the record this call checks: each dataset compares
+        // against its own items only.
+        let part = |k: &String| k.starts_with(SUPPLEMENTARY);
+        let (recorded, what): (BTreeMap<String, String>, &str) = match which {
+            Inputs::Dataset => (
+                self.meta
+                    .dataset_checksums
+                    .iter()
+                    .filter(|(k, _)| !part(k))
+                    .map(|(k, v)| (k.clone(), v.clone()))
+                    .collect(),
+                "data",
+            ),
+            Inputs::Supplementary => (
+                self.meta
+                    .dataset_checksums
+                    .iter()
+                    .filter_map(|(k, v)| {
+                        Some((k.strip_prefix(SUPPLEMENTARY)?.to_string(), v.clone()))
+                    })
+                    .collect(),
+                "supplementary data",
+            ),
+            Inputs::Weights => (self.meta.weights_sha256.clone(), "weights"),
         };
         let changed = match which {
-            Inputs::Dataset => !recorded.is_empty() && *recorded != now,
+            Inputs::Dataset | Inputs::Supplementary => !recorded.is_empty() && recorded != now,
             Inputs::Weights => now
                 .iter()
                 .any(|(k, v)| recorded.get(k).is_some_and(|r| r != v)),
         };
         if changed {
             let short = |s: &str| s.chars().take(12).collect::<String>();
+            let whole = which != Inputs::Weights;
             let mut changes = Vec::new();
             for (k, v) in recorded.iter() {
                 match now.get(k) {
-                    None if which == Inputs::Dataset => changes.push(format!("{k} removed")),
+                    None if whole => changes.push(format!("{k} removed")),
                     None => {}
                     Some(n) if n != v => {
                         changes.push(format!("{k}: sha256 {} -> {}", short(v), short(n)))
@@ -458,7 +486,7 @@ impl RunDir {
                     Some(_) => {}
                 }
             }
-            if which == Inputs::Dataset {
+            if whole {
                 for k in now.keys().filter(|k| !recorded.contains_key(*k)) {
                     changes.push(format!("{k} added"));
                 }
@@ -469,9 +497,20 @@ impl RunDir {
                 changes: changes.join("; "),
             });
         }
+        let d = &mut self.meta.dataset_checksums;
         match which {
-            Inputs::Dataset => *recorded = now,
-            Inputs::Weights => recorded.extend(now),
+            Inputs::Dataset => {
+                d.retain(|k, _| part(k));
+                d.extend(now);
+            }
+            Inputs::Supplementary => {
+                d.retain(|k, _| !part(k));
+                d.extend(
+                    now.into_iter()
+                        .map(|(k, v)| (format!("{SUPPLEMENTARY}{k}"), v)),
+                );
+            }
+            Inputs::Weights => self.meta.weights_sha256.extend(now),
         }
         self.write_meta()
     }

@@ -78,8 +78,11 @@ fn unit_name(weights: &WeightsSpec, id: &str) -> String {
     format!("vec__{tag}__{}.f32", id.replace(['/', '\\'], "__"))
 }
 
+/// The action vectors of `exp`'s data; `set` says which of the run's
+/// datasets it is, so that each is checked against its own record.
 fn extract(
     exp: &Experiment,
+    set: Inputs,
     run: &mut RunDir,
     progress: &dyn Progress,
 ) -> Result<Vectors, RunError> {
@@ -107,7 +110,7 @@ fn extract(
     }
     // A resumed run must see the data and weights it started with: its saved
     // vectors came from them.
-    run.check_and_record(Inputs::Dataset, checksums)?;
+    run.check_and_record(set, checksums)?;
     let spec = exp.extractor.as_ref().ok_or_else(|| RunError::Input {
         path: exp.source_file.clone(),
         message: "missing extractor".into(),
@@ -286,7 +289,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         | DataSource::FrameFolders
         | DataSource::SynthLmd
         | DataSource::GenericActions
-        | DataSource::NarrowManipulation => extract(exp, &mut rd, progress)?,
+        | DataSource::NarrowManipulation => extract(exp, Inputs::Dataset, &mut rd, progress)?,
         DataSource::Simulator | DataSource::Ucf101 => {
             return Err(RunError::Input {
                 path: exp.source_file.clone(),
@@ -311,7 +314,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         sup_exp.data.source = DataSource::FrameFolders;
         sup_exp.data.path = Some(sup_root);
         sup_exp.data.classes = vec![];
-        let sup = extract(&sup_exp, &mut rd, progress)?;
+        let sup = extract(&sup_exp, Inputs::Supplementary, &mut rd, progress)?;
         rows.extend(anova_rows(exp, &vectors, &sup)?);
     }
     // Table 3.9 / Fig 3.13: the same analysis along pre-training.
@@ -494,7 +497,7 @@ fn checkpoint_rows(
         if let Some(x) = e.extractor.as_mut() {
             x.weights = WeightsSpec::File { path: weights };
         }
-        let v = extract(&e, rd, progress)?;
+        let v = extract(&e, Inputs::Dataset, rd, progress)?;
         let k = exp.analysis.kmeans.k.unwrap_or(v.classes.len());
         let row = |variant: &str, seed: u64, metric: &str, value: f64| MetricRow {
             experiment: exp.name.clone(),

@@ -231,3 +231,52 @@ fn a_resume_refuses_changed_inputs() {
     assert_eq!(meta.weights_sha256["w.safetensors"], "1111");
     assert_eq!(meta.weights_sha256["epoch_001.safetensors"], "3333");
 }
+
+#[test]
+fn a_run_with_two_datasets_checks_each_against_its_own_record() {
+    // Fig 6.2: the main set, then the supplementary set, in one run.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("exp/seed0");
+    let m = |pairs: &[(&str, &str)]| -> BTreeMap<String, String> {
+        pairs
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect()
+    };
+    {
+        let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+        run.check_and_record(Inputs::Dataset, m(&[("reach/a", "aaaa")]))
+            .unwrap();
+        run.check_and_record(Inputs::Supplementary, m(&[("move/x", "xxxx")]))
+            .unwrap();
+    }
+    let meta = std::fs::read_to_string(dir.join("run.json")).unwrap();
+    assert!(
+        meta.contains("\"reach/a\": \"aaaa\"")
+            && meta.contains("\"supplementary/move/x\": \"xxxx\""),
+        "{meta}"
+    );
+    let (mut run, how) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(how, Opened::Resumed);
+    run.check_and_record(Inputs::Dataset, m(&[("reach/a", "aaaa")]))
+        .unwrap();
+    run.check_and_record(Inputs::Supplementary, m(&[("move/x", "xxxx")]))
+        .unwrap();
+    let e = run
+        .check_and_record(Inputs::Supplementary, m(&[("move/x", "yyyy")]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("supplementary data changed") && e.contains("move/x: sha256 xxxx -> yyyy"),
+        "{e}"
+    );
+    // The main set's record is untouched by the supplementary check.
+    let e = run
+        .check_and_record(
+            Inputs::Dataset,
+            m(&[("reach/a", "aaaa"), ("push/b", "bbbb")]),
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("push/b added") && !e.contains("move/x"), "{e}");
+}
