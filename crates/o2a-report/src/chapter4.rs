@@ -107,69 +107,18 @@ pub(crate) fn write_chapter(
         ));
         written.files.extend(files);
 
-        // Claims (§4.3.3-4.3.4) over the shifts run, each run's O2A method
-        // (the I3D's mixed_5c where it ran, else C3D's pool5).
-        let o2a_names: Vec<&str> = runs
+        // Claims (§4.3.3-4.3.4): from the real demonstrations (the
+        // canonical runs) and, where they ran, from the simulator's.
+        claims.extend(o2a_claims(task, &runs, ""));
+        let simdemo: Vec<&SimRun> = sims
             .iter()
-            .filter(|r| !r.shift.is_layout())
-            .filter_map(|r| crate::primary_o2a(&r.rows))
-            .collect::<std::collections::BTreeSet<_>>()
-            .into_iter()
+            .filter(|s| s.task == task && s.name == format!("sim_{task}_{}_simdemo", s.shift))
             .collect();
-        let o2a_rhos: Vec<(Shift, f64)> = runs
-            .iter()
-            .filter(|r| !r.shift.is_layout())
-            .filter_map(|r| {
-                let m = crate::primary_o2a(&r.rows)?;
-                Some((r.shift, metric(&r.rows, m, "pearson_mean")?))
-            })
-            .collect();
-        if !o2a_rhos.is_empty() {
-            let holds = o2a_rhos.iter().all(|(_, r)| *r > 0.5);
-            claims.push((
-                format!("{task}: O2A rewards correlate with the oracle, ρ > 0.5 under every shift (Table 4.5)"),
-                format!(
-                    "{} (ours, {}: {} of {} shifts above 0.5; {})",
-                    if holds { "holds" } else { "does not hold" },
-                    o2a_names.join(", "),
-                    o2a_rhos.iter().filter(|(_, r)| *r > 0.5).count(),
-                    o2a_rhos.len(),
-                    o2a_rhos
-                        .iter()
-                        .map(|(s, r)| format!("{s} {r:.2}"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            ));
-        }
-        let mut wins = 0;
-        let mut total = 0;
-        for r in runs.iter().filter(|r| !r.shift.is_layout()) {
-            let c = |m: &str| metric(&r.rows, m, "completion_mean");
-            let Some(o2a) = crate::primary_o2a(&r.rows) else {
-                continue;
-            };
-            if let (Some(o), Some(b1), Some(b2)) = (c(o2a), c("baseline_1"), c("baseline_2")) {
-                total += 1;
-                if o > b1 && o > b2 {
-                    wins += 1;
-                }
-            }
-        }
-        if total > 0 {
-            claims.push((
-                format!("{task}: O2A outperforms both baselines in task completion (Fig 4.7)"),
-                format!(
-                    "{} (ours, {}: better than both under {wins} of {total} shifts)",
-                    if wins == total {
-                        "holds"
-                    } else {
-                        "does not hold"
-                    },
-                    o2a_names.join(", ")
-                ),
-            ));
-        }
+        claims.extend(o2a_claims(
+            task,
+            &simdemo,
+            ", from the simulator's demonstration",
+        ));
 
         // Reward curves: each method's per-episode reward, min-max normalised
         // within the method and averaged over its runs (rewards of different
@@ -374,4 +323,76 @@ pub(crate) fn write_chapter(
     }
 
     Ok(claims)
+}
+
+/// The verdicts of §4.3.3-4.3.4 over `runs` (one per shift), each run read
+/// through its O2A method (the I3D's mixed_5c where it ran, else C3D's
+/// pool5); `label` qualifies the claim (which demonstrations).
+fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)> {
+    let mut claims = Vec::new();
+    if runs.is_empty() {
+        return claims;
+    }
+    let o2a_names: Vec<&str> = runs
+        .iter()
+        .filter(|r| !r.shift.is_layout())
+        .filter_map(|r| crate::primary_o2a(&r.rows))
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    let o2a_rhos: Vec<(Shift, f64)> = runs
+        .iter()
+        .filter(|r| !r.shift.is_layout())
+        .filter_map(|r| {
+            let m = crate::primary_o2a(&r.rows)?;
+            Some((r.shift, metric(&r.rows, m, "pearson_mean")?))
+        })
+        .collect();
+    if !o2a_rhos.is_empty() {
+        let holds = o2a_rhos.iter().all(|(_, r)| *r > 0.5);
+        claims.push((
+            format!("{task}{label}: O2A rewards correlate with the oracle, ρ > 0.5 under every shift (Table 4.5)"),
+            format!(
+                "{} (ours, {}: {} of {} shifts above 0.5; {})",
+                if holds { "holds" } else { "does not hold" },
+                o2a_names.join(", "),
+                o2a_rhos.iter().filter(|(_, r)| *r > 0.5).count(),
+                o2a_rhos.len(),
+                o2a_rhos
+                    .iter()
+                    .map(|(s, r)| format!("{s} {r:.2}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ));
+    }
+    let mut wins = 0;
+    let mut total = 0;
+    for r in runs.iter().filter(|r| !r.shift.is_layout()) {
+        let c = |m: &str| metric(&r.rows, m, "completion_mean");
+        let Some(o2a) = crate::primary_o2a(&r.rows) else {
+            continue;
+        };
+        if let (Some(o), Some(b1), Some(b2)) = (c(o2a), c("baseline_1"), c("baseline_2")) {
+            total += 1;
+            if o > b1 && o > b2 {
+                wins += 1;
+            }
+        }
+    }
+    if total > 0 {
+        claims.push((
+            format!("{task}{label}: O2A outperforms both baselines in task completion (Fig 4.7)"),
+            format!(
+                "{} (ours, {}: better than both under {wins} of {total} shifts)",
+                if wins == total {
+                    "holds"
+                } else {
+                    "does not hold"
+                },
+                o2a_names.join(", ")
+            ),
+        ));
+    }
+    claims
 }

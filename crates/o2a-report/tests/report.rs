@@ -149,6 +149,8 @@ fn reports_are_deterministic_and_judge_the_claims() {
     fake_analysis_run(&results);
     fake_sim_run(&results, "reach", "I", 0.8);
     fake_sim_run(&results, "reach", "V", 0.3);
+    // The simulated-demonstration variant of I: judged apart.
+    fake_sim_run(&results, "reach", "I_simdemo", 0.9);
     let a = tmp.path().join("a");
     let b = tmp.path().join("b");
     let wa = o2a_report::generate(&results, &a, &reference).unwrap();
@@ -189,6 +191,10 @@ fn reports_are_deterministic_and_judge_the_claims() {
     // o2a 0.6 vs baseline_2 0.7: not better than both under any shift
     assert!(
         readme.contains("(ours, o2a_pool5: better than both under 0 of 2 shifts)"),
+        "{readme}"
+    );
+    assert!(
+        readme.contains("| reach, from the simulator's demonstration: O2A rewards correlate with the oracle, ρ > 0.5 under every shift (Table 4.5) | holds (ours, o2a_pool5: 1 of 1 shifts above 0.5; I 0.90) |"),
         "{readme}"
     );
     assert!(
