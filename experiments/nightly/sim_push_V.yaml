@@ -1,13 +1,8 @@
 extends: ../base/sim.yaml
 name: nightly_sim_push_V
-description: "Nightly: push under shift V at a reduced protocol (3 runs x 6 episodes, 5 methods)."
+description: "Nightly: push under shift V at a reduced protocol (3 runs x 6 episodes, the 6 methods of base/sim.yaml, the thesis scene, the real demonstration)."
 produces: ["nightly"]
 sim:
-  # As its committed results were run, before issue 18's rerun: the wide
-  # scene and the scripted demonstrator.
-  scene: wide
-  demo: simulator
-  methods: [o2a_pool5, o2a_fc6, baseline_1, baseline_2, oracle]
   task: push
   shift: V
   runs: 3
