@@ -21,6 +21,8 @@ analysis:             # the clustering columns
     tol: 1.0e-4
   clustering_seeds: 10
 leaderboard:
+  # As the committed board was run, before issue 18: the wide scene.
+  scene: wide
   tasks: [reach, push, reach_push]
   shifts: [I, V, Obj, ObjV, BG, M, LL, LR]
   demos: [simulator, thesis]

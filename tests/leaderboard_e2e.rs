@@ -84,7 +84,7 @@ fn tiny_leaderboard_matches_a_recomputation_caches_and_resumes() {
 
     // Recompute the HOG rewards of cell reach/V/simulator.
     let (demo_world, learn_world) =
-        o2a_runner::sim::domains(o2a_envs::Scene::Wide, Task::Reach, Shift::V, None);
+        o2a_runner::sim::domains(o2a_envs::Scene::Thesis, Task::Reach, Shift::V, None);
     let mut env = Env::new(demo_world).unwrap();
     let cam = env.spec.camera;
     let (demo, _) = record_demo(&mut env, DemoStyle::default(), 14, &cam, 40).unwrap();

@@ -153,6 +153,16 @@ impl Scene {
     pub fn named(s: &str) -> Option<Scene> {
         Scene::ALL.into_iter().find(|x| x.name() == s)
     }
+
+    /// The scene of configs written before scenes existed (serde's default).
+    pub fn wide() -> Scene {
+        Scene::Wide
+    }
+
+    /// Whether a config can leave the scene out (serde's `skip_serializing_if`).
+    pub fn is_wide(&self) -> bool {
+        *self == Scene::Wide
+    }
 }
 
 impl std::fmt::Display for Scene {

@@ -254,7 +254,7 @@ fn run_group(
     cache: &ClipCache,
     device: &Device,
 ) -> Result<Group, RunError> {
-    let (demo_world, learn_world) = crate::sim::domains(o2a_envs::Scene::Wide, task, shift, None);
+    let (demo_world, learn_world) = crate::sim::domains(l.scene, task, shift, None);
     let steps = l.steps.unwrap_or(task.episode_len_steps());
     let mut trials = Vec::new();
     let mut clips = Vec::new();

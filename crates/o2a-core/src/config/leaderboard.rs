@@ -39,6 +39,8 @@ pub struct RawLeaderboard {
     pub torque_noise: Option<f64>,
     /// Frame side the trials are rendered at (square).
     pub render_size: Option<usize>,
+    /// `thesis` (default: the thesis's own scene) or `wide`.
+    pub scene: Option<String>,
     /// Steps per trial; absent = the task's (Table 4.4's episode length).
     pub steps: Option<usize>,
     /// Bootstrap resamples for every confidence interval.
@@ -222,6 +224,13 @@ pub struct LeaderboardSpec {
     pub trials_per_extent: usize,
     pub torque_noise: f64,
     pub render_size: usize,
+    /// Absent in boards resolved before scenes existed: wide, their scene
+    /// (written only when not wide, as `sim.scene`).
+    #[serde(
+        default = "crate::task::Scene::wide",
+        skip_serializing_if = "crate::task::Scene::is_wide"
+    )]
+    pub scene: crate::task::Scene,
     pub steps: Option<usize>,
     pub bootstrap: usize,
     pub clustering: Vec<ClusterSet>,
@@ -354,8 +363,18 @@ pub(super) fn resolve_leaderboard(
         }
         extractors.retain(|e| keep.contains(&e.name));
     }
+    let scene = match x.scene.as_deref() {
+        None => crate::task::Scene::default(),
+        Some(name) => crate::task::Scene::named(name).ok_or_else(|| {
+            r.invalid(
+                "leaderboard.scene",
+                format!("unknown scene '{name}'; use thesis (the thesis's own) or wide"),
+            )
+        })?,
+    };
     Ok(LeaderboardSpec {
         profile,
+        scene,
         tasks,
         shifts,
         demos,

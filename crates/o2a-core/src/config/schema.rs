@@ -341,14 +341,6 @@ pub enum DemoSource {
     Path(PathBuf),
 }
 
-fn wide_scene() -> crate::task::Scene {
-    crate::task::Scene::Wide
-}
-
-fn is_wide(s: &crate::task::Scene) -> bool {
-    *s == crate::task::Scene::Wide
-}
-
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrameCnnSpec {
     /// Absent in configs resolved before the field existed: VGG.
@@ -385,7 +377,10 @@ pub struct SimSpec {
     /// Absent in configs resolved before scenes existed: wide, their scene;
     /// written only when it is not wide, so that those configs stay as they
     /// were and their finished runs are still recognised.
-    #[serde(default = "wide_scene", skip_serializing_if = "is_wide")]
+    #[serde(
+        default = "crate::task::Scene::wide",
+        skip_serializing_if = "crate::task::Scene::is_wide"
+    )]
     pub scene: crate::task::Scene,
     pub runs: usize,
     pub episodes: usize,
