@@ -57,6 +57,84 @@ pub(crate) fn write_verdicts(
             ),
         ));
     }
+    // §4.3.5 / Table 4.7: pre-training on a generic action set transfers
+    // better than on a narrow manipulation set (NN:UCF101 over NN:MIME).
+    if let (Some(g), Some(n)) = (
+        ari_of("table_3_6_synth_lmd_pretrained", "pool5"),
+        ari_of("table_3_6_synth_lmd_narrow", "pool5"),
+    ) {
+        claims.push((
+            "pre-training on a generic action set gives better action vectors than on a narrow manipulation set (§4.3.5, NN:UCF101 over NN:MIME), pool5 ARI".to_string(),
+            format!(
+                "{} (ours, SynthLMD, CPU profile: generic-set pre-training {g:.2} vs narrow-set {n:.2}; the narrow set and SynthLMD come from the same simulator)",
+                if g > n { "holds" } else { "does not hold" }
+            ),
+        ));
+    }
+    // Table 3.8: each class is nearer itself than any other class.
+    for (name, dir, _) in analyses {
+        let rows = read_metrics_csv(&dir.join("metrics.csv"))?;
+        let mut taps: Vec<String> = Vec::new();
+        for r in &rows {
+            if r.metric.starts_with("eval/cosine/")
+                && !r.variant.contains('+')
+                && !r.variant.starts_with("checkpoint")
+                && !taps.contains(&r.variant)
+            {
+                taps.push(r.variant.clone());
+            }
+        }
+        if taps.is_empty() {
+            continue;
+        }
+        let holds: Vec<&String> = taps
+            .iter()
+            .filter(|t| {
+                let get = |a: &str, b: &str| {
+                    rows.iter()
+                        .find(|r| &r.variant == *t && r.metric == format!("eval/cosine/{a}/{b}"))
+                        .map(|r| r.value)
+                };
+                let classes: std::collections::BTreeSet<&str> = rows
+                    .iter()
+                    .filter(|r| &r.variant == *t)
+                    .filter_map(|r| r.metric.strip_prefix("eval/cosine/")?.split('/').next())
+                    .collect();
+                classes.iter().all(|a| {
+                    let d = get(a, a).unwrap_or(f64::NAN);
+                    classes
+                        .iter()
+                        .filter(|b| *b != a)
+                        .all(|b| get(a, b).is_some_and(|x| d > x))
+                })
+            })
+            .collect();
+        claims.push((
+            format!("{name}: intra-class cosine similarity exceeds inter-class (Table 3.8)"),
+            format!(
+                "{} (ours: {} of {} taps{})",
+                if holds.len() == taps.len() {
+                    "holds"
+                } else {
+                    "does not hold"
+                },
+                holds.len(),
+                taps.len(),
+                if holds.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        ": {}",
+                        holds
+                            .iter()
+                            .map(|s| s.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                }
+            ),
+        ));
+    }
     // The same claim with a real pre-trained network, on the real
     // demonstrations: Kinetics-400 I3D against its own random weights.
     for tap in ["mixed_5c", "logits"] {

@@ -223,6 +223,10 @@ fn reports_are_deterministic_and_judge_the_claims() {
         "{t38}"
     );
     assert!(t38.contains("intra > inter does not hold"), "{t38}");
+    assert!(
+        readme.contains("| table_x: intra-class cosine similarity exceeds inter-class (Table 3.8) | does not hold (ours: 0 of 1 taps) |"),
+        "{readme}"
+    );
     assert!(t38.contains("| reach | 0.9000 | 0.9500 |"), "{t38}");
     assert!(readme.contains("[Table 3.6](table_3_6.md)"), "{readme}");
     let t45 = std::fs::read_to_string(a.join("table_4_5.md")).unwrap();
