@@ -31,6 +31,10 @@ extractor:
   layers:
   - - pool5
   - - fc6
+  mean: null
+  scale: null
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari
@@ -49,5 +53,6 @@ analysis:
   - 0.8
   - 1.0
   supplementary: null
+  checkpoints: null
 pretrain: null
 sim: null

@@ -25,6 +25,8 @@ extractor:
   - - pool5
   mean: null
   scale: null
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari
@@ -48,7 +50,8 @@ sim:
   task: reach
   shift: LR
   degree: null
-  demo: Simulator
+  demo: Thesis
+  scene: thesis
   runs: 10
   episodes: 20
   steps: null
@@ -60,16 +63,19 @@ sim:
   threads: 2
   methods:
   - !O2a
-    - pool5
+    - mixed5c
   - !O2a
-    - fc6
+    - logits
+  - !BaselineR
+    - pool5
   - Baseline1
   - Baseline2
   - Oracle
   frame_cnn:
+    arch: efficientnet_lite0
     weights:
       kind: file
-      path: experiments/base/../../weights/vgg_cpu_shapes.safetensors
+      path: /tmp/rerun/vendor/weights/efficientnet_lite0.safetensors
     width_div: 8
     size: 112
   ddpg:

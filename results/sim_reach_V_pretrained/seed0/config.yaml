@@ -31,6 +31,8 @@ extractor:
   - - pool5
   mean: null
   scale: null
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari
@@ -71,9 +73,10 @@ sim:
     - fc6
   - Oracle
   frame_cnn:
+    arch: efficientnet_lite0
     weights:
-      kind: random
-      seed: 0
+      kind: file
+      path: /tmp/rerun2/vendor/weights/efficientnet_lite0.safetensors
     width_div: 8
     size: 112
   ddpg:

@@ -49,6 +49,8 @@ extractor:
   - 135.6
   - 133.4
   scale: 72.9
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari

@@ -53,6 +53,8 @@ extractor:
     - fc8
   mean: null
   scale: null
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari
