@@ -17,18 +17,27 @@ fn resolved_config(file: &str) -> String {
         .to_yaml()
 }
 
-fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
-    let name = format!("sim_{task}_{shift}");
-    let dir = root.join(&name).join("seed0");
-    std::fs::create_dir_all(&dir).unwrap();
+fn metric_row(experiment: &str, variant: &str, seed: u64, metric: &str, value: f64) -> MetricRow {
+    MetricRow {
+        experiment: experiment.into(),
+        variant: variant.into(),
+        seed,
+        step: 0,
+        metric: metric.into(),
+        value,
+    }
+}
+
+/// A finished run's `run.json`.
+fn write_run_json(dir: &Path, experiment: &str, started: &str, finished: &str) {
     let meta = RunMeta {
-        experiment: name.clone(),
+        experiment: experiment.into(),
         run_id: "seed0".into(),
         seed: 0,
         git_commit: "abc".into(),
         status: RunStatus::Complete,
-        started: "2026-12-13T00:00:00Z".into(),
-        finished: Some("2026-12-13T00:01:00Z".into()),
+        started: started.into(),
+        finished: Some(finished.into()),
         resumed: 0,
         dataset_checksums: BTreeMap::new(),
         config_sha256: "0".into(),
@@ -36,6 +45,13 @@ fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
         error: None,
     };
     std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
+}
+
+fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
+    let name = format!("sim_{task}_{shift}");
+    let dir = root.join(&name).join("seed0");
+    std::fs::create_dir_all(&dir).unwrap();
+    write_run_json(&dir, &name, "2026-12-13T00:00:00Z", "2026-12-13T00:01:00Z");
     std::fs::write(
         dir.join("config.yaml"),
         resolved_config(&format!("sim_{task}_{shift}.yaml")),
@@ -61,13 +77,8 @@ fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
         }
     }
     std::fs::write(dir.join("trajectories.csv"), traj).unwrap();
-    let row = |variant: &str, seed: u64, metric: &str, value: f64| MetricRow {
-        experiment: name.clone(),
-        variant: variant.into(),
-        seed,
-        step: 0,
-        metric: metric.into(),
-        value,
+    let row = |variant: &str, seed: u64, metric: &str, value: f64| {
+        metric_row(&name, variant, seed, metric, value)
     };
     let rows = vec![
         row("o2a_pool5", 1, "top_completion", 0.6),
@@ -93,34 +104,15 @@ fn reference(task: Task, shift: Shift, method: &str) -> Option<(f64, f64)> {
 fn fake_analysis_run(root: &Path) {
     let dir = root.join("table_x").join("seed0");
     std::fs::create_dir_all(&dir).unwrap();
-    let meta = RunMeta {
-        experiment: "table_x".into(),
-        run_id: "seed0".into(),
-        seed: 0,
-        git_commit: "abc".into(),
-        status: RunStatus::Complete,
-        started: "s".into(),
-        finished: Some("f".into()),
-        resumed: 0,
-        dataset_checksums: BTreeMap::new(),
-        config_sha256: "0".into(),
-        weights_sha256: Default::default(),
-        error: None,
-    };
-    std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
+    write_run_json(&dir, "table_x", "s", "f");
     std::fs::write(
         dir.join("config.yaml"),
         resolved_config("table_3_6_thesis_demos_layers.yaml"),
     )
     .unwrap();
     std::fs::write(dir.join("table.md"), "# table_x\n| Layer | ARI |\n").unwrap();
-    let row = |variant: &str, seed: u64, metric: &str, value: f64| MetricRow {
-        experiment: "table_x".into(),
-        variant: variant.into(),
-        seed,
-        step: 0,
-        metric: metric.into(),
-        value,
+    let row = |variant: &str, seed: u64, metric: &str, value: f64| {
+        metric_row("table_x", variant, seed, metric, value)
     };
     // Two clustering seeds (ARI 0.05, 0.07: 0.06 ± 0.01); reach is nearer
     // push (0.95) than itself (0.9): intra > inter fails.

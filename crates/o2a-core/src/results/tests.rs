@@ -2,6 +2,14 @@
 
 use super::*;
 
+/// A checksum record from (name, sha256) pairs.
+fn m(pairs: &[(&str, &str)]) -> BTreeMap<String, String> {
+    pairs
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect()
+}
+
 #[test]
 fn interrupted_run_resumes_and_finished_run_refuses() {
     let tmp = tempfile::tempdir().unwrap();
@@ -176,12 +184,6 @@ fn a_finished_run_of_another_config_is_refused() {
 fn a_resume_refuses_changed_inputs() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("exp/seed0");
-    let m = |pairs: &[(&str, &str)]| -> BTreeMap<String, String> {
-        pairs
-            .iter()
-            .map(|(a, b)| (a.to_string(), b.to_string()))
-            .collect()
-    };
     {
         let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
         run.check_and_record(
@@ -237,12 +239,6 @@ fn a_run_with_two_datasets_checks_each_against_its_own_record() {
     // Fig 6.2: the main set, then the supplementary set, in one run.
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("exp/seed0");
-    let m = |pairs: &[(&str, &str)]| -> BTreeMap<String, String> {
-        pairs
-            .iter()
-            .map(|(a, b)| (a.to_string(), b.to_string()))
-            .collect()
-    };
     {
         let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
         run.check_and_record(Inputs::Dataset, m(&[("reach/a", "aaaa")]))
