@@ -5,12 +5,8 @@ use o2a_envs::demo::{DemoStyle, GOOD_ENOUGH, Plan, plan_for, run_demo};
 use o2a_envs::world::{ClutterKind, Shape};
 use o2a_envs::{Env, Shift, Task, WorldSpec};
 
-/// Controls of the reference trajectory: u_i(t) = 3 sin(0.07 t + 1.3 i).
-fn controls(t: usize, n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|i| 3.0 * (0.07 * t as f64 + 1.3 * i as f64).sin())
-        .collect()
-}
+mod common;
+use common::controls;
 
 /// qpos after 50, 100, 150 and 200 environment steps (5 physics steps each)
 /// of MuJoCo 3.17.0's Python bindings on the MJCF `o2a env xml` prints:

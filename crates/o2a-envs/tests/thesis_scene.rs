@@ -33,12 +33,8 @@ fn rows(v: &serde_json::Value) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The controls of the fixtures' trajectory: u_i(t) = 3 sin(0.07 t + 1.3 i).
-fn controls(t: usize, n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|i| 3.0 * (0.07 * t as f64 + 1.3 * i as f64).sin())
-        .collect()
-}
+mod common;
+use common::controls;
 
 fn check_trajectory(spec: WorldSpec, want: &[Vec<f64>]) {
     let mut env = Env::new(spec).unwrap();
