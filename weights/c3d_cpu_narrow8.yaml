@@ -7,15 +7,16 @@ run: |
     "experiment": "pretrain_cpu_narrow",
     "run_id": "seed0",
     "seed": 0,
-    "git_commit": "890905b42821a07c931dccc5a34e9f2205b0342a+dirty",
+    "git_commit": "400c4d6d4ef070a8890acf4d9528a405a6e5f0b7",
     "status": "complete",
-    "started": "2026-12-13T16:54:27Z",
-    "finished": "2026-12-13T16:57:23Z",
+    "started": "2026-12-18T16:16:48Z",
+    "finished": "2026-12-18T16:22:13Z",
     "resumed": 0,
     "dataset_checksums": {
       "meta.tsv": "08ccaab1f68367ccb6a8d2d7f455d20ce1964de8f7795f5beeb20bed15bb52c0"
     },
-    "config_sha256": "59a965fd3c9c1f249b928a938cea6887fdb666e3dcd31eda761fe1c4cdd5e6b9"
+    "config_sha256": "5c9c3008cffa7668bcd36559fb34365810ae257ea00d086bf433c9272729b6bf",
+    "weights_sha256": {}
   }
 config: |
   name: pretrain_cpu_narrow
@@ -51,6 +52,8 @@ config: |
     - 244.1
     - 244.6
     scale: 29.6
+    backend: auto
+    precision: f32
   analysis:
     metrics:
     - ari
@@ -75,4 +78,6 @@ config: |
     batch_size: 16
     lr: 0.001
     dropout: 0.5
+    network: c3d
+    label: class
   sim: null

@@ -31,6 +31,8 @@ extractor:
   - 244.1
   - 244.6
   scale: 29.6
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari
@@ -55,4 +57,6 @@ pretrain:
   batch_size: 16
   lr: 0.001
   dropout: 0.5
+  network: c3d
+  label: class
 sim: null
