@@ -1,5 +1,5 @@
 name: graded_reach_push
-description: '§4.3.7, Figs 4.18-4.19: rewards of 5 reach-push clips of graded completion against one demonstration (learning domain under the viewpoint shift V).'
+description: '§4.3.7, Figs 4.18-4.19: rewards of 5 reach-push clips of graded completion against one demonstration (learning domain under the viewpoint shift V), in the thesis scene.'
 produces:
 - Fig 4.18
 - Fig 4.19
@@ -51,6 +51,7 @@ sim:
   shift: V
   degree: null
   demo: Simulator
+  scene: thesis
   runs: 10
   episodes: 20
   steps: null
@@ -62,9 +63,11 @@ sim:
   threads: 2
   methods:
   - !O2a
-    - pool5
+    - mixed5c
   - !O2a
-    - fc6
+    - logits
+  - !BaselineR
+    - pool5
   - Baseline1
   - Baseline2
   - Oracle
@@ -72,7 +75,7 @@ sim:
     arch: efficientnet_lite0
     weights:
       kind: file
-      path: /work/main/vendor/weights/efficientnet_lite0.safetensors
+      path: /tmp/rerunG/vendor/weights/efficientnet_lite0.safetensors
     width_div: 8
     size: 112
   ddpg:
