@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 table-4.7 thesis real-robot sim-reach sim-push sim-layout sim-pretrained reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 table-4.7 thesis real-robot sim-reach sim-push sim-layout sim-pretrained sim-pretraining fig-4.10 fig-4.11 fig-4.12 fig-4.13 fig-4.14 fig-4.15 reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -71,6 +71,15 @@ sim-push: $(O2A)
 	for f in $(SIM_PUSH); do $(O2A) run $$f || exit 1; done
 sim-layout: $(O2A)
 	for f in $(SIM_LAYOUT); do $(O2A) run $$f || exit 1; done
+## §4.3.5, Figs 4.10-4.15: O2A on the CPU-profile C3D pre-trained on the
+## narrow manipulation set (NN:MIME stand-in) and on the generic action set
+## (NN:UCF101 stand-in), per task and shift, beside the canonical runs'
+## Baseline-R and I3D; then reports/pretraining_sets.md and the figures.
+SIM_PRETRAINING := $(foreach t,reach push,$(foreach s,I V Obj ObjV BG M,$(foreach n,narrow generic,experiments/sim_$(t)_$(s)_$(n).yaml)))
+sim-pretraining: $(O2A)
+	for f in $(SIM_PRETRAINING); do $(O2A) run $$f || exit 1; done
+	$(O2A) report --results results --out reports
+fig-4.10 fig-4.11 fig-4.12 fig-4.13 fig-4.14 fig-4.15: sim-pretraining
 ## Reach under V with the pre-trained (generic) extractor in the O2A rewards.
 sim-pretrained: $(O2A)
 	$(O2A) run experiments/sim_reach_V_pretrained.yaml
@@ -103,7 +112,7 @@ table-4.7: $(O2A)
 ## order (finished runs are kept), then reports/, and the time it took.
 thesis: $(O2A)
 	@start=$$(date +%s); \
-	$(MAKE) table-3.6 table-3.9 fig-6.2 table-4.7 sim-reach sim-push sim-layout fig-4.18 real-robot reports && \
+	$(MAKE) table-3.6 table-3.9 fig-6.2 table-4.7 sim-reach sim-push sim-layout sim-pretraining fig-4.18 real-robot reports && \
 	echo "make thesis: $$(( ($$(date +%s) - start) / 60 )) min on $$(nproc) cores"
 ## Every table and figure in reports/, regenerated from results/ only.
 reports: $(O2A)

@@ -189,52 +189,16 @@ pub(crate) fn write_chapter(
         // Trajectory maps of the best run of each method (Figs 4.10-4.17).
         readme.push_str("Trajectory maps (Figs 4.10–4.17: the best run of O2A, and of the oracle for reference; every episode drawn, the top-5 by reward in red):\n\n");
         for r in &all_runs {
-            let traj = read_text(&r.dir.join("trajectories.csv"))?;
-            let goal = std::fs::read_to_string(r.dir.join("world.json"))
-                .ok()
-                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-                .and_then(|v| Some((v["goal"][0].as_f64()?, v["goal"][1].as_f64()?)));
-            let mut by: BTreeMap<(String, usize, usize), (f64, Vec<(f64, f64)>)> = BTreeMap::new();
-            for line in traj.lines().skip(1) {
-                let f: Vec<&str> = line.split(',').collect();
-                if f.len() != 7 {
-                    continue;
-                }
-                let (Ok(run), Ok(ep), Ok(rw), Ok(x), Ok(y)) = (
-                    f[1].parse::<usize>(),
-                    f[2].parse::<usize>(),
-                    f[3].parse::<f64>(),
-                    f[5].parse::<f64>(),
-                    f[6].parse::<f64>(),
-                ) else {
-                    continue;
-                };
-                let e = by
-                    .entry((f[0].to_string(), run, ep))
-                    .or_insert((rw, vec![]));
-                e.1.push((x, y));
-            }
+            let (by, goal) = episode_paths(r)?;
             let mut cells = Vec::new();
             // The thesis draws the maps of O2A (Figs 4.10-4.17); the oracle's for reference.
             for m in methods
                 .iter()
                 .filter(|m| m.starts_with("o2a_") || *m == "oracle")
             {
-                let best_run = r
-                    .rows
-                    .iter()
-                    .filter(|x| &x.variant == m && x.metric == "top_completion")
-                    .map(|x| x.seed as usize)
-                    .next();
-                let Some(br) = best_run else { continue };
-                let paths: Vec<(f64, Vec<(f64, f64)>)> = by
-                    .iter()
-                    .filter(|((mm, run, _), _)| mm == m && *run == br)
-                    .map(|(_, v)| v.clone())
-                    .collect();
-                if paths.is_empty() {
+                let Some((br, paths)) = best_run_paths(r, &by, m) else {
                     continue;
-                }
+                };
                 let stem = out.join("figures").join(format!("traj_{}_{m}", r.name));
                 let title = format!("{} {m} (run {br})", r.name);
                 written.files.extend(plots::trajectory_map(
@@ -395,4 +359,58 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
         ));
     }
     claims
+}
+
+/// Per episode of a run, keyed by (method, run, episode): its reward and its
+/// manipulator path, from `trajectories.csv`; and the learning world's goal
+/// from `world.json`.
+pub(crate) type EpisodePaths = BTreeMap<(String, usize, usize), (f64, Vec<(f64, f64)>)>;
+
+pub(crate) fn episode_paths(r: &SimRun) -> Result<(EpisodePaths, Option<(f64, f64)>), ReportError> {
+    let traj = read_text(&r.dir.join("trajectories.csv"))?;
+    let goal = std::fs::read_to_string(r.dir.join("world.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| Some((v["goal"][0].as_f64()?, v["goal"][1].as_f64()?)));
+    let mut by = EpisodePaths::new();
+    for line in traj.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 7 {
+            continue;
+        }
+        let (Ok(run), Ok(ep), Ok(rw), Ok(x), Ok(y)) = (
+            f[1].parse::<usize>(),
+            f[2].parse::<usize>(),
+            f[3].parse::<f64>(),
+            f[5].parse::<f64>(),
+            f[6].parse::<f64>(),
+        ) else {
+            continue;
+        };
+        let e = by
+            .entry((f[0].to_string(), run, ep))
+            .or_insert((rw, vec![]));
+        e.1.push((x, y));
+    }
+    Ok((by, goal))
+}
+
+/// The best run of `method` (the first of its top runs) and the (reward,
+/// path) of each of its episodes; `None` where the run has none.
+pub(crate) fn best_run_paths(
+    r: &SimRun,
+    by: &EpisodePaths,
+    method: &str,
+) -> Option<(usize, Vec<(f64, Vec<(f64, f64)>)>)> {
+    let best = r
+        .rows
+        .iter()
+        .find(|x| x.variant == method && x.metric == "top_completion")
+        .map(|x| x.seed as usize)?;
+    let paths: Vec<(f64, Vec<(f64, f64)>)> = by
+        .iter()
+        .filter(|((m, run, _), _)| m == method && *run == best)
+        .map(|(_, v)| v.clone())
+        .collect();
+    (!paths.is_empty()).then_some((best, paths))
 }

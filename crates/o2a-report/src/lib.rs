@@ -8,6 +8,7 @@
 
 mod chapter3;
 mod chapter4;
+mod chapter4_pretraining;
 mod chapter4_robot;
 pub mod compare;
 pub mod frame;
@@ -431,6 +432,12 @@ pub fn generate(
         &mut written,
     )?;
     let mut claims = claims;
+    claims.extend(chapter4_pretraining::write_section(
+        out,
+        &sims,
+        &mut readme,
+        &mut written,
+    )?);
     claims.extend(chapter4_robot::write_chapter(
         out,
         &robots,

@@ -259,6 +259,34 @@ pub fn trajectory_map(stem: &Path, m: &TrajectoryMap) -> Result<Vec<PathBuf>, Re
     png_and_svg!(stem, (480, 480), draw_map, m)
 }
 
+fn draw_panels<DB: DrawingBackend>(
+    area: DrawingArea<DB, plotters::coord::Shift>,
+    maps: &[TrajectoryMap],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    for (cell, m) in area
+        .split_evenly((1, maps.len().max(1)))
+        .into_iter()
+        .zip(maps)
+    {
+        draw_map(cell, m)?;
+    }
+    Ok(())
+}
+
+/// Trajectory maps side by side, one panel per network, as Figs 4.10–4.15
+/// set Baseline-R, NN:MIME and NN:UCF101 beside each other.
+pub fn trajectory_panels(stem: &Path, maps: &[TrajectoryMap]) -> Result<Vec<PathBuf>, ReportError> {
+    png_and_svg!(
+        stem,
+        (480 * maps.len().max(1) as u32, 480),
+        draw_panels,
+        maps
+    )
+}
+
 /// A PCA projection (Figs 3.9–3.12, 6.3–6.5): points coloured by class.
 pub struct Scatter<'a> {
     pub title: &'a str,

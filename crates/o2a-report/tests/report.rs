@@ -48,6 +48,11 @@ fn write_run_json(dir: &Path, experiment: &str, started: &str, finished: &str) {
 }
 
 fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
+    fake_sim_run_with(root, task, shift, o2a_rho, 0.6);
+}
+
+/// A finished simulation run whose O2A (pool5) reached `o2a_completion`.
+fn fake_sim_run_with(root: &Path, task: &str, shift: &str, o2a_rho: f64, o2a_completion: f64) {
     let name = format!("sim_{task}_{shift}");
     let dir = root.join(&name).join("seed0");
     std::fs::create_dir_all(&dir).unwrap();
@@ -81,8 +86,8 @@ fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
         metric_row(&name, variant, seed, metric, value)
     };
     let rows = vec![
-        row("o2a_pool5", 1, "top_completion", 0.6),
-        row("o2a_pool5", 0, "completion_mean", 0.6),
+        row("o2a_pool5", 1, "top_completion", o2a_completion),
+        row("o2a_pool5", 0, "completion_mean", o2a_completion),
         row("o2a_pool5", 0, "completion_std", 0.1),
         row("o2a_pool5", 0, "pearson_mean", o2a_rho),
         row("o2a_pool5", 0, "pearson_std", 0.05),
@@ -226,6 +231,57 @@ fn reports_are_deterministic_and_judge_the_claims() {
         t45.contains("| o2a_pool5 | 0.800 ± 0.050 / 0.857 ± 0.008 | 0.300 ± 0.050 / — |"),
         "{t45}"
     );
+}
+
+#[test]
+fn pretraining_sets_set_the_networks_side_by_side_and_judge_section_4_3_5() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    fake_sim_run(&results, "reach", "V", 0.3);
+    // Under V the generic set's network completes more (0.5 vs 0.2), under
+    // M less (0.3 vs 0.4); under I only the narrow companion exists.
+    fake_sim_run_with(&results, "reach", "V_narrow", 0.1, 0.2);
+    fake_sim_run_with(&results, "reach", "V_generic", 0.4, 0.5);
+    fake_sim_run_with(&results, "reach", "M_narrow", 0.2, 0.4);
+    fake_sim_run_with(&results, "reach", "M_generic", 0.2, 0.3);
+    fake_sim_run_with(&results, "reach", "I_narrow", 0.7, 0.9);
+    let out = tmp.path().join("out");
+    o2a_report::generate(&results, &out, &reference).unwrap();
+    let md = std::fs::read_to_string(out.join("pretraining_sets.md")).unwrap();
+    assert!(
+        md.contains(
+            "| V (Fig 4.11) | — | 0.200 / 0.100 | — | 0.500 / 0.400 | — | 0.600 / 0.300 | fails |"
+        ),
+        "{md}"
+    );
+    assert!(
+        md.contains(
+            "| M (Fig 4.15) | not yet run | 0.400 / 0.200 | — | 0.300 / 0.200 | — | — | fails |"
+        ),
+        "{md}"
+    );
+    assert!(
+        md.contains("| I (Fig 4.10) | not yet run | 0.900 / 0.700 | — | not yet run | not yet run | — | satisfactory |"),
+        "{md}"
+    );
+    assert!(!md.contains("## push"), "{md}");
+    // Fig 4.11: the narrow, the generic and the canonical O2A panels.
+    assert_eq!(
+        image_size(&out.join("figures/fig_4_11_reach.png")),
+        (3 * 480, 480)
+    );
+    assert_eq!(
+        image_size(&out.join("figures/fig_4_10_reach.png")),
+        (480, 480)
+    );
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains("| reach: pre-training on a generic action set beats a manipulation set under V, Obj+V and M (§4.3.5, Figs 4.11, 4.13, 4.15), task completion with pool5 | does not hold (ours, the CPU-profile C3D stand-ins, generic vs narrow: V 0.50 vs 0.20, M 0.30 vs 0.40; 1 of 2 shifts run) |"),
+        "{readme}"
+    );
+    // The companions are not canonical: Table 4.5 has reach V only.
+    let t45 = std::fs::read_to_string(out.join("table_4_5.md")).unwrap();
+    assert!(t45.contains("| method | V |"), "{t45}");
 }
 
 /// Width and height from a PNG's IHDR chunk.

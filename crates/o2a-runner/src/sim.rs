@@ -646,7 +646,7 @@ fn table(exp: &Experiment, sums: &[MethodSummary], demo_completion: Option<f64>)
             o2a_core::config::ExtractorSpec::kinetics_i3d(exp.extractor.as_ref()).describe()
         ));
     }
-    t.push_str("\n| method | task completion (Fig 4.7: best episode of each top run) | kept actor without noise | Pearson r(reward, oracle) | thesis Pearson (Table 4.5) |\n|---|---|---|---|---|\n");
+    t.push_str("\n| method | task completion (Fig 4.7: best episode of each top run) | kept actor without noise | Pearson r(reward, oracle) | thesis Pearson (Table 4.5, NN:UCF101) |\n|---|---|---|---|---|\n");
     for m in sums {
         let thesis = o2a_core::thesis::pearson_reference(s.task, s.shift, &m.method)
             .map(|(a, b)| format!("{a:.4} ± {b:.4}"))

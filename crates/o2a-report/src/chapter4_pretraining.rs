@@ -1,0 +1,212 @@
+//! §4.3.5 in the report: which pre-training set makes a good action-vector
+//! extractor. Figs 4.10–4.15 set the trajectory maps of Baseline-R, NN:MIME
+//! and NN:UCF101 side by side, one figure per domain shift; here the panels
+//! come from each canonical run `sim_<task>_<shift>` (Baseline-R, and the
+//! Kinetics-400 I3D as the real generic-action network) and its companions
+//! `sim_<task>_<shift>_narrow` (the NN:MIME stand-in) and
+//! `sim_<task>_<shift>_generic` (the NN:UCF101 stand-in), which learn from
+//! the same demonstration in the same scene.
+
+use std::path::Path;
+
+use o2a_core::task::{Shift, Task};
+
+use crate::chapter4::{best_run_paths, episode_paths};
+use crate::{ReportError, SimRun, Written, metric, plots, write};
+
+/// Figs 4.10–4.15: the figure of each domain shift.
+const FIGURES: [(Shift, &str); 6] = [
+    (Shift::I, "4.10"),
+    (Shift::V, "4.11"),
+    (Shift::Obj, "4.12"),
+    (Shift::ObjV, "4.13"),
+    (Shift::BG, "4.14"),
+    (Shift::M, "4.15"),
+];
+
+/// §4.3.5's reading of Figs 4.10–4.15 for NN:MIME: "satisfactory" under I,
+/// Obj and BG, but "the rewards failed to identify the required
+/// trajectories" under V, Obj+V and M (NN:UCF101 succeeded under all six).
+fn thesis_mime_fails(shift: Shift) -> bool {
+    matches!(shift, Shift::V | Shift::ObjV | Shift::M)
+}
+
+/// The companion runs' names and their panel labels.
+const COMPANIONS: [(&str, &str); 2] = [
+    ("narrow", "NN:MIME stand-in"),
+    ("generic", "NN:UCF101 stand-in"),
+];
+
+/// Writes `pretraining_sets.md` and Figs 4.10–4.15 where the companion runs
+/// exist; returns the verdicts on §4.3.5's claim.
+pub(crate) fn write_section(
+    out: &Path,
+    sims: &[SimRun],
+    readme: &mut String,
+    written: &mut Written,
+) -> Result<Vec<(String, String)>, ReportError> {
+    let find = |name: &str| sims.iter().find(|s| s.name == name);
+    let mut md = String::from(
+        "# §4.3.5 and Figs 4.10–4.15 — the pre-training set of the action-vector extractor\n\n\
+         Per task and domain shift: the task completion (Fig 4.7's measure, mean over the top runs) / the Pearson correlation with the oracle (Table 4.5's) \
+         of O2A with each network. Baseline-R (C3D, seeded random weights) and the Kinetics-400 I3D come from the canonical run `sim_<task>_<shift>`; \
+         the CPU-profile C3D pre-trained here on the narrow manipulation set (stand-in for NN:MIME) and on the generic action set (stand-in for NN:UCF101) \
+         from `sim_<task>_<shift>_narrow` and `_generic`, with the same demonstration, scene and protocol. \
+         The thesis column is §4.3.5's reading of its trajectory maps for NN:MIME; it gives no numbers (NN:UCF101 succeeded under every shift).\n\n",
+    );
+    let mut claims = Vec::new();
+    let mut figures = Vec::new();
+    let mut any = false;
+    for task in [Task::Reach, Task::Push] {
+        let mut rows = String::new();
+        // (shift, narrow pool5 completion, generic pool5 completion)
+        let mut pairs: Vec<(Shift, f64, f64)> = Vec::new();
+        for (shift, fig) in FIGURES {
+            let base = format!("sim_{task}_{shift}");
+            let canonical = find(&base);
+            let companions: Vec<Option<&SimRun>> = COMPANIONS
+                .iter()
+                .map(|(suffix, _)| find(&format!("{base}_{suffix}")))
+                .collect();
+            if companions.iter().all(Option::is_none) {
+                continue;
+            }
+            any = true;
+            let cell = |run: Option<&SimRun>, method: &str| -> String {
+                let Some(r) = run else {
+                    return "not yet run".into();
+                };
+                match (
+                    metric(&r.rows, method, "completion_mean"),
+                    metric(&r.rows, method, "pearson_mean"),
+                ) {
+                    (Some(c), Some(p)) => format!("{c:.3} / {p:.3}"),
+                    _ => "—".into(),
+                }
+            };
+            let i3d = canonical.and_then(|r| crate::primary_o2a(&r.rows));
+            rows.push_str(&format!(
+                "| {shift} (Fig {fig}) | {} | {} | {} | {} | {} | {} | {} |\n",
+                cell(canonical, "baseline_r"),
+                cell(companions[0], "o2a_pool5"),
+                cell(companions[0], "o2a_fc6"),
+                cell(companions[1], "o2a_pool5"),
+                cell(companions[1], "o2a_fc6"),
+                i3d.map_or("—".into(), |m| cell(canonical, m)),
+                if thesis_mime_fails(shift) {
+                    "fails"
+                } else {
+                    "satisfactory"
+                },
+            ));
+            let completion = |r: Option<&SimRun>| {
+                r.and_then(|r| metric(&r.rows, "o2a_pool5", "completion_mean"))
+            };
+            if let (Some(n), Some(g)) = (completion(companions[0]), completion(companions[1])) {
+                pairs.push((shift, n, g));
+            }
+
+            // The figure: one panel per network, the best run of each.
+            let mut panels: Vec<(
+                String,
+                usize,
+                Vec<(f64, Vec<(f64, f64)>)>,
+                Option<(f64, f64)>,
+            )> = Vec::new();
+            let mut add = |label: &str, run: Option<&SimRun>, method: Option<&str>| {
+                let (Some(r), Some(m)) = (run, method) else {
+                    return Ok::<(), ReportError>(());
+                };
+                let (by, goal) = episode_paths(r)?;
+                if let Some((best, paths)) = best_run_paths(r, &by, m) {
+                    panels.push((format!("{label}, {m}"), best, paths, goal));
+                }
+                Ok(())
+            };
+            add("Baseline-R", canonical, Some("baseline_r"))?;
+            for ((_, label), run) in COMPANIONS.iter().zip(&companions) {
+                add(label, *run, Some("o2a_pool5"))?;
+            }
+            // The canonical run's O2A: the Kinetics-400 I3D unless its file
+            // chose another extractor.
+            let i3d_tap = i3d
+                .and_then(o2a_core::config::SimMethod::parse)
+                .is_some_and(|m| {
+                    matches!(&m, o2a_core::config::SimMethod::O2a(t)
+                    if t.iter().all(|t| t.arch() == o2a_core::config::Arch::I3d))
+                });
+            let label = if i3d_tap { "I3D Kinetics-400" } else { "O2A" };
+            add(label, canonical, i3d)?;
+            if panels.is_empty() {
+                continue;
+            }
+            let titles: Vec<String> = panels
+                .iter()
+                .map(|(label, best, _, _)| format!("{task} {shift}: {label} (run {best})"))
+                .collect();
+            let maps: Vec<plots::TrajectoryMap> = panels
+                .iter()
+                .zip(&titles)
+                .map(|((_, _, paths, goal), title)| plots::TrajectoryMap {
+                    title,
+                    paths,
+                    goal: *goal,
+                })
+                .collect();
+            let stem = format!("fig_{}_{task}", fig.replace('.', "_"));
+            written.files.extend(plots::trajectory_panels(
+                &out.join("figures").join(&stem),
+                &maps,
+            )?);
+            figures.push(format!("[Fig {fig} {task}](figures/{stem}.png)"));
+        }
+        if rows.is_empty() {
+            continue;
+        }
+        md.push_str(&format!(
+            "## {task}\n\n| shift | Baseline-R | NN:MIME stand-in pool5 | NN:MIME stand-in fc6 | NN:UCF101 stand-in pool5 | NN:UCF101 stand-in fc6 | O2A of the canonical run (I3D Kinetics-400 by default) | thesis: NN:MIME |\n|---|---|---|---|---|---|---|---|\n{rows}\n"
+        ));
+        // §4.3.5: the generic set beats the manipulation set where the
+        // latter lacks variation (viewpoint, manipulator).
+        let hard: Vec<&(Shift, f64, f64)> = pairs
+            .iter()
+            .filter(|(s, _, _)| thesis_mime_fails(*s))
+            .collect();
+        if !hard.is_empty() {
+            let wins = hard.iter().filter(|(_, n, g)| g > n).count();
+            claims.push((
+                format!(
+                    "{task}: pre-training on a generic action set beats a manipulation set under V, Obj+V and M (§4.3.5, Figs 4.11, 4.13, 4.15), task completion with pool5"
+                ),
+                format!(
+                    "{} (ours, the CPU-profile C3D stand-ins, generic vs narrow: {}; {wins} of {} shifts run)",
+                    if wins == hard.len() {
+                        "holds"
+                    } else {
+                        "does not hold"
+                    },
+                    hard.iter()
+                        .map(|(s, n, g)| format!("{s} {g:.2} vs {n:.2}"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    hard.len()
+                ),
+            ));
+        }
+    }
+    if !any {
+        return Ok(claims);
+    }
+    let p = out.join("pretraining_sets.md");
+    write(&p, &md)?;
+    written.files.push(p);
+    readme.push_str(&format!(
+        "### The pre-training set (§4.3.5, Figs 4.10–4.15)\n\n[Completion and Pearson per network and shift](pretraining_sets.md). Trajectory maps, one panel per network: {}.\n\n",
+        if figures.is_empty() {
+            "none yet".to_string()
+        } else {
+            figures.join(", ")
+        }
+    ));
+    Ok(claims)
+}
