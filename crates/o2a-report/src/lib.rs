@@ -141,6 +141,34 @@ fn primary_o2a(rows: &[MetricRow]) -> Option<&'static str> {
 fn networks(exp: &o2a_core::config::Experiment) -> Option<String> {
     use o2a_core::config::{Arch, SimMethod};
     let x = exp.extractor.as_ref()?;
+    // A pre-training run trains its network: its random weights are where
+    // training starts, not a Baseline-R.
+    if exp.kind == o2a_core::config::ExperimentKind::Pretrain {
+        let c3d = x.describe();
+        let net = match exp.pretrain.as_ref().map(|p| &p.network) {
+            Some(o2a_core::config::PretrainNetwork::FrameCnn(f)) => format!(
+                "VGG16 frame CNN (widths /{}, {}x{} frames, {} per clip)",
+                f.width_div, f.size, f.size, f.frames
+            ),
+            // `describe` is "<network (…)>, <weights>": the network part.
+            _ => c3d
+                .find("), ")
+                .map_or(c3d.as_str(), |i| &c3d[..=i])
+                .to_string(),
+        };
+        let start = match &x.weights {
+            o2a_core::config::WeightsSpec::Random { seed } => {
+                format!("trained by this run from seeded random weights (seed {seed})")
+            }
+            o2a_core::config::WeightsSpec::File { path } => format!(
+                "trained by this run from {}",
+                path.file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            ),
+        };
+        return Some(format!("{net}, {start}"));
+    }
     let taps = exp
         .sim
         .as_ref()
@@ -462,6 +490,30 @@ pub fn generate(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_pretraining_run_names_the_network_it_trains_not_a_baseline_r() {
+        let load = |f: &str| {
+            let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../experiments")
+                .join(f);
+            o2a_core::config::load_experiment(&p, &[]).unwrap()
+        };
+        assert_eq!(
+            networks(&load("pretrain_cpu_narrow.yaml")).unwrap(),
+            "C3D (CPU profile, 16 frames), trained by this run from seeded random weights (seed 0)"
+        );
+        assert_eq!(
+            networks(&load("pretrain_frame_cnn_shapes.yaml")).unwrap(),
+            "VGG16 frame CNN (widths /8, 112x112 frames, 4 per clip), trained by this run from seeded random weights (seed 0)"
+        );
+        // An analysis run with random weights is a Baseline-R.
+        assert!(
+            networks(&load("table_3_6_synth_lmd_cpu_random.yaml"))
+                .unwrap()
+                .ends_with("seeded random weights (seed 0): Baseline-R, no pre-training")
+        );
+    }
 
     #[test]
     fn baseline1_networks_are_read_from_the_run_config() {
