@@ -95,3 +95,70 @@ fn a_bad_scene_names_the_field_and_the_choices() {
         "{e}"
     );
 }
+
+/// The companions of a canonical run (`_simdemo`: another demonstration;
+/// `_narrow`, `_generic`: another network) differ from it only where their
+/// file says, so the report may set them side by side.
+#[test]
+fn variants_differ_from_their_canonical_run_only_where_they_say() {
+    use o2a_core::config::{SimMethod, Tap, WeightsSpec};
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments");
+    let load = |name: &str| load_experiment(&dir.join(format!("{name}.yaml")), &[]).unwrap();
+    let mut n = 0;
+    for task in [Task::Reach, Task::Push] {
+        for shift in Shift::ALL {
+            let base = format!("sim_{task}_{shift}");
+            let canonical = load(&base);
+            let cs = canonical.sim.clone().unwrap();
+            assert_eq!(cs.demo, DemoSource::Thesis, "{base}");
+            assert_eq!(cs.scene, o2a_core::task::Scene::Thesis, "{base}");
+            let simdemo = load(&format!("{base}_simdemo")).sim.unwrap();
+            assert_eq!(simdemo.demo, DemoSource::Simulator, "{base}_simdemo");
+            assert_eq!(
+                o2a_core::config::SimSpec {
+                    demo: DemoSource::Thesis,
+                    ..simdemo
+                },
+                cs,
+                "{base}_simdemo"
+            );
+            n += 1;
+            if shift.is_layout() {
+                continue;
+            }
+            for (suffix, weights) in [
+                ("narrow", "c3d_cpu_narrow8.safetensors"),
+                ("generic", "c3d_cpu_generic20.safetensors"),
+            ] {
+                let name = format!("{base}_{suffix}");
+                let v = load(&name);
+                let x = v.extractor.clone().unwrap();
+                assert!(
+                    matches!(&x.weights, WeightsSpec::File { path } if path.ends_with(weights)),
+                    "{name}: {:?}",
+                    x.weights
+                );
+                let vs = v.sim.unwrap();
+                assert_eq!(
+                    vs.methods,
+                    vec![
+                        SimMethod::O2a(vec![Tap::Pool5]),
+                        SimMethod::O2a(vec![Tap::Fc6])
+                    ],
+                    "{name}"
+                );
+                assert_eq!(
+                    o2a_core::config::SimSpec {
+                        methods: cs.methods.clone(),
+                        ..vs
+                    },
+                    cs,
+                    "{name}"
+                );
+                assert_eq!(v.seed, canonical.seed, "{name}");
+                n += 1;
+            }
+        }
+    }
+    assert_eq!(n, 2 * 8 + 2 * 6 * 2);
+}
