@@ -207,6 +207,7 @@ pub(crate) fn write_chapter(
                         title: &title,
                         paths: &paths,
                         goal,
+                        bounds: None,
                     },
                 )?);
                 cells.push(format!("[{m}](figures/traj_{}_{m}.png)", r.name));

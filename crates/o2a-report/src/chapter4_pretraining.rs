@@ -119,7 +119,12 @@ pub(crate) fn write_section(
                 };
                 let (by, goal) = episode_paths(r)?;
                 if let Some((best, paths)) = best_run_paths(r, &by, m) {
-                    panels.push((format!("{label}, {m}"), best, paths, goal));
+                    // "Baseline-R", "NN:MIME stand-in (pool5)", "I3D Kinetics-400 (mixed_5c)".
+                    let title = match m.strip_prefix("o2a_") {
+                        Some(tap) => format!("{label} ({tap})"),
+                        None => label.to_string(),
+                    };
+                    panels.push((title, best, paths, goal));
                 }
                 Ok(())
             };
@@ -142,23 +147,32 @@ pub(crate) fn write_section(
             }
             let titles: Vec<String> = panels
                 .iter()
-                .map(|(label, best, _, _)| format!("{task} {shift}: {label} (run {best})"))
+                .map(|(label, best, _, _)| format!("{label}, run {best}"))
                 .collect();
-            let maps: Vec<plots::TrajectoryMap> = panels
+            let mut maps: Vec<plots::TrajectoryMap> = panels
                 .iter()
                 .zip(&titles)
                 .map(|((_, _, paths, goal), title)| plots::TrajectoryMap {
                     title,
                     paths,
                     goal: *goal,
+                    bounds: None,
                 })
                 .collect();
+            // One extent for every panel, so that the networks compare.
+            let bounds = maps
+                .iter()
+                .filter_map(|m| m.extent())
+                .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1), a.2.min(b.2), a.3.max(b.3)));
+            for m in &mut maps {
+                m.bounds = bounds;
+            }
             let stem = format!("fig_{}_{task}", fig.replace('.', "_"));
             written.files.extend(plots::trajectory_panels(
                 &out.join("figures").join(&stem),
                 &maps,
             )?);
-            figures.push(format!("[Fig {fig} {task}](figures/{stem}.png)"));
+            figures.push(format!("[Fig {fig} {task} {shift}](figures/{stem}.png)"));
         }
         if rows.is_empty() {
             continue;

@@ -160,6 +160,27 @@ pub struct TrajectoryMap<'a> {
     /// (reward, path) per episode.
     pub paths: &'a [(f64, Vec<(f64, f64)>)],
     pub goal: Option<(f64, f64)>,
+    /// (x0, x1, y0, y1) to draw; `None`: the paths' and goal's extent.
+    pub bounds: Option<(f64, f64, f64, f64)>,
+}
+
+impl TrajectoryMap<'_> {
+    /// The extent of the paths and the goal (`None` when there are none).
+    pub fn extent(&self) -> Option<(f64, f64, f64, f64)> {
+        let pts = self
+            .paths
+            .iter()
+            .flat_map(|(_, p)| p.iter().copied())
+            .chain(self.goal);
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for (x, y) in pts {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+        (x0 <= x1).then_some((x0, x1, y0, y1))
+    }
 }
 
 fn draw_map<DB: DrawingBackend>(
@@ -170,21 +191,10 @@ where
     DB::ErrorType: 'static,
 {
     area.fill(&WHITE).map_err(|e| e.to_string())?;
-    let pts = m
-        .paths
-        .iter()
-        .flat_map(|(_, p)| p.iter().copied())
-        .chain(m.goal);
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for (x, y) in pts {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
-    }
-    if x0 > x1 {
-        (x0, x1, y0, y1) = (-1.0, 1.0, -1.0, 1.0);
-    }
+    let (x0, x1, y0, y1) = m
+        .bounds
+        .or_else(|| m.extent())
+        .unwrap_or((-1.0, 1.0, -1.0, 1.0));
     let pad = 0.1 * ((x1 - x0).max(y1 - y0)).max(0.1);
     let mut chart = ChartBuilder::on(&area)
         .caption(m.title, ("sans-serif", 18))
@@ -277,7 +287,8 @@ where
 }
 
 /// Trajectory maps side by side, one panel per network, as Figs 4.10–4.15
-/// set Baseline-R, NN:MIME and NN:UCF101 beside each other.
+/// set Baseline-R, NN:MIME and NN:UCF101 beside each other; give the maps
+/// one `bounds` so that their axes compare.
 pub fn trajectory_panels(stem: &Path, maps: &[TrajectoryMap]) -> Result<Vec<PathBuf>, ReportError> {
     png_and_svg!(
         stem,
