@@ -284,6 +284,22 @@ fn pretraining_sets_set_the_networks_side_by_side_and_judge_section_4_3_5() {
     assert!(t45.contains("| method | V |"), "{t45}");
 }
 
+#[test]
+fn the_layout_verdict_names_each_task_and_counts_the_failures() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    // The oracle completes 0.9: O2A at 0.6 is no failure, at 0.2 it is one.
+    fake_sim_run_with(&results, "reach", "LL", 0.1, 0.6);
+    fake_sim_run_with(&results, "push", "LR", 0.1, 0.2);
+    let out = tmp.path().join("out");
+    o2a_report::generate(&results, &out, &reference).unwrap();
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | does not hold (ours: 1 of 2 fail; push LR o2a_pool5 0.200 vs oracle 0.900, reach LL o2a_pool5 0.600 vs oracle 0.900) |"),
+        "{readme}"
+    );
+}
+
 /// Width and height from a PNG's IHDR chunk.
 fn image_size(p: &Path) -> (u32, u32) {
     let b = std::fs::read(p).unwrap();
