@@ -365,7 +365,10 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
 /// Per episode of a run, keyed by (method, run, episode): its reward and its
 /// manipulator path, from `trajectories.csv`; and the learning world's goal
 /// from `world.json`.
-pub(crate) type EpisodePaths = BTreeMap<(String, usize, usize), (f64, Vec<(f64, f64)>)>;
+pub(crate) type EpisodePaths = BTreeMap<(String, usize, usize), EpisodePath>;
+
+/// An episode's reward and its manipulator path.
+pub(crate) type EpisodePath = (f64, Vec<(f64, f64)>);
 
 pub(crate) fn episode_paths(r: &SimRun) -> Result<(EpisodePaths, Option<(f64, f64)>), ReportError> {
     let traj = read_text(&r.dir.join("trajectories.csv"))?;
@@ -402,13 +405,13 @@ pub(crate) fn best_run_paths(
     r: &SimRun,
     by: &EpisodePaths,
     method: &str,
-) -> Option<(usize, Vec<(f64, Vec<(f64, f64)>)>)> {
+) -> Option<(usize, Vec<EpisodePath>)> {
     let best = r
         .rows
         .iter()
         .find(|x| x.variant == method && x.metric == "top_completion")
         .map(|x| x.seed as usize)?;
-    let paths: Vec<(f64, Vec<(f64, f64)>)> = by
+    let paths: Vec<EpisodePath> = by
         .iter()
         .filter(|((m, run, _), _)| m == method && *run == best)
         .map(|(_, v)| v.clone())

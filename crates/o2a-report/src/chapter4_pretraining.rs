@@ -11,7 +11,7 @@ use std::path::Path;
 
 use o2a_core::task::{Shift, Task};
 
-use crate::chapter4::{best_run_paths, episode_paths};
+use crate::chapter4::{EpisodePath, best_run_paths, episode_paths};
 use crate::{ReportError, SimRun, Written, metric, plots, write};
 
 /// Figs 4.10–4.15: the figure of each domain shift.
@@ -36,6 +36,14 @@ const COMPANIONS: [(&str, &str); 2] = [
     ("narrow", "NN:MIME stand-in"),
     ("generic", "NN:UCF101 stand-in"),
 ];
+
+/// One network's panel: the best run of its method and that run's episodes.
+struct Panel {
+    title: String,
+    best: usize,
+    paths: Vec<EpisodePath>,
+    goal: Option<(f64, f64)>,
+}
 
 /// Writes `pretraining_sets.md` and Figs 4.10–4.15 where the companion runs
 /// exist; returns the verdicts on §4.3.5's claim.
@@ -107,12 +115,7 @@ pub(crate) fn write_section(
             }
 
             // The figure: one panel per network, the best run of each.
-            let mut panels: Vec<(
-                String,
-                usize,
-                Vec<(f64, Vec<(f64, f64)>)>,
-                Option<(f64, f64)>,
-            )> = Vec::new();
+            let mut panels: Vec<Panel> = Vec::new();
             let mut add = |label: &str, run: Option<&SimRun>, method: Option<&str>| {
                 let (Some(r), Some(m)) = (run, method) else {
                     return Ok::<(), ReportError>(());
@@ -124,7 +127,12 @@ pub(crate) fn write_section(
                         Some(tap) => format!("{label} ({tap})"),
                         None => label.to_string(),
                     };
-                    panels.push((title, best, paths, goal));
+                    panels.push(Panel {
+                        title,
+                        best,
+                        paths,
+                        goal,
+                    });
                 }
                 Ok(())
             };
@@ -147,15 +155,15 @@ pub(crate) fn write_section(
             }
             let titles: Vec<String> = panels
                 .iter()
-                .map(|(label, best, _, _)| format!("{label}, run {best}"))
+                .map(|p| format!("{}, run {}", p.title, p.best))
                 .collect();
             let mut maps: Vec<plots::TrajectoryMap> = panels
                 .iter()
                 .zip(&titles)
-                .map(|((_, _, paths, goal), title)| plots::TrajectoryMap {
+                .map(|(p, title)| plots::TrajectoryMap {
                     title,
-                    paths,
-                    goal: *goal,
+                    paths: &p.paths,
+                    goal: p.goal,
                     bounds: None,
                 })
                 .collect();
