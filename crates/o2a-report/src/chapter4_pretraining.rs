@@ -37,6 +37,9 @@ const COMPANIONS: [(&str, &str); 2] = [
     ("generic", "NN:UCF101 stand-in"),
 ];
 
+/// The C3D taps the companion runs learn with (Table 4.5's O2A rows).
+const TAPS: [&str; 2] = ["pool5", "fc6"];
+
 /// One network's panel: the best run of its method and that run's episodes.
 struct Panel {
     title: String,
@@ -67,8 +70,8 @@ pub(crate) fn write_section(
     let mut any = false;
     for task in [Task::Reach, Task::Push] {
         let mut rows = String::new();
-        // (shift, narrow pool5 completion, generic pool5 completion)
-        let mut pairs: Vec<(Shift, f64, f64)> = Vec::new();
+        // (tap, shift, narrow completion, generic completion)
+        let mut pairs: Vec<(&str, Shift, f64, f64)> = Vec::new();
         for (shift, fig) in FIGURES {
             let base = format!("sim_{task}_{shift}");
             let canonical = find(&base);
@@ -107,11 +110,13 @@ pub(crate) fn write_section(
                     "satisfactory"
                 },
             ));
-            let completion = |r: Option<&SimRun>| {
-                r.and_then(|r| metric(&r.rows, "o2a_pool5", "completion_mean"))
-            };
-            if let (Some(n), Some(g)) = (completion(companions[0]), completion(companions[1])) {
-                pairs.push((shift, n, g));
+            for tap in TAPS {
+                let completion = |r: Option<&SimRun>| {
+                    r.and_then(|r| metric(&r.rows, &format!("o2a_{tap}"), "completion_mean"))
+                };
+                if let (Some(n), Some(g)) = (completion(companions[0]), completion(companions[1])) {
+                    pairs.push((tap, shift, n, g));
+                }
             }
 
             // The figure: one panel per network, the best run of each.
@@ -190,15 +195,19 @@ pub(crate) fn write_section(
         ));
         // §4.3.5: the generic set beats the manipulation set where the
         // latter lacks variation (viewpoint, manipulator).
-        let hard: Vec<&(Shift, f64, f64)> = pairs
-            .iter()
-            .filter(|(s, _, _)| thesis_mime_fails(*s))
-            .collect();
-        if !hard.is_empty() {
+        for tap in TAPS {
+            let hard: Vec<(Shift, f64, f64)> = pairs
+                .iter()
+                .filter(|(t, s, _, _)| *t == tap && thesis_mime_fails(*s))
+                .map(|(_, s, n, g)| (*s, *n, *g))
+                .collect();
+            if hard.is_empty() {
+                continue;
+            }
             let wins = hard.iter().filter(|(_, n, g)| g > n).count();
             claims.push((
                 format!(
-                    "{task}: pre-training on a generic action set beats a manipulation set under V, Obj+V and M (§4.3.5, Figs 4.11, 4.13, 4.15), task completion with pool5"
+                    "{task}: pre-training on a generic action set beats a manipulation set under V, Obj+V and M (§4.3.5, Figs 4.11, 4.13, 4.15), task completion with {tap}"
                 ),
                 format!(
                     "{} (ours, the CPU-profile C3D stand-ins, generic vs narrow: {}; {wins} of {} shifts run)",

@@ -279,6 +279,8 @@ fn pretraining_sets_set_the_networks_side_by_side_and_judge_section_4_3_5() {
         readme.contains("| reach: pre-training on a generic action set beats a manipulation set under V, Obj+V and M (§4.3.5, Figs 4.11, 4.13, 4.15), task completion with pool5 | does not hold (ours, the CPU-profile C3D stand-ins, generic vs narrow: V 0.50 vs 0.20, M 0.30 vs 0.40; 1 of 2 shifts run) |"),
         "{readme}"
     );
+    // The fake runs learned with pool5 only: no fc6 verdict.
+    assert!(!readme.contains("task completion with fc6"), "{readme}");
     // The companions are not canonical: Table 4.5 has reach V only.
     let t45 = std::fs::read_to_string(out.join("table_4_5.md")).unwrap();
     assert!(t45.contains("| method | V |"), "{t45}");
