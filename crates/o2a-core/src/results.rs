@@ -88,6 +88,21 @@ pub struct MetricRow {
     pub value: f64,
 }
 
+impl MetricRow {
+    /// A run's summary row: `metric` of `variant` at step 0 (a run's final
+    /// figure, as Tables 3.6 and 4.5 report it).
+    pub fn summary(experiment: &str, variant: &str, seed: u64, metric: &str, value: f64) -> Self {
+        MetricRow {
+            experiment: experiment.to_string(),
+            variant: variant.to_string(),
+            seed,
+            step: 0,
+            metric: metric.to_string(),
+            value,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum RunStatus {

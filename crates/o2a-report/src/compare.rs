@@ -286,14 +286,7 @@ mod tests {
     use super::*;
 
     fn row(metric: &str, seed: u64, value: f64) -> MetricRow {
-        MetricRow {
-            experiment: "e".into(),
-            variant: "v".into(),
-            seed,
-            step: 0,
-            metric: metric.into(),
-            value,
-        }
+        MetricRow::summary("e", "v", seed, metric, value)
     }
 
     #[test]

@@ -152,26 +152,15 @@ pub fn read_parquet(path: &Path) -> Result<DataFrame, ReportError> {
 mod tests {
     use super::*;
 
-    fn row(experiment: &str, variant: &str, seed: u64, metric: &str, value: f64) -> MetricRow {
-        MetricRow {
-            experiment: experiment.into(),
-            variant: variant.into(),
-            seed,
-            step: 0,
-            metric: metric.into(),
-            value,
-        }
-    }
-
     #[test]
     fn means_group_by_run_variant_and_metric_and_skip_nan() {
         let rows = [
-            row("e", "a", 0, "ari", 0.5),
-            row("e", "a", 1, "ari", 0.7),
-            row("e", "a", 2, "ari", f64::NAN),
-            row("e", "b", 0, "ari", 0.25),
-            row("d", "a", 0, "rho", -1.0),
-            row("d", "a", 1, "rho", f64::INFINITY),
+            MetricRow::summary("e", "a", 0, "ari", 0.5),
+            MetricRow::summary("e", "a", 1, "ari", 0.7),
+            MetricRow::summary("e", "a", 2, "ari", f64::NAN),
+            MetricRow::summary("e", "b", 0, "ari", 0.25),
+            MetricRow::summary("d", "a", 0, "rho", -1.0),
+            MetricRow::summary("d", "a", 1, "rho", f64::INFINITY),
         ];
         let m = means_by_key(&rows).unwrap();
         // worked by hand: (0.5 + 0.7) / 2, 0.25, -1
@@ -181,7 +170,7 @@ mod tests {
         assert_eq!(m["d/a/rho"], -1.0);
         // a metric whose every value is NaN has no mean
         assert!(
-            !means_by_key(&[row("e", "a", 0, "x", f64::NAN)])
+            !means_by_key(&[MetricRow::summary("e", "a", 0, "x", f64::NAN)])
                 .unwrap()
                 .contains_key("e/a/x")
         );
@@ -189,7 +178,10 @@ mod tests {
 
     #[test]
     fn parquet_round_trips_the_frame() {
-        let rows = [row("e", "a", 3, "ari", 0.5), row("e", "b", 4, "rho", -0.25)];
+        let rows = [
+            MetricRow::summary("e", "a", 3, "ari", 0.5),
+            MetricRow::summary("e", "b", 4, "rho", -0.25),
+        ];
         let mut df = metrics_frame(&rows).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("m.parquet");

@@ -18,14 +18,7 @@ fn resolved_config(file: &str) -> String {
 }
 
 fn metric_row(experiment: &str, variant: &str, seed: u64, metric: &str, value: f64) -> MetricRow {
-    MetricRow {
-        experiment: experiment.into(),
-        variant: variant.into(),
-        seed,
-        step: 0,
-        metric: metric.into(),
-        value,
-    }
+    MetricRow::summary(experiment, variant, seed, metric, value)
 }
 
 /// A finished run's `run.json`.

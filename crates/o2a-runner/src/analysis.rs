@@ -379,13 +379,8 @@ pub fn analyse(exp: &Experiment, v: &Vectors) -> Result<Vec<MetricRow>, RunError
     let a = &exp.analysis;
     let k = a.kmeans.k.unwrap_or(v.classes.len());
     let mut rows = Vec::new();
-    let row = |variant: &str, seed: u64, metric: String, value: f64| MetricRow {
-        experiment: exp.name.clone(),
-        variant: variant.to_string(),
-        seed,
-        step: 0,
-        metric,
-        value,
+    let row = |variant: &str, seed: u64, metric: String, value: f64| {
+        MetricRow::summary(&exp.name, variant, seed, &metric, value)
     };
     for (name, m) in &v.layers {
         let variant = variant_name(name, v.random_weights);

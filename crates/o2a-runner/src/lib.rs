@@ -145,14 +145,7 @@ pub fn metric_row(
     metric: &str,
     value: f64,
 ) -> o2a_core::results::MetricRow {
-    o2a_core::results::MetricRow {
-        experiment: exp.name.clone(),
-        variant: variant.to_string(),
-        seed,
-        step: 0,
-        metric: metric.to_string(),
-        value,
-    }
+    o2a_core::results::MetricRow::summary(&exp.name, variant, seed, metric, value)
 }
 
 /// Opens (or resumes) the run directory of `exp` at `dir`.
