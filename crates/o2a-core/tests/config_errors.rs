@@ -250,7 +250,7 @@ fn pretrain_network_and_its_settings_are_checked() {
     );
     let e = load_experiment(&p, &[]).unwrap();
     assert_eq!(
-        e.pretrain.unwrap().network,
+        e.pretrain().unwrap().network.clone(),
         o2a_core::config::PretrainNetwork::FrameCnn(o2a_core::config::PretrainFrames {
             width_div: 16,
             size: 112,
@@ -270,12 +270,22 @@ fn pretrain_network_and_its_settings_are_checked() {
     // The label column: `class` by default, any meta.tsv column by name.
     let p = write(tmp.path(), "pl.yaml", &format!("{PT}  label: shapes\n"));
     assert_eq!(
-        load_experiment(&p, &[]).unwrap().pretrain.unwrap().label,
+        load_experiment(&p, &[])
+            .unwrap()
+            .pretrain()
+            .unwrap()
+            .label
+            .clone(),
         "shapes"
     );
     let p = write(tmp.path(), "pd.yaml", PT);
     assert_eq!(
-        load_experiment(&p, &[]).unwrap().pretrain.unwrap().label,
+        load_experiment(&p, &[])
+            .unwrap()
+            .pretrain()
+            .unwrap()
+            .label
+            .clone(),
         "class"
     );
     let msg = err_of(&format!("{PT}  label: \"two words\"\n"));
@@ -417,7 +427,7 @@ fn baseline1_defaults_to_the_imagenet_efficientnet() {
     use o2a_core::config::FrameArch;
     let tmp = tempfile::tempdir().unwrap();
     let e = load_experiment(&write(tmp.path(), "s.yaml", SIM), &[]).unwrap();
-    let fc = e.sim.unwrap().frame_cnn;
+    let fc = e.sim().unwrap().frame_cnn.clone();
     assert_eq!(fc.arch, FrameArch::EfficientnetLite0);
     let WeightsSpec::File { path } = &fc.weights else {
         panic!("{:?}", fc.weights)
@@ -438,7 +448,7 @@ fn baseline1_defaults_to_the_imagenet_efficientnet() {
     // The stand-in by name.
     let vgg = format!("{SIM}  frame_cnn:\n    arch: vgg\n    weights: random\n");
     let e = load_experiment(&write(tmp.path(), "v.yaml", &vgg), &[]).unwrap();
-    assert_eq!(e.sim.unwrap().frame_cnn.arch, FrameArch::Vgg);
+    assert_eq!(e.sim().unwrap().frame_cnn.arch, FrameArch::Vgg);
 }
 
 /// `--set` values are blamed on `--set`, not on the file line they override,
@@ -476,7 +486,7 @@ fn i3d_methods_beside_a_c3d_extractor() {
         )
     );
     let e = load_experiment(&write(tmp.path(), "m.yaml", &text), &[]).unwrap();
-    let m = &e.sim.as_ref().unwrap().methods;
+    let m = &e.sim().unwrap().methods;
     assert_eq!(m[1], SimMethod::O2a(vec![Tap::Mixed5c]));
     assert_eq!(m[2], SimMethod::BaselineR(vec![Tap::Mixed5c]));
     assert_eq!(
@@ -529,7 +539,7 @@ fn leaderboard_resolves_with_defaults_rows_and_the_quick_profile() {
     let tmp = tempfile::tempdir().unwrap();
     let p = write(tmp.path(), "board.yaml", BOARD);
     let e = load_experiment(&p, &[]).unwrap();
-    let l = e.leaderboard.as_ref().unwrap();
+    let l = e.leaderboard().unwrap();
     assert_eq!(e.name, "board");
     assert_eq!(l.tasks, Task::ALL.to_vec());
     assert_eq!(l.shifts, vec![Shift::I, Shift::V]);
@@ -551,7 +561,7 @@ fn leaderboard_resolves_with_defaults_rows_and_the_quick_profile() {
     assert_eq!(rows, ["hog", "i3d/mixed_5c", "i3d/logits"]);
     let q = load_experiment(&p, &["leaderboard.profile=quick".into()]).unwrap();
     assert_eq!(q.name, "board_quick");
-    let ql = q.leaderboard.unwrap();
+    let ql = q.leaderboard().unwrap().clone();
     assert_eq!(
         (ql.profile, ql.shifts),
         (LeaderboardProfile::Quick, vec![Shift::I])

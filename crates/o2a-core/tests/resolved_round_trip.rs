@@ -77,7 +77,7 @@ fn only_leaderboards_write_a_leaderboard_section() {
     let root = workspace().join("experiments");
     for f in yaml_files(&root) {
         let exp = load_experiment(&f, &[]).unwrap();
-        let is_board = exp.leaderboard.is_some();
+        let is_board = exp.leaderboard().is_some();
         assert_eq!(
             exp.to_yaml().lines().any(|l| l.starts_with("leaderboard:")),
             is_board,
@@ -85,4 +85,69 @@ fn only_leaderboards_write_a_leaderboard_section() {
             f.display()
         );
     }
+}
+
+/// Reading a committed run's `config.yaml` and writing it again keeps every
+/// line it had, in order (the typed [`Experiment`] loses nothing); a config
+/// written before a field existed gains that field's default and nothing
+/// else. Most runs rewrite byte-identically.
+#[test]
+fn committed_run_configs_rewrite_without_losing_a_line() {
+    let results = workspace().join("results");
+    let (mut same, mut grown) = (0, 0);
+    for exp in std::fs::read_dir(&results).unwrap().filter_map(|e| e.ok()) {
+        let Ok(runs) = std::fs::read_dir(exp.path()) else {
+            continue;
+        };
+        for run in runs.filter_map(|e| e.ok()) {
+            let p = run.path().join("config.yaml");
+            let Ok(text) = std::fs::read_to_string(&p) else {
+                continue;
+            };
+            let again = Experiment::from_resolved_yaml(&p, &text).unwrap().to_yaml();
+            if again == text {
+                same += 1;
+                continue;
+            }
+            let mut new = again.lines();
+            for line in text.lines() {
+                assert!(
+                    new.any(|l| l == line),
+                    "{}: the rewritten config lost or moved `{line}`",
+                    p.display()
+                );
+            }
+            grown += 1;
+        }
+    }
+    assert!(
+        same > 20 && same > 4 * grown,
+        "{same} identical, {grown} grown"
+    );
+}
+
+/// The kind and its section travel together: a `config.yaml` whose kind
+/// does not match its sections is refused, naming the section.
+#[test]
+fn a_config_whose_kind_and_section_disagree_is_refused() {
+    let f = workspace().join("experiments/sim_reach_I.yaml");
+    let text = load_experiment(&f, &[]).unwrap().to_yaml();
+    assert!(text.contains("\nkind: sim\n"));
+    let p = Path::new("r/config.yaml");
+    let e = Experiment::from_resolved_yaml(p, &text.replace("\nkind: sim\n", "\nkind: analysis\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("r/config.yaml") && e.contains("`kind: analysis` experiment has a sim section"),
+        "{e}"
+    );
+    let graded =
+        Experiment::from_resolved_yaml(p, &text.replace("\nkind: sim\n", "\nkind: graded\n"))
+            .unwrap();
+    assert_eq!(graded.kind(), o2a_core::config::ExperimentKind::Graded);
+    assert!(graded.sim().is_some());
+    let e = Experiment::from_resolved_yaml(p, &text.replace("\nkind: sim\n", "\nkind: pretrain\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pretrain"), "{e}");
 }

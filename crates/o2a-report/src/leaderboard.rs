@@ -69,7 +69,7 @@ fn action_key(x: &ExtractorSpec, taps: &[Tap]) -> NetKey {
 /// for I3D taps beside a C3D extractor, the installed I3D), Baseline-R on
 /// its architecture with seeded random weights, Baseline-1 its frame CNN.
 pub(crate) fn sim_method_keys(exp: &Experiment) -> Vec<(String, NetKey)> {
-    let Some(sim) = &exp.sim else {
+    let Some(sim) = exp.sim() else {
         return vec![];
     };
     let net_for = |taps: &[Tap]| -> Option<ExtractorSpec> {

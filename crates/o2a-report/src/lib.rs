@@ -143,9 +143,9 @@ fn networks(exp: &o2a_core::config::Experiment) -> Option<String> {
     let x = exp.extractor.as_ref()?;
     // A pre-training run trains its network: its random weights are where
     // training starts, not a Baseline-R.
-    if exp.kind == o2a_core::config::ExperimentKind::Pretrain {
+    if exp.kind() == o2a_core::config::ExperimentKind::Pretrain {
         let c3d = x.describe();
-        let net = match exp.pretrain.as_ref().map(|p| &p.network) {
+        let net = match exp.pretrain().map(|p| &p.network) {
             Some(o2a_core::config::PretrainNetwork::FrameCnn(f)) => format!(
                 "VGG16 frame CNN (widths /{}, {}x{} frames, {} per clip)",
                 f.width_div, f.size, f.size, f.frames
@@ -169,11 +169,7 @@ fn networks(exp: &o2a_core::config::Experiment) -> Option<String> {
         };
         return Some(format!("{net}, {start}"));
     }
-    let taps = exp
-        .sim
-        .as_ref()
-        .map(|s| s.methods.as_slice())
-        .unwrap_or(&[]);
+    let taps = exp.sim().map(|s| s.methods.as_slice()).unwrap_or(&[]);
     let foreign = taps.iter().any(|m| match m {
         SimMethod::O2a(t) => t.iter().all(|t| t.arch() == Arch::I3d) && x.arch != Arch::I3d,
         _ => false,
@@ -357,7 +353,7 @@ pub fn generate(
             &config_path,
             &read_text(&config_path)?,
         )?;
-        if let Some(spec) = exp.sto.clone() {
+        if let Some(spec) = exp.sto().cloned() {
             robots.push(chapter4_robot::RobotRun {
                 name,
                 spec,
@@ -366,21 +362,18 @@ pub fn generate(
             });
             continue;
         }
-        if exp.kind == o2a_core::config::ExperimentKind::Leaderboard {
-            if let Some(spec) = exp.leaderboard.clone() {
-                leaderboards.push(leaderboard::LeaderboardRun {
-                    name,
-                    dir,
-                    spec,
-                    rows: rows_here,
-                });
-            }
+        if let Some(spec) = exp.leaderboard().cloned() {
+            leaderboards.push(leaderboard::LeaderboardRun {
+                name,
+                dir,
+                spec,
+                rows: rows_here,
+            });
             continue;
         }
         extractors.push((name.clone(), networks(&exp)));
         if let Some(sim) = exp
-            .sim
-            .as_ref()
+            .sim()
             .filter(|s| s.methods.contains(&o2a_core::config::SimMethod::Baseline1))
         {
             b1_runs.push((name.clone(), sim.frame_cnn.clone()));
@@ -393,7 +386,7 @@ pub fn generate(
             continue;
         }
         if dir.join("episodes.csv").exists() {
-            let Some(sim) = &exp.sim else {
+            let Some(sim) = exp.sim() else {
                 continue;
             };
             for (method, key) in leaderboard::sim_method_keys(&exp) {

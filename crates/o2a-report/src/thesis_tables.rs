@@ -365,7 +365,7 @@ fn table_4_7(results: &Path) -> Result<Option<String>, ReportError> {
         let Ok(exp) = Experiment::from_resolved_yaml(&config, &text) else {
             continue;
         };
-        let (Some(p), DataSource::NarrowManipulation) = (&exp.pretrain, &exp.data.source) else {
+        let (Some(p), DataSource::NarrowManipulation) = (exp.pretrain(), &exp.data.source) else {
             continue;
         };
         let rows = read_metrics_csv(&dir.join("metrics.csv"))?;

@@ -10,6 +10,7 @@ use std::path::Path;
 use candle_core::Device;
 use o2a_analysis::stats::{bootstrap_ci, pearson, ranking_accuracy, spearman};
 use o2a_core::Experiment;
+use o2a_core::config::SimSpec;
 use o2a_envs::Env;
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
@@ -18,13 +19,14 @@ use o2a_learners::reward::Trial;
 use crate::sim::{demonstration, worlds};
 use crate::{Progress, RunError, RunOutcome};
 
-pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
-    let s = exp.sim.as_ref().ok_or_else(|| RunError::Input {
-        path: exp.source_file.clone(),
-        message: "kind: graded needs a sim section".into(),
-    })?;
+pub fn run(
+    exp: &Experiment,
+    s: &SimSpec,
+    dir: &Path,
+    progress: &dyn Progress,
+) -> Result<RunOutcome, RunError> {
     let (mut rd, opened) = crate::open_run(exp, dir)?;
-    let (demo, demo_completion) = demonstration(exp)?;
+    let (demo, demo_completion) = demonstration(exp, s)?;
     let task = s.task;
     let (_, learn_world) = worlds(s);
     let steps = s.steps.unwrap_or(task.episode_len_steps());

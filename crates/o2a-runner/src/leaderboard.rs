@@ -148,13 +148,6 @@ struct Clustering {
     scores: Vec<[f64; 4]>,
 }
 
-fn spec(exp: &Experiment) -> Result<&LeaderboardSpec, RunError> {
-    exp.leaderboard.as_ref().ok_or_else(|| RunError::Input {
-        path: exp.source_file.clone(),
-        message: "kind: leaderboard needs a leaderboard section".into(),
-    })
-}
-
 /// `(entry index, row name, taps)` of every leaderboard row, in order.
 fn rows(l: &LeaderboardSpec) -> Vec<(usize, String)> {
     l.extractors
@@ -445,8 +438,12 @@ fn save_unit<T: Serialize>(rd: &RunDir, unit: &str, v: &T) -> Result<(), RunErro
     Ok(rd.save_checkpoint(unit, &bytes)?)
 }
 
-pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
-    let l = spec(exp)?;
+pub fn run(
+    exp: &Experiment,
+    l: &LeaderboardSpec,
+    dir: &Path,
+    progress: &dyn Progress,
+) -> Result<RunOutcome, RunError> {
     let (mut rd, opened) = crate::open_run(exp, dir)?;
     // A resumed run must see the weights and data it started with.
     rd.check_and_record(Inputs::Weights, entry_checksums(l)?)?;

@@ -22,7 +22,7 @@ pub mod units;
 use std::path::{Path, PathBuf};
 
 use o2a_core::Experiment;
-use o2a_core::config::ExperimentKind;
+use o2a_core::config::Spec;
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -87,13 +87,13 @@ pub fn run(
     progress: &dyn Progress,
 ) -> Result<RunOutcome, RunError> {
     let dir = run_dir(exp, opts);
-    let result = match exp.kind {
-        ExperimentKind::Analysis => analysis::run(exp, &dir, progress),
-        ExperimentKind::Pretrain => pretrain::run(exp, &dir, progress),
-        ExperimentKind::Sim => sim::run(exp, &dir, progress),
-        ExperimentKind::Graded => graded::run(exp, &dir, progress),
-        ExperimentKind::Leaderboard => leaderboard::run(exp, &dir, progress),
-        ExperimentKind::Sto => sto::run(exp, &dir, progress),
+    let result = match &exp.spec {
+        Spec::Analysis => analysis::run(exp, &dir, progress),
+        Spec::Pretrain(p) => pretrain::run(exp, p, &dir, progress),
+        Spec::Sim(s) => sim::run(exp, s, &dir, progress),
+        Spec::Graded(s) => graded::run(exp, s, &dir, progress),
+        Spec::Leaderboard(l) => leaderboard::run(exp, l, &dir, progress),
+        Spec::Sto(_) => sto::run(exp, &dir, progress),
     };
     record_failure(&dir, result)
 }

@@ -14,7 +14,7 @@ use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use o2a_core::config::{DataSource, Experiment, PretrainNetwork, WeightsSpec};
+use o2a_core::config::{DataSource, Experiment, PretrainNetwork, PretrainSpec, WeightsSpec};
 use o2a_core::results::{MetricRow, Opened};
 use o2a_model::c3d::C3d;
 use o2a_model::frames::{FrameCnn, VggConfig};
@@ -307,11 +307,12 @@ fn ckpt_name(epoch: usize, what: &str) -> String {
 }
 
 /// Runs a pre-training experiment into `dir`.
-pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
-    let spec = exp
-        .pretrain
-        .clone()
-        .ok_or_else(|| input_err(&exp.source_file, "missing pretrain section"))?;
+pub fn run(
+    exp: &Experiment,
+    spec: &PretrainSpec,
+    dir: &Path,
+    progress: &dyn Progress,
+) -> Result<RunOutcome, RunError> {
     let x = exp
         .extractor
         .clone()

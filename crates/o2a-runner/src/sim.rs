@@ -290,8 +290,10 @@ pub fn method_weights(
 
 /// The demonstration clip: recorded by the scripted demonstrator in the
 /// demonstration domain, or read from `sim.demo`.
-pub fn demonstration(exp: &Experiment) -> Result<(o2a_data::Clip, Option<f64>), RunError> {
-    let s = exp.sim.as_ref().expect("sim spec");
+pub fn demonstration(
+    exp: &Experiment,
+    s: &SimSpec,
+) -> Result<(o2a_data::Clip, Option<f64>), RunError> {
     let task = s.task;
     match &s.demo {
         DemoSource::Simulator => {
@@ -329,13 +331,13 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
 /// Runs one (method, run) unit to completion, resuming from its checkpoint.
 fn run_unit(
     exp: &Experiment,
+    s: &SimSpec,
     dir: &Path,
     method: &SimMethod,
     run: usize,
     demo: &o2a_data::Clip,
     tick: &dyn Fn(),
 ) -> Result<UnitResult, RunError> {
-    let s = exp.sim.as_ref().expect("sim spec");
     let name = method.name();
     let (ckpt, done) = unit_paths(dir, &name, run);
     if let Ok(text) = std::fs::read_to_string(&done) {
@@ -455,13 +457,14 @@ pub fn summarise(units: &[UnitResult], top_k: usize) -> MethodSummary {
 }
 
 /// Runs a simulation experiment into `dir`.
-pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunOutcome, RunError> {
-    let s = exp.sim.as_ref().ok_or_else(|| RunError::Input {
-        path: exp.source_file.clone(),
-        message: "kind: sim needs a sim section".into(),
-    })?;
+pub fn run(
+    exp: &Experiment,
+    s: &SimSpec,
+    dir: &Path,
+    progress: &dyn Progress,
+) -> Result<RunOutcome, RunError> {
     let (mut rd, opened) = crate::open_run(exp, dir)?;
-    let (demo, demo_completion) = demonstration(exp)?;
+    let (demo, demo_completion) = demonstration(exp, s)?;
     // A resumed run must see the demonstration and weights it started with.
     let recorded = match &s.demo {
         DemoSource::Path(p) => Some((p.clone(), p.display().to_string())),
@@ -489,7 +492,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
     let units = crate::units::method_runs(&s.methods, s.runs);
     progress.start("episodes", (units.len() * s.episodes) as u64);
     let done = crate::units::map_units(&units, s.threads, progress, |(m, r), tick| {
-        run_unit(exp, dir, m, *r, &demo, tick)
+        run_unit(exp, s, dir, m, *r, &demo, tick)
     })?;
     progress.finish();
 
@@ -588,7 +591,7 @@ pub fn run(exp: &Experiment, dir: &Path, progress: &dyn Progress) -> Result<RunO
         .as_bytes(),
     )?;
     rd.write_file("trajectories.csv", traj_csv.as_bytes())?;
-    let table_md = table(exp, &summaries, demo_completion);
+    let table_md = table(exp, s, &summaries, demo_completion);
     rd.write_file("table.md", table_md.as_bytes())?;
     rd.finish(&rows)?;
     Ok(RunOutcome {
@@ -605,8 +608,12 @@ fn pm(v: (f64, f64)) -> String {
     format!("{:.3} ± {:.3}", v.0, v.1)
 }
 
-fn table(exp: &Experiment, sums: &[MethodSummary], demo_completion: Option<f64>) -> String {
-    let s = exp.sim.as_ref().expect("sim spec");
+fn table(
+    exp: &Experiment,
+    s: &SimSpec,
+    sums: &[MethodSummary],
+    demo_completion: Option<f64>,
+) -> String {
     let mut t = format!(
         "# {} — {} under shift {}\n\n{} runs x {} episodes per method, top-{} runs kept (§4.3.2); seed {}.\n",
         exp.name, s.task, s.shift, s.runs, s.episodes, s.top_k, exp.seed

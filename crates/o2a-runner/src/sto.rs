@@ -181,7 +181,7 @@ impl RewardSource for LocalRewards<'_> {
 }
 
 fn sto_spec(exp: &Experiment) -> Result<&StoSpec, RunError> {
-    exp.sto.as_ref().ok_or_else(|| RunError::Input {
+    exp.sto().ok_or_else(|| RunError::Input {
         path: exp.source_file.clone(),
         message: "kind: sto needs an sto section".into(),
     })

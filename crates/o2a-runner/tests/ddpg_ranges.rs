@@ -87,7 +87,7 @@ fn the_edges_agree() {
 fn the_files_defaults_are_the_learners() {
     let dir = tempfile::tempdir().unwrap();
     let exp = load_experiment(&sim_file(dir.path()), &[]).unwrap();
-    let d = &exp.sim.unwrap().ddpg;
+    let d = &exp.sim().unwrap().ddpg;
     let l = DdpgConfig::default();
     assert_eq!(
         (

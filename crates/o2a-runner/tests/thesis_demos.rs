@@ -51,7 +51,7 @@ fn sim_spec(body: &str) -> o2a_core::config::SimSpec {
         "kind: sim\nsim:\n  task: reach\n  methods: [oracle]\n{body}"
     )
     .unwrap();
-    load_experiment(&p, &[]).unwrap().sim.unwrap()
+    load_experiment(&p, &[]).unwrap().sim().unwrap().clone()
 }
 
 #[test]
@@ -109,10 +109,10 @@ fn variants_differ_from_their_canonical_run_only_where_they_say() {
         for shift in Shift::ALL {
             let base = format!("sim_{task}_{shift}");
             let canonical = load(&base);
-            let cs = canonical.sim.clone().unwrap();
+            let cs = canonical.sim().unwrap().clone();
             assert_eq!(cs.demo, DemoSource::Thesis, "{base}");
             assert_eq!(cs.scene, o2a_core::task::Scene::Thesis, "{base}");
-            let simdemo = load(&format!("{base}_simdemo")).sim.unwrap();
+            let simdemo = load(&format!("{base}_simdemo")).sim().unwrap().clone();
             assert_eq!(simdemo.demo, DemoSource::Simulator, "{base}_simdemo");
             assert_eq!(
                 o2a_core::config::SimSpec {
@@ -138,7 +138,7 @@ fn variants_differ_from_their_canonical_run_only_where_they_say() {
                     "{name}: {:?}",
                     x.weights
                 );
-                let vs = v.sim.unwrap();
+                let vs = v.sim().unwrap().clone();
                 assert_eq!(
                     vs.methods,
                     vec![

@@ -469,11 +469,13 @@ pub(super) fn resolve(
         1000,
     )?;
 
+    let spec =
+        Spec::assemble(kind, pretrain, sim, leaderboard, sto).map_err(|m| r.invalid("kind", m))?;
     Ok(Experiment {
         name,
         description: raw.description.unwrap_or_default(),
         produces: raw.produces.unwrap_or_default(),
-        kind,
+        spec,
         seed,
         data: data_spec,
         extractor,
@@ -524,10 +526,6 @@ pub(super) fn resolve(
                 (None, false) => None,
             },
         },
-        pretrain,
-        sim,
-        leaderboard,
-        sto,
         source_file: main.to_path_buf(),
     })
 }

@@ -427,7 +427,7 @@ impl Experiment {
     /// Human-readable plan, for `--dry-run`.
     pub fn plan(&self) -> BTreeMap<&'static str, String> {
         let mut plan = BTreeMap::new();
-        plan.insert("kind", format!("{:?}", self.kind).to_lowercase());
+        plan.insert("kind", self.kind().name().to_string());
         plan.insert("seed", self.seed.to_string());
         if let Some(x) = &self.extractor {
             plan.insert(
@@ -439,7 +439,7 @@ impl Experiment {
                     .join(", "),
             );
         }
-        if let Some(l) = &self.leaderboard {
+        if let Some(l) = self.leaderboard() {
             let names = |v: Vec<&str>| v.join(", ");
             plan.insert(
                 "leaderboard grid",

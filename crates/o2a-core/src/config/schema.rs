@@ -32,6 +32,20 @@ pub enum ExperimentKind {
     Sto,
 }
 
+impl ExperimentKind {
+    /// The name in experiment files (`kind: sim`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ExperimentKind::Analysis => "analysis",
+            ExperimentKind::Pretrain => "pretrain",
+            ExperimentKind::Sim => "sim",
+            ExperimentKind::Graded => "graded",
+            ExperimentKind::Leaderboard => "leaderboard",
+            ExperimentKind::Sto => "sto",
+        }
+    }
+}
+
 /// Where the videos or vectors come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -18,11 +18,11 @@ pub fn leaderboard(args: LeaderboardArgs) -> Result<ExitCode> {
         set.push("leaderboard.profile=quick".into());
     }
     let exp = load_experiment(&args.file, &set)?;
-    if exp.kind != ExperimentKind::Leaderboard {
+    if exp.kind() != ExperimentKind::Leaderboard {
         bail!(
-            "{}: `kind: {:?}` is not a leaderboard; run it with `o2a run`",
+            "{}: `kind: {}` is not a leaderboard; run it with `o2a run`",
             args.file.display(),
-            exp.kind
+            exp.kind().name()
         );
     }
     run(RunArgs {
@@ -121,7 +121,7 @@ pub fn pretrain(args: PretrainArgs) -> Result<ExitCode> {
         install,
     } = args;
     let exp = load_experiment(&file, &set)?;
-    if exp.kind != ExperimentKind::Pretrain {
+    if exp.kind() != ExperimentKind::Pretrain {
         bail!(
             "{} is not a `kind: pretrain` experiment; use `o2a run`",
             file.display()
@@ -223,7 +223,7 @@ pub fn list(ListArgs { dir }: ListArgs) -> Result<ExitCode> {
 }
 
 fn planned_clips(exp: &o2a_core::Experiment) -> Option<String> {
-    if exp.kind != ExperimentKind::Analysis || exp.extractor.is_none() {
+    if exp.kind() != ExperimentKind::Analysis || exp.extractor.is_none() {
         return None;
     }
     let root = match (&exp.data.path, exp.data.source) {

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
-use o2a_core::config::{ExperimentKind, ExtractorSpec, SimMethod, load_experiment};
+use o2a_core::config::{ExtractorSpec, SimMethod, load_experiment};
 use o2a_model::bench::median;
 use o2a_serve::server::{generate_token, read_token};
 use o2a_serve::{Client, Limits, RemoteRewards, ServeConfig, ServedMethod, Server};
@@ -31,10 +31,9 @@ fn served_method(a: &ServeArgs) -> Result<ServedMethod> {
             )
         })?;
         let frame_cnn = exp
-            .sto
-            .as_ref()
+            .sto()
             .map(|s| s.frame_cnn.clone())
-            .or_else(|| exp.sim.as_ref().map(|s| s.frame_cnn.clone()));
+            .or_else(|| exp.sim().map(|s| s.frame_cnn.clone()));
         return Ok(ServedMethod {
             method,
             extractor: exp.extractor.clone(),
@@ -140,15 +139,15 @@ pub fn execute(a: ExecuteArgs) -> Result<ExitCode> {
         .wait_ready(Duration::from_secs(a.wait))
         .with_context(|| format!("asking {} for Ready", a.server))?;
     let exp = load_experiment(&file, &a.set)?;
-    if exp.kind != ExperimentKind::Sto {
+    let Some(sto) = exp.sto() else {
         bail!(
-            "{}: `o2a execute` runs `kind: sto` experiments (§4.4); this one is {:?}",
+            "{}: `o2a execute` runs `kind: sto` experiments (§4.4); this one is `kind: {}`",
             file.display(),
-            exp.kind
+            exp.kind().name()
         );
-    }
+    };
     // The methods the server can score (its one method) and the oracle.
-    let methods = &exp.sto.as_ref().expect("sto").methods;
+    let methods = &sto.methods;
     let (kept, skipped): (Vec<&SimMethod>, Vec<&SimMethod>) = methods
         .iter()
         .partition(|m| m.name() == ready.method || **m == SimMethod::Oracle);

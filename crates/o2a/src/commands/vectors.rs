@@ -50,7 +50,7 @@ fn analyze_vectors(
         name,
         description: format!("`o2a analyze` on {}", vectors.display()),
         produces: vec![],
-        kind: ExperimentKind::Analysis,
+        spec: Spec::Analysis,
         seed: 0,
         data: DataSpec {
             source: DataSource::Npy,
@@ -70,10 +70,6 @@ fn analyze_vectors(
             clustering_seeds: seeds,
             ..AnalysisSpec::default()
         },
-        pretrain: None,
-        sim: None,
-        leaderboard: None,
-        sto: None,
         source_file: vectors.to_path_buf(),
     };
     let opts = RunOptions { results_root: out };
