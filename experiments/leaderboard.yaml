@@ -21,8 +21,10 @@ analysis:             # the clustering columns
     tol: 1.0e-4
   clustering_seeds: 10
 leaderboard:
-  # As the committed board was run, before issue 18: the wide scene.
-  scene: wide
+  # The thesis's own scene (issue 18), as every canonical sim run; the
+  # nightly's quick grid (experiments/nightly/leaderboard_quick.yaml) keeps
+  # the wide scene its committed baseline was run in.
+  scene: thesis
   tasks: [reach, push, reach_push]
   shifts: [I, V, Obj, ObjV, BG, M, LL, LR]
   demos: [simulator, thesis]

@@ -185,6 +185,8 @@ fn tiny_leaderboard_matches_a_recomputation_caches_and_resumes() {
     );
     let md = std::fs::read_to_string(reports.join("tiny_board.md")).unwrap();
     assert!(md.contains("| 1 |") && md.contains("tiny_onnx"), "{md}");
+    // The board says which scene its trials were rendered in (the default).
+    assert!(md.contains("Scene: the thesis's own scene"), "{md}");
     let csv = std::fs::read_to_string(reports.join("tiny_board.csv")).unwrap();
     assert!(
         csv.contains(&format!("hog,reach,V,simulator,spearman,{rho},")),

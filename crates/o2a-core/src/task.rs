@@ -154,6 +154,18 @@ impl Scene {
         Scene::ALL.into_iter().find(|x| x.name() == s)
     }
 
+    /// The scene in words, for tables and reports.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Scene::Thesis => {
+                "the thesis's own scene (camera at distance 3, frames rendered at 360x640 and resized)"
+            }
+            Scene::Wide => {
+                "this project's first, wide scene (camera at distance 6.5, 112x112 renders), the one of results before issue 18's rerun"
+            }
+        }
+    }
+
     /// The scene of configs written before scenes existed (serde's default).
     pub fn wide() -> Scene {
         Scene::Wide

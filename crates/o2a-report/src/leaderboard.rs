@@ -221,7 +221,7 @@ fn one(
          (Table 4.1). **Score** = mean Spearman ρ over the cells where it is defined, with a 95% percentile-bootstrap interval ({} resamples \
          of the trials of every cell, the same draws for every extractor). Demonstrations: the simulator's (recorded in the demonstration \
          domain) and the real thesis demonstrations of the task (`thesis-demos`; reach-push has none). Trials are simulated; the real \
-         demonstrations are the thesis's own videos; SynthLMD is a generated stand-in for LMD. Run at commit `{commit}`.\n\n",
+         demonstrations are the thesis's own videos; SynthLMD is a generated stand-in for LMD. Scene: {}. Run at commit `{commit}`.\n\n",
         run.name,
         l.extents.len(),
         l.extents
@@ -232,6 +232,7 @@ fn one(
         l.trials_per_extent,
         l.torque_noise,
         l.bootstrap,
+        l.scene.describe(),
     );
     md.push_str("## Ranking\n\n| rank | extractor | score (mean ρ) | Pearson | ranking accuracy | ρ, simulator demo | ρ, real demos |");
     let clusters: Vec<&str> = l.clustering.iter().map(|c| c.name()).collect();
