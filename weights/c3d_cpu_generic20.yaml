@@ -7,15 +7,16 @@ run: |
     "experiment": "pretrain_cpu_generic",
     "run_id": "seed0",
     "seed": 0,
-    "git_commit": "890905b42821a07c931dccc5a34e9f2205b0342a+dirty",
+    "git_commit": "cb971920bad1fb1a552de3e93bfc79dbb77ae198",
     "status": "complete",
-    "started": "2026-12-13T16:15:43Z",
-    "finished": "2026-12-13T16:53:40Z",
-    "resumed": 3,
+    "started": "2026-12-18T19:35:55Z",
+    "finished": "2026-12-18T20:02:46Z",
+    "resumed": 0,
     "dataset_checksums": {
       "meta.tsv": "a500a4b3921c46abf14b316cafa639b40dd111fdeb7b2dc293a5a761f1b2fa89"
     },
-    "config_sha256": "8aeed199aedc4eb81e6a48ddd00b74db5d7b18ef2fe55e9a39000789a211c675"
+    "config_sha256": "8bdea7cd2e27d00ad9a7206fda6aa2bc21ec5597e2335e0f99d75835a5401611",
+    "weights_sha256": {}
   }
 config: |
   name: pretrain_cpu_generic
@@ -56,6 +57,8 @@ config: |
     - 135.6
     - 133.4
     scale: 72.9
+    backend: auto
+    precision: f32
   analysis:
     metrics:
     - ari
@@ -80,4 +83,6 @@ config: |
     batch_size: 16
     lr: 0.001
     dropout: 0.5
+    network: c3d
+    label: class
   sim: null

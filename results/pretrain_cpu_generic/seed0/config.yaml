@@ -36,6 +36,8 @@ extractor:
   - 135.6
   - 133.4
   scale: 72.9
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari
@@ -60,4 +62,6 @@ pretrain:
   batch_size: 16
   lr: 0.001
   dropout: 0.5
+  network: c3d
+  label: class
 sim: null

@@ -36,6 +36,8 @@ extractor:
   - - fc6
   mean: null
   scale: null
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari
