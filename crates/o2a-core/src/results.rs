@@ -319,13 +319,53 @@ pub fn check_finished_config(dir: &Path, config_yaml: &str) -> Result<(), Result
         path: meta_path.clone(),
         message: e.to_string(),
     })?;
-    if meta.config_sha256 != sha256_hex(config_yaml.as_bytes()) {
+    if !same_config(dir, &meta.config_sha256, config_yaml) {
         return Err(ResultsError::FinishedWithOtherConfig {
             dir: dir.to_path_buf(),
             diff: recorded_diff(dir, config_yaml),
         });
     }
     Ok(())
+}
+
+/// Whether the run in `dir`, recorded with `recorded_sha`, was run with
+/// `config_yaml`. Its `config.yaml` (when it is the recorded one) may name
+/// the installed weights under another checkout's path
+/// (`/elsewhere/vendor/weights/x` for `vendor/weights/x`): runs written
+/// before those paths were relative did, and the weights' own sha256 is
+/// checked apart.
+fn same_config(dir: &Path, recorded_sha: &str, config_yaml: &str) -> bool {
+    if recorded_sha == sha256_hex(config_yaml.as_bytes()) {
+        return true;
+    }
+    let Ok(recorded) = fs::read_to_string(dir.join("config.yaml")) else {
+        return false;
+    };
+    sha256_hex(recorded.as_bytes()) == recorded_sha
+        && installed_paths_unrooted(&recorded) == installed_paths_unrooted(config_yaml)
+}
+
+/// A path through `vendor/weights/` from there on; any other as it is.
+fn unrooted(path: &str) -> &str {
+    const VENDOR: &str = "vendor/weights/";
+    path.rfind(VENDOR).map_or(path, |i| &path[i..])
+}
+
+/// `text` with every `path:` value through `vendor/weights/` written from
+/// `vendor/weights/` on.
+fn installed_paths_unrooted(text: &str) -> String {
+    text.lines()
+        .map(|line| {
+            let value = line.trim_start().strip_prefix("path: ");
+            match value.map(unrooted).filter(|t| Some(*t) != value) {
+                Some(tail) => {
+                    let indent = line.len() - line.trim_start().len();
+                    format!("{}path: {tail}\n", &line[..indent])
+                }
+                None => format!("{line}\n"),
+            }
+        })
+        .collect()
 }
 
 pub fn sha256_hex(bytes: &[u8]) -> String {
@@ -400,7 +440,7 @@ impl RunDir {
                     dir: dir.to_path_buf(),
                 });
             }
-            if meta.config_sha256 != config_sha256 {
+            if !same_config(dir, &meta.config_sha256, config_yaml) {
                 return Err(ResultsError::ConfigChanged {
                     dir: dir.to_path_buf(),
                     diff: recorded_diff(dir, config_yaml),
@@ -479,7 +519,23 @@ impl RunDir {
                     .collect(),
                 "supplementary data",
             ),
-            Inputs::Weights => (self.meta.weights_sha256.clone(), "weights"),
+            // Keyed from `vendor/weights/` on, so a record of another
+            // checkout's installed weights still checks them.
+            Inputs::Weights => (
+                self.meta
+                    .weights_sha256
+                    .iter()
+                    .map(|(k, v)| (unrooted(k).to_string(), v.clone()))
+                    .collect(),
+                "weights",
+            ),
+        };
+        let now: BTreeMap<String, String> = match which {
+            Inputs::Weights => now
+                .into_iter()
+                .map(|(k, v)| (unrooted(&k).to_string(), v))
+                .collect(),
+            _ => now,
         };
         let changed = match which {
             Inputs::Dataset | Inputs::Supplementary => !recorded.is_empty() && recorded != now,

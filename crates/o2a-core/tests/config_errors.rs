@@ -268,26 +268,20 @@ fn pretrain_network_and_its_settings_are_checked() {
         "{msg}"
     );
     // The label column: `class` by default, any meta.tsv column by name.
-    let p = write(tmp.path(), "pl.yaml", &format!("{PT}  label: shapes\n"));
-    assert_eq!(
+    let label_of = |name: &str, text: &str| {
+        let p = write(tmp.path(), name, text);
         load_experiment(&p, &[])
             .unwrap()
             .pretrain()
             .unwrap()
             .label
-            .clone(),
+            .clone()
+    };
+    assert_eq!(
+        label_of("pl.yaml", &format!("{PT}  label: shapes\n")),
         "shapes"
     );
-    let p = write(tmp.path(), "pd.yaml", PT);
-    assert_eq!(
-        load_experiment(&p, &[])
-            .unwrap()
-            .pretrain()
-            .unwrap()
-            .label
-            .clone(),
-        "class"
-    );
+    assert_eq!(label_of("pd.yaml", PT), "class");
     let msg = err_of(&format!("{PT}  label: \"two words\"\n"));
     assert!(
         msg.contains("pretrain.label") && msg.contains("meta.tsv column"),

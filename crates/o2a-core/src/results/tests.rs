@@ -276,3 +276,63 @@ fn a_run_with_two_datasets_checks_each_against_its_own_record() {
         .to_string();
     assert!(e.contains("push/b added") && !e.contains("move/x"), "{e}");
 }
+
+/// A run committed from another checkout names the installed weights under
+/// that checkout's path; it is the same configuration here, while any other
+/// difference (or a hand-edited `config.yaml`) is still refused.
+#[test]
+fn a_finished_run_from_another_checkout_is_recognised() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("exp/seed0");
+    let there =
+        "a: 1\nframe_cnn:\n  weights:\n    path: /tmp/rerunC/vendor/weights/e.safetensors\n";
+    let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, there).unwrap();
+    run.finish(&[]).unwrap();
+    let here = "a: 1\nframe_cnn:\n  weights:\n    path: vendor/weights/e.safetensors\n";
+    check_finished_config(&dir, here).unwrap();
+    let other_file = here.replace("e.safetensors", "f.safetensors");
+    assert!(check_finished_config(&dir, &other_file).is_err());
+    let other_field = here.replace("a: 1", "a: 2");
+    assert!(check_finished_config(&dir, &other_field).is_err());
+    // config.yaml is no longer the one run.json recorded
+    std::fs::write(dir.join("config.yaml"), here).unwrap();
+    assert!(check_finished_config(&dir, here).is_err());
+}
+
+/// Weights recorded under another checkout's path are checked here too.
+#[test]
+fn a_resume_checks_weights_recorded_under_another_checkout() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("exp/seed0");
+    {
+        let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+        run.check_and_record(
+            Inputs::Weights,
+            m(&[("/tmp/rerunC/vendor/weights/e.safetensors", "1111")]),
+        )
+        .unwrap();
+    }
+    // as runs recorded them before the keys were unrooted
+    let meta = dir.join("run.json");
+    let text = std::fs::read_to_string(&meta).unwrap();
+    let old = text.replace("\"vendor/weights/", "\"/tmp/rerunC/vendor/weights/");
+    assert_ne!(old, text);
+    std::fs::write(&meta, old).unwrap();
+    let (mut run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    run.check_and_record(
+        Inputs::Weights,
+        m(&[("vendor/weights/e.safetensors", "1111")]),
+    )
+    .unwrap();
+    let e = run
+        .check_and_record(
+            Inputs::Weights,
+            m(&[("vendor/weights/e.safetensors", "2222")]),
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("vendor/weights/e.safetensors: sha256 1111 -> 2222"),
+        "{e}"
+    );
+}
