@@ -1,0 +1,65 @@
+//! Every committed run is the run of its experiment file as it stands: `o2a
+//! run` (and so `make thesis`) shows it instead of refusing it as "a
+//! finished run of a different configuration", from this checkout, whatever
+//! checkout ran it. A run whose file changed since lists here, with why,
+//! until it is rerun.
+
+use std::path::Path;
+
+use o2a_core::config::load_experiment;
+use o2a_core::results::check_finished_config;
+
+/// Runs whose experiment file changed after they were committed.
+const STALE: [(&str, &str); 3] = [
+    (
+        "sim_reach_V_i3d",
+        "run before Baseline-1 became EfficientNet-Lite0 (its frame CNN was VGG16)",
+    ),
+    (
+        "leaderboard",
+        "run in the wide scene; experiments/leaderboard.yaml is now in the thesis scene",
+    ),
+    (
+        "pretrain_frame_cnn_shapes",
+        "run before extractor.backend and extractor.precision existed",
+    ),
+];
+
+#[test]
+fn every_committed_run_is_its_experiment_file_as_it_stands() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    // Paths in a resolved config are as `o2a run` from the checkout's root
+    // writes them (this test binary has no other test to disturb).
+    std::env::set_current_dir(&root).unwrap();
+    let mut files: Vec<_> = std::fs::read_dir("experiments")
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    files.sort();
+    let (mut checked, mut refused, mut stale_ok) = (0, vec![], vec![]);
+    for f in &files {
+        let exp = load_experiment(f, &[]).unwrap();
+        let dir = Path::new("results").join(&exp.name).join("seed0");
+        if !dir.join("run.json").is_file() {
+            continue;
+        }
+        checked += 1;
+        let ok = check_finished_config(&dir, &exp.to_yaml()).is_ok();
+        let stale = STALE.iter().any(|(n, _)| *n == exp.name);
+        match (ok, stale) {
+            (false, false) => refused.push(exp.name.clone()),
+            (true, true) => stale_ok.push(exp.name.clone()),
+            _ => {}
+        }
+    }
+    assert!(checked > 60, "{checked} committed runs");
+    assert!(
+        refused.is_empty(),
+        "committed runs that are not their experiment file as it stands (rerun them, or list them in STALE with why): {refused:?}"
+    );
+    assert!(
+        stale_ok.is_empty(),
+        "rerun since: remove from STALE: {stale_ok:?}"
+    );
+}
