@@ -149,7 +149,10 @@ pub(crate) fn write_chapter(
                     e.1 += 1;
                 }
             }
-            let series: Vec<(String, Vec<(f64, f64)>)> = methods
+            // This run's methods in Table 4.5's order (a companion run's
+            // taps, e.g. o2a_pool5 beside a canonical o2a_mixed_5c, too).
+            let run_methods = in_table_order(per_method.keys());
+            let series: Vec<(String, Vec<(f64, f64)>)> = run_methods
                 .iter()
                 .map(|m| {
                     let pts = acc
@@ -192,7 +195,8 @@ pub(crate) fn write_chapter(
             let (by, goal) = episode_paths(r)?;
             let mut cells = Vec::new();
             // The thesis draws the maps of O2A (Figs 4.10-4.17); the oracle's for reference.
-            for m in methods
+            let run_methods = in_table_order(by.keys().map(|(m, _, _)| m));
+            for m in run_methods
                 .iter()
                 .filter(|m| m.starts_with("o2a_") || *m == "oracle")
             {
@@ -365,6 +369,17 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
 /// Per episode of a run, keyed by (method, run, episode): its reward and its
 /// manipulator path, from `trajectories.csv`; and the learning world's goal
 /// from `world.json`.
+/// The distinct method names of `names`: those of [`METHODS`] in its
+/// order, then any other alphabetically.
+fn in_table_order<'a>(names: impl Iterator<Item = &'a String>) -> Vec<String> {
+    let mut seen: Vec<String> = names.cloned().collect();
+    seen.sort();
+    seen.dedup();
+    let rank = |m: &String| METHODS.iter().position(|x| x == m).unwrap_or(METHODS.len());
+    seen.sort_by_key(|m| rank(m));
+    seen
+}
+
 pub(crate) type EpisodePaths = BTreeMap<(String, usize, usize), EpisodePath>;
 
 /// An episode's reward and its manipulator path.

@@ -46,6 +46,18 @@ fn fake_sim_run(root: &Path, task: &str, shift: &str, o2a_rho: f64) {
 
 /// A finished simulation run whose O2A (pool5) reached `o2a_completion`.
 fn fake_sim_run_with(root: &Path, task: &str, shift: &str, o2a_rho: f64, o2a_completion: f64) {
+    fake_sim_run_of(root, task, shift, "o2a_pool5", o2a_rho, o2a_completion);
+}
+
+/// The same, with O2A on the tap `o2a` (e.g. `o2a_mixed_5c`).
+fn fake_sim_run_of(
+    root: &Path,
+    task: &str,
+    shift: &str,
+    o2a: &str,
+    o2a_rho: f64,
+    o2a_completion: f64,
+) {
     let name = format!("sim_{task}_{shift}");
     let dir = root.join(&name).join("seed0");
     std::fs::create_dir_all(&dir).unwrap();
@@ -62,7 +74,7 @@ fn fake_sim_run_with(root: &Path, task: &str, shift: &str, o2a_rho: f64, o2a_com
     )
     .unwrap();
     let mut traj = String::from("method,run,episode,reward,step,x,y\n");
-    for m in ["o2a_pool5", "oracle"] {
+    for m in [o2a, "oracle"] {
         for ep in 0..7 {
             for t in 0..5 {
                 traj.push_str(&format!(
@@ -79,11 +91,11 @@ fn fake_sim_run_with(root: &Path, task: &str, shift: &str, o2a_rho: f64, o2a_com
         metric_row(&name, variant, seed, metric, value)
     };
     let rows = vec![
-        row("o2a_pool5", 1, "top_completion", o2a_completion),
-        row("o2a_pool5", 0, "completion_mean", o2a_completion),
-        row("o2a_pool5", 0, "completion_std", 0.1),
-        row("o2a_pool5", 0, "pearson_mean", o2a_rho),
-        row("o2a_pool5", 0, "pearson_std", 0.05),
+        row(o2a, 1, "top_completion", o2a_completion),
+        row(o2a, 0, "completion_mean", o2a_completion),
+        row(o2a, 0, "completion_std", 0.1),
+        row(o2a, 0, "pearson_mean", o2a_rho),
+        row(o2a, 0, "pearson_std", 0.05),
         row("baseline_1", 0, "completion_mean", 0.2),
         row("baseline_1", 0, "completion_std", 0.1),
         row("baseline_2", 0, "completion_mean", 0.7),
@@ -274,9 +286,46 @@ fn pretraining_sets_set_the_networks_side_by_side_and_judge_section_4_3_5() {
     );
     // The fake runs learned with pool5 only: no fc6 verdict.
     assert!(!readme.contains("task completion with fc6"), "{readme}");
+    // A companion's own taps get their trajectory maps and reward curves
+    // (they are not Table 4.5's methods).
+    assert!(
+        readme.contains(
+            "- sim_reach_V_narrow: [o2a_pool5](figures/traj_sim_reach_V_narrow_o2a_pool5.png)"
+        ),
+        "{readme}"
+    );
+    assert!(
+        out.join("figures/traj_sim_reach_V_narrow_o2a_pool5.png")
+            .is_file()
+    );
     // The companions are not canonical: Table 4.5 has reach V only.
     let t45 = std::fs::read_to_string(out.join("table_4_5.md")).unwrap();
     assert!(t45.contains("| method | V |"), "{t45}");
+}
+
+/// A companion run's own taps (pool5 of a C3D stand-in beside the canonical
+/// run's I3D mixed_5c) get their trajectory maps, though Table 4.5 lists
+/// the canonical run's methods only.
+#[test]
+fn a_companion_runs_own_taps_get_their_trajectory_maps() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    fake_sim_run_of(&results, "reach", "V", "o2a_mixed_5c", 0.3, 0.6);
+    fake_sim_run_of(&results, "reach", "V_narrow", "o2a_pool5", 0.1, 0.2);
+    let out = tmp.path().join("reports");
+    o2a_report::generate(&results, &out, &reference).unwrap();
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains(
+            "- sim_reach_V_narrow: [o2a_pool5](figures/traj_sim_reach_V_narrow_o2a_pool5.png)"
+        ),
+        "{readme}"
+    );
+    assert!(readme.contains("- sim_reach_V: [o2a_mixed_5c]"), "{readme}");
+    assert!(
+        out.join("figures/traj_sim_reach_V_narrow_o2a_pool5.png")
+            .is_file()
+    );
 }
 
 #[test]
