@@ -210,7 +210,7 @@ pub(crate) fn write_section(
                     "{task}: pre-training on a generic action set beats a manipulation set under V, Obj+V and M (§4.3.5, Figs 4.11, 4.13, 4.15), task completion with {tap}"
                 ),
                 format!(
-                    "{} (ours, the CPU-profile C3D stand-ins, generic vs narrow: {}; {wins} of {} shifts run)",
+                    "{} (ours, the CPU-profile C3D stand-ins, generic vs narrow: {}; generic ahead under {wins} of the {} shifts run)",
                     if wins == hard.len() {
                         "holds"
                     } else {

@@ -281,7 +281,7 @@ fn pretraining_sets_set_the_networks_side_by_side_and_judge_section_4_3_5() {
     );
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
     assert!(
-        readme.contains("| reach: pre-training on a generic action set beats a manipulation set under V, Obj+V and M (§4.3.5, Figs 4.11, 4.13, 4.15), task completion with pool5 | does not hold (ours, the CPU-profile C3D stand-ins, generic vs narrow: V 0.50 vs 0.20, M 0.30 vs 0.40; 1 of 2 shifts run) |"),
+        readme.contains("| reach: pre-training on a generic action set beats a manipulation set under V, Obj+V and M (§4.3.5, Figs 4.11, 4.13, 4.15), task completion with pool5 | does not hold (ours, the CPU-profile C3D stand-ins, generic vs narrow: V 0.50 vs 0.20, M 0.30 vs 0.40; generic ahead under 1 of the 2 shifts run) |"),
         "{readme}"
     );
     // The fake runs learned with pool5 only: no fc6 verdict.
