@@ -10,14 +10,10 @@ use o2a_core::config::load_experiment;
 use o2a_core::results::check_finished_config;
 
 /// Runs whose experiment file changed after they were committed.
-const STALE: [(&str, &str); 3] = [
+const STALE: [(&str, &str); 2] = [
     (
         "sim_reach_V_i3d",
         "run before Baseline-1 became EfficientNet-Lite0 (its frame CNN was VGG16)",
-    ),
-    (
-        "leaderboard",
-        "run in the wide scene; experiments/leaderboard.yaml is now in the thesis scene",
     ),
     (
         "pretrain_frame_cnn_shapes",

@@ -73,6 +73,7 @@ leaderboard:
   trials_per_extent: 3
   torque_noise: 0.1
   render_size: 112
+  scene: thesis
   steps: null
   bootstrap: 1000
   clustering:
@@ -135,7 +136,7 @@ leaderboard:
       profile: paper
       weights:
         kind: file
-        path: /work/main/vendor/weights/i3d_kinetics400.safetensors
+        path: /tmp/rerunB/vendor/weights/i3d_kinetics400.safetensors
       num_classes: 400
       frames: 16
       size: null
@@ -152,7 +153,7 @@ leaderboard:
       arch: efficientnet_lite0
       weights:
         kind: file
-        path: /work/main/vendor/weights/efficientnet_lite0.safetensors
+        path: /tmp/rerunB/vendor/weights/efficientnet_lite0.safetensors
       width_div: 8
       size: 112
   - name: baseline_2
