@@ -7,15 +7,16 @@ run: |
     "experiment": "pretrain_frame_cnn_shapes",
     "run_id": "seed0",
     "seed": 0,
-    "git_commit": "a956275560c995efce36f17779f3854e27556650+dirty",
+    "git_commit": "70c8319c9b1e4a287a7915ec309d3c0d7c711ec5",
     "status": "complete",
-    "started": "2026-12-13T19:01:33Z",
-    "finished": "2026-12-13T19:20:06Z",
+    "started": "2026-12-18T21:34:16Z",
+    "finished": "2026-12-18T21:48:01Z",
     "resumed": 0,
     "dataset_checksums": {
       "meta.tsv": "a500a4b3921c46abf14b316cafa639b40dd111fdeb7b2dc293a5a761f1b2fa89"
     },
-    "config_sha256": "89ee3dd9a5ab2e97bd453bebc45825c15a2c52ba59fa6d680669f87a8dabc7d6"
+    "config_sha256": "409f8747e9472463d557821f3aa366fe835453d4644fbb6e68244b59ec1bb925",
+    "weights_sha256": {}
   }
 config: |
   name: pretrain_frame_cnn_shapes
@@ -55,6 +56,8 @@ config: |
     - - pool5
     mean: null
     scale: null
+    backend: auto
+    precision: f32
   analysis:
     metrics:
     - ari

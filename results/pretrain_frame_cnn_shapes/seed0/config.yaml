@@ -35,6 +35,8 @@ extractor:
   - - pool5
   mean: null
   scale: null
+  backend: auto
+  precision: f32
 analysis:
   metrics:
   - ari
