@@ -10,10 +10,7 @@ use o2a_core::config::load_experiment;
 use o2a_core::results::check_finished_config;
 
 /// Runs whose experiment file changed after they were committed.
-const STALE: [(&str, &str); 1] = [(
-    "sim_reach_V_i3d",
-    "run before Baseline-1 became EfficientNet-Lite0 (its frame CNN was VGG16)",
-)];
+const STALE: [(&str, &str); 0] = [];
 
 #[test]
 fn every_committed_run_is_its_experiment_file_as_it_stands() {

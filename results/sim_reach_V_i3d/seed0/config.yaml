@@ -24,7 +24,7 @@ extractor:
   profile: paper
   weights:
     kind: file
-    path: /work/main/vendor/weights/i3d_kinetics400.safetensors
+    path: vendor/weights/i3d_kinetics400.safetensors
   num_classes: 400
   frames: 16
   size: null
@@ -76,9 +76,10 @@ sim:
     - mixed5c
   - Oracle
   frame_cnn:
+    arch: efficientnet_lite0
     weights:
       kind: file
-      path: experiments/base/../../weights/vgg_cpu_shapes.safetensors
+      path: vendor/weights/efficientnet_lite0.safetensors
     width_div: 8
     size: 112
   ddpg:
