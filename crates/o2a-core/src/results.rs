@@ -356,12 +356,9 @@ fn unrooted(path: &str) -> &str {
 fn installed_paths_unrooted(text: &str) -> String {
     text.lines()
         .map(|line| {
-            let value = line.trim_start().strip_prefix("path: ");
-            match value.map(unrooted).filter(|t| Some(*t) != value) {
-                Some(tail) => {
-                    let indent = line.len() - line.trim_start().len();
-                    format!("{}path: {tail}\n", &line[..indent])
-                }
+            let indent = line.len() - line.trim_start().len();
+            match line[indent..].strip_prefix("path: ") {
+                Some(value) => format!("{}path: {}\n", &line[..indent], unrooted(value)),
                 None => format!("{line}\n"),
             }
         })

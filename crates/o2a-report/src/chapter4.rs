@@ -366,20 +366,18 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
     claims
 }
 
-/// Per episode of a run, keyed by (method, run, episode): its reward and its
-/// manipulator path, from `trajectories.csv`; and the learning world's goal
-/// from `world.json`.
 /// The distinct method names of `names`: those of [`METHODS`] in its
 /// order, then any other alphabetically.
 fn in_table_order<'a>(names: impl Iterator<Item = &'a String>) -> Vec<String> {
-    let mut seen: Vec<String> = names.cloned().collect();
-    seen.sort();
-    seen.dedup();
-    let rank = |m: &String| METHODS.iter().position(|x| x == m).unwrap_or(METHODS.len());
-    seen.sort_by_key(|m| rank(m));
-    seen
+    let distinct: std::collections::BTreeSet<&String> = names.collect();
+    let mut v: Vec<String> = distinct.into_iter().cloned().collect();
+    v.sort_by_key(|m| METHODS.iter().position(|x| x == m).unwrap_or(METHODS.len()));
+    v
 }
 
+/// Per episode of a run, keyed by (method, run, episode): its reward and its
+/// manipulator path, from `trajectories.csv`; and the learning world's goal
+/// from `world.json`.
 pub(crate) type EpisodePaths = BTreeMap<(String, usize, usize), EpisodePath>;
 
 /// An episode's reward and its manipulator path.

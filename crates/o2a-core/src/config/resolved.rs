@@ -39,8 +39,8 @@ pub enum Spec {
 }
 
 impl Spec {
-    /// Pairs `kind` with its section; `None` where the section is missing or
-    /// another kind's is present (the message says which).
+    /// Pairs `kind` with its section; an error where the section is missing
+    /// or another kind's is present (the message says which).
     pub fn assemble(
         kind: ExperimentKind,
         pretrain: Option<PretrainSpec>,
@@ -97,13 +97,6 @@ impl Experiment {
     /// The `sim:` section (`kind: sim` and `kind: graded`).
     pub fn sim(&self) -> Option<&SimSpec> {
         match &self.spec {
-            Spec::Sim(s) | Spec::Graded(s) => Some(s),
-            _ => None,
-        }
-    }
-
-    pub fn sim_mut(&mut self) -> Option<&mut SimSpec> {
-        match &mut self.spec {
             Spec::Sim(s) | Spec::Graded(s) => Some(s),
             _ => None,
         }
