@@ -1,8 +1,8 @@
 //! Every committed run is the run of its experiment file as it stands: `o2a
 //! run` (and so `make thesis`) shows it instead of refusing it as "a
 //! finished run of a different configuration", from this checkout, whatever
-//! checkout ran it. A run whose file changed since lists here, with why,
-//! until it is rerun.
+//! checkout ran it, and computed by committed code (no `+dirty` commit).
+//! A run whose file changed since lists here, with why, until it is rerun.
 
 use std::path::Path;
 
@@ -41,6 +41,30 @@ fn every_committed_run_is_its_experiment_file_as_it_stands() {
         }
     }
     assert!(checked > 60, "{checked} committed runs");
+    // Every committed run, with or without an experiment file, was computed
+    // by committed code: its run.json's commit has no `+dirty`.
+    let mut dirty = vec![];
+    let runs = std::fs::read_dir("results")
+        .unwrap()
+        .filter_map(|e| std::fs::read_dir(e.ok()?.path()).ok())
+        .flatten()
+        .filter_map(|r| r.ok());
+    for run in runs {
+        let meta = run.path().join("run.json");
+        if let Ok(text) = std::fs::read_to_string(&meta) {
+            let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+            if v["git_commit"]
+                .as_str()
+                .is_some_and(|c| c.ends_with("+dirty"))
+            {
+                dirty.push(meta.display().to_string());
+            }
+        }
+    }
+    assert!(
+        dirty.is_empty(),
+        "committed results from a tree with uncommitted changes (rerun them at a clean commit): {dirty:?}"
+    );
     assert!(
         refused.is_empty(),
         "committed runs that are not their experiment file as it stands (rerun them, or list them in STALE with why): {refused:?}"
