@@ -64,7 +64,7 @@ fn tiny_sto_run_matches_a_replay_is_deterministic_and_resumes() {
     // scripted initial one, in the learning world of push under V.
     let (_, learn) = robot::domains(RobotTask::Push, Shift::V);
     let mut env = RobotEnv::new(learn).unwrap();
-    let init_offset = o2a_core::config::default_init_offset(RobotTask::Push);
+    let init_offset = o2a_envs::robot::default_init_offset(RobotTask::Push);
     let (initial, _) = robot::scripted_waypoints(RobotTask::Push, init_offset, 4);
     let initial_completion = env.execute(&initial, 16, None).unwrap().completion;
     for m in ["baseline_2", "oracle"] {

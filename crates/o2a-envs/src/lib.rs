@@ -13,6 +13,7 @@ pub mod kinematics;
 pub mod narrow;
 pub mod record;
 pub mod robot;
+pub mod task;
 pub mod world;
 
 pub use env::{Env, Info, Observation};

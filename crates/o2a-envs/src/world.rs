@@ -43,7 +43,7 @@ mod shift;
 
 use serde::{Deserialize, Serialize};
 
-pub use o2a_core::task::{Scene, Shift, Task};
+pub use crate::task::{Scene, Shift, Task};
 
 pub type Rgb = [f64; 3];
 

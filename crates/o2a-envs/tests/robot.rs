@@ -107,7 +107,7 @@ fn scripted(task: RobotTask, offset: [f64; 2], spec: RobotSpec) -> o2a_envs::rob
 fn the_scripted_motions_complete_their_tasks_and_the_offset_ones_less() {
     for task in RobotTask::ALL {
         let good = scripted(task, [0.0; 2], RobotSpec::new(task));
-        let off = o2a_core::config::default_init_offset(task);
+        let off = o2a_envs::robot::default_init_offset(task);
         let worse = scripted(task, off, RobotSpec::new(task));
         assert!(
             good.completion > 0.8,

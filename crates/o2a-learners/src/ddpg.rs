@@ -24,10 +24,9 @@ pub struct DdpgConfig {
     pub batch_size: usize,
     pub buffer_size: usize,
     pub hidden: [usize; 2],
-    /// OU mean reversion θ, volatility σ, time step dt.
+    /// OU mean reversion θ and volatility σ (time step [`OU_DT`]).
     pub ou_theta: f64,
     pub ou_sigma: f64,
-    pub ou_dt: f64,
     /// The noise is scaled by `max(noise_final, 1 - episode / noise_decay_episodes)`:
     /// the per-episode linear decay of the original experiment code's ε.
     pub noise_decay_episodes: f64,
@@ -48,12 +47,34 @@ impl Default for DdpgConfig {
             hidden: [400, 300],
             ou_theta: 0.15,
             ou_sigma: 0.2,
-            ou_dt: 1.0,
             noise_decay_episodes: 20.0,
             noise_final: 0.1,
             updates_per_step: 1,
         }
     }
+}
+
+/// The OU process's time step: one environment step, as in the original
+/// experiment code (not a setting of Table 4.4 or of experiment files).
+pub const OU_DT: f64 = 1.0;
+
+/// `ddpg:` as an experiment file writes it (Table 4.4 and the exploration
+/// noise), every field optional; [`DdpgConfig::from_raw`] fills it in.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDdpg {
+    pub actor_lr: Option<f64>,
+    pub critic_lr: Option<f64>,
+    pub gamma: Option<f64>,
+    pub tau: Option<f64>,
+    pub batch_size: Option<usize>,
+    pub buffer_size: Option<usize>,
+    pub hidden: Option<[usize; 2]>,
+    pub ou_theta: Option<f64>,
+    pub ou_sigma: Option<f64>,
+    pub noise_decay_episodes: Option<f64>,
+    pub noise_final: Option<f64>,
+    pub updates_per_step: Option<usize>,
 }
 
 /// Builder for [`DdpgConfig`]; `build` validates.
@@ -81,7 +102,6 @@ impl DdpgBuilder {
     setter!(hidden, [usize; 2]);
     setter!(ou_theta, f64);
     setter!(ou_sigma, f64);
-    setter!(ou_dt, f64);
     setter!(noise_decay_episodes, f64);
     setter!(noise_final, f64);
     setter!(updates_per_step, usize);
@@ -97,10 +117,30 @@ impl DdpgConfig {
         DdpgBuilder::default()
     }
 
+    /// An experiment file's `ddpg:` section over Table 4.4's defaults; the
+    /// noise decays over the run's `episodes` unless the file says
+    /// otherwise. Not yet checked: [`DdpgConfig::validate`] is the one rule.
+    pub fn from_raw(raw: &RawDdpg, episodes: usize) -> DdpgConfig {
+        let d = DdpgConfig::default();
+        DdpgConfig {
+            actor_lr: raw.actor_lr.unwrap_or(d.actor_lr),
+            critic_lr: raw.critic_lr.unwrap_or(d.critic_lr),
+            gamma: raw.gamma.unwrap_or(d.gamma),
+            tau: raw.tau.unwrap_or(d.tau),
+            batch_size: raw.batch_size.unwrap_or(d.batch_size),
+            buffer_size: raw.buffer_size.unwrap_or(d.buffer_size),
+            hidden: raw.hidden.unwrap_or(d.hidden),
+            ou_theta: raw.ou_theta.unwrap_or(d.ou_theta),
+            ou_sigma: raw.ou_sigma.unwrap_or(d.ou_sigma),
+            noise_decay_episodes: raw.noise_decay_episodes.unwrap_or(episodes as f64),
+            noise_final: raw.noise_final.unwrap_or(d.noise_final),
+            updates_per_step: raw.updates_per_step.unwrap_or(d.updates_per_step),
+        }
+    }
+
     /// Checks every hyper-parameter; the error names the field and its range.
-    /// The ranges are the experiment files' (`ddpg:` in o2a-core's
-    /// resolution); `crates/o2a-runner/tests/ddpg_ranges.rs` checks that the
-    /// two accept the same values.
+    /// The one rule: an experiment file's `ddpg:` section is checked by it
+    /// too (o2a-experiment locates its error in the file).
     pub fn validate(&self) -> Result<(), LearnError> {
         let bad = |field: &'static str, msg: String| {
             Err(LearnError::Hyper {
@@ -126,7 +166,6 @@ impl DdpgConfig {
         pos("tau", self.tau, 1.0)?;
         unit("ou_theta", self.ou_theta)?;
         pos("ou_sigma", self.ou_sigma, 10.0)?;
-        pos("ou_dt", self.ou_dt, 10.0)?;
         pos("noise_decay_episodes", self.noise_decay_episodes, 1e9)?;
         unit("noise_final", self.noise_final)?;
         if !(1..=10_000_000).contains(&self.buffer_size) {

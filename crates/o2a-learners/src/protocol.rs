@@ -177,7 +177,7 @@ impl<'a> Learner<'a> {
             self.env.n_actions(),
             self.settings.ddpg.ou_theta,
             self.settings.ddpg.ou_sigma,
-            self.settings.ddpg.ou_dt,
+            crate::ddpg::OU_DT,
         );
         let noise_scale = if learn {
             self.settings.ddpg.noise_scale(episode)

@@ -67,7 +67,7 @@ fn ddpg_learns_a_point_mass_to_its_target() {
     let before = episode(&agent, None, None);
     let mut buf = ReplayBuffer::new(cfg.buffer_size);
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let mut ou = OuNoise::new(1, cfg.ou_theta, cfg.ou_sigma, cfg.ou_dt);
+    let mut ou = OuNoise::new(1, cfg.ou_theta, cfg.ou_sigma, o2a_learners::ddpg::OU_DT);
     let mut last = vec![];
     for ep in 0..100 {
         ou.reset();

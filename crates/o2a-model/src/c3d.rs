@@ -28,7 +28,7 @@ use crate::dnnl::{
 };
 use crate::pool3d::{MaxPool3d, max_pool3d};
 
-pub use o2a_core::config::Tap;
+pub use crate::spec::Tap;
 
 /// The eight conv layers' names, in order (c3d-pytorch naming).
 pub const CONV_NAMES: [&str; 8] = [

@@ -10,8 +10,8 @@
 
 use std::os::raw::c_void;
 
+pub use crate::spec::Precision;
 use candle_core::{Device, Tensor};
-pub use o2a_core::config::Precision;
 
 /// The element type of activations between primitives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

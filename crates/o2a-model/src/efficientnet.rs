@@ -59,7 +59,7 @@ pub const SIZE: usize = 224;
 /// sha256 of `efficientnet-lite0-57934424.pth` in the 0.1.0 wheel.
 pub const PTH_SHA256: &str = "579344248a93e23026e6b78f1f6faf0bc1d282386f6c881cdbaacd49cabf77db";
 /// The installed file (under `vendor/weights/`, see `o2a_core::installed_weights`).
-pub use o2a_core::config::EFFICIENTNET_INSTALLED_FILE as INSTALLED_FILE;
+pub use crate::spec::EFFICIENTNET_INSTALLED_FILE as INSTALLED_FILE;
 
 /// One block's shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

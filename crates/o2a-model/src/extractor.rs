@@ -5,8 +5,8 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use crate::spec::{Arch, Backend, ExtractorSpec, Precision, Profile, Tap, WeightsSpec};
 use candle_core::{Device, Tensor};
-use o2a_core::config::{Arch, Backend, ExtractorSpec, Precision, Profile, Tap, WeightsSpec};
 
 use crate::{C3d, C3dConfig, I3d, I3dConfig, Preprocess, Result, i3d, init, weights};
 

@@ -25,6 +25,7 @@ pub mod onnx;
 pub mod optim;
 pub mod pool3d;
 pub mod preprocess;
+pub mod spec;
 pub mod weights;
 
 pub use c3d::{C3d, C3dConfig, Tap};

@@ -21,8 +21,8 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::spec::{OnnxLayout, OnnxSpec};
 use image::RgbImage;
-use o2a_core::config::{OnnxLayout, OnnxSpec};
 use tract_onnx::prelude::*;
 
 use crate::preprocess::{resize_bilinear, sample_indices};

@@ -7,8 +7,8 @@
 use std::path::PathBuf;
 
 use image::RgbImage;
-use o2a_core::config::{OnnxInput, OnnxLayout, OnnxSpec};
 use o2a_model::onnx::OnnxNet;
+use o2a_model::spec::{OnnxInput, OnnxLayout, OnnxSpec};
 
 fn fixtures() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures")

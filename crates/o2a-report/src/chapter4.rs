@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use o2a_core::results::MetricRow;
-use o2a_core::task::{Shift, Task};
+use o2a_experiment::task::{Shift, Task};
 
 use crate::{
     METHODS, ReportError, SimRun, Written, metric, metric_at, plots, pm, read_text, write,

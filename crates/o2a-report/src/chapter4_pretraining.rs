@@ -9,7 +9,7 @@
 
 use std::path::Path;
 
-use o2a_core::task::{Shift, Task};
+use o2a_experiment::task::{Shift, Task};
 
 use crate::chapter4::{EpisodePath, best_run_paths, episode_paths};
 use crate::{ReportError, SimRun, Written, metric, plots, write};
@@ -148,10 +148,10 @@ pub(crate) fn write_section(
             // The canonical run's O2A: the Kinetics-400 I3D unless its file
             // chose another extractor.
             let i3d_tap = i3d
-                .and_then(o2a_core::config::SimMethod::parse)
+                .and_then(o2a_experiment::SimMethod::parse)
                 .is_some_and(|m| {
-                    matches!(&m, o2a_core::config::SimMethod::O2a(t)
-                    if t.iter().all(|t| t.arch() == o2a_core::config::Arch::I3d))
+                    matches!(&m, o2a_experiment::SimMethod::O2a(t)
+                    if t.iter().all(|t| t.arch() == o2a_experiment::Arch::I3d))
                 });
             let label = if i3d_tap { "I3D Kinetics-400" } else { "O2A" };
             add(label, canonical, i3d)?;

@@ -5,9 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use o2a_core::config::StoSpec;
 use o2a_core::results::MetricRow;
-use o2a_core::task::RobotTask;
+use o2a_experiment::StoSpec;
+use o2a_experiment::task::RobotTask;
 
 use crate::{ReportError, Written, metric, plots, write};
 
@@ -46,7 +46,7 @@ pub(crate) fn write_chapter(
     let order = |r: &RobotRun| {
         (
             RobotTask::ALL.iter().position(|t| *t == r.spec.task),
-            o2a_core::task::Shift::ALL
+            o2a_experiment::task::Shift::ALL
                 .iter()
                 .position(|s| *s == r.spec.shift),
         )
@@ -82,12 +82,12 @@ pub(crate) fn write_chapter(
     for r in &runs {
         let simulated = r.rows.iter().any(|x| x.variant == "demonstration");
         let demo = match &r.spec.demo {
-            o2a_core::config::RobotDemo::Thesis if simulated => {
+            o2a_experiment::RobotDemo::Thesis if simulated => {
                 "simulator (hand-held tool; no real recording)".to_string()
             }
-            o2a_core::config::RobotDemo::Thesis => "real".to_string(),
-            o2a_core::config::RobotDemo::Simulator => "simulator".to_string(),
-            o2a_core::config::RobotDemo::Path(p) => p.display().to_string(),
+            o2a_experiment::RobotDemo::Thesis => "real".to_string(),
+            o2a_experiment::RobotDemo::Simulator => "simulator".to_string(),
+            o2a_experiment::RobotDemo::Path(p) => p.display().to_string(),
         };
         md.push_str(&format!("| {} | {} | {demo} |", r.spec.task, r.spec.shift));
         groups.push(format!("{} {}", r.spec.task, r.spec.shift));
@@ -173,7 +173,7 @@ fn fig_4_23(out: &Path, runs: &[&RobotRun]) -> Result<Option<PathBuf>, ReportErr
     for r in runs {
         if !matches!(
             r.spec.shift,
-            o2a_core::task::Shift::I | o2a_core::task::Shift::V
+            o2a_experiment::task::Shift::I | o2a_experiment::task::Shift::V
         ) {
             continue;
         }

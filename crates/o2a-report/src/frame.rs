@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use o2a_core::results::MetricRow;
-use o2a_core::task::{Shift, Task};
+use o2a_experiment::task::{Shift, Task};
 use polars::prelude::*;
 
 use crate::{ReportError, SimRun};

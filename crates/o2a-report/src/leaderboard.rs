@@ -9,11 +9,11 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use o2a_core::config::{
+use o2a_core::results::MetricRow;
+use o2a_experiment::{
     Arch, EntryNet, Experiment, ExtractorSpec, LeaderboardSpec, SimMethod, Tap, WeightsSpec,
     layer_name,
 };
-use o2a_core::results::MetricRow;
 
 use crate::plots::{Heatmap, heatmap};
 use crate::{ReportError, Written, write};

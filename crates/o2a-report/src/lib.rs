@@ -19,9 +19,9 @@ mod verdicts;
 
 use std::path::{Path, PathBuf};
 
-use o2a_core::config::{ExtractorSpec, FrameArch, FrameCnnSpec, WeightsSpec};
 use o2a_core::results::{MetricRow, read_metrics_csv};
-use o2a_core::task::{Shift, Task};
+use o2a_experiment::task::{Shift, Task};
+use o2a_experiment::{ExtractorSpec, FrameArch, FrameCnnSpec, WeightsSpec};
 
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
@@ -38,7 +38,7 @@ pub enum ReportError {
     #[error(transparent)]
     Results(#[from] o2a_core::results::ResultsError),
     #[error(transparent)]
-    Config(#[from] o2a_core::config::ConfigError),
+    Config(#[from] o2a_experiment::ConfigError),
     /// A query on the results data frame failed (a bug, not bad input).
     #[error("polars: {0}")]
     Polars(#[from] polars::error::PolarsError),
@@ -138,15 +138,15 @@ fn primary_o2a(rows: &[MetricRow]) -> Option<&'static str> {
 
 /// The networks behind a run's action-vector methods: its extractor, and
 /// the installed Kinetics-400 I3D where I3D taps sit beside a C3D one.
-fn networks(exp: &o2a_core::config::Experiment) -> Option<String> {
-    use o2a_core::config::{Arch, SimMethod};
+fn networks(exp: &o2a_experiment::Experiment) -> Option<String> {
+    use o2a_experiment::{Arch, SimMethod};
     let x = exp.extractor.as_ref()?;
     // A pre-training run trains its network: its random weights are where
     // training starts, not a Baseline-R.
-    if exp.kind() == o2a_core::config::ExperimentKind::Pretrain {
+    if exp.kind() == o2a_experiment::ExperimentKind::Pretrain {
         let c3d = x.describe();
         let net = match exp.pretrain().map(|p| &p.network) {
-            Some(o2a_core::config::PretrainNetwork::FrameCnn(f)) => format!(
+            Some(o2a_experiment::PretrainNetwork::FrameCnn(f)) => format!(
                 "VGG16 frame CNN (widths /{}, {}x{} frames, {} per clip)",
                 f.width_div, f.size, f.size, f.frames
             ),
@@ -157,10 +157,10 @@ fn networks(exp: &o2a_core::config::Experiment) -> Option<String> {
                 .to_string(),
         };
         let start = match &x.weights {
-            o2a_core::config::WeightsSpec::Random { seed } => {
+            o2a_experiment::WeightsSpec::Random { seed } => {
                 format!("trained by this run from seeded random weights (seed {seed})")
             }
-            o2a_core::config::WeightsSpec::File { path } => format!(
+            o2a_experiment::WeightsSpec::File { path } => format!(
                 "trained by this run from {}",
                 path.file_name()
                     .map(|n| n.to_string_lossy().into_owned())
@@ -349,7 +349,7 @@ pub fn generate(
         let rows_here = read_metrics_csv(&dir.join("metrics.csv"))?;
         all_rows.extend(rows_here.iter().cloned());
         let config_path = dir.join("config.yaml");
-        let exp = o2a_core::config::Experiment::from_resolved_yaml(
+        let exp = o2a_experiment::Experiment::from_resolved_yaml(
             &config_path,
             &read_text(&config_path)?,
         )?;
@@ -374,7 +374,7 @@ pub fn generate(
         extractors.push((name.clone(), networks(&exp)));
         if let Some(sim) = exp
             .sim()
-            .filter(|s| s.methods.contains(&o2a_core::config::SimMethod::Baseline1))
+            .filter(|s| s.methods.contains(&o2a_experiment::SimMethod::Baseline1))
         {
             b1_runs.push((name.clone(), sim.frame_cnn.clone()));
         }
@@ -490,7 +490,7 @@ mod tests {
             let p = Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join("../../experiments")
                 .join(f);
-            o2a_core::config::load_experiment(&p, &[]).unwrap()
+            o2a_experiment::load_experiment(&p, &[]).unwrap()
         };
         assert_eq!(
             networks(&load("pretrain_cpu_narrow.yaml")).unwrap(),
@@ -510,7 +510,7 @@ mod tests {
 
     #[test]
     fn baseline1_networks_are_read_from_the_run_config() {
-        use o2a_core::config::WeightsSpec;
+        use o2a_experiment::WeightsSpec;
         let spec = |arch, weights| FrameCnnSpec {
             arch,
             weights,

@@ -9,9 +9,9 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use o2a_core::config::{DataSource, Experiment};
 use o2a_core::results::{MetricRow, read_metrics_csv};
-use o2a_core::thesis;
+use o2a_experiment::thesis;
+use o2a_experiment::{DataSource, Experiment};
 
 use crate::{ReportError, Written, read_text, write};
 
@@ -389,8 +389,8 @@ fn table_4_7(results: &Path) -> Result<Option<String>, ReportError> {
             |x| {
                 // `size: None` is the profile's side (paper 112, cpu 56).
                 let s = x.size.unwrap_or(match x.profile {
-                    o2a_core::config::Profile::Paper => 112,
-                    o2a_core::config::Profile::Cpu => 56,
+                    o2a_experiment::Profile::Paper => 112,
+                    o2a_experiment::Profile::Cpu => 56,
                 });
                 format!("({}, {}, {s}, {s}, 3)", p.batch_size, x.frames)
             },

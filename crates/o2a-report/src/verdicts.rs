@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use o2a_core::results::{MetricRow, read_metrics_csv};
-use o2a_core::task::{Shift, Task};
+use o2a_experiment::task::{Shift, Task};
 
 use crate::{SimRun, metric};
 

@@ -5,16 +5,14 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use o2a_core::results::{MetricRow, RunMeta, RunStatus, write_metrics_csv};
-use o2a_core::task::{Shift, Task};
+use o2a_experiment::task::{Shift, Task};
 
 /// The resolved `config.yaml` a run of the project's experiment `file` writes.
 fn resolved_config(file: &str) -> String {
     let p = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../experiments")
         .join(file);
-    o2a_core::config::load_experiment(&p, &[])
-        .unwrap()
-        .to_yaml()
+    o2a_experiment::load_experiment(&p, &[]).unwrap().to_yaml()
 }
 
 fn metric_row(experiment: &str, variant: &str, seed: u64, metric: &str, value: f64) -> MetricRow {

@@ -9,13 +9,13 @@ use ndarray::{Array2, Axis};
 
 use o2a_analysis::anova::{anova_f, top_features};
 use o2a_analysis::{KMeans, Keep, Pca, adjusted_rand_index, class_cosine_similarity, mean_std};
-use o2a_core::config::{DataSource, Experiment, Metric, Tap, WeightsSpec, layer_name};
 use o2a_core::results::{Inputs, MetricRow, Opened, RunDir};
+use o2a_experiment::{DataSource, Experiment, Metric, Tap, WeightsSpec, layer_name};
 use o2a_model::c3d::C3dConfig;
 use o2a_model::{ActionNet, Preprocess, clip_to_tensor};
 
 use crate::{Progress, RunError, RunOutcome, npy};
-use o2a_core::thesis;
+use o2a_experiment::thesis;
 
 /// Vectors ready for analysis: one matrix per layer (or concatenation).
 pub struct Vectors {
@@ -518,7 +518,7 @@ fn checkpoint_rows(
 /// K-means ARI (Table 3.5's settings in `a`) over `a.clustering_seeds`
 /// centroid seeds derived from `seed`: (seed index, ARI, inertia) each.
 pub(crate) fn ari_over_seeds(
-    a: &o2a_core::config::AnalysisSpec,
+    a: &o2a_experiment::AnalysisSpec,
     seed: u64,
     m: ndarray::ArrayView2<f64>,
     labels: &[usize],

@@ -9,11 +9,11 @@ use std::path::Path;
 
 use candle_core::Device;
 use o2a_analysis::stats::{bootstrap_ci, pearson, ranking_accuracy, spearman};
-use o2a_core::Experiment;
-use o2a_core::config::SimSpec;
 use o2a_envs::Env;
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
+use o2a_experiment::Experiment;
+use o2a_experiment::SimSpec;
 use o2a_learners::reward::Trial;
 
 use crate::sim::{demonstration, worlds};

@@ -31,14 +31,14 @@ use candle_core::{Device, Tensor};
 use ndarray::Array2;
 use o2a_analysis::class_cosine_similarity;
 use o2a_analysis::stats::{mean_std, pearson, ranking_accuracy, spearman};
-use o2a_core::Experiment;
-use o2a_core::config::{
-    ClusterSet, EntryNet, LeaderboardDemo, LeaderboardEntry, LeaderboardSpec, Tap, WeightsSpec,
-};
 use o2a_core::results::{Inputs, Opened, RunDir};
 use o2a_data::Clip;
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::{Shift, Task};
+use o2a_experiment::Experiment;
+use o2a_experiment::{
+    ClusterSet, EntryNet, LeaderboardDemo, LeaderboardEntry, LeaderboardSpec, Tap, WeightsSpec,
+};
 use o2a_learners::reward::ClipEncoder;
 use o2a_model::frames::HogConfig;
 use o2a_model::onnx::OnnxNet;

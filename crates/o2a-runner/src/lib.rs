@@ -1,4 +1,4 @@
-//! The experiment runner: turns a resolved [`o2a_core::Experiment`] into a
+//! The experiment runner: turns a resolved [`o2a_experiment::Experiment`] into a
 //! finished run directory (`results/<experiment>/seed<N>/`) holding the
 //! resolved config, run metadata, checkpoints, the long-format metrics table
 //! and a Markdown table with the thesis's numbers beside ours.
@@ -21,8 +21,8 @@ pub mod units;
 
 use std::path::{Path, PathBuf};
 
-use o2a_core::Experiment;
-use o2a_core::config::Spec;
+use o2a_experiment::Experiment;
+use o2a_experiment::Spec;
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -182,11 +182,11 @@ pub fn experiment_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 
 /// sha256 of each weights file among `specs` (random weights have none), by path.
 pub fn weights_checksums(
-    specs: &[&o2a_core::config::WeightsSpec],
+    specs: &[&o2a_experiment::WeightsSpec],
 ) -> Result<std::collections::BTreeMap<String, String>, RunError> {
     let mut out = std::collections::BTreeMap::new();
     for spec in specs {
-        if let o2a_core::config::WeightsSpec::File { path } = spec {
+        if let o2a_experiment::WeightsSpec::File { path } = spec {
             let bytes = std::fs::read(path).map_err(|e| RunError::Input {
                 path: path.clone(),
                 message: format!("cannot read the weights file ({e})"),

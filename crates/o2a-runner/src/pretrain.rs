@@ -14,8 +14,8 @@ use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use o2a_core::config::{DataSource, Experiment, PretrainNetwork, PretrainSpec, WeightsSpec};
 use o2a_core::results::{MetricRow, Opened};
+use o2a_experiment::{DataSource, Experiment, PretrainNetwork, PretrainSpec, WeightsSpec};
 use o2a_model::c3d::C3d;
 use o2a_model::frames::{FrameCnn, VggConfig};
 use o2a_model::optim::{Adagrad, ParamsAdagrad};

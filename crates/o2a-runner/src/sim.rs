@@ -18,15 +18,14 @@ use std::path::{Path, PathBuf};
 
 use candle_core::Device;
 use o2a_analysis::stats::{mean_std, pearson};
-use o2a_core::Experiment;
-use o2a_core::config::{
-    DemoSource, ExtractorSpec, FrameArch, FrameCnnSpec, RewardMode, SimMethod, SimSpec, StateMode,
-    WeightsSpec,
-};
 use o2a_envs::demo::DemoStyle;
 use o2a_envs::record::record_demo;
 use o2a_envs::{Env, Scene, Shift, Task, WorldSpec};
-use o2a_learners::ddpg::DdpgConfig;
+use o2a_experiment::Experiment;
+use o2a_experiment::{
+    DemoSource, ExtractorSpec, FrameArch, FrameCnnSpec, RewardMode, SimMethod, SimSpec, StateMode,
+    WeightsSpec,
+};
 use o2a_learners::optimiser::Episodes;
 use o2a_learners::protocol::{
     EpisodeRecord, Learner, RunSettings, RunState, StateKind, stream_seed,
@@ -137,24 +136,6 @@ pub struct UnitResult {
     pub eval_path: Vec<[f32; 2]>,
 }
 
-fn ddpg_config(s: &SimSpec) -> Result<DdpgConfig, RunError> {
-    let d = &s.ddpg;
-    Ok(DdpgConfig::builder()
-        .actor_lr(d.actor_lr)
-        .critic_lr(d.critic_lr)
-        .gamma(d.gamma)
-        .tau(d.tau)
-        .batch_size(d.batch_size)
-        .buffer_size(d.buffer_size)
-        .hidden(d.hidden)
-        .ou_theta(d.ou_theta)
-        .ou_sigma(d.ou_sigma)
-        .noise_decay_episodes(d.noise_decay_episodes)
-        .noise_final(d.noise_final)
-        .updates_per_step(d.updates_per_step)
-        .build()?)
-}
-
 /// Baseline-1's frame network (and the image state's) as `spec` configures it.
 pub(crate) fn frame_cnn(spec: &FrameCnnSpec, device: &Device) -> Result<FrameNet, RunError> {
     Ok(match (spec.arch, &spec.weights) {
@@ -189,14 +170,14 @@ pub(crate) fn frame_cnn(spec: &FrameCnnSpec, device: &Device) -> Result<FrameNet
 fn action_net(
     extractor: Option<&ExtractorSpec>,
     source: &Path,
-    taps: &[o2a_core::config::Tap],
+    taps: &[o2a_experiment::Tap],
     random: bool,
     device: &Device,
 ) -> Result<(ActionNet, o2a_model::Preprocess), RunError> {
     let arch = taps.first().map(|t| t.arch());
     let x = match extractor {
         Some(x) if Some(x.arch) == arch => x.clone(),
-        other if arch == Some(o2a_core::config::Arch::I3d) => ExtractorSpec::kinetics_i3d(other),
+        other if arch == Some(o2a_experiment::Arch::I3d) => ExtractorSpec::kinetics_i3d(other),
         _ => {
             return Err(RunError::Input {
                 path: source.to_path_buf(),
@@ -280,8 +261,8 @@ pub fn method_weights(
     }
     if methods.iter().any(|m| {
         matches!(m, SimMethod::O2a(t) | SimMethod::BaselineR(t)
-            if t.iter().all(|t| t.arch() == o2a_core::config::Arch::I3d))
-    }) && extractor.map(|x| x.arch) != Some(o2a_core::config::Arch::I3d)
+            if t.iter().all(|t| t.arch() == o2a_experiment::Arch::I3d))
+    }) && extractor.map(|x| x.arch) != Some(o2a_experiment::Arch::I3d)
     {
         weights.push(ExtractorSpec::kinetics_i3d(extractor).weights);
     }
@@ -363,7 +344,8 @@ fn run_unit(
         .position(|n| *n == name)
         .unwrap_or(99) as u64;
     let settings = RunSettings {
-        ddpg: ddpg_config(s)?,
+        // Resolved and checked by the learner's own rule (DdpgConfig::validate).
+        ddpg: s.ddpg.clone(),
         steps: s.steps.unwrap_or(task.episode_len_steps()),
         dense: match s.reward {
             RewardMode::Sparse => None,
@@ -634,8 +616,8 @@ fn table(
     });
     let foreign_i3d = s.methods.iter().any(|m| match m {
         SimMethod::O2a(t) | SimMethod::BaselineR(t) => {
-            t.iter().all(|t| t.arch() == o2a_core::config::Arch::I3d)
-                && exp.extractor.as_ref().map(|x| x.arch) != Some(o2a_core::config::Arch::I3d)
+            t.iter().all(|t| t.arch() == o2a_experiment::Arch::I3d)
+                && exp.extractor.as_ref().map(|x| x.arch) != Some(o2a_experiment::Arch::I3d)
         }
         _ => false,
     });
@@ -650,12 +632,12 @@ fn table(
     if foreign_i3d {
         t.push_str(&format!(
             "I3D methods (mixed_4f, mixed_5c, logits): {}.\n",
-            o2a_core::config::ExtractorSpec::kinetics_i3d(exp.extractor.as_ref()).describe()
+            o2a_experiment::ExtractorSpec::kinetics_i3d(exp.extractor.as_ref()).describe()
         ));
     }
     t.push_str("\n| method | task completion (Fig 4.7: best episode of each top run) | kept actor without noise | Pearson r(reward, oracle) | thesis Pearson (Table 4.5, NN:UCF101) |\n|---|---|---|---|---|\n");
     for m in sums {
-        let thesis = o2a_core::thesis::pearson_reference(s.task, s.shift, &m.method)
+        let thesis = o2a_experiment::thesis::pearson_reference(s.task, s.shift, &m.method)
             .map(|(a, b)| format!("{a:.4} ± {b:.4}"))
             .unwrap_or_else(|| "—".into());
         t.push_str(&format!(

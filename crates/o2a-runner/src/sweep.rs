@@ -22,8 +22,9 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use o2a_core::config::{ConfigError, Experiment, Location, load_experiment, parse_located};
+use o2a_core::config::parse_located;
 use o2a_core::locate::locate;
+use o2a_experiment::{ConfigError, Experiment, Location, load_experiment};
 use serde::Deserialize;
 
 pub mod slurm;

@@ -4,10 +4,10 @@
 
 use std::path::Path;
 
-use o2a_core::load_experiment;
+use o2a_experiment::load_experiment;
 use o2a_runner::{NoProgress, RunOptions};
 
-fn experiment(dir: &Path, data: &Path, epochs: usize) -> o2a_core::Experiment {
+fn experiment(dir: &Path, data: &Path, epochs: usize) -> o2a_experiment::Experiment {
     let f = dir.join("pt.yaml");
     std::fs::write(
         &f,

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use o2a_core::load_experiment;
+use o2a_experiment::load_experiment;
 use o2a_runner::{NoProgress, RunOptions};
 
 fn write_clip(dir: &Path, shade: u8) {
@@ -40,7 +40,7 @@ fn dataset() -> (tempfile::TempDir, std::path::PathBuf) {
 }
 
 /// A CPU-profile analysis of `data`, results under `dir/results`.
-fn experiment(dir: &Path, data: &Path) -> (o2a_core::Experiment, RunOptions) {
+fn experiment(dir: &Path, data: &Path) -> (o2a_experiment::Experiment, RunOptions) {
     let f = dir.join("a.yaml");
     std::fs::write(
         &f,

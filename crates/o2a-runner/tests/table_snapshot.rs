@@ -3,7 +3,7 @@
 //! Markdown is fixed text.
 
 use ndarray::array;
-use o2a_core::load_experiment;
+use o2a_experiment::load_experiment;
 use o2a_runner::analysis::{Vectors, analyse, table};
 
 #[test]

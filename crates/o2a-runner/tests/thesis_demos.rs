@@ -5,8 +5,8 @@
 
 use std::io::Write as _;
 
-use o2a_core::config::{DemoSource, load_experiment};
 use o2a_envs::{Shift, Task};
+use o2a_experiment::{DemoSource, load_experiment};
 use o2a_runner::sim::{thesis_demo, worlds};
 
 #[test]
@@ -42,7 +42,7 @@ fn every_choice_is_a_recording_of_the_task() {
     assert_eq!(thesis_demo(Task::ReachPush, Shift::I), None);
 }
 
-fn sim_spec(body: &str) -> o2a_core::config::SimSpec {
+fn sim_spec(body: &str) -> o2a_experiment::SimSpec {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("s.yaml");
     let mut f = std::fs::File::create(&p).unwrap();
@@ -101,7 +101,7 @@ fn a_bad_scene_names_the_field_and_the_choices() {
 /// file says, so the report may set them side by side.
 #[test]
 fn variants_differ_from_their_canonical_run_only_where_they_say() {
-    use o2a_core::config::{SimMethod, Tap, WeightsSpec};
+    use o2a_experiment::{SimMethod, Tap, WeightsSpec};
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments");
     let load = |name: &str| load_experiment(&dir.join(format!("{name}.yaml")), &[]).unwrap();
     let mut n = 0;
@@ -111,11 +111,11 @@ fn variants_differ_from_their_canonical_run_only_where_they_say() {
             let canonical = load(&base);
             let cs = canonical.sim().unwrap().clone();
             assert_eq!(cs.demo, DemoSource::Thesis, "{base}");
-            assert_eq!(cs.scene, o2a_core::task::Scene::Thesis, "{base}");
+            assert_eq!(cs.scene, o2a_envs::task::Scene::Thesis, "{base}");
             let simdemo = load(&format!("{base}_simdemo")).sim().unwrap().clone();
             assert_eq!(simdemo.demo, DemoSource::Simulator, "{base}_simdemo");
             assert_eq!(
-                o2a_core::config::SimSpec {
+                o2a_experiment::SimSpec {
                     demo: DemoSource::Thesis,
                     ..simdemo
                 },
@@ -148,7 +148,7 @@ fn variants_differ_from_their_canonical_run_only_where_they_say() {
                     "{name}"
                 );
                 assert_eq!(
-                    o2a_core::config::SimSpec {
+                    o2a_experiment::SimSpec {
                         methods: cs.methods.clone(),
                         ..vs
                     },

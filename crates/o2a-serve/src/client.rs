@@ -9,7 +9,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use image::RgbImage;
-use o2a_core::config::{SimMethod, StoSpec};
+use o2a_experiment::{SimMethod, StoSpec};
 use o2a_learners::LearnError;
 use o2a_learners::reward::{OracleReward, Reward, Trial};
 use o2a_runner::RunError;

@@ -18,7 +18,7 @@ use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 
 use candle_core::Device;
-use o2a_core::config::{ExtractorSpec, FrameCnnSpec, SimMethod};
+use o2a_experiment::{ExtractorSpec, FrameCnnSpec, SimMethod};
 use o2a_learners::reward::{PerceptualReward, l2};
 
 pub use client::{Client, RemoteRewards};

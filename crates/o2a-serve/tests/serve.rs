@@ -9,7 +9,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use image::RgbImage;
-use o2a_core::config::SimMethod;
+use o2a_experiment::SimMethod;
 use o2a_serve::protocol::RunSummary;
 use o2a_serve::{Client, Limits, ServeConfig, ServeError, ServedMethod, Server};
 use rand::{Rng, SeedableRng};

@@ -590,7 +590,7 @@ pub enum BackendArg {
     Onednn,
 }
 
-impl From<BackendArg> for o2a_core::config::Backend {
+impl From<BackendArg> for o2a_experiment::Backend {
     fn from(b: BackendArg) -> Self {
         match b {
             BackendArg::Auto => Self::Auto,
@@ -606,7 +606,7 @@ pub enum PrecisionArg {
     Bf16,
 }
 
-impl From<PrecisionArg> for o2a_core::config::Precision {
+impl From<PrecisionArg> for o2a_experiment::Precision {
     fn from(p: PrecisionArg) -> Self {
         match p {
             PrecisionArg::F32 => Self::F32,
@@ -622,7 +622,7 @@ pub enum ArchArg {
     I3d,
 }
 
-impl From<ArchArg> for o2a_core::config::Arch {
+impl From<ArchArg> for o2a_experiment::Arch {
     fn from(a: ArchArg) -> Self {
         match a {
             ArchArg::C3d => Self::C3d,
@@ -649,7 +649,7 @@ impl ProfileArg {
     }
 }
 
-impl From<ProfileArg> for o2a_core::config::Profile {
+impl From<ProfileArg> for o2a_experiment::Profile {
     fn from(p: ProfileArg) -> Self {
         match p {
             ProfileArg::Paper => Self::Paper,
@@ -672,7 +672,7 @@ pub enum TapArg {
     Logits,
 }
 
-impl From<TapArg> for o2a_core::config::Tap {
+impl From<TapArg> for o2a_experiment::Tap {
     fn from(t: TapArg) -> Self {
         match t {
             TapArg::Pool5 => Self::Pool5,

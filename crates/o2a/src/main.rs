@@ -114,7 +114,7 @@ mod tests {
     #[test]
     fn error_chain_prints_each_cause_once() {
         let io = std::io::Error::new(std::io::ErrorKind::NotFound, "No such file");
-        let inner = o2a_core::config::ConfigError::Io {
+        let inner = o2a_experiment::ConfigError::Io {
             path: "x.yaml".into(),
             source: io,
         };

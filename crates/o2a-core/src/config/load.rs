@@ -1,30 +1,43 @@
 //! Loading: reading and parsing each file with located errors, `extends:`,
-//! merging and `--set`.
+//! merging and `--set`, for any layered YAML file (experiment files, and
+//! through [`parse_located`] sweep files). What a file means is its owner's:
+//! `o2a-experiment` resolves the merged raw experiment.
 
 use super::*;
 use std::path::{Path, PathBuf};
 
 use crate::locate::{LineCol, locate};
 
-/// One parsed file: its text (to locate keys) and its raw content.
-pub(super) struct SourceFile {
-    pub(super) path: PathBuf,
-    pub(super) text: String,
-    pub(super) value: yaml_serde::Value,
-    pub(super) raw: RawExperiment,
+/// One parsed file: its text (to locate keys) and its YAML value.
+pub struct SourceFile {
+    pub path: PathBuf,
+    pub text: String,
+    pub value: yaml_serde::Value,
 }
 
-pub(super) fn read_source(path: &Path) -> Result<SourceFile, ConfigError> {
+/// Reads `path`, checks its syntax, then parses it on its own as a `T`, so
+/// unknown keys and wrong types are located in this file.
+fn read_source<T: serde::de::DeserializeOwned + Default>(
+    path: &Path,
+) -> Result<SourceFile, ConfigError> {
     let text = std::fs::read_to_string(path).map_err(ConfigError::io(path))?;
     // Syntax first, so a broken document is not reported as a type error.
     let value = yaml_serde::from_str::<yaml_serde::Value>(&text).map_err(|e| syntax(path, &e))?;
-    let raw = parse_raw(path, &text)?;
+    parse_located::<T>(path, &text)?;
     Ok(SourceFile {
         path: path.to_path_buf(),
         text,
         value,
-        raw,
     })
+}
+
+/// The base file a parsed file names in `extends:` (its type was checked
+/// by the file's own parse).
+fn extends_of(value: &yaml_serde::Value) -> Option<String> {
+    value
+        .get("extends")
+        .and_then(|v| v.as_str())
+        .map(str::to_owned)
 }
 
 /// A YAML syntax error, located.
@@ -39,11 +52,6 @@ fn syntax(path: &Path, e: &yaml_serde::Error) -> ConfigError {
         },
         message: strip_location(&e.to_string()),
     }
-}
-
-/// Stage 1 on one file: located errors for syntax, unknown keys and types.
-pub(super) fn parse_raw(path: &Path, text: &str) -> Result<RawExperiment, ConfigError> {
-    parse_located(path, text)
 }
 
 /// `text` (the file at `path`) as a `T`, with the located errors of
@@ -173,18 +181,24 @@ pub fn suggestion(field: &str, expected: &[String]) -> String {
     }
 }
 
-/// Loads, merges, overrides and resolves an experiment file.
+/// Loads a layered file: `path` and the base its `extends:` names (one
+/// level), merged, then the `--set` overrides applied, deserialised as a
+/// `T` with located errors. Returns the raw value and the files it came
+/// from (the main file first), for the owner to resolve with a [`Resolver`].
 ///
 /// `sets` are `key.path=value` overrides (the CLI's `--set`), applied after
 /// `extends:` merging; values are parsed as YAML scalars (`10`, `1e-4`, `[a, b]`).
-pub fn load_experiment(path: &Path, sets: &[String]) -> Result<Experiment, ConfigError> {
-    let child = read_source(path)?;
+pub fn load_layered<T: serde::de::DeserializeOwned + Default>(
+    path: &Path,
+    sets: &[String],
+) -> Result<(T, Vec<SourceFile>), ConfigError> {
+    let child = read_source::<T>(path)?;
     let mut files = vec![];
     let mut merged = child.value.clone();
-    if let Some(base_rel) = &child.raw.extends {
+    if let Some(base_rel) = extends_of(&child.value) {
         let base_path = path.parent().unwrap_or(Path::new(".")).join(base_rel);
-        let base = read_source(&base_path)?;
-        if base.raw.extends.is_some() {
+        let base = read_source::<T>(&base_path)?;
+        if extends_of(&base.value).is_some() {
             return Err(ConfigError::NestedExtends {
                 file: path.to_path_buf(),
                 base: base_path,
@@ -200,7 +214,7 @@ pub fn load_experiment(path: &Path, sets: &[String]) -> Result<Experiment, Confi
     if let yaml_serde::Value::Mapping(m) = &mut merged {
         m.remove("extends");
     }
-    let raw: RawExperiment = serde_path_to_error::deserialize(merged).map_err(|e| {
+    let raw: T = serde_path_to_error::deserialize(merged).map_err(|e| {
         let field = e.path().to_string();
         // `a.b[0]` as the dotted path the locator and `--set` use (`a.b.0`).
         let dotted = field.replace('[', ".").replace(']', "");
@@ -223,10 +237,10 @@ pub fn load_experiment(path: &Path, sets: &[String]) -> Result<Experiment, Confi
             .invalid(&dotted, e.inner().to_string())
         }
     })?;
-    resolve(raw, path, &files, sets)
+    Ok((raw, files))
 }
 
-pub(super) fn deep_merge(base: yaml_serde::Value, over: yaml_serde::Value) -> yaml_serde::Value {
+fn deep_merge(base: yaml_serde::Value, over: yaml_serde::Value) -> yaml_serde::Value {
     use yaml_serde::Value;
     match (base, over) {
         (Value::Mapping(mut b), Value::Mapping(o)) => {
@@ -243,7 +257,7 @@ pub(super) fn deep_merge(base: yaml_serde::Value, over: yaml_serde::Value) -> ya
     }
 }
 
-pub(super) fn apply_set(root: &mut yaml_serde::Value, arg: &str) -> Result<(), ConfigError> {
+fn apply_set(root: &mut yaml_serde::Value, arg: &str) -> Result<(), ConfigError> {
     use yaml_serde::Value;
     let err = |message: String| ConfigError::Set {
         arg: arg.to_string(),

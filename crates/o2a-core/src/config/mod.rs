@@ -1,13 +1,16 @@
-//! Experiment files: one YAML file is one reproducible experiment.
+//! The machinery of layered YAML files (experiment files, sweep files):
+//! one YAML file is one reproducible experiment, and what its sections mean
+//! is owned by the crate of each concept, resolved by `o2a-experiment`.
 //!
 //! Loading is two-stage (ripgrep's "low"/"high" arguments):
-//! 1. each file is deserialised on its own into [`RawExperiment`] (every field
-//!    optional, `deny_unknown_fields`), so malformed YAML, unknown keys and wrong
-//!    types are reported with the file, line, column and field path;
+//! 1. each file is deserialised on its own into its raw type (every field
+//!    optional, `deny_unknown_fields`), so malformed YAML, unknown keys and
+//!    wrong types are reported with the file, line, column and field path;
 //! 2. the base file named by `extends:` (one level) and the child are merged,
-//!    `--set key.path=value` overrides are applied, and the result is resolved
-//!    into [`Experiment`]: defaults filled in, ranges and cross-field rules
-//!    checked, errors located back in the file that wrote the offending key.
+//!    `--set key.path=value` overrides are applied ([`load_layered`]), and the
+//!    owner resolves the result: defaults filled in, ranges and cross-field
+//!    rules checked, errors located back in the file that wrote the offending
+//!    key ([`Resolver`]).
 //!
 //! YAML crate: `yaml_serde`, the YAML organisation's maintained continuation of
 //! `serde_yaml` (archived and deprecated by its author), same API and error
@@ -18,21 +21,11 @@ use std::path::PathBuf;
 
 use crate::locate::LineCol;
 
-mod leaderboard;
 mod load;
-mod resolve;
-mod resolve_sections;
-mod resolved;
-mod schema;
-mod sto;
+mod resolver;
 
-pub use leaderboard::*;
 pub use load::*;
-use resolve::*;
-pub use resolve_sections::*;
-pub use resolved::*;
-pub use schema::*;
-pub use sto::*;
+pub use resolver::Resolver;
 
 /// Where in which file something was written.
 #[derive(Debug, Clone, PartialEq, Eq)]

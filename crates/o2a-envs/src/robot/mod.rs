@@ -25,8 +25,8 @@ pub mod ur5;
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::task::{RobotTask, Shift};
 use crate::world::{CameraSpec, Rgb};
-pub use o2a_core::task::{RobotTask, Shift};
 
 pub use env::{Execution, RobotEnv};
 
@@ -238,6 +238,18 @@ pub fn home_pose(task: RobotTask) -> [f64; 6] {
 /// A world point in the arm's base frame.
 pub fn to_base(p: [f64; 3]) -> [f64; 3] {
     [p[0] - BASE[0], p[1] - BASE[1], p[2] - BASE[2]]
+}
+
+/// Where STO's initial candidate aims, off the scripted solution (x, y in
+/// metres; `sto.init_offset`'s default): 6 cm short of the stroke's end for
+/// push, hammer and sweep, 8 cm to the side for strike (a stroke that stops
+/// short still knocks the stack).
+pub fn default_init_offset(task: RobotTask) -> [f64; 2] {
+    match task {
+        RobotTask::Push => [0.0, 0.06],
+        RobotTask::Hammer | RobotTask::Sweep => [-0.06, 0.0],
+        RobotTask::Strike => [0.0, 0.08],
+    }
 }
 
 /// The scripted control sequence of a task: `n` joint waypoints along its

@@ -5,14 +5,14 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 
-use o2a_core::config::load_experiment;
+use o2a_experiment::load_experiment;
 use o2a_runner::RunOptions;
 
 use crate::cli::{CompareArgs, NightlyArgs, ReportArgs};
 use crate::progress::bar;
 
 pub fn report(ReportArgs { results, out }: ReportArgs) -> Result<ExitCode> {
-    let w = o2a_report::generate(&results, &out, &o2a_core::thesis::pearson_reference)?;
+    let w = o2a_report::generate(&results, &out, &o2a_experiment::thesis::pearson_reference)?;
     println!("wrote {} files under {}", w.files.len(), out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 
-use o2a_core::config::Tap;
+use o2a_experiment::Tap;
 
 use crate::cli::{BenchCommand, ProfileArg, WorldArgs};
 use crate::commands::model::profile_config;
@@ -38,7 +38,7 @@ pub fn run(cmd: BenchCommand) -> Result<ExitCode> {
 /// tract-onnx on the exported C3D (the same weights and input as `bench
 /// c3d` and onnxruntime), appended to the C3D CSV as `o2a-tract-onnx`.
 fn bench_onnx(export: &Path, repeats: usize, out: &Path) -> Result<ExitCode> {
-    use o2a_core::config::{OnnxInput, OnnxLayout, OnnxSpec};
+    use o2a_experiment::{OnnxInput, OnnxLayout, OnnxSpec};
     let model = export.join("c3d_pool5.onnx");
     let expect = o2a_runner::npy::read_matrix(&export.join("pool5.npy"))
         .with_context(|| "run `o2a bench c3d` first")?;

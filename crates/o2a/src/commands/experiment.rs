@@ -4,7 +4,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 
-use o2a_core::config::{ExperimentKind, load_experiment};
+use o2a_experiment::{ExperimentKind, load_experiment};
 use o2a_runner::RunOptions;
 
 use crate::cli::{ExperimentArgs, LeaderboardArgs, ListArgs, PretrainArgs, RunArgs, ValidateArgs};
@@ -222,13 +222,13 @@ pub fn list(ListArgs { dir }: ListArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn planned_clips(exp: &o2a_core::Experiment) -> Option<String> {
+fn planned_clips(exp: &o2a_experiment::Experiment) -> Option<String> {
     if exp.kind() != ExperimentKind::Analysis || exp.extractor.is_none() {
         return None;
     }
     let root = match (&exp.data.path, exp.data.source) {
         (Some(p), _) => p.clone(),
-        (None, o2a_core::config::DataSource::SynthLmd) => match o2a_data::find_data("synth-lmd") {
+        (None, o2a_experiment::DataSource::SynthLmd) => match o2a_data::find_data("synth-lmd") {
             Ok(p) => p,
             Err(_) => {
                 return Some(

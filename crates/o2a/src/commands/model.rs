@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Result, bail};
 
-use o2a_core::config::Arch;
+use o2a_experiment::Arch;
 
 use crate::cli::{ModelCommand, ProfileArg, WeightsCommand};
 

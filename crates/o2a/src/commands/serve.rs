@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
-use o2a_core::config::{ExtractorSpec, SimMethod, load_experiment};
+use o2a_experiment::{ExtractorSpec, SimMethod, load_experiment};
 use o2a_model::bench::median;
 use o2a_serve::server::{generate_token, read_token};
 use o2a_serve::{Client, Limits, RemoteRewards, ServeConfig, ServedMethod, Server};
@@ -42,8 +42,8 @@ fn served_method(a: &ServeArgs) -> Result<ServedMethod> {
             demo: a.demo.clone(),
         });
     }
-    let arch: o2a_core::config::Arch = a.extractor.into();
-    if arch == o2a_core::config::Arch::C3d {
+    let arch: o2a_experiment::Arch = a.extractor.into();
+    if arch == o2a_experiment::Arch::C3d {
         bail!(
             "--extractor c3d: C3D has no installed weights; give --config FILE --method o2a_pool5 with the experiment whose extractor section names them"
         );
@@ -55,7 +55,7 @@ fn served_method(a: &ServeArgs) -> Result<ServedMethod> {
     let tap = a
         .tap
         .map(Into::into)
-        .unwrap_or_else(|| o2a_core::config::default_tap(arch));
+        .unwrap_or_else(|| o2a_experiment::default_tap(arch));
     if tap.arch() != arch {
         bail!("--tap {tap:?} is not a tap of {arch:?}");
     }
@@ -235,7 +235,7 @@ fn bench_one(a: &ServeBenchArgs, extractor: &str) -> Result<String> {
         f.save(demo_dir.join(format!("{i:04}.png")))?;
     }
     let method = match extractor {
-        "i3d" => SimMethod::O2a(vec![o2a_core::config::Tap::Mixed5c]),
+        "i3d" => SimMethod::O2a(vec![o2a_experiment::Tap::Mixed5c]),
         "hog" => SimMethod::Baseline2,
         other => bail!("--extractor {other}: use i3d or hog"),
     };

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use anyhow::{Context, Result, bail};
 
-use o2a_core::config::{Arch, Tap};
+use o2a_experiment::{Arch, Tap};
 
 use crate::cli::{AnalyzeArgs, ExtractArgs};
 use crate::progress::bar;
@@ -38,7 +38,7 @@ fn analyze_vectors(
     seeds: u32,
     out: PathBuf,
 ) -> Result<ExitCode> {
-    use o2a_core::config::*;
+    use o2a_experiment::*;
     let name = format!(
         "analyze_{}",
         vectors
@@ -86,7 +86,7 @@ fn analyze_vectors(
 
 pub fn extract(args: ExtractArgs) -> Result<ExitCode> {
     use candle_core::{Device, Tensor};
-    use o2a_core::config::{ExtractorSpec, WeightsSpec};
+    use o2a_experiment::{ExtractorSpec, WeightsSpec};
     let ExtractArgs {
         arch,
         weights,

@@ -1,11 +1,13 @@
 //! The `ddpg:` section of an experiment file and the learner's own
 //! `DdpgConfig::validate` accept exactly the same values (they once
-//! disagreed: `ou_theta: 1.5` passed the learner and failed the file), and
+//! disagreed: `ou_theta: 1.5` passed the learner and failed the file; the
+//! file is now checked by that one rule, and this guards the path from the
+//! file's YAML to it), a refused value is located at its `ddpg.` key, and
 //! the file's defaults are the learner's (Table 4.4) for 20 episodes.
 
 use std::path::Path;
 
-use o2a_core::config::load_experiment;
+use o2a_experiment::load_experiment;
 use o2a_learners::ddpg::DdpgConfig;
 use proptest::prelude::*;
 
@@ -87,45 +89,28 @@ fn the_edges_agree() {
 fn the_files_defaults_are_the_learners() {
     let dir = tempfile::tempdir().unwrap();
     let exp = load_experiment(&sim_file(dir.path()), &[]).unwrap();
-    let d = &exp.sim().unwrap().ddpg;
-    let l = DdpgConfig::default();
-    assert_eq!(
-        (
-            d.actor_lr,
-            d.critic_lr,
-            d.gamma,
-            d.tau,
-            d.batch_size,
-            d.buffer_size
-        ),
-        (
-            l.actor_lr,
-            l.critic_lr,
-            l.gamma,
-            l.tau,
-            l.batch_size,
-            l.buffer_size
-        )
+    // 20 episodes: the file's noise decay over them is the learner's 20.
+    assert_eq!(exp.sim().unwrap().ddpg, DdpgConfig::default());
+    let exp = load_experiment(&sim_file(dir.path()), &["sim.episodes=7".into()]).unwrap();
+    assert_eq!(exp.sim().unwrap().ddpg.noise_decay_episodes, 7.0);
+}
+
+#[test]
+fn a_refused_value_is_located_at_its_key_with_the_learners_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("s.yaml");
+    std::fs::write(
+        &p,
+        "name: s\nkind: sim\nsim: {task: reach, methods: [oracle]}\nddpg:\n  gamma: 0.9\n  ou_theta: 1.5\n",
+    )
+    .unwrap();
+    let e = load_experiment(&p, &[]).unwrap_err().to_string();
+    assert!(
+        e.contains("'ddpg.ou_theta'")
+            && e.contains("s.yaml:6:3")
+            && e.contains("1.5 must be in [0, 1]"),
+        "{e}"
     );
-    assert_eq!(
-        (
-            d.hidden,
-            d.ou_theta,
-            d.ou_sigma,
-            d.noise_final,
-            d.updates_per_step
-        ),
-        (
-            l.hidden,
-            l.ou_theta,
-            l.ou_sigma,
-            l.noise_final,
-            l.updates_per_step
-        )
-    );
-    // the file decays the noise over its episodes; the learner's default is
-    // the thesis's 20
-    assert_eq!(d.noise_decay_episodes, l.noise_decay_episodes);
 }
 
 proptest! {

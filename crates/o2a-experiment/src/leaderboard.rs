@@ -5,7 +5,7 @@
 //! are scored against the demonstration and compared with their physics
 //! completion (Table 4.1), as Figs 4.18–4.19 do for one cell.
 
-use super::*;
+use crate::*;
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
@@ -132,43 +132,6 @@ pub struct RawOnnxInput {
     /// Per-channel mean and std subtracted and divided after the range map.
     pub mean: Option<[f32; 3]>,
     pub std: Option<[f32; 3]>,
-}
-
-/// How a model takes its input (batch 1).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum OnnxLayout {
-    /// A clip, PyTorch's 3D-CNN layout (1, 3, T, H, W).
-    Ncthw,
-    /// A clip, TensorFlow's layout (1, T, H, W, 3).
-    Nthwc,
-    /// One frame at a time (1, 3, H, W); outputs averaged over the frames.
-    Nchw,
-    /// One frame at a time (1, H, W, 3); outputs averaged over the frames.
-    Nhwc,
-}
-
-impl OnnxLayout {
-    pub fn is_clip(self) -> bool {
-        matches!(self, OnnxLayout::Ncthw | OnnxLayout::Nthwc)
-    }
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct OnnxInput {
-    pub frames: usize,
-    pub size: usize,
-    pub layout: OnnxLayout,
-    pub range: [f32; 2],
-    pub mean: [f32; 3],
-    pub std: [f32; 3],
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct OnnxSpec {
-    pub path: PathBuf,
-    pub input: OnnxInput,
-    pub output: Option<String>,
 }
 
 /// The network of a leaderboard entry.

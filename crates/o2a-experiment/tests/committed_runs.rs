@@ -6,8 +6,8 @@
 
 use std::path::Path;
 
-use o2a_core::config::load_experiment;
 use o2a_core::results::check_finished_config;
+use o2a_experiment::load_experiment;
 
 /// Runs whose experiment file changed after they were committed.
 const STALE: [(&str, &str); 0] = [];

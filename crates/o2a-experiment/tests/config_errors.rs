@@ -4,7 +4,7 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use o2a_core::config::{ConfigError, DataSource, Tap, WeightsSpec, load_experiment};
+use o2a_experiment::{ConfigError, DataSource, Tap, WeightsSpec, load_experiment};
 
 const GOOD: &str = "\
 name: t36
@@ -251,7 +251,7 @@ fn pretrain_network_and_its_settings_are_checked() {
     let e = load_experiment(&p, &[]).unwrap();
     assert_eq!(
         e.pretrain().unwrap().network.clone(),
-        o2a_core::config::PretrainNetwork::FrameCnn(o2a_core::config::PretrainFrames {
+        o2a_experiment::PretrainNetwork::FrameCnn(o2a_experiment::PretrainFrames {
             width_div: 16,
             size: 112,
             frames: 4,
@@ -359,7 +359,7 @@ extractor:
 
 #[test]
 fn i3d_defaults_and_its_taps() {
-    use o2a_core::config::Arch;
+    use o2a_experiment::Arch;
     let tmp = tempfile::tempdir().unwrap();
     let p = write(tmp.path(), "t.yaml", I3D);
     let e = load_experiment(&p, &[]).unwrap();
@@ -378,7 +378,7 @@ fn i3d_defaults_and_its_taps() {
     assert!(x.describe().contains("Kinetics-400"), "{}", x.describe());
     // The report reads the extractor back from the resolved config.
     let back =
-        o2a_core::config::Experiment::from_resolved_yaml(Path::new("config.yaml"), &e.to_yaml());
+        o2a_experiment::Experiment::from_resolved_yaml(Path::new("config.yaml"), &e.to_yaml());
     assert_eq!(back.unwrap().extractor, Some(x));
 
     let msg = err_of(&format!("{I3D}  layers: [mixed_5c, pool5]\n"));
@@ -418,7 +418,7 @@ sim:
 
 #[test]
 fn baseline1_defaults_to_the_imagenet_efficientnet() {
-    use o2a_core::config::FrameArch;
+    use o2a_experiment::FrameArch;
     let tmp = tempfile::tempdir().unwrap();
     let e = load_experiment(&write(tmp.path(), "s.yaml", SIM), &[]).unwrap();
     let fc = e.sim().unwrap().frame_cnn.clone();
@@ -470,7 +470,7 @@ fn set_errors_point_at_the_set() {
 /// with an I3D extractor stay an error (no default C3D weights).
 #[test]
 fn i3d_methods_beside_a_c3d_extractor() {
-    use o2a_core::config::{Arch, ExtractorSpec, SimMethod};
+    use o2a_experiment::{Arch, ExtractorSpec, SimMethod};
     let tmp = tempfile::tempdir().unwrap();
     let text = format!(
         "{}extractor:\n  weights: random\n  profile: cpu\n",
@@ -528,8 +528,8 @@ leaderboard:
 
 #[test]
 fn leaderboard_resolves_with_defaults_rows_and_the_quick_profile() {
-    use o2a_core::config::{ClusterSet, LeaderboardDemo, LeaderboardProfile};
-    use o2a_core::task::{Shift, Task};
+    use o2a_experiment::task::{Shift, Task};
+    use o2a_experiment::{ClusterSet, LeaderboardDemo, LeaderboardProfile};
     let tmp = tempfile::tempdir().unwrap();
     let p = write(tmp.path(), "board.yaml", BOARD);
     let e = load_experiment(&p, &[]).unwrap();

@@ -1,7 +1,7 @@
 //! Resolution of the `sim:` and `extractor:` sections, and the resolved
 //! experiment's own methods.
 
-use super::*;
+use crate::*;
 use std::collections::BTreeMap;
 
 pub(super) fn resolve_sim(
@@ -68,66 +68,17 @@ pub(super) fn resolve_sim(
     let methods = resolve_methods(r, "sim.methods", &method_strs, extractor_arch)?;
     let reward = x.reward.unwrap_or(RewardMode::Sparse);
     let frame_cnn = resolve_frame_cnn(r, x.frame_cnn.unwrap_or_default(), "sim.frame_cnn")?;
-    let positive =
-        |field: &str, v: Option<f64>, default: f64, hi: f64| -> Result<f64, ConfigError> {
-            let v = v.unwrap_or(default);
-            if !(v.is_finite() && v > 0.0 && v <= hi) {
-                return Err(r.invalid(field, format!("{v} must be a number in (0, {hi}]")));
-            }
-            Ok(v)
-        };
-    let unit = |field: &str, v: Option<f64>, default: f64| -> Result<f64, ConfigError> {
-        let v = v.unwrap_or(default);
-        if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
-            return Err(r.invalid(field, format!("{v} must be in [0, 1]")));
-        }
-        Ok(v)
-    };
     let episodes = r.range("sim.episodes", x.episodes.unwrap_or(20), 1, 100_000)?;
-    let buffer_size = r.range(
-        "ddpg.buffer_size",
-        d.buffer_size.unwrap_or(10_000),
-        1,
-        10_000_000,
-    )?;
-    let hidden = d.hidden.unwrap_or([400, 300]);
-    if hidden.contains(&0) || hidden.iter().any(|&h| h > 100_000) {
-        return Err(r.invalid(
-            "ddpg.hidden",
-            format!("{hidden:?}: each layer needs 1 to 100000 units"),
-        ));
-    }
     let runs = r.range("sim.runs", x.runs.unwrap_or(10), 1, 10_000)?;
-    let ddpg = DdpgSpec {
-        // Table 4.4
-        actor_lr: positive("ddpg.actor_lr", d.actor_lr, 1e-4, 1.0)?,
-        critic_lr: positive("ddpg.critic_lr", d.critic_lr, 1e-3, 1.0)?,
-        gamma: unit("ddpg.gamma", d.gamma, 0.99)?,
-        tau: positive("ddpg.tau", d.tau, 0.001, 1.0)?,
-        batch_size: r.range(
-            "ddpg.batch_size",
-            d.batch_size.unwrap_or(64),
-            1,
-            buffer_size,
-        )?,
-        buffer_size,
-        hidden,
-        ou_theta: unit("ddpg.ou_theta", d.ou_theta, 0.15)?,
-        ou_sigma: positive("ddpg.ou_sigma", d.ou_sigma, 0.2, 10.0)?,
-        noise_decay_episodes: positive(
-            "ddpg.noise_decay_episodes",
-            d.noise_decay_episodes,
-            episodes as f64,
-            1e9,
-        )?,
-        noise_final: unit("ddpg.noise_final", d.noise_final, 0.1)?,
-        updates_per_step: r.range(
-            "ddpg.updates_per_step",
-            d.updates_per_step.unwrap_or(1),
-            1,
-            100,
-        )?,
-    };
+    // Table 4.4 over the file's values, checked by the learner's own rule;
+    // the noise decays over the run's episodes unless the file says otherwise.
+    let ddpg = DdpgConfig::from_raw(&d, episodes);
+    ddpg.validate().map_err(|e| match e {
+        o2a_learners::LearnError::Hyper { field, message } => {
+            r.invalid(&format!("ddpg.{field}"), message)
+        }
+        other => r.invalid("ddpg", other.to_string()),
+    })?;
     Ok(SimSpec {
         task,
         shift,
@@ -249,7 +200,7 @@ pub(super) fn resolve_frame_cnn(
     }
     let fc_weights = match (fc.weights.as_deref(), fc_arch) {
         (None, FrameArch::EfficientnetLite0) => WeightsSpec::File {
-            path: crate::installed_weights(EFFICIENTNET_INSTALLED_FILE),
+            path: o2a_core::installed_weights(EFFICIENTNET_INSTALLED_FILE),
         },
         (Some("random"), FrameArch::EfficientnetLite0) => {
             return Err(r.invalid(
@@ -272,9 +223,6 @@ pub(super) fn resolve_frame_cnn(
     })
 }
 
-/// The installed Kinetics-400 I3D (`make setup`), the default weights of `arch: i3d`.
-pub const I3D_INSTALLED_FILE: &str = "i3d_kinetics400.safetensors";
-
 pub(super) fn resolve_extractor(
     r: &Resolver<'_>,
     x: RawExtractor,
@@ -283,7 +231,7 @@ pub(super) fn resolve_extractor(
     let arch = x.arch.unwrap_or(Arch::C3d);
     let weights = match x.weights.as_deref() {
         None if arch == Arch::I3d => WeightsSpec::File {
-            path: crate::installed_weights(I3D_INSTALLED_FILE),
+            path: o2a_core::installed_weights(I3D_INSTALLED_FILE),
         },
         None => {
             return Err(r.missing(

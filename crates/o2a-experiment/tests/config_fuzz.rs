@@ -20,7 +20,7 @@ proptest! {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("x.yaml");
         std::fs::write(&p, &text).unwrap();
-        if let Err(e) = o2a_core::load_experiment(&p, &[]) {
+        if let Err(e) = o2a_experiment::load_experiment(&p, &[]) {
             prop_assert!(e.to_string().contains("x.yaml"), "{e}");
         }
     }
@@ -38,7 +38,7 @@ proptest! {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("x.yaml");
         std::fs::write(&p, &text).unwrap();
-        if let Err(e) = o2a_core::load_experiment(&p, &[]) {
+        if let Err(e) = o2a_experiment::load_experiment(&p, &[]) {
             prop_assert!(e.to_string().contains("x.yaml"), "{e}");
         }
     }

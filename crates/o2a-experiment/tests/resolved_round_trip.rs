@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use o2a_core::config::{Experiment, load_experiment};
+use o2a_experiment::{Experiment, load_experiment};
 
 fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -144,7 +144,7 @@ fn a_config_whose_kind_and_section_disagree_is_refused() {
     let graded =
         Experiment::from_resolved_yaml(p, &text.replace("\nkind: sim\n", "\nkind: graded\n"))
             .unwrap();
-    assert_eq!(graded.kind(), o2a_core::config::ExperimentKind::Graded);
+    assert_eq!(graded.kind(), o2a_experiment::ExperimentKind::Graded);
     assert!(graded.sim().is_some());
     let e = Experiment::from_resolved_yaml(p, &text.replace("\nkind: sim\n", "\nkind: pretrain\n"))
         .unwrap_err()

@@ -4,7 +4,7 @@
 //! Stochastic Trajectory Optimisation runs (§4.4.1) of a joint-space control
 //! sequence on the UR5-like arm, with the cost C = r² of Eq 4.10.
 
-use super::*;
+use crate::*;
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
@@ -96,17 +96,6 @@ pub fn default_noise_std(task: RobotTask) -> f64 {
     }
 }
 
-/// Where the initial candidate aims, off the scripted solution (x, y in
-/// metres): 6 cm short of the stroke's end for push, hammer and sweep, 8 cm
-/// to the side for strike (a stroke that stops short still knocks the stack).
-pub fn default_init_offset(task: RobotTask) -> [f64; 2] {
-    match task {
-        RobotTask::Push => [0.0, 0.06],
-        RobotTask::Hammer | RobotTask::Sweep => [-0.06, 0.0],
-        RobotTask::Strike => [0.0, 0.08],
-    }
-}
-
 pub(super) fn resolve_sto(
     r: &Resolver<'_>,
     x: RawSto,
@@ -164,7 +153,9 @@ pub(super) fn resolve_sto(
             format!("{noise_std} must be a number in (0, 1] (radians)"),
         ));
     }
-    let init_offset = x.init_offset.unwrap_or(default_init_offset(task));
+    let init_offset = x
+        .init_offset
+        .unwrap_or(o2a_envs::robot::default_init_offset(task));
     if init_offset
         .iter()
         .any(|v| !(v.is_finite() && v.abs() <= 0.3))
