@@ -10,14 +10,44 @@ use crate::{Progress, RunError};
 /// Seed of the canonical SynthLMD (the one experiments and reports use).
 pub const SYNTH_LMD_SEED: u64 = 0;
 
-/// SynthLMD's folder, generating it into `data/synth-lmd` if it is absent.
-pub fn ensure_synth_lmd(progress: &dyn Progress) -> Result<PathBuf, RunError> {
-    if let Ok(p) = o2a_data::find_data("synth-lmd") {
+/// The stand-in dataset `name` as the data search path finds it, generated
+/// first into `data/<name>` (relative to the current directory) when the
+/// path has none.
+pub fn ensure(
+    name: &str,
+    generate: impl FnOnce(&Path) -> Result<(), RunError>,
+) -> Result<PathBuf, RunError> {
+    ensure_in(
+        name,
+        Path::new("data"),
+        &o2a_data::search::search_roots(),
+        generate,
+    )
+}
+
+/// [`ensure`] with the folder it generates into and the search roots given.
+/// The path returned is the one the roots find either way, so the run that
+/// generated a set names it as every later run does (its tables once said
+/// `data/synth-lmd` where later runs said `synth-lmd`).
+pub fn ensure_in(
+    name: &str,
+    into: &Path,
+    roots: &[PathBuf],
+    generate: impl FnOnce(&Path) -> Result<(), RunError>,
+) -> Result<PathBuf, RunError> {
+    if let Ok(p) = o2a_data::search::find_in(name, roots) {
         return Ok(p);
     }
-    let dest = PathBuf::from("data").join("synth-lmd");
-    generate_synth_lmd_into(&dest, SYNTH_LMD_SEED, progress)?;
-    Ok(dest)
+    let dest = into.join(name);
+    generate(&dest)?;
+    Ok(o2a_data::search::find_in(name, roots).unwrap_or(dest))
+}
+
+/// SynthLMD's folder, generating it into `data/synth-lmd` if it is absent.
+pub fn ensure_synth_lmd(progress: &dyn Progress) -> Result<PathBuf, RunError> {
+    ensure("synth-lmd", |dest| {
+        generate_synth_lmd_into(dest, SYNTH_LMD_SEED, progress).map(drop)
+    })
 }
 
 /// Runs `fill` on a temporary sibling of `dest`, then renames it to `dest`,
@@ -74,22 +104,21 @@ pub const SYNTH_SUP_SEED: u64 = 1;
 /// The supplementary two-class set of appendix 6.3 (move vs displace, 10
 /// each), generating it into `data/synth-lmd-sup` if absent.
 pub fn ensure_synth_sup(progress: &dyn Progress) -> Result<PathBuf, RunError> {
-    if let Ok(p) = o2a_data::find_data("synth-lmd-sup") {
-        return Ok(p);
-    }
-    let dest = PathBuf::from("data").join("synth-lmd-sup");
-    generate_atomically(&dest, |tmp| {
-        progress.start(
-            "generating the supplementary set (stand-in for LMD_Sup)",
-            20,
-        );
-        let m = o2a_envs::generate::generate_synth_sup(tmp, SYNTH_SUP_SEED, 112, 10, |_, _| {
-            progress.inc()
-        })?;
-        progress.finish();
-        Ok(m)
-    })?;
-    Ok(dest)
+    ensure("synth-lmd-sup", |dest| {
+        generate_atomically(dest, |tmp| {
+            progress.start(
+                "generating the supplementary set (stand-in for LMD_Sup)",
+                20,
+            );
+            let m =
+                o2a_envs::generate::generate_synth_sup(tmp, SYNTH_SUP_SEED, 112, 10, |_, _| {
+                    progress.inc()
+                })?;
+            progress.finish();
+            Ok(m)
+        })
+        .map(drop)
+    })
 }
 
 /// Clips per class of the narrow manipulation set (8 classes x 4 viewpoints).
@@ -117,12 +146,9 @@ pub fn generate_narrow_into(
 
 /// The narrow manipulation set's folder, generating it into `data/narrow-manipulation` if absent.
 pub fn ensure_narrow(progress: &dyn Progress) -> Result<PathBuf, RunError> {
-    if let Ok(p) = o2a_data::find_data("narrow-manipulation") {
-        return Ok(p);
-    }
-    let dest = PathBuf::from("data").join("narrow-manipulation");
-    generate_narrow_into(&dest, 0, NARROW_PER_CLASS, progress)?;
-    Ok(dest)
+    ensure("narrow-manipulation", |dest| {
+        generate_narrow_into(dest, 0, NARROW_PER_CLASS, progress).map(drop)
+    })
 }
 
 /// Clips per class of the canonical generic action set (issue: at least 100).
@@ -150,12 +176,9 @@ pub fn generate_generic_into(
 
 /// The generic action set's folder, generating it into `data/generic-actions` if absent.
 pub fn ensure_generic_actions(progress: &dyn Progress) -> Result<PathBuf, RunError> {
-    if let Ok(p) = o2a_data::find_data("generic-actions") {
-        return Ok(p);
-    }
-    let dest = PathBuf::from("data").join("generic-actions");
-    generate_generic_into(&dest, 0, GENERIC_PER_CLASS, progress)?;
-    Ok(dest)
+    ensure("generic-actions", |dest| {
+        generate_generic_into(dest, 0, GENERIC_PER_CLASS, progress).map(drop)
+    })
 }
 
 /// Checks a copy of the real thesis demonstrations at `root` against the
@@ -169,4 +192,35 @@ pub fn verify_thesis_demos(root: &Path) -> Result<(), RunError> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_generated_set_is_named_as_the_search_path_finds_it_later() {
+        let tmp = tempfile::tempdir().unwrap();
+        let data = tmp.path().join("data");
+        let roots = vec![tmp.path().join("elsewhere"), data.clone()];
+        let mut generated = 0;
+        let first = ensure_in("set", &data, &roots, |dest| {
+            generated += 1;
+            std::fs::create_dir_all(dest).unwrap();
+            Ok(())
+        })
+        .unwrap();
+        let second = ensure_in("set", &data, &roots, |_| panic!("generated twice")).unwrap();
+        assert_eq!(generated, 1);
+        assert_eq!(first, second);
+        assert_eq!(first, data.join("set"));
+        // A failed generation is the generator's error, and nothing is found.
+        let e = ensure_in("other", &data, &roots, |dest| {
+            Err(RunError::Input {
+                path: dest.to_path_buf(),
+                message: "no".into(),
+            })
+        });
+        assert!(e.is_err());
+    }
 }
