@@ -256,10 +256,7 @@ fn load_npy(exp: &Experiment, run: &mut RunDir) -> Result<Vectors, RunError> {
         });
     }
     for p in [&vp, &lp] {
-        let bytes = std::fs::read(p).map_err(|e| RunError::Input {
-            path: p.clone(),
-            message: e.to_string(),
-        })?;
+        let bytes = std::fs::read(p).map_err(RunError::io(p))?;
         run.meta.dataset_checksums.insert(
             p.display().to_string(),
             o2a_core::results::sha256_hex(&bytes),

@@ -56,13 +56,6 @@ fn generate_atomically<T>(
     dest: &Path,
     fill: impl FnOnce(&Path) -> Result<T, RunError>,
 ) -> Result<T, RunError> {
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |e: std::io::Error| RunError::Input {
-            path,
-            message: e.to_string(),
-        }
-    };
     if dest.exists() {
         return Err(RunError::Input {
             path: dest.to_path_buf(),
@@ -70,7 +63,7 @@ fn generate_atomically<T>(
         });
     }
     let parent = dest.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(parent).map_err(io(parent))?;
+    std::fs::create_dir_all(parent).map_err(RunError::io(parent))?;
     let name = dest
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -78,7 +71,7 @@ fn generate_atomically<T>(
     let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
     let out = fill(&tmp)?;
-    std::fs::rename(&tmp, dest).map_err(io(dest))?;
+    std::fs::rename(&tmp, dest).map_err(RunError::io(dest))?;
     Ok(out)
 }
 

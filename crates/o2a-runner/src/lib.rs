@@ -44,6 +44,16 @@ pub enum RunError {
     Input { path: PathBuf, message: String },
 }
 
+impl RunError {
+    /// An I/O error on `path` (`.map_err(RunError::io(p))`).
+    pub fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
+        move |e| RunError::Input {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        }
+    }
+}
+
 /// Progress reporting hooks (the binary draws them with indicatif).
 pub trait Progress {
     fn start(&self, _what: &str, _total: u64) {}

@@ -302,13 +302,6 @@ fn unit_paths(dir: &Path, method: &str, run: usize) -> (PathBuf, PathBuf) {
     )
 }
 
-fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
-    move |e| RunError::Input {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    }
-}
-
 /// Runs one (method, run) unit to completion, resuming from its checkpoint.
 fn run_unit(
     exp: &Experiment,
@@ -384,7 +377,7 @@ fn run_unit(
         eval_path,
     };
     let text = serde_json::to_string(&result).expect("serialise");
-    o2a_core::atomic::write_atomic(&done, text.as_bytes()).map_err(io(&done))?;
+    o2a_core::atomic::write_atomic(&done, text.as_bytes()).map_err(RunError::io(&done))?;
     let _ = std::fs::remove_file(&ckpt);
     Ok(result)
 }

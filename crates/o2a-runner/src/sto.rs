@@ -221,13 +221,6 @@ fn to_waypoints(seq: &Sequence) -> Vec<[f64; 6]> {
         .collect()
 }
 
-fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
-    move |e| RunError::Input {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    }
-}
-
 /// The initial candidate (the scripted motion aimed `init_offset` off) for
 /// the learning world.
 pub fn initial_sequence(s: &StoSpec) -> Sequence {
@@ -316,24 +309,24 @@ fn run_unit(
                 iterations: state.iterations,
             };
             let text = serde_json::to_string(&r).expect("serialise");
-            o2a_core::atomic::write_atomic(&done, text.as_bytes()).map_err(io(&done))?;
+            o2a_core::atomic::write_atomic(&done, text.as_bytes()).map_err(RunError::io(&done))?;
             let _ = std::fs::remove_file(&ckpt);
             // the sequence itself, for replay on an arm
             let seq_path = base.join(format!("run{run}_sequence.json"));
             let seq = serde_json::to_string(&state.candidate).expect("serialise");
-            o2a_core::atomic::write_atomic(&seq_path, seq.as_bytes()).map_err(io(&seq_path))?;
+            o2a_core::atomic::write_atomic(&seq_path, seq.as_bytes())
+                .map_err(RunError::io(&seq_path))?;
             r
         }
     };
     // The optimal sequence once more, rendered, for Fig 4.23's snapshots.
     let seq_path = base.join(format!("run{run}_sequence.json"));
-    let seq: Sequence = serde_json::from_str(
-        &std::fs::read_to_string(&seq_path).map_err(io(&seq_path))?,
-    )
-    .map_err(|e| RunError::Input {
-        path: seq_path.clone(),
-        message: format!("corrupt sequence ({e}); delete the unit's files to rerun it"),
-    })?;
+    let seq: Sequence =
+        serde_json::from_str(&std::fs::read_to_string(&seq_path).map_err(RunError::io(&seq_path))?)
+            .map_err(|e| RunError::Input {
+                path: seq_path.clone(),
+                message: format!("corrupt sequence ({e}); delete the unit's files to rerun it"),
+            })?;
     let frames = env.execute(&to_waypoints(&seq), s.steps, render)?.frames;
     Ok((result, frames))
 }

@@ -43,10 +43,7 @@ pub fn checkpointed<O: Optimiser>(
             path: ckpt.to_path_buf(),
             message: e.to_string(),
         })?;
-        o2a_core::atomic::write_atomic(ckpt, &bytes).map_err(|e| RunError::Input {
-            path: ckpt.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        o2a_core::atomic::write_atomic(ckpt, &bytes).map_err(RunError::io(ckpt))?;
         tick();
     }
     Ok(state)
