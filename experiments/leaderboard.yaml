@@ -21,9 +21,8 @@ analysis:             # the clustering columns
     tol: 1.0e-4
   clustering_seeds: 10
 leaderboard:
-  # The thesis's own scene (issue 18), as every canonical sim run; the
-  # nightly's quick grid (experiments/nightly/leaderboard_quick.yaml) keeps
-  # the wide scene its committed baseline was run in.
+  # The thesis's own scene (issue 18), as every canonical sim run and the
+  # nightly's quick grid (experiments/nightly/leaderboard_quick.yaml).
   scene: thesis
   tasks: [reach, push, reach_push]
   shifts: [I, V, Obj, ObjV, BG, M, LL, LR]

@@ -3,6 +3,6 @@ description: "Nightly: the leaderboard's quick grid (reach and push under I, V, 
 produces: ["nightly"]
 leaderboard:
   profile: quick
-  # The scene results/baselines/nightly.json was run in; moving it to the
-  # thesis scene means `make nightly-baseline` on purpose.
-  scene: wide
+  # The thesis scene of experiments/leaderboard.yaml, as the canonical runs
+  # (results/baselines/nightly.json was written in it on purpose, by
+  # `make nightly-baseline`).
