@@ -13,7 +13,7 @@ pub const SYNTH_LMD_SEED: u64 = 0;
 /// The stand-in dataset `name` as the data search path finds it, generated
 /// first into `data/<name>` (relative to the current directory) when the
 /// path has none.
-pub fn ensure(
+fn ensure(
     name: &str,
     generate: impl FnOnce(&Path) -> Result<(), RunError>,
 ) -> Result<PathBuf, RunError> {
@@ -29,7 +29,7 @@ pub fn ensure(
 /// The path returned is the one the roots find either way, so the run that
 /// generated a set names it as every later run does (its tables once said
 /// `data/synth-lmd` where later runs said `synth-lmd`).
-pub fn ensure_in(
+fn ensure_in(
     name: &str,
     into: &Path,
     roots: &[PathBuf],
