@@ -240,6 +240,13 @@ pub(super) fn resolve(
                     ));
                 }
             };
+            let backend = p.backend.unwrap_or_default();
+            if backend == TrainBackend::Onednn && network != PretrainNetwork::C3d {
+                return Err(r.invalid(
+                    "pretrain.backend",
+                    "onednn trains C3D's convolutions only; set `candle` for network: frame_cnn",
+                ));
+            }
             let label = p.label.clone().unwrap_or_else(class_label);
             if label.is_empty() || label.contains(char::is_whitespace) {
                 return Err(r.invalid(
@@ -261,6 +268,7 @@ pub(super) fn resolve(
                 dropout,
                 network,
                 label,
+                backend,
             })
         }
         (_, Some(_)) => {

@@ -310,6 +310,9 @@ pub struct RawPretrain {
     /// appearance label such as `shapes` trains Baseline-1's frame CNN as a
     /// recognition network, as ImageNet trained VGG16.
     pub label: Option<String>,
+    /// `candle` (default: im2col + gemm, the committed weights' backend) or
+    /// `onednn` (oneDNN's training primitives; C3D's convolutions only).
+    pub backend: Option<TrainBackend>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -354,6 +357,10 @@ pub struct PretrainSpec {
     /// runs written before the field existed).
     #[serde(default = "class_label")]
     pub label: String,
+    /// Left out of `config.yaml` at its default (candle), as in runs
+    /// written before the field existed.
+    #[serde(default, skip_serializing_if = "TrainBackend::is_candle")]
+    pub backend: TrainBackend,
 }
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]

@@ -267,6 +267,22 @@ fn pretrain_network_and_its_settings_are_checked() {
         msg.contains("pretrain.frame_cnn") && msg.contains("only for"),
         "{msg}"
     );
+    // The training backend: candle by default, onednn for C3D only.
+    assert_eq!(
+        e.pretrain().unwrap().backend,
+        o2a_experiment::TrainBackend::Candle
+    );
+    let p = write(tmp.path(), "dnnl.yaml", &format!("{PT}  backend: onednn\n"));
+    let e = load_experiment(&p, &[]).unwrap();
+    assert_eq!(
+        e.pretrain().unwrap().backend,
+        o2a_experiment::TrainBackend::Onednn
+    );
+    let msg = err_of(&format!("{PT}  network: frame_cnn\n  backend: onednn\n"));
+    assert!(
+        msg.contains("pretrain.backend") && msg.contains("C3D's convolutions only"),
+        "{msg}"
+    );
     // The label column: `class` by default, any meta.tsv column by name.
     let label_of = |name: &str, text: &str| {
         let p = write(tmp.path(), name, text);

@@ -374,3 +374,219 @@ const char* o2a_dnnl_conv_impl(const o2a_dnnl_conv* c) { return c->impl.c_str();
 void o2a_dnnl_conv_destroy(o2a_dnnl_conv* c) { delete c; }
 
 }  // extern "C"
+
+// ---- Training: one 3D convolution's forward, backward-data and
+// backward-weights passes on the caller's plain tensors (NCDHW f32
+// activations and gradients, OIDHW f32 weights, as candle holds them), no
+// fused activation. Each primitive uses the layouts it picks (format any);
+// the reorders between those and the plain layouts are built once, with
+// buffers allocated once, and skipped where the layouts already agree.
+
+namespace {
+
+// One tensor's way into (or out of) a primitive: where the primitive's
+// layout differs from the caller's, a buffer in the primitive's layout and
+// the reorder between them.
+struct Staged {
+    memory buf;
+    reorder r;
+    memory scratch;
+    bool on = false;
+};
+
+// from -> to, with `to` (input) or `from` (output) the primitive's side.
+Staged stage(const memory::desc& from, const memory::desc& to, const memory::desc& own) {
+    Staged s;
+    if (from == to) return s;
+    reorder::primitive_desc pd(cpu(), from, cpu(), to, user_scratchpad());
+    s.buf = memory(own, cpu());
+    s.r = reorder(pd);
+    s.scratch = memory(pd.scratchpad_desc(), cpu());
+    s.on = true;
+    return s;
+}
+
+// The memory a primitive reads for the caller's `user` input.
+memory stage_in(stream& s, Staged& st, const memory::desc& md, const void* p) {
+    memory user(md, cpu(), const_cast<void*>(p));
+    if (!st.on) return user;
+    st.r.execute(s, {{DNNL_ARG_FROM, user}, {DNNL_ARG_TO, st.buf}, {DNNL_ARG_SCRATCHPAD, st.scratch}});
+    return st.buf;
+}
+
+// The memory a primitive writes for the caller's output (copied out by
+// stage_out after the primitive ran).
+memory stage_target(Staged& st, const memory::desc& md, void* p) {
+    return st.on ? st.buf : memory(md, cpu(), p);
+}
+
+void stage_out(stream& s, Staged& st, const memory::desc& md, void* p) {
+    if (!st.on) return;
+    memory user(md, cpu(), p);
+    st.r.execute(s, {{DNNL_ARG_FROM, st.buf}, {DNNL_ARG_TO, user}, {DNNL_ARG_SCRATCHPAD, st.scratch}});
+}
+
+}  // namespace
+
+struct o2a_dnnl_conv_train {
+    convolution_forward fwd;
+    convolution_backward_data bwd_data;
+    convolution_backward_weights bwd_weights;
+    memory::desc src, wei, dst, bias;  // the caller's plain layouts
+    Staged f_src, f_wei, f_dst;
+    Staged d_diff_dst, d_wei, d_diff_src;
+    Staged w_src, w_diff_dst, w_diff_wei;
+    memory f_scratch, d_scratch, w_scratch;
+    std::string impl;  // forward / backward-data / backward-weights
+    std::mutex mu;
+};
+
+extern "C" {
+
+// dims: src n, c, d, h, w; kernel, stride, pad_l, pad_r: d, h, w; oc output
+// channels. f32 throughout.
+o2a_dnnl_conv_train* o2a_dnnl_conv_train_create(const int64_t* src_dims, int64_t oc,
+                                                const int64_t* kernel, const int64_t* stride,
+                                                const int64_t* pad_l, const int64_t* pad_r,
+                                                char* err, size_t errlen) {
+    try {
+        memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
+        memory::dims dst = {src_dims[0], oc, 0, 0, 0};
+        for (int i = 0; i < 3; i++) {
+            int64_t span = src_dims[2 + i] + pad_l[i] + pad_r[i] - kernel[i];
+            if (span < 0 || stride[i] <= 0) {
+                set_err(err, errlen, "input smaller than the kernel, or a zero stride");
+                return nullptr;
+            }
+            dst[2 + i] = span / stride[i] + 1;
+        }
+        memory::dims wdims = {oc, src_dims[1], kernel[0], kernel[1], kernel[2]};
+        memory::dims st = {stride[0], stride[1], stride[2]};
+        memory::dims pl = {pad_l[0], pad_l[1], pad_l[2]};
+        memory::dims pr = {pad_r[0], pad_r[1], pad_r[2]};
+        auto f32 = memory::data_type::f32;
+        auto any = memory::format_tag::any;
+        memory::desc src_md(src, f32, memory::format_tag::ncdhw);
+        memory::desc wei_md(wdims, f32, memory::format_tag::oidhw);
+        memory::desc dst_md(dst, f32, memory::format_tag::ncdhw);
+        memory::desc bias_md({oc}, f32, memory::format_tag::x);
+        memory::desc src_any(src, f32, any), wei_any(wdims, f32, any), dst_any(dst, f32, any);
+        auto attr = user_scratchpad();
+        convolution_forward::primitive_desc fpd(
+            convolution_forward::desc(prop_kind::forward_training, algorithm::convolution_direct,
+                                      src_any, wei_any, bias_md, dst_any, st, pl, pr),
+            attr, cpu());
+        convolution_backward_data::primitive_desc dpd(
+            convolution_backward_data::desc(algorithm::convolution_direct, src_any, wei_any,
+                                            dst_any, st, pl, pr),
+            attr, cpu(), fpd);
+        convolution_backward_weights::primitive_desc wpd(
+            convolution_backward_weights::desc(algorithm::convolution_direct, src_any, wei_any,
+                                               bias_md, dst_any, st, pl, pr),
+            attr, cpu(), fpd);
+        auto c = new o2a_dnnl_conv_train{};
+        c->fwd = convolution_forward(fpd);
+        c->bwd_data = convolution_backward_data(dpd);
+        c->bwd_weights = convolution_backward_weights(wpd);
+        c->src = src_md;
+        c->wei = wei_md;
+        c->dst = dst_md;
+        c->bias = bias_md;
+        c->f_src = stage(src_md, fpd.src_desc(), fpd.src_desc());
+        c->f_wei = stage(wei_md, fpd.weights_desc(), fpd.weights_desc());
+        c->f_dst = stage(fpd.dst_desc(), dst_md, fpd.dst_desc());
+        c->d_diff_dst = stage(dst_md, dpd.diff_dst_desc(), dpd.diff_dst_desc());
+        c->d_wei = stage(wei_md, dpd.weights_desc(), dpd.weights_desc());
+        c->d_diff_src = stage(dpd.diff_src_desc(), src_md, dpd.diff_src_desc());
+        c->w_src = stage(src_md, wpd.src_desc(), wpd.src_desc());
+        c->w_diff_dst = stage(dst_md, wpd.diff_dst_desc(), wpd.diff_dst_desc());
+        c->w_diff_wei = stage(wpd.diff_weights_desc(), wei_md, wpd.diff_weights_desc());
+        c->f_scratch = memory(fpd.scratchpad_desc(), cpu());
+        c->d_scratch = memory(dpd.scratchpad_desc(), cpu());
+        c->w_scratch = memory(wpd.scratchpad_desc(), cpu());
+        c->impl = std::string(fpd.impl_info_str()) + " / " + dpd.impl_info_str() + " / " +
+                  wpd.impl_info_str();
+        return c;
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return nullptr;
+    }
+}
+
+// dst = conv(src, wei) + bias.
+int o2a_dnnl_conv_train_forward(o2a_dnnl_conv_train* c, const float* src, const float* wei,
+                                const float* bias, float* dst, char* err, size_t errlen) {
+    try {
+        std::lock_guard<std::mutex> lock(c->mu);
+        stream s(cpu());
+        memory x = stage_in(s, c->f_src, c->src, src);
+        memory w = stage_in(s, c->f_wei, c->wei, wei);
+        memory b(c->bias, cpu(), const_cast<float*>(bias));
+        memory y = stage_target(c->f_dst, c->dst, dst);
+        c->fwd.execute(s, {{DNNL_ARG_SRC, x},
+                           {DNNL_ARG_WEIGHTS, w},
+                           {DNNL_ARG_BIAS, b},
+                           {DNNL_ARG_DST, y},
+                           {DNNL_ARG_SCRATCHPAD, c->f_scratch}});
+        stage_out(s, c->f_dst, c->dst, dst);
+        s.wait();
+        return 0;
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return 1;
+    }
+}
+
+// diff_src = the gradient of the input for the output's gradient diff_dst.
+int o2a_dnnl_conv_train_backward_data(o2a_dnnl_conv_train* c, const float* diff_dst,
+                                      const float* wei, float* diff_src, char* err,
+                                      size_t errlen) {
+    try {
+        std::lock_guard<std::mutex> lock(c->mu);
+        stream s(cpu());
+        memory dy = stage_in(s, c->d_diff_dst, c->dst, diff_dst);
+        memory w = stage_in(s, c->d_wei, c->wei, wei);
+        memory dx = stage_target(c->d_diff_src, c->src, diff_src);
+        c->bwd_data.execute(s, {{DNNL_ARG_DIFF_DST, dy},
+                                {DNNL_ARG_WEIGHTS, w},
+                                {DNNL_ARG_DIFF_SRC, dx},
+                                {DNNL_ARG_SCRATCHPAD, c->d_scratch}});
+        stage_out(s, c->d_diff_src, c->src, diff_src);
+        s.wait();
+        return 0;
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return 1;
+    }
+}
+
+// diff_wei, diff_bias = the gradients of the weights and bias.
+int o2a_dnnl_conv_train_backward_weights(o2a_dnnl_conv_train* c, const float* src,
+                                         const float* diff_dst, float* diff_wei,
+                                         float* diff_bias, char* err, size_t errlen) {
+    try {
+        std::lock_guard<std::mutex> lock(c->mu);
+        stream s(cpu());
+        memory x = stage_in(s, c->w_src, c->src, src);
+        memory dy = stage_in(s, c->w_diff_dst, c->dst, diff_dst);
+        memory dw = stage_target(c->w_diff_wei, c->wei, diff_wei);
+        memory db(c->bias, cpu(), diff_bias);
+        c->bwd_weights.execute(s, {{DNNL_ARG_SRC, x},
+                                   {DNNL_ARG_DIFF_DST, dy},
+                                   {DNNL_ARG_DIFF_WEIGHTS, dw},
+                                   {DNNL_ARG_DIFF_BIAS, db},
+                                   {DNNL_ARG_SCRATCHPAD, c->w_scratch}});
+        stage_out(s, c->w_diff_wei, c->wei, diff_wei);
+        s.wait();
+        return 0;
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return 1;
+    }
+}
+
+const char* o2a_dnnl_conv_train_impl(const o2a_dnnl_conv_train* c) { return c->impl.c_str(); }
+
+void o2a_dnnl_conv_train_destroy(o2a_dnnl_conv_train* c) { delete c; }
+
+}  // extern "C"

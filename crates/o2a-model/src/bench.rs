@@ -206,3 +206,87 @@ pub fn time_onednn(
     }
     Ok(out)
 }
+
+/// One pre-training step of `config`'s C3D on a batch of `batch` clips
+/// (logits with dropout, cross-entropy, backward, Adagrad update), on
+/// candle and, where this build has oneDNN, on oneDNN's training
+/// primitives ([`C3d::train_on_onednn`]): `(implementation, timing,
+/// relative difference of the oneDNN step's first-conv weight gradient from
+/// candle's)` rows, same weights, input and labels for both.
+pub fn time_training(
+    config: &C3dConfig,
+    batch: usize,
+    repeats: usize,
+) -> crate::Result<Vec<(&'static str, Timing, f32)>> {
+    use candle_nn::Optimizer;
+    let dev = Device::Cpu;
+    let (t, s) = (config.frames, config.size);
+    let x = Tensor::rand(-1f32, 1.0, (batch, 3, t, s, s), &dev)?;
+    let y = Tensor::from_vec(
+        (0..batch as u32)
+            .map(|i| i % config.num_classes as u32)
+            .collect::<Vec<_>>(),
+        batch,
+        &dev,
+    )?;
+    let mask = Tensor::ones((batch, config.fc), candle_core::DType::F32, &dev)?;
+    let shape = shape_name(x.dims());
+    let mut backends = vec![("o2a-candle", false)];
+    if crate::dnnl::available() {
+        backends.push(("o2a-onednn-f32", true));
+    }
+    let mut out = Vec::new();
+    let mut reference: Option<Vec<f32>> = None;
+    for (label, onednn) in backends {
+        let (varmap, vb) =
+            crate::init::random_var_map_with(config, 0, crate::init::Init::Glorot, &dev)?;
+        let net = C3d::new(config.clone(), vb)?;
+        let net = if onednn { net.train_on_onednn()? } else { net };
+        let conv1 = varmap
+            .data()
+            .lock()
+            .map_err(|_| crate::ModelError::Config("var map poisoned".into()))?
+            .get("conv1.weight")
+            .cloned()
+            .ok_or_else(|| crate::ModelError::Config("no conv1.weight".into()))?;
+        let grads = candle_nn::loss::cross_entropy(&net.logits(&x, Some((&mask, &mask)))?, &y)?
+            .backward()?;
+        let g = grads
+            .get(conv1.as_tensor())
+            .ok_or_else(|| crate::ModelError::Config("no conv1 gradient".into()))?
+            .flatten_all()?
+            .to_vec1::<f32>()?;
+        let err = match &reference {
+            None => {
+                reference = Some(g);
+                0.0
+            }
+            Some(want) => {
+                let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
+                g.iter()
+                    .zip(want)
+                    .fold(0f32, |m, (a, b)| m.max((a - b).abs()))
+                    / scale
+            }
+        };
+        let mut opt =
+            crate::optim::Adagrad::new(varmap.all_vars(), crate::optim::ParamsAdagrad::default())?;
+        let secs = time(repeats, || -> crate::Result<()> {
+            let logits = net.logits(&x, Some((&mask, &mask)))?;
+            let loss = candle_nn::loss::cross_entropy(&logits, &y)?;
+            opt.backward_step(&loss)?;
+            Ok(())
+        })?;
+        out.push((
+            label,
+            Timing {
+                case: format!("train_step_batch{batch}"),
+                shape: shape.clone(),
+                median_secs: secs,
+                repeats,
+            },
+            err,
+        ));
+    }
+    Ok(out)
+}

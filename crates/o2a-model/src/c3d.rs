@@ -213,7 +213,7 @@ pub struct C3d {
     fc7: Linear,
     fc8: Linear,
     /// Inference convolutions and pools on oneDNN at a precision, or on
-    /// candle (training always runs on candle).
+    /// candle (training runs on candle unless [`C3d::train_on_onednn`]).
     backend: Backend<Plan>,
 }
 
@@ -272,6 +272,18 @@ impl C3d {
     /// (`Some`) or on candle (`None`); an error where this build has no oneDNN.
     pub fn with_onednn(mut self, precision: Option<Precision>) -> crate::Result<Self> {
         self.backend = Backend::with(precision)?;
+        Ok(self)
+    }
+
+    /// Trains on oneDNN: the eight convolutions' forward and backward passes
+    /// on its training primitives (`pretrain.backend: onednn`); pools and
+    /// the fully connected layers stay on candle.
+    pub fn train_on_onednn(mut self) -> crate::Result<Self> {
+        self.convs = self
+            .convs
+            .into_iter()
+            .map(Conv3d::on_onednn)
+            .collect::<crate::Result<_>>()?;
         Ok(self)
     }
 

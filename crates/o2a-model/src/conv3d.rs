@@ -74,6 +74,9 @@ pub struct Conv3d {
     weight: Tensor,
     bias: Option<Tensor>,
     config: Conv3dConfig,
+    /// oneDNN's training primitives per input shape, where the layer runs
+    /// on them ([`Conv3d::on_onednn`]); else candle's im2col + gemm.
+    onednn: Option<std::sync::Arc<crate::dnnl::TrainPlans>>,
 }
 
 impl Conv3d {
@@ -82,7 +85,16 @@ impl Conv3d {
             weight,
             bias,
             config,
+            onednn: None,
         }
+    }
+
+    /// Runs forward and backward on oneDNN's training primitives (f32;
+    /// [`crate::dnnl::conv3d_train`]); an error where the build lacks oneDNN.
+    pub fn on_onednn(mut self) -> crate::Result<Self> {
+        crate::dnnl::require(Some(crate::spec::Precision::F32))?;
+        self.onednn = Some(Default::default());
+        Ok(self)
     }
     pub fn weight(&self) -> &Tensor {
         &self.weight
@@ -97,6 +109,23 @@ impl Module for Conv3d {
     fn forward(&self, x: &Tensor) -> candle_core::Result<Tensor> {
         let (b, _c, _t, _h, _w) = x.dims5()?;
         let (o, ci, kt, kh, kw) = self.weight.dims5()?;
+        if let Some(plans) = &self.onednn {
+            let bias = match &self.bias {
+                Some(b) => b.clone(),
+                None => Tensor::zeros(o, x.dtype(), x.device())?,
+            };
+            let c = &self.config;
+            let t3 = |v: (usize, usize, usize)| [v.0, v.1, v.2];
+            return crate::dnnl::conv3d_train(
+                x,
+                &self.weight,
+                &bias,
+                t3(c.stride),
+                t3(c.padding),
+                t3(c.after()),
+                plans,
+            );
+        }
         let op = Im2Col3d {
             kernel: (kt, kh, kw),
             padding: self.config.padding,

@@ -671,3 +671,6 @@ pub use layout::*;
 
 #[cfg(all(test, o2a_dnnl))]
 mod tests;
+
+mod train;
+pub use train::{DnnlTrainConv, TrainPlans, TrainShape, conv3d_train};

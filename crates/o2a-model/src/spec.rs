@@ -60,6 +60,26 @@ pub enum Backend {
     Onednn,
 }
 
+/// Which library runs a pre-training's convolutions (forward and backward).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TrainBackend {
+    /// candle's im2col + gemm, everywhere: the committed weights were
+    /// trained on it, and it repeats them to the bit.
+    #[default]
+    Candle,
+    /// oneDNN's forward-training, backward-data and backward-weights
+    /// primitives (Debian's libdnnl 2.6); an error where the build lacks it.
+    /// Other summation orders than candle's, so other weights to the bit.
+    Onednn,
+}
+
+impl TrainBackend {
+    pub fn is_candle(&self) -> bool {
+        *self == TrainBackend::Candle
+    }
+}
+
 /// Width/input profile of the extractor.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -15,7 +15,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use o2a_core::results::{MetricRow, Opened};
-use o2a_experiment::{DataSource, Experiment, PretrainNetwork, PretrainSpec, WeightsSpec};
+use o2a_experiment::{
+    DataSource, Experiment, PretrainNetwork, PretrainSpec, TrainBackend, WeightsSpec,
+};
 use o2a_model::c3d::C3d;
 use o2a_model::frames::{FrameCnn, VggConfig};
 use o2a_model::optim::{Adagrad, ParamsAdagrad};
@@ -470,7 +472,12 @@ pub fn run(
         PretrainNetwork::C3d => {
             let (varmap, vb): (VarMap, _) =
                 o2a_model::init::random_var_map_with(&cfg, init_seed, scheme, &dev)?;
-            (varmap, Net::C3d(C3d::new(cfg.clone(), vb)?))
+            let net = C3d::new(cfg.clone(), vb)?;
+            let net = match spec.backend {
+                TrainBackend::Candle => net,
+                TrainBackend::Onednn => net.train_on_onednn()?,
+            };
+            (varmap, Net::C3d(net))
         }
     };
     // Sorted names give the optimiser's accumulators a stable order.

@@ -422,6 +422,17 @@ pub enum BenchCommand {
         #[arg(long, default_value = "target/bench-c3d")]
         export: PathBuf,
     },
+    /// Time one pre-training step of the CPU-profile C3D (batch 16, Table
+    /// 3.3) on candle and on oneDNN's training primitives, same weights and
+    /// input, with the difference of their gradients.
+    Train {
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+        #[arg(long, default_value_t = 16)]
+        batch: usize,
+        #[arg(long, default_value = "results/bench/train.csv")]
+        out: PathBuf,
+    },
     /// Time o2a's ONNX extractor (tract-onnx) on the C3D graph that
     /// scripts/bench_onnx.py saves (run `bench c3d` and that script first),
     /// check its pool5 against o2a's, and append its row to the CSV.

@@ -502,3 +502,81 @@ fn bf16_is_refused_exactly_where_the_cpu_lacks_avx512_core() {
     }
     assert!(crate::dnnl::require(Some(Precision::F32)).is_ok());
 }
+
+/// oneDNN's training convolution against candle's im2col path (checked
+/// against the definition, scipy and finite differences in conv3d.rs):
+/// the output and the gradients of input, weight and bias of a non-linear
+/// scalar loss, for C3D's 3x3x3 "same" layer, a TF-SAME stride-2 stem with
+/// asymmetric padding, and a 1x1x1 layer.
+#[test]
+fn training_conv_matches_candles_forward_and_gradients() {
+    use candle_core::Var;
+    let dev = Device::Cpu;
+    let cases: [([usize; 5], usize, [usize; 3], Conv3dConfig); 3] = [
+        ([2, 3, 4, 6, 5], 4, [3, 3, 3], Conv3dConfig::default()),
+        (
+            [1, 3, 5, 7, 8],
+            8,
+            [3, 3, 3],
+            Conv3dConfig::tf_same((3, 3, 3), (2, 2, 2), (5, 7, 8)),
+        ),
+        (
+            [3, 16, 2, 3, 3],
+            8,
+            [1, 1, 1],
+            Conv3dConfig::padded((0, 0, 0)),
+        ),
+    ];
+    for (src, oc, k, cfg) in cases {
+        let [n, c, d, h, w] = src;
+        let x = Var::from_vec(seq(n * c * d * h * w, 7, 0.05), src.to_vec(), &dev).unwrap();
+        let wt = Var::from_vec(
+            seq(oc * c * k.iter().product::<usize>(), 5, 0.03),
+            (oc, c, k[0], k[1], k[2]),
+            &dev,
+        )
+        .unwrap();
+        let b = Var::from_vec(seq(oc, 3, 0.1), oc, &dev).unwrap();
+        let candle = Conv3d::new(wt.as_tensor().clone(), Some(b.as_tensor().clone()), cfg);
+        let onednn = candle.clone().on_onednn().unwrap();
+        let run = |conv: &Conv3d| {
+            let y = conv.forward(x.as_tensor()).unwrap();
+            let probe = Tensor::from_vec(seq(y.elem_count(), 11, 0.02), y.dims(), &dev).unwrap();
+            let loss = (y.sqr().unwrap() * probe).unwrap().sum_all().unwrap();
+            let g = loss.backward().unwrap();
+            let flat = |t: &Tensor| t.flatten_all().unwrap().to_vec1::<f32>().unwrap();
+            let grad = |v: &Var| flat(g.get(v.as_tensor()).expect("a gradient"));
+            (y.dims().to_vec(), flat(&y), grad(&x), grad(&wt), grad(&b))
+        };
+        let want = run(&candle);
+        let got = run(&onednn);
+        assert_eq!(got.0, want.0, "{src:?}: output dims");
+        for (what, g, e) in [
+            ("output", &got.1, &want.1),
+            ("input gradient", &got.2, &want.2),
+            ("weight gradient", &got.3, &want.3),
+            ("bias gradient", &got.4, &want.4),
+        ] {
+            let r = rel_err(g, e);
+            assert!(r < 1e-5, "{src:?} {cfg:?}: {what} relative error {r}");
+        }
+    }
+}
+
+/// A training convolution refuses an input of another channel count than
+/// its weight's, naming both.
+#[test]
+fn training_conv_refuses_mismatched_channels() {
+    let e = DnnlTrainConv::new(TrainShape {
+        src: [1, 3, 2, 4, 4],
+        weight: [4, 2, 1, 1, 1],
+        stride: [1; 3],
+        pad_before: [0; 3],
+        pad_after: [0; 3],
+    })
+    .unwrap_err();
+    assert!(
+        e.contains("3 channels") && e.contains("the weight 2"),
+        "{e}"
+    );
+}

@@ -31,6 +31,11 @@ pub fn run(cmd: BenchCommand) -> Result<ExitCode> {
         } => bench_onnx(&export, repeats, &out),
         BenchCommand::Env { world, steps, out } => bench_env(&world, steps, &out),
         BenchCommand::Ddpg { repeats, out } => bench_ddpg(repeats, &out),
+        BenchCommand::Train {
+            repeats,
+            batch,
+            out,
+        } => bench_train(repeats, batch, &out),
         BenchCommand::Serve(a) => crate::commands::serve::bench(a),
     }
 }
@@ -177,6 +182,32 @@ fn bench_ddpg(repeats: usize, out: &Path) -> Result<ExitCode> {
         time_ms(repeats, || hog.encode(&frames).map(|_| ()))?,
         &mut csv,
     );
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
+    println!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn bench_train(repeats: usize, batch: usize, out: &Path) -> Result<ExitCode> {
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    // The generic set's 20 classes, as `make pretrain` trains.
+    let cfg = o2a_model::C3dConfig::cpu(20);
+    let mut csv =
+        String::from("impl,profile,case,shape,median_secs,repeats,threads,conv1_grad_vs_candle\n");
+    for (label, r, err) in o2a_model::bench::time_training(&cfg, batch, repeats)? {
+        println!(
+            "{:<20} {:<22} {:>9.4} s  {label} (conv1 gradient {err:.1e} of candle's)",
+            r.case, r.shape, r.median_secs
+        );
+        csv.push_str(&format!(
+            "{label},cpu,{},{},{:.6},{},{threads},{err:.2e}\n",
+            r.case, r.shape, r.median_secs, r.repeats
+        ));
+    }
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir)?;
     }

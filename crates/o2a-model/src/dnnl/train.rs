@@ -1,0 +1,400 @@
+//! Training convolutions on oneDNN: forward (training), backward-data and
+//! backward-weights primitives of one 3D convolution shape, on candle's
+//! NCDHW f32 tensors, as a candle op with its backward pass
+//! ([`conv3d_train`]). The pre-training chooses it with `pretrain.backend:
+//! onednn`; candle's im2col path (`crate::conv3d`) stays the default, since
+//! the committed weights were trained on it and another summation order
+//! gives other bits.
+
+use std::sync::Arc;
+
+use candle_core::{CpuStorage, CustomOp2, CustomOp3, Layout, Shape, Tensor};
+
+use super::PlanCache;
+
+#[cfg(o2a_dnnl)]
+mod ffi {
+    use std::os::raw::{c_char, c_int};
+
+    #[repr(C)]
+    pub struct TrainConv {
+        _private: [u8; 0],
+    }
+
+    unsafe extern "C" {
+        pub fn o2a_dnnl_conv_train_create(
+            src_dims: *const i64,
+            oc: i64,
+            kernel: *const i64,
+            stride: *const i64,
+            pad_l: *const i64,
+            pad_r: *const i64,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> *mut TrainConv;
+        pub fn o2a_dnnl_conv_train_forward(
+            c: *mut TrainConv,
+            src: *const f32,
+            wei: *const f32,
+            bias: *const f32,
+            dst: *mut f32,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> c_int;
+        pub fn o2a_dnnl_conv_train_backward_data(
+            c: *mut TrainConv,
+            diff_dst: *const f32,
+            wei: *const f32,
+            diff_src: *mut f32,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> c_int;
+        pub fn o2a_dnnl_conv_train_backward_weights(
+            c: *mut TrainConv,
+            src: *const f32,
+            diff_dst: *const f32,
+            diff_wei: *mut f32,
+            diff_bias: *mut f32,
+            err: *mut c_char,
+            errlen: usize,
+        ) -> c_int;
+        pub fn o2a_dnnl_conv_train_impl(c: *const TrainConv) -> *const c_char;
+        pub fn o2a_dnnl_conv_train_destroy(c: *mut TrainConv);
+    }
+}
+
+/// The geometry of one training convolution: input `[n, c, d, h, w]`,
+/// weight `[oc, c, kd, kh, kw]`, stride and padding per axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct TrainShape {
+    pub src: [usize; 5],
+    pub weight: [usize; 5],
+    pub stride: [usize; 3],
+    pub pad_before: [usize; 3],
+    pub pad_after: [usize; 3],
+}
+
+impl TrainShape {
+    /// `[n, oc, d', h', w']` of the output.
+    pub fn dst(&self) -> [usize; 5] {
+        let mut d = [self.src[0], self.weight[0], 0, 0, 0];
+        for i in 0..3 {
+            let span = self.src[2 + i] + self.pad_before[i] + self.pad_after[i];
+            d[2 + i] = span.saturating_sub(self.weight[2 + i]) / self.stride[i].max(1) + 1;
+        }
+        d
+    }
+
+    fn weight_len(&self) -> usize {
+        self.weight.iter().product()
+    }
+}
+
+/// One convolution shape's three training primitives.
+pub struct DnnlTrainConv {
+    #[cfg(o2a_dnnl)]
+    ptr: std::ptr::NonNull<ffi::TrainConv>,
+    pub shape: TrainShape,
+    pub src_dims: [usize; 5],
+    pub dst_dims: [usize; 5],
+}
+
+/// Checks `data` holds `want` elements.
+fn check(what: &str, data: &[f32], want: usize) -> Result<(), String> {
+    if data.len() == want {
+        Ok(())
+    } else {
+        Err(format!(
+            "oneDNN training conv {what}: {} elements, expected {want}",
+            data.len()
+        ))
+    }
+}
+
+impl DnnlTrainConv {
+    pub fn new(shape: TrainShape) -> Result<Self, String> {
+        if shape.src[1] != shape.weight[1] {
+            return Err(format!(
+                "oneDNN training conv: input has {} channels, the weight {}",
+                shape.src[1], shape.weight[1]
+            ));
+        }
+        #[cfg(o2a_dnnl)]
+        {
+            let i = super::dims64;
+            // SAFETY: each pointer refers to a live array of the length the
+            // shim reads (5 dims, 3 per kernel/stride/pads).
+            let ptr = super::create(("training conv", shape), |err, len| unsafe {
+                ffi::o2a_dnnl_conv_train_create(
+                    i(&shape.src).as_ptr(),
+                    shape.weight[0] as i64,
+                    i(&shape.weight[2..]).as_ptr(),
+                    i(&shape.stride).as_ptr(),
+                    i(&shape.pad_before).as_ptr(),
+                    i(&shape.pad_after).as_ptr(),
+                    err,
+                    len,
+                )
+            })?;
+            Ok(DnnlTrainConv {
+                ptr,
+                shape,
+                src_dims: shape.src,
+                dst_dims: shape.dst(),
+            })
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            Err(super::NO_DNNL.into())
+        }
+    }
+
+    fn src_len(&self) -> usize {
+        self.src_dims.iter().product()
+    }
+
+    fn dst_len(&self) -> usize {
+        self.dst_dims.iter().product()
+    }
+
+    /// `conv(src, weight) + bias`, NCDHW.
+    pub fn forward(&self, src: &[f32], weight: &[f32], bias: &[f32]) -> Result<Vec<f32>, String> {
+        check("input", src, self.src_len())?;
+        check("weight", weight, self.shape.weight_len())?;
+        check("bias", bias, self.shape.weight[0])?;
+        let mut dst = vec![0f32; self.dst_len()];
+        #[cfg(o2a_dnnl)]
+        // SAFETY: the handle is live and every slice has the length of the
+        // shape it was created for (checked above).
+        super::with_err(|err, len| unsafe {
+            ffi::o2a_dnnl_conv_train_forward(
+                self.ptr.as_ptr(),
+                src.as_ptr(),
+                weight.as_ptr(),
+                bias.as_ptr(),
+                dst.as_mut_ptr(),
+                err,
+                len,
+            )
+        })?;
+        Ok(dst)
+    }
+
+    /// The input's gradient for the output's gradient `diff_dst`.
+    pub fn backward_data(&self, diff_dst: &[f32], weight: &[f32]) -> Result<Vec<f32>, String> {
+        check("output gradient", diff_dst, self.dst_len())?;
+        check("weight", weight, self.shape.weight_len())?;
+        let mut diff_src = vec![0f32; self.src_len()];
+        #[cfg(o2a_dnnl)]
+        // SAFETY: as in `forward`.
+        super::with_err(|err, len| unsafe {
+            ffi::o2a_dnnl_conv_train_backward_data(
+                self.ptr.as_ptr(),
+                diff_dst.as_ptr(),
+                weight.as_ptr(),
+                diff_src.as_mut_ptr(),
+                err,
+                len,
+            )
+        })?;
+        Ok(diff_src)
+    }
+
+    /// The weight's and the bias's gradients, in one vector (weight first).
+    pub fn backward_weights(&self, src: &[f32], diff_dst: &[f32]) -> Result<Vec<f32>, String> {
+        check("input", src, self.src_len())?;
+        check("output gradient", diff_dst, self.dst_len())?;
+        let wl = self.shape.weight_len();
+        let mut out = vec![0f32; wl + self.shape.weight[0]];
+        #[cfg(o2a_dnnl)]
+        {
+            let (dw, db) = out.split_at_mut(wl);
+            // SAFETY: as in `forward`; dw and db have the weight's and the
+            // bias's lengths.
+            super::with_err(|err, len| unsafe {
+                ffi::o2a_dnnl_conv_train_backward_weights(
+                    self.ptr.as_ptr(),
+                    src.as_ptr(),
+                    diff_dst.as_ptr(),
+                    dw.as_mut_ptr(),
+                    db.as_mut_ptr(),
+                    err,
+                    len,
+                )
+            })?;
+        }
+        Ok(out)
+    }
+
+    /// The implementations oneDNN chose: forward / backward-data / backward-weights.
+    pub fn implementation(&self) -> String {
+        #[cfg(o2a_dnnl)]
+        {
+            // SAFETY: the handle is live; the shim returns a NUL-terminated
+            // string owned by the handle, copied here.
+            unsafe {
+                std::ffi::CStr::from_ptr(ffi::o2a_dnnl_conv_train_impl(self.ptr.as_ptr()))
+                    .to_string_lossy()
+                    .into_owned()
+            }
+        }
+        #[cfg(not(o2a_dnnl))]
+        {
+            String::new()
+        }
+    }
+}
+
+handle!(DnnlTrainConv, o2a_dnnl_conv_train_destroy);
+
+/// The training primitives of one layer, per input shape.
+pub type TrainPlans = PlanCache<DnnlTrainConv>;
+
+fn contiguous<'a>(s: &'a CpuStorage, l: &Layout, what: &str) -> candle_core::Result<&'a [f32]> {
+    let data = match s {
+        CpuStorage::F32(v) => v.as_slice(),
+        _ => candle_core::bail!("oneDNN training conv: {what} must be f32"),
+    };
+    match l.contiguous_offsets() {
+        Some((a, b)) => Ok(&data[a..b]),
+        None => candle_core::bail!("oneDNN training conv: {what} must be contiguous"),
+    }
+}
+
+fn msg(e: String) -> candle_core::Error {
+    candle_core::Error::Msg(e)
+}
+
+/// `conv3d(x, weight) + bias` on oneDNN, differentiable in all three:
+/// `x` `[n, c, d, h, w]`, `weight` `[oc, c, kd, kh, kw]`, `bias` `[oc]`.
+/// `plans` caches the primitives per input shape (build it once per layer).
+pub fn conv3d_train(
+    x: &Tensor,
+    weight: &Tensor,
+    bias: &Tensor,
+    stride: [usize; 3],
+    pad_before: [usize; 3],
+    pad_after: [usize; 3],
+    plans: &Arc<TrainPlans>,
+) -> candle_core::Result<Tensor> {
+    let (n, c, d, h, w) = x.dims5()?;
+    let wd = weight.dims5()?;
+    let shape = TrainShape {
+        src: [n, c, d, h, w],
+        weight: [wd.0, wd.1, wd.2, wd.3, wd.4],
+        stride,
+        pad_before,
+        pad_after,
+    };
+    let conv = plans.get_or_build(shape.src, || DnnlTrainConv::new(shape).map_err(msg))?;
+    if conv.shape != shape {
+        candle_core::bail!(
+            "oneDNN training conv: one layer's plans serve one weight shape and geometry"
+        )
+    }
+    let x = x.contiguous()?;
+    let weight = weight.contiguous()?;
+    let bias = bias.contiguous()?;
+    x.apply_op3(&weight, &bias, Forward(conv))
+}
+
+/// The forward op; its backward runs [`BackwardData`] and [`BackwardWeights`].
+struct Forward(Arc<DnnlTrainConv>);
+
+impl CustomOp3 for Forward {
+    fn name(&self) -> &'static str {
+        "onednn-conv3d-train"
+    }
+
+    fn cpu_fwd(
+        &self,
+        s1: &CpuStorage,
+        l1: &Layout,
+        s2: &CpuStorage,
+        l2: &Layout,
+        s3: &CpuStorage,
+        l3: &Layout,
+    ) -> candle_core::Result<(CpuStorage, Shape)> {
+        let y = self
+            .0
+            .forward(
+                contiguous(s1, l1, "input")?,
+                contiguous(s2, l2, "weight")?,
+                contiguous(s3, l3, "bias")?,
+            )
+            .map_err(msg)?;
+        Ok((CpuStorage::F32(y), Shape::from(self.0.dst_dims.to_vec())))
+    }
+
+    fn bwd(
+        &self,
+        x: &Tensor,
+        weight: &Tensor,
+        _bias: &Tensor,
+        _res: &Tensor,
+        grad: &Tensor,
+    ) -> candle_core::Result<(Option<Tensor>, Option<Tensor>, Option<Tensor>)> {
+        let grad = grad.contiguous()?;
+        let dx = grad.apply_op2_no_bwd(weight, &BackwardData(self.0.clone()))?;
+        let dwb = x.apply_op2_no_bwd(&grad, &BackwardWeights(self.0.clone()))?;
+        let wl = self.0.shape.weight_len();
+        let dw = dwb
+            .narrow(0, 0, wl)?
+            .reshape(self.0.shape.weight.to_vec())?;
+        let db = dwb.narrow(0, wl, self.0.shape.weight[0])?;
+        Ok((Some(dx), Some(dw), Some(db)))
+    }
+}
+
+/// `(diff_dst, weight) -> diff_src`.
+struct BackwardData(Arc<DnnlTrainConv>);
+
+impl CustomOp2 for BackwardData {
+    fn name(&self) -> &'static str {
+        "onednn-conv3d-backward-data"
+    }
+
+    fn cpu_fwd(
+        &self,
+        s1: &CpuStorage,
+        l1: &Layout,
+        s2: &CpuStorage,
+        l2: &Layout,
+    ) -> candle_core::Result<(CpuStorage, Shape)> {
+        let dx = self
+            .0
+            .backward_data(
+                contiguous(s1, l1, "output gradient")?,
+                contiguous(s2, l2, "weight")?,
+            )
+            .map_err(msg)?;
+        Ok((CpuStorage::F32(dx), Shape::from(self.0.src_dims.to_vec())))
+    }
+}
+
+/// `(src, diff_dst) -> [diff_weight.., diff_bias..]`.
+struct BackwardWeights(Arc<DnnlTrainConv>);
+
+impl CustomOp2 for BackwardWeights {
+    fn name(&self) -> &'static str {
+        "onednn-conv3d-backward-weights"
+    }
+
+    fn cpu_fwd(
+        &self,
+        s1: &CpuStorage,
+        l1: &Layout,
+        s2: &CpuStorage,
+        l2: &Layout,
+    ) -> candle_core::Result<(CpuStorage, Shape)> {
+        let out = self
+            .0
+            .backward_weights(
+                contiguous(s1, l1, "input")?,
+                contiguous(s2, l2, "output gradient")?,
+            )
+            .map_err(msg)?;
+        let len = out.len();
+        Ok((CpuStorage::F32(out), Shape::from(len)))
+    }
+}
