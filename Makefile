@@ -158,19 +158,22 @@ list: $(O2A)
 	$(O2A) list
 
 ## Benchmarks with their peers measured in the same run (peers need
-## `pip install onnx onnxruntime safetensors mujoco==3.17.0`).
+## `pip install onnx onnxruntime safetensors mujoco==3.17.0`). BENCH names
+## the folder: one per machine kind (results/bench is the AVX2 EPYC's).
+BENCH ?= results/bench
 bench: $(O2A)
-	$(O2A) bench c3d --profile paper --repeats 5
-	python3 scripts/bench_onnx.py target/bench-c3d results/bench/c3d.csv 5
-	$(O2A) bench i3d --repeats 5
-	python3 scripts/bench_onnx_i3d.py target/bench-i3d results/bench/i3d.csv 5
-	$(O2A) bench env --task push --shift I
+	$(O2A) bench c3d --profile paper --repeats 5 --out $(BENCH)/c3d.csv
+	python3 scripts/bench_onnx.py target/bench-c3d $(BENCH)/c3d.csv 5
+	$(O2A) bench i3d --repeats 5 --out $(BENCH)/i3d.csv
+	python3 scripts/bench_onnx_i3d.py target/bench-i3d $(BENCH)/i3d.csv 5
+	$(O2A) bench train --repeats 5 --out $(BENCH)/train.csv
+	$(O2A) bench env --task push --shift I --out $(BENCH)/env.csv
 	$(O2A) env xml --task push --shift I > target/bench-env.xml
-	python3 scripts/bench_mujoco_py.py target/bench-env.xml results/bench/env.csv 2000 push I
-	$(O2A) bench ddpg
-	$(O2A) bench serve --extractor hog,i3d --trials 20
-	python3 scripts/bench_table.py results/bench
-	python3 scripts/bench_table.py results/bench serve
+	python3 scripts/bench_mujoco_py.py target/bench-env.xml $(BENCH)/env.csv 2000 push I
+	$(O2A) bench ddpg --out $(BENCH)/ddpg.csv
+	$(O2A) bench serve --extractor hog,i3d --trials 20 --out $(BENCH)/serve.csv
+	python3 scripts/bench_table.py $(BENCH)
+	python3 scripts/bench_table.py $(BENCH) serve
 
 clean:
 	$(CARGO) clean

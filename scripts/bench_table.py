@@ -50,7 +50,7 @@ if only_serve:
     serve_table()
     sys.exit(0)
 
-print("| network, case | implementation | median s | onnxruntime s (same run) | ratio o2a / onnxruntime |")
+print("| network, case | implementation | median s | peer s, same run (onnxruntime unless named) | ratio o2a / peer |")
 print("|---|---|---:|---:|---:|")
 for name, label in [("c3d.csv", "C3D paper profile"), ("i3d.csv", "I3D Kinetics-400")]:
     r = rows(name)
@@ -62,6 +62,18 @@ for name, label in [("c3d.csv", "C3D paper profile"), ("i3d.csv", "I3D Kinetics-
             ratio = f"{s / p:.2f}" if p else "—"
             ps = f"{p:.3f}" if p else "—"
             print(f"| {label}, {x['case']} ({x['shape']}) | {x['impl']} | {s:.3f} | {ps} | {ratio} |")
+# Pre-training steps (`o2a bench train`): no onnxruntime peer (it does not
+# train); oneDNN's row is set beside candle's from the same run.
+train = rows("train.csv")
+on_candle = {x["case"]: float(x["median_secs"]) for x in train if x["impl"] == "o2a-candle"}
+for x in train:
+    s = float(x["median_secs"])
+    what = f"C3D CPU profile, {x['case']} ({x['shape']})"
+    if x["impl"] == "o2a-candle":
+        print(f"| {what} | o2a-candle | {s:.3f} | — (no training peer) | — |")
+    else:
+        p = on_candle[x["case"]]
+        print(f"| {what} | {x['impl']} | {s:.3f} | {p:.3f} (o2a-candle) | {s / p:.2f} |")
 env = rows("env.csv")
 peer = {x["case"]: float(x["us_per_env_step"]) for x in env if x["impl"].startswith("mujoco-python")}
 for x in env:
