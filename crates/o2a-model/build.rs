@@ -24,8 +24,10 @@ fn main() {
         .file("dnnl/shim.cpp")
         .include(&include)
         .flag("-std=c++14")
+        .flag("-fopenmp") // omp.h: the training primitives pin their thread count
         .opt_level(2)
         .compile("o2a_dnnl_shim");
     println!("cargo::rustc-link-lib=dnnl");
+    println!("cargo::rustc-link-lib=gomp"); // libdnnl's own OpenMP runtime
     println!("cargo::rustc-cfg=o2a_dnnl");
 }

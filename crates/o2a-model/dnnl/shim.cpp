@@ -11,6 +11,7 @@
 // Rust sees opaque handles (src/dnnl.rs). Built by build.rs when Debian's
 // libdnnl-dev (2.6.3) is installed; linked with -ldnnl (OpenMP threads).
 #include <oneapi/dnnl/dnnl.hpp>
+#include <omp.h>
 
 #include <cstdint>
 #include <cstring>
@@ -428,6 +429,22 @@ void stage_out(stream& s, Staged& st, const memory::desc& md, void* p) {
 
 }  // namespace
 
+// The training primitives run on this many OpenMP threads, whatever the
+// machine has: oneDNN's backward-weights pass splits its sums between
+// threads, so its bits depend on their number (measured: 1 and 2 threads
+// gave other losses from the first epoch). A fixed count keeps a
+// pre-training's metrics the same on any thread count, at the price of
+// idle cores on machines with more than two.
+constexpr int kTrainThreads = 2;
+
+// Sets the calling thread's OpenMP thread count for its lifetime, then
+// restores it.
+struct TrainThreads {
+    int prev;
+    TrainThreads() : prev(omp_get_max_threads()) { omp_set_num_threads(kTrainThreads); }
+    ~TrainThreads() { omp_set_num_threads(prev); }
+};
+
 struct o2a_dnnl_conv_train {
     convolution_forward fwd;
     convolution_backward_data bwd_data;
@@ -450,6 +467,7 @@ o2a_dnnl_conv_train* o2a_dnnl_conv_train_create(const int64_t* src_dims, int64_t
                                                 const int64_t* pad_l, const int64_t* pad_r,
                                                 char* err, size_t errlen) {
     try {
+        TrainThreads pin;  // oneDNN fixes its work split when the primitive is made
         memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
         memory::dims dst = {src_dims[0], oc, 0, 0, 0};
         for (int i = 0; i < 3; i++) {
@@ -518,6 +536,7 @@ int o2a_dnnl_conv_train_forward(o2a_dnnl_conv_train* c, const float* src, const 
                                 const float* bias, float* dst, char* err, size_t errlen) {
     try {
         std::lock_guard<std::mutex> lock(c->mu);
+        TrainThreads pin;
         stream s(cpu());
         memory x = stage_in(s, c->f_src, c->src, src);
         memory w = stage_in(s, c->f_wei, c->wei, wei);
@@ -543,6 +562,7 @@ int o2a_dnnl_conv_train_backward_data(o2a_dnnl_conv_train* c, const float* diff_
                                       size_t errlen) {
     try {
         std::lock_guard<std::mutex> lock(c->mu);
+        TrainThreads pin;
         stream s(cpu());
         memory dy = stage_in(s, c->d_diff_dst, c->dst, diff_dst);
         memory w = stage_in(s, c->d_wei, c->wei, wei);
@@ -566,6 +586,7 @@ int o2a_dnnl_conv_train_backward_weights(o2a_dnnl_conv_train* c, const float* sr
                                          float* diff_bias, char* err, size_t errlen) {
     try {
         std::lock_guard<std::mutex> lock(c->mu);
+        TrainThreads pin;
         stream s(cpu());
         memory x = stage_in(s, c->w_src, c->src, src);
         memory dy = stage_in(s, c->w_diff_dst, c->dst, diff_dst);
@@ -584,6 +605,9 @@ int o2a_dnnl_conv_train_backward_weights(o2a_dnnl_conv_train* c, const float* sr
         return 1;
     }
 }
+
+// Sets the calling thread's OpenMP thread count (for tests of the above).
+void o2a_dnnl_set_threads(int n) { omp_set_num_threads(n); }
 
 const char* o2a_dnnl_conv_train_impl(const o2a_dnnl_conv_train* c) { return c->impl.c_str(); }
 

@@ -673,4 +673,6 @@ pub use layout::*;
 mod tests;
 
 mod train;
+#[cfg(o2a_dnnl)]
+pub use train::set_omp_threads;
 pub use train::{DnnlTrainConv, TrainPlans, TrainShape, conv3d_train};

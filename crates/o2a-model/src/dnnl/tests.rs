@@ -580,3 +580,36 @@ fn training_conv_refuses_mismatched_channels() {
         "{e}"
     );
 }
+
+/// The training primitives give the same bits on 1 and 2 OpenMP threads
+/// (they pin their own count): backward-weights splits its sums between
+/// threads, and unpinned, 1 and 2 threads gave pre-trainings that differed
+/// from the first epoch.
+#[test]
+fn training_conv_bits_do_not_depend_on_the_thread_count() {
+    let shape = TrainShape {
+        src: [4, 16, 8, 14, 14],
+        weight: [32, 16, 3, 3, 3],
+        stride: [1; 3],
+        pad_before: [1; 3],
+        pad_after: [1; 3],
+    };
+    let x = seq(shape.src.iter().product(), 7, 0.05);
+    let w = seq(shape.weight.iter().product(), 5, 0.03);
+    let b = seq(32, 3, 0.1);
+    let run = |threads: usize| {
+        set_omp_threads(threads);
+        let conv = DnnlTrainConv::new(shape).unwrap();
+        let y = conv.forward(&x, &w, &b).unwrap();
+        let dx = conv.backward_data(&y, &w).unwrap();
+        let dw = conv.backward_weights(&x, &y).unwrap();
+        set_omp_threads(2);
+        (y, dx, dw)
+    };
+    let one = run(1);
+    let two = run(2);
+    let bits = |v: &[f32]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&one.0), bits(&two.0), "forward");
+    assert_eq!(bits(&one.1), bits(&two.1), "backward data");
+    assert_eq!(bits(&one.2), bits(&two.2), "backward weights");
+}

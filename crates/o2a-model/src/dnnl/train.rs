@@ -59,8 +59,18 @@ mod ffi {
             errlen: usize,
         ) -> c_int;
         pub fn o2a_dnnl_conv_train_impl(c: *const TrainConv) -> *const c_char;
+        pub fn o2a_dnnl_set_threads(n: c_int);
         pub fn o2a_dnnl_conv_train_destroy(c: *mut TrainConv);
     }
+}
+
+/// Sets the calling thread's OpenMP thread count, as `OMP_NUM_THREADS` would
+/// (the training primitives run on a fixed count whatever it is; tests
+/// check that).
+#[cfg(o2a_dnnl)]
+pub fn set_omp_threads(n: usize) {
+    // SAFETY: sets an OpenMP setting of the calling thread; no memory is touched.
+    unsafe { ffi::o2a_dnnl_set_threads(n as std::os::raw::c_int) }
 }
 
 /// The geometry of one training convolution: input `[n, c, d, h, w]`,
