@@ -60,6 +60,23 @@ namespace {
 // Reorders get their own scratchpad too: with the library's (shared between
 // threads in Debian's build) two threads reordering at once could overwrite
 // each other's.
+// The output dims [n, oc, d, h, w] of a convolution into `dst`; false, with
+// the message set, for an input smaller than the kernel or a zero stride.
+bool conv_dst(const int64_t* src_dims, int64_t oc, const int64_t* kernel, const int64_t* stride,
+              const int64_t* pad_l, const int64_t* pad_r, memory::dims& dst, char* err,
+              size_t errlen) {
+    dst = {src_dims[0], oc, 0, 0, 0};
+    for (int i = 0; i < 3; i++) {
+        int64_t span = src_dims[2 + i] + pad_l[i] + pad_r[i] - kernel[i];
+        if (span < 0 || stride[i] <= 0) {
+            set_err(err, errlen, "input smaller than the kernel, or a zero stride");
+            return false;
+        }
+        dst[2 + i] = span / stride[i] + 1;
+    }
+    return true;
+}
+
 primitive_attr user_scratchpad() {
     primitive_attr a;
     a.set_scratchpad_mode(scratchpad_mode::user);
@@ -84,15 +101,8 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
                                     size_t errlen) {
     try {
         memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
-        memory::dims dst = {src_dims[0], oc, 0, 0, 0};
-        for (int i = 0; i < 3; i++) {
-            int64_t span = src_dims[2 + i] + pad_l[i] + pad_r[i] - kernel[i];
-            if (span < 0 || stride[i] <= 0) {
-                set_err(err, errlen, "input smaller than the kernel, or a zero stride");
-                return nullptr;
-            }
-            dst[2 + i] = span / stride[i] + 1;
-        }
+        memory::dims dst;
+        if (!conv_dst(src_dims, oc, kernel, stride, pad_l, pad_r, dst, err, errlen)) return nullptr;
         if (groups < 1 || src_dims[1] % groups != 0 || oc % groups != 0) {
             set_err(err, errlen, "channels not divisible by the groups");
             return nullptr;
@@ -469,15 +479,8 @@ o2a_dnnl_conv_train* o2a_dnnl_conv_train_create(const int64_t* src_dims, int64_t
     try {
         TrainThreads pin;  // oneDNN fixes its work split when the primitive is made
         memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
-        memory::dims dst = {src_dims[0], oc, 0, 0, 0};
-        for (int i = 0; i < 3; i++) {
-            int64_t span = src_dims[2 + i] + pad_l[i] + pad_r[i] - kernel[i];
-            if (span < 0 || stride[i] <= 0) {
-                set_err(err, errlen, "input smaller than the kernel, or a zero stride");
-                return nullptr;
-            }
-            dst[2 + i] = span / stride[i] + 1;
-        }
+        memory::dims dst;
+        if (!conv_dst(src_dims, oc, kernel, stride, pad_l, pad_r, dst, err, errlen)) return nullptr;
         memory::dims wdims = {oc, src_dims[1], kernel[0], kernel[1], kernel[2]};
         memory::dims st = {stride[0], stride[1], stride[2]};
         memory::dims pl = {pad_l[0], pad_l[1], pad_l[2]};
@@ -531,13 +534,35 @@ o2a_dnnl_conv_train* o2a_dnnl_conv_train_create(const int64_t* src_dims, int64_t
     }
 }
 
-// dst = conv(src, wei) + bias.
-int o2a_dnnl_conv_train_forward(o2a_dnnl_conv_train* c, const float* src, const float* wei,
-                                const float* bias, float* dst, char* err, size_t errlen) {
+}  // extern "C"
+
+namespace {
+
+// One pass of a training convolution: serialised per primitive, on the
+// pinned thread count, errors reported as in the other entry points.
+template <class F>
+int train_pass(o2a_dnnl_conv_train* c, char* err, size_t errlen, F pass) {
     try {
         std::lock_guard<std::mutex> lock(c->mu);
         TrainThreads pin;
         stream s(cpu());
+        pass(s);
+        s.wait();
+        return 0;
+    } catch (const std::exception& e) {
+        set_err(err, errlen, e.what());
+        return 1;
+    }
+}
+
+}  // namespace
+
+extern "C" {
+
+// dst = conv(src, wei) + bias.
+int o2a_dnnl_conv_train_forward(o2a_dnnl_conv_train* c, const float* src, const float* wei,
+                                const float* bias, float* dst, char* err, size_t errlen) {
+    return train_pass(c, err, errlen, [&](stream& s) {
         memory x = stage_in(s, c->f_src, c->src, src);
         memory w = stage_in(s, c->f_wei, c->wei, wei);
         memory b(c->bias, cpu(), const_cast<float*>(bias));
@@ -548,22 +573,14 @@ int o2a_dnnl_conv_train_forward(o2a_dnnl_conv_train* c, const float* src, const 
                            {DNNL_ARG_DST, y},
                            {DNNL_ARG_SCRATCHPAD, c->f_scratch}});
         stage_out(s, c->f_dst, c->dst, dst);
-        s.wait();
-        return 0;
-    } catch (const std::exception& e) {
-        set_err(err, errlen, e.what());
-        return 1;
-    }
+    });
 }
 
 // diff_src = the gradient of the input for the output's gradient diff_dst.
 int o2a_dnnl_conv_train_backward_data(o2a_dnnl_conv_train* c, const float* diff_dst,
                                       const float* wei, float* diff_src, char* err,
                                       size_t errlen) {
-    try {
-        std::lock_guard<std::mutex> lock(c->mu);
-        TrainThreads pin;
-        stream s(cpu());
+    return train_pass(c, err, errlen, [&](stream& s) {
         memory dy = stage_in(s, c->d_diff_dst, c->dst, diff_dst);
         memory w = stage_in(s, c->d_wei, c->wei, wei);
         memory dx = stage_target(c->d_diff_src, c->src, diff_src);
@@ -572,22 +589,14 @@ int o2a_dnnl_conv_train_backward_data(o2a_dnnl_conv_train* c, const float* diff_
                                 {DNNL_ARG_DIFF_SRC, dx},
                                 {DNNL_ARG_SCRATCHPAD, c->d_scratch}});
         stage_out(s, c->d_diff_src, c->src, diff_src);
-        s.wait();
-        return 0;
-    } catch (const std::exception& e) {
-        set_err(err, errlen, e.what());
-        return 1;
-    }
+    });
 }
 
 // diff_wei, diff_bias = the gradients of the weights and bias.
 int o2a_dnnl_conv_train_backward_weights(o2a_dnnl_conv_train* c, const float* src,
                                          const float* diff_dst, float* diff_wei,
                                          float* diff_bias, char* err, size_t errlen) {
-    try {
-        std::lock_guard<std::mutex> lock(c->mu);
-        TrainThreads pin;
-        stream s(cpu());
+    return train_pass(c, err, errlen, [&](stream& s) {
         memory x = stage_in(s, c->w_src, c->src, src);
         memory dy = stage_in(s, c->w_diff_dst, c->dst, diff_dst);
         memory dw = stage_target(c->w_diff_wei, c->wei, diff_wei);
@@ -598,12 +607,7 @@ int o2a_dnnl_conv_train_backward_weights(o2a_dnnl_conv_train* c, const float* sr
                                    {DNNL_ARG_DIFF_BIAS, db},
                                    {DNNL_ARG_SCRATCHPAD, c->w_scratch}});
         stage_out(s, c->w_diff_wei, c->wei, diff_wei);
-        s.wait();
-        return 0;
-    } catch (const std::exception& e) {
-        set_err(err, errlen, e.what());
-        return 1;
-    }
+    });
 }
 
 // Sets the calling thread's OpenMP thread count (for tests of the above).

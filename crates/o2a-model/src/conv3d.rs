@@ -322,7 +322,7 @@ fn col2im_f32(
     });
 }
 
-fn contiguous_f32<'a>(
+pub(crate) fn contiguous_f32<'a>(
     storage: &'a CpuStorage,
     layout: &Layout,
     name: &str,

@@ -418,6 +418,18 @@ fn create<T>(
     std::ptr::NonNull::new(ptr).ok_or_else(|| format!("oneDNN {what:?}: {}", message(&err)))
 }
 
+/// A copy of the shim's NUL-terminated string at `p`.
+///
+/// # Safety
+/// `p` points to a NUL-terminated string that lives for the call.
+#[cfg(o2a_dnnl)]
+unsafe fn owned_str(p: *const std::os::raw::c_char) -> String {
+    // SAFETY: the caller's contract.
+    unsafe { std::ffi::CStr::from_ptr(p) }
+        .to_string_lossy()
+        .into_owned()
+}
+
 #[cfg(o2a_dnnl)]
 fn message(buf: &[u8]) -> String {
     let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
@@ -538,12 +550,8 @@ impl DnnlConv {
         #[cfg(o2a_dnnl)]
         {
             // SAFETY: the handle is live; the shim returns a NUL-terminated
-            // string owned by the handle, copied here.
-            unsafe {
-                std::ffi::CStr::from_ptr(ffi::o2a_dnnl_conv_impl(self.ptr.as_ptr()))
-                    .to_string_lossy()
-                    .into_owned()
-            }
+            // string owned by the handle.
+            unsafe { owned_str(ffi::o2a_dnnl_conv_impl(self.ptr.as_ptr())) }
         }
         #[cfg(not(o2a_dnnl))]
         {

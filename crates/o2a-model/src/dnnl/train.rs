@@ -11,6 +11,7 @@ use std::sync::Arc;
 use candle_core::{CpuStorage, CustomOp2, CustomOp3, Layout, Shape, Tensor};
 
 use super::PlanCache;
+use crate::conv3d::contiguous_f32;
 
 #[cfg(o2a_dnnl)]
 mod ffi {
@@ -241,12 +242,8 @@ impl DnnlTrainConv {
         #[cfg(o2a_dnnl)]
         {
             // SAFETY: the handle is live; the shim returns a NUL-terminated
-            // string owned by the handle, copied here.
-            unsafe {
-                std::ffi::CStr::from_ptr(ffi::o2a_dnnl_conv_train_impl(self.ptr.as_ptr()))
-                    .to_string_lossy()
-                    .into_owned()
-            }
+            // string owned by the handle.
+            unsafe { super::owned_str(ffi::o2a_dnnl_conv_train_impl(self.ptr.as_ptr())) }
         }
         #[cfg(not(o2a_dnnl))]
         {
@@ -259,17 +256,6 @@ handle!(DnnlTrainConv, o2a_dnnl_conv_train_destroy);
 
 /// The training primitives of one layer, per input shape.
 pub type TrainPlans = PlanCache<DnnlTrainConv>;
-
-fn contiguous<'a>(s: &'a CpuStorage, l: &Layout, what: &str) -> candle_core::Result<&'a [f32]> {
-    let data = match s {
-        CpuStorage::F32(v) => v.as_slice(),
-        _ => candle_core::bail!("oneDNN training conv: {what} must be f32"),
-    };
-    match l.contiguous_offsets() {
-        Some((a, b)) => Ok(&data[a..b]),
-        None => candle_core::bail!("oneDNN training conv: {what} must be contiguous"),
-    }
-}
 
 fn msg(e: String) -> candle_core::Error {
     candle_core::Error::Msg(e)
@@ -308,7 +294,7 @@ pub fn conv3d_train(
     x.apply_op3(&weight, &bias, Forward(conv))
 }
 
-/// The forward op; its backward runs [`BackwardData`] and [`BackwardWeights`].
+/// The forward op; its backward runs the two [`Backward`] passes.
 struct Forward(Arc<DnnlTrainConv>);
 
 impl CustomOp3 for Forward {
@@ -328,9 +314,9 @@ impl CustomOp3 for Forward {
         let y = self
             .0
             .forward(
-                contiguous(s1, l1, "input")?,
-                contiguous(s2, l2, "weight")?,
-                contiguous(s3, l3, "bias")?,
+                contiguous_f32(s1, l1, "oneDNN training conv: input")?,
+                contiguous_f32(s2, l2, "oneDNN training conv: weight")?,
+                contiguous_f32(s3, l3, "oneDNN training conv: bias")?,
             )
             .map_err(msg)?;
         Ok((CpuStorage::F32(y), Shape::from(self.0.dst_dims.to_vec())))
@@ -345,8 +331,8 @@ impl CustomOp3 for Forward {
         grad: &Tensor,
     ) -> candle_core::Result<(Option<Tensor>, Option<Tensor>, Option<Tensor>)> {
         let grad = grad.contiguous()?;
-        let dx = grad.apply_op2_no_bwd(weight, &BackwardData(self.0.clone()))?;
-        let dwb = x.apply_op2_no_bwd(&grad, &BackwardWeights(self.0.clone()))?;
+        let dx = grad.apply_op2_no_bwd(weight, &Backward(self.0.clone(), Pass::Data))?;
+        let dwb = x.apply_op2_no_bwd(&grad, &Backward(self.0.clone(), Pass::Weights))?;
         let wl = self.0.shape.weight_len();
         let dw = dwb
             .narrow(0, 0, wl)?
@@ -356,38 +342,24 @@ impl CustomOp3 for Forward {
     }
 }
 
-/// `(diff_dst, weight) -> diff_src`.
-struct BackwardData(Arc<DnnlTrainConv>);
-
-impl CustomOp2 for BackwardData {
-    fn name(&self) -> &'static str {
-        "onednn-conv3d-backward-data"
-    }
-
-    fn cpu_fwd(
-        &self,
-        s1: &CpuStorage,
-        l1: &Layout,
-        s2: &CpuStorage,
-        l2: &Layout,
-    ) -> candle_core::Result<(CpuStorage, Shape)> {
-        let dx = self
-            .0
-            .backward_data(
-                contiguous(s1, l1, "output gradient")?,
-                contiguous(s2, l2, "weight")?,
-            )
-            .map_err(msg)?;
-        Ok((CpuStorage::F32(dx), Shape::from(self.0.src_dims.to_vec())))
-    }
+/// Which backward pass a [`Backward`] op runs.
+#[derive(Clone, Copy)]
+enum Pass {
+    /// `(diff_dst, weight) -> diff_src`.
+    Data,
+    /// `(src, diff_dst) -> [diff_weight.., diff_bias..]`.
+    Weights,
 }
 
-/// `(src, diff_dst) -> [diff_weight.., diff_bias..]`.
-struct BackwardWeights(Arc<DnnlTrainConv>);
+/// One backward pass of a training convolution, as a candle op.
+struct Backward(Arc<DnnlTrainConv>, Pass);
 
-impl CustomOp2 for BackwardWeights {
+impl CustomOp2 for Backward {
     fn name(&self) -> &'static str {
-        "onednn-conv3d-backward-weights"
+        match self.1 {
+            Pass::Data => "onednn-conv3d-backward-data",
+            Pass::Weights => "onednn-conv3d-backward-weights",
+        }
     }
 
     fn cpu_fwd(
@@ -397,14 +369,23 @@ impl CustomOp2 for BackwardWeights {
         s2: &CpuStorage,
         l2: &Layout,
     ) -> candle_core::Result<(CpuStorage, Shape)> {
-        let out = self
-            .0
-            .backward_weights(
-                contiguous(s1, l1, "input")?,
-                contiguous(s2, l2, "output gradient")?,
-            )
-            .map_err(msg)?;
-        let len = out.len();
-        Ok((CpuStorage::F32(out), Shape::from(len)))
+        let c = &self.0;
+        let (out, shape) = match self.1 {
+            Pass::Data => (
+                c.backward_data(
+                    contiguous_f32(s1, l1, "oneDNN backward data: output gradient")?,
+                    contiguous_f32(s2, l2, "oneDNN backward data: weight")?,
+                ),
+                Shape::from(c.src_dims.to_vec()),
+            ),
+            Pass::Weights => (
+                c.backward_weights(
+                    contiguous_f32(s1, l1, "oneDNN backward weights: input")?,
+                    contiguous_f32(s2, l2, "oneDNN backward weights: output gradient")?,
+                ),
+                Shape::from(c.shape.weight_len() + c.shape.weight[0]),
+            ),
+        };
+        Ok((CpuStorage::F32(out.map_err(msg)?), shape))
     }
 }
