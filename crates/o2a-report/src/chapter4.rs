@@ -27,10 +27,14 @@ pub(crate) fn write_chapter(
         "# Table 4.5 — Pearson correlation of per-episode rewards with the oracle (top runs)\n\nOurs (mean ± std over the top runs) / thesis.\n\n",
     );
     let mut csv = String::from(
-        "task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std\n",
+        "task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std,demonstration\n",
     );
     let mut claims: Vec<(String, String)> = Vec::new();
-    let summary = crate::frame::sim_summary(sims)?;
+    let canonical: Vec<&SimRun> = sims.iter().filter(|s| s.canonical).collect();
+    let summary = crate::frame::sim_summary(&canonical)?;
+    let simdemo_runs: Vec<&SimRun> = sims.iter().filter(|s| s.simulated_demo()).collect();
+    let simdemo_summary = crate::frame::sim_summary(&simdemo_runs)?;
+    let mut simdemo_table = String::new();
     for task in [Task::Reach, Task::Push] {
         let runs: Vec<&SimRun> = sims
             .iter()
@@ -56,41 +60,42 @@ pub(crate) fn write_chapter(
             ));
             continue;
         }
-        table45.push_str(&format!(
-            "## {task}\n\n| method | {} |\n|---|{}\n",
-            shifts
-                .iter()
-                .map(|s| s.name())
-                .collect::<Vec<_>>()
-                .join(" | "),
-            "---|".repeat(shifts.len())
-        ));
-        let mut values = Vec::new();
-        for m in &methods {
-            let mut cells = Vec::new();
-            let mut bars = Vec::new();
-            for sh in &shifts {
-                let get = |n: &str| summary.get(&(task, *sh, m.clone(), n.to_string())).copied();
-                let rho = get("pearson_mean").zip(get("pearson_std"));
-                let comp = get("completion_mean").zip(get("completion_std"));
-                let th = thesis_pearson(task, *sh, m);
-                cells.push(format!("{} / {}", pm(rho), pm(th)));
-                bars.push(comp);
-                let f = |v: Option<(f64, f64)>| {
-                    v.map(|(a, b)| format!("{a:.6},{b:.6}"))
-                        .unwrap_or_else(|| ",".into())
-                };
-                csv.push_str(&format!(
-                    "{task},{m},{sh},{},{},{}\n",
-                    f(rho),
-                    f(comp),
-                    f(th)
-                ));
-            }
-            table45.push_str(&format!("| {m} | {} |\n", cells.join(" | ")));
-            values.push(bars);
+        let values = table45_section(
+            &mut table45,
+            &mut csv,
+            &Section {
+                heading: task.to_string(),
+                demonstration: "real",
+                task,
+                shifts: &shifts,
+                methods: &methods,
+                summary: &summary,
+                thesis_pearson,
+            },
+        );
+        // The same table from the simulator's demonstration, where those
+        // variants ran (`sim_<task>_<shift>_simdemo`).
+        let demo_shifts: Vec<Shift> = Shift::ALL
+            .into_iter()
+            .filter(|s| simdemo_runs.iter().any(|r| r.task == task && r.shift == *s))
+            .collect();
+        if !demo_shifts.is_empty() {
+            table45_section(
+                &mut simdemo_table,
+                &mut csv,
+                &Section {
+                    heading: format!(
+                        "{task}, from the simulator's demonstration (`sim_{task}_<shift>_simdemo`)"
+                    ),
+                    demonstration: "simulated",
+                    task,
+                    shifts: &demo_shifts,
+                    methods: &methods,
+                    summary: &simdemo_summary,
+                    thesis_pearson,
+                },
+            );
         }
-        table45.push('\n');
         let title = format!("Fig 4.7 ({task}): task completion, top runs, mean ± std");
         let files = plots::bars(
             &out.join("figures").join(format!("fig_4_7_{task}")),
@@ -110,9 +115,10 @@ pub(crate) fn write_chapter(
         // Claims (§4.3.3-4.3.4): from the real demonstrations (the
         // canonical runs) and, where they ran, from the simulator's.
         claims.extend(o2a_claims(task, &runs, ""));
-        let simdemo: Vec<&SimRun> = sims
+        let simdemo: Vec<&SimRun> = simdemo_runs
             .iter()
-            .filter(|s| s.task == task && s.name == format!("sim_{task}_{}_simdemo", s.shift))
+            .copied()
+            .filter(|s| s.task == task)
             .collect();
         claims.extend(o2a_claims(
             task,
@@ -275,6 +281,12 @@ pub(crate) fn write_chapter(
             "### Graded clips ({name}, Figs 4.18–4.19)\n\n![graded](figures/graded_{name}.png)\n\n[table]({name}.md)\n\n"
         ));
     }
+    if !simdemo_table.is_empty() {
+        table45.push_str(
+            "# The same, learning from the simulator's demonstration\n\nThe runs of each shift again, with the scripted demonstrator's clip rendered in the demonstration domain in place of the real recording (the thesis learned from the real one; these rows separate the reward from the gap between real video and rendered scene). Ours / thesis, the thesis's numbers being its real-demonstration ones.\n\n",
+        );
+        table45.push_str(&simdemo_table);
+    }
     let p = out.join("table_4_5.md");
     write(&p, &table45)?;
     written.files.push(p);
@@ -292,6 +304,66 @@ pub(crate) fn write_chapter(
     }
 
     Ok(claims)
+}
+
+/// One task's rows of Table 4.5 from one kind of demonstration.
+struct Section<'a> {
+    heading: String,
+    /// `real` or `simulated`, the CSV's last column.
+    demonstration: &'a str,
+    task: Task,
+    shifts: &'a [Shift],
+    methods: &'a [String],
+    summary: &'a BTreeMap<crate::frame::SimCell, f64>,
+    thesis_pearson: &'a dyn Fn(Task, Shift, &str) -> Option<(f64, f64)>,
+}
+
+/// Appends a section's Markdown table (Pearson, ours / thesis) and CSV
+/// rows; returns each method's completion per shift (Fig 4.7's bars).
+fn table45_section(md: &mut String, csv: &mut String, s: &Section) -> Vec<Vec<Option<(f64, f64)>>> {
+    md.push_str(&format!(
+        "## {}\n\n| method | {} |\n|---|{}\n",
+        s.heading,
+        s.shifts
+            .iter()
+            .map(|s| s.name())
+            .collect::<Vec<_>>()
+            .join(" | "),
+        "---|".repeat(s.shifts.len())
+    ));
+    let mut values = Vec::new();
+    for m in s.methods {
+        let mut cells = Vec::new();
+        let mut bars = Vec::new();
+        for sh in s.shifts {
+            let get = |n: &str| {
+                s.summary
+                    .get(&(s.task, *sh, m.clone(), n.to_string()))
+                    .copied()
+            };
+            let rho = get("pearson_mean").zip(get("pearson_std"));
+            let comp = get("completion_mean").zip(get("completion_std"));
+            let th = (s.thesis_pearson)(s.task, *sh, m);
+            cells.push(format!("{} / {}", pm(rho), pm(th)));
+            bars.push(comp);
+            let f = |v: Option<(f64, f64)>| {
+                v.map(|(a, b)| format!("{a:.6},{b:.6}"))
+                    .unwrap_or_else(|| ",".into())
+            };
+            csv.push_str(&format!(
+                "{},{m},{sh},{},{},{},{}\n",
+                s.task,
+                f(rho),
+                f(comp),
+                f(th),
+                s.demonstration
+            ));
+        }
+        md.push_str(&format!("| {m} | {} |\n", cells.join(" | ")));
+        values.push(bars);
+    }
+    md.push('\n');
+    values
 }
 
 /// The verdicts of §4.3.3-4.3.4 over `runs` (one per shift), each run read

@@ -81,11 +81,11 @@ const SIM_SUMMARY: [&str; 4] = [
 /// One cell of Table 4.5 / Fig 4.7: task, shift, method, summary metric.
 pub(crate) type SimCell = (Task, Shift, String, String);
 
-/// Table 4.5's and Fig 4.7's values, one polars query over the canonical sim
-/// runs (`sim_<task>_<shift>`): per (task, shift, method, summary metric),
-/// the value the run wrote.
-pub(crate) fn sim_summary(sims: &[SimRun]) -> PolarsResult<BTreeMap<SimCell, f64>> {
-    let runs: Vec<&SimRun> = sims.iter().filter(|s| s.canonical).collect();
+/// Table 4.5's and Fig 4.7's values, one polars query over `runs` (one per
+/// task and shift: the canonical `sim_<task>_<shift>`, or their
+/// simulated-demonstration variants): per (task, shift, method, summary
+/// metric), the value the run wrote.
+pub(crate) fn sim_summary(runs: &[&SimRun]) -> PolarsResult<BTreeMap<SimCell, f64>> {
     let rows: Vec<(&SimRun, &MetricRow)> = runs
         .iter()
         .flat_map(|s| s.rows.iter().map(move |r| (*s, r)))

@@ -80,6 +80,14 @@ struct SimRun {
     table_md: String,
 }
 
+impl SimRun {
+    /// `sim_<task>_<shift>_simdemo`: the canonical run's variant that learns
+    /// from the simulator's demonstration instead of the real recording.
+    fn simulated_demo(&self) -> bool {
+        self.name == format!("sim_{}_{}_simdemo", self.task, self.shift)
+    }
+}
+
 fn read_text(p: &Path) -> Result<String, ReportError> {
     std::fs::read_to_string(p).map_err(ReportError::io(p))
 }

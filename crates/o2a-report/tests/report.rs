@@ -234,6 +234,29 @@ fn reports_are_deterministic_and_judge_the_claims() {
         t45.contains("| o2a_pool5 | 0.800 ± 0.050 / 0.857 ± 0.008 | 0.300 ± 0.050 / — |"),
         "{t45}"
     );
+    // The simulated-demonstration variant stands in its own section, after
+    // the real demonstrations' tables, with the shifts it ran.
+    let (real, simulated) = t45
+        .split_once("# The same, learning from the simulator's demonstration")
+        .expect("a simulated-demonstration section");
+    assert!(!real.contains("0.900 ± 0.050"), "{t45}");
+    assert!(
+        simulated.contains("## reach, from the simulator's demonstration (`sim_reach_<shift>_simdemo`)\n\n| method | I |\n"),
+        "{t45}"
+    );
+    assert!(
+        simulated.contains("| o2a_pool5 | 0.900 ± 0.050 / 0.857 ± 0.008 |"),
+        "{t45}"
+    );
+    let csv = std::fs::read_to_string(a.join("table_4_5.csv")).unwrap();
+    assert!(
+        csv.contains(
+            "reach,o2a_pool5,I,0.800000,0.050000,0.600000,0.100000,0.856700,0.007900,real\n"
+        ) && csv.contains(
+            "reach,o2a_pool5,I,0.900000,0.050000,0.600000,0.100000,0.856700,0.007900,simulated\n"
+        ),
+        "{csv}"
+    );
 }
 
 #[test]
