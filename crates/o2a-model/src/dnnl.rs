@@ -276,14 +276,32 @@ pub enum Activation {
 
 impl ConvShape {
     pub fn dst(&self) -> [usize; 5] {
-        let mut d = [self.src[0], self.out_channels, 0, 0, 0];
-        for i in 0..3 {
-            let span = (self.src[2 + i] + self.pad_before[i] + self.pad_after[i])
-                .saturating_sub(self.kernel[i]);
-            d[2 + i] = span / self.stride[i].max(1) + 1;
-        }
-        d
+        conv_dst(
+            self.src,
+            self.out_channels,
+            self.kernel,
+            self.stride,
+            self.pad_before,
+            self.pad_after,
+        )
     }
+}
+
+/// `[n, out_channels, d', h', w']` of a convolution (or pool) of `src`.
+fn conv_dst(
+    src: [usize; 5],
+    out_channels: usize,
+    kernel: [usize; 3],
+    stride: [usize; 3],
+    pad_before: [usize; 3],
+    pad_after: [usize; 3],
+) -> [usize; 5] {
+    let mut d = [src[0], out_channels, 0, 0, 0];
+    for i in 0..3 {
+        let span = (src[2 + i] + pad_before[i] + pad_after[i]).saturating_sub(kernel[i]);
+        d[2 + i] = span / stride[i].max(1) + 1;
+    }
+    d
 }
 
 #[cfg(o2a_dnnl)]
@@ -681,6 +699,6 @@ pub use layout::*;
 mod tests;
 
 mod train;
-#[cfg(o2a_dnnl)]
-pub use train::set_omp_threads;
+#[cfg(all(test, o2a_dnnl))]
+use train::set_omp_threads;
 pub use train::{DnnlTrainConv, TrainPlans, TrainShape, conv3d_train};

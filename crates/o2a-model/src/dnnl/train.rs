@@ -60,6 +60,7 @@ mod ffi {
             errlen: usize,
         ) -> c_int;
         pub fn o2a_dnnl_conv_train_impl(c: *const TrainConv) -> *const c_char;
+        #[cfg(test)]
         pub fn o2a_dnnl_set_threads(n: c_int);
         pub fn o2a_dnnl_conv_train_destroy(c: *mut TrainConv);
     }
@@ -68,8 +69,8 @@ mod ffi {
 /// Sets the calling thread's OpenMP thread count, as `OMP_NUM_THREADS` would
 /// (the training primitives run on a fixed count whatever it is; tests
 /// check that).
-#[cfg(o2a_dnnl)]
-pub fn set_omp_threads(n: usize) {
+#[cfg(all(test, o2a_dnnl))]
+pub(crate) fn set_omp_threads(n: usize) {
     // SAFETY: sets an OpenMP setting of the calling thread; no memory is touched.
     unsafe { ffi::o2a_dnnl_set_threads(n as std::os::raw::c_int) }
 }
@@ -88,12 +89,15 @@ pub struct TrainShape {
 impl TrainShape {
     /// `[n, oc, d', h', w']` of the output.
     pub fn dst(&self) -> [usize; 5] {
-        let mut d = [self.src[0], self.weight[0], 0, 0, 0];
-        for i in 0..3 {
-            let span = self.src[2 + i] + self.pad_before[i] + self.pad_after[i];
-            d[2 + i] = span.saturating_sub(self.weight[2 + i]) / self.stride[i].max(1) + 1;
-        }
-        d
+        let w = self.weight;
+        super::conv_dst(
+            self.src,
+            w[0],
+            [w[2], w[3], w[4]],
+            self.stride,
+            self.pad_before,
+            self.pad_after,
+        )
     }
 
     fn weight_len(&self) -> usize {
