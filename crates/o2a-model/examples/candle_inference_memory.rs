@@ -15,8 +15,10 @@
 //! ```
 //!
 //! Prints the batch, the median of 5 forwards and the process's peak
-//! resident set (`VmHWM`), and how far the two modes' pool5 are apart is
-//! checked by the unit tests, not here.
+//! resident set (`VmHWM`). That the two paths agree is the unit tests'
+//! business (`conv3d::tests`), not this example's. For the memory of the
+//! code before the fused op, build this example at a commit before it (in
+//! `fused` mode the old code ran inference through the whole-layer path).
 
 use candle_core::{DType, Device, Tensor};
 use o2a_model::{C3d, C3dConfig, Tap, init};
