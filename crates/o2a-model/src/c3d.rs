@@ -203,24 +203,6 @@ impl C3dConfig {
     }
 }
 
-/// A fully connected layer at inference, `x Wᵀ + b`. For a batch of more
-/// than one row (and nothing tracking gradients) it is computed as
-/// `(W xᵀ)ᵀ + b`: candle's `Linear` multiplies the batch by the transposed
-/// `[out, in]` weight, which took 0.13-0.20 s for fc6 (8192 -> 4096) at a
-/// batch of 8 against 0.03-0.04 s this way on the Zen 4 (issue 16's note;
-/// measured once, outside `make bench`), the same bits (the tests).
-fn dense(layer: &Linear, x: &Tensor) -> candle_core::Result<Tensor> {
-    let w = layer.weight();
-    if x.rank() != 2 || x.dim(0)? < 2 || x.track_op() || w.track_op() {
-        return layer.forward(x);
-    }
-    let y = w.matmul(&x.t()?)?.t()?;
-    match layer.bias() {
-        Some(b) => y.broadcast_add(b),
-        None => Ok(y),
-    }
-}
-
 /// The network.
 #[derive(Debug, Clone)]
 pub struct C3d {
@@ -428,21 +410,21 @@ impl C3d {
         if deepest == Tap::Pool5 {
             return Ok(out);
         }
-        let fc6 = dense(&self.fc6, &pool5)?.relu()?;
+        let fc6 = self.fc6.forward(&pool5)?.relu()?;
         if taps.contains(&Tap::Fc6) {
             out.insert(Tap::Fc6, fc6.clone());
         }
         if deepest == Tap::Fc6 {
             return Ok(out);
         }
-        let fc7 = dense(&self.fc7, &fc6)?.relu()?;
+        let fc7 = self.fc7.forward(&fc6)?.relu()?;
         if taps.contains(&Tap::Fc7) {
             out.insert(Tap::Fc7, fc7.clone());
         }
         if deepest == Tap::Fc7 {
             return Ok(out);
         }
-        out.insert(Tap::Fc8, dense(&self.fc8, &fc7)?);
+        out.insert(Tap::Fc8, self.fc8.forward(&fc7)?);
         Ok(out)
     }
 
@@ -471,30 +453,5 @@ impl C3d {
             fc7 = (fc7 * m7)?;
         }
         self.fc8.forward(&fc7)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use candle_core::Device;
-
-    /// [`dense`] keeps `Linear`'s bits at fc6's size of the paper profile
-    /// (8192 -> 4096), for the batch sizes analysis and the bench use.
-    #[test]
-    fn dense_has_the_bits_of_linear_at_fc6_size() {
-        let dev = Device::Cpu;
-        let w = Tensor::rand(-0.01f32, 0.01, (4096, 8192), &dev).unwrap();
-        let b = Tensor::rand(-0.1f32, 0.1, 4096, &dev).unwrap();
-        let layer = Linear::new(w, Some(b));
-        for batch in [2, 3, 8, 16] {
-            let x = Tensor::rand(0f32, 1.0, (batch, 8192), &dev).unwrap();
-            let bits = |t: Tensor| t.flatten_all().unwrap().to_vec1::<f32>().unwrap();
-            assert_eq!(
-                bits(dense(&layer, &x).unwrap()),
-                bits(layer.forward(&x).unwrap()),
-                "batch {batch}"
-            );
-        }
     }
 }

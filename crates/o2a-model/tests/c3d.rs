@@ -94,41 +94,24 @@ fn taps_have_their_widths_and_agree_with_each_other() {
     assert!(d.to_scalar::<f32>().unwrap() < 1e-6);
 }
 
-/// A batch on the candle backend: pool5 gives each clip the bits it gets
-/// alone (the convolutions run clip by clip), and the fully connected taps,
-/// computed as `(W xᵀ)ᵀ + b` for a batch, the bits of candle's `Linear` on
-/// the same batch (so no earlier result moves; candle's batched product
-/// itself differs from its batch-1 product in the last bits).
+/// A batch on the candle backend gives each clip's pool5 the bits it gets
+/// alone: the fused convolutions run clip by clip, their im2col blocks and
+/// gemm shapes set by one clip's shape.
 #[test]
-fn batched_taps_keep_the_bits_of_the_clip_and_of_candles_linear() {
-    use candle_core::Module;
-    let cfg = C3dConfig { fc: 64, ..small() };
-    let vb = || init::random_var_builder(&cfg, 4, &Device::Cpu).unwrap();
-    let net = C3d::new(cfg.clone(), vb())
-        .unwrap()
-        .with_onednn(None)
-        .unwrap();
+fn a_batch_gives_each_clips_pool5_the_bits_it_gets_alone() {
+    let cfg = small();
+    let vb = init::random_var_builder(&cfg, 4, &Device::Cpu).unwrap();
+    let net = C3d::new(cfg, vb).unwrap().with_onednn(None).unwrap();
     let x = Tensor::rand(0f32, 1.0, (5, 3, 16, 32, 32), &Device::Cpu).unwrap();
-    let taps = [Tap::Pool5, Tap::Fc6, Tap::Fc7, Tap::Fc8];
-    let batch = net.forward_taps(&x, &taps).unwrap();
+    let batch = net.forward_taps(&x, &[Tap::Pool5]).unwrap();
     for i in 0..5 {
         let one = net
             .forward_taps(&x.narrow(0, i, 1).unwrap(), &[Tap::Pool5])
             .unwrap();
         let a = batch[&Tap::Pool5].get(i).unwrap().to_vec1::<f32>().unwrap();
         let b = one[&Tap::Pool5].get(0).unwrap().to_vec1::<f32>().unwrap();
-        assert_eq!(a, b, "clip {i}, pool5");
+        assert_eq!(a, b, "clip {i}");
     }
-    let bits = |t: &Tensor| t.flatten_all().unwrap().to_vec1::<f32>().unwrap();
-    let linear = |name: &str, i: usize, o: usize| candle_nn::linear(i, o, vb().pp(name)).unwrap();
-    let fc6 = linear("fc6", cfg.pool5_len(), cfg.fc);
-    let fc7 = linear("fc7", cfg.fc, cfg.fc);
-    let fc8 = linear("fc8", cfg.fc, cfg.num_classes);
-    let want6 = fc6.forward(&batch[&Tap::Pool5]).unwrap().relu().unwrap();
-    assert_eq!(bits(&batch[&Tap::Fc6]), bits(&want6));
-    let want7 = fc7.forward(&want6).unwrap().relu().unwrap();
-    assert_eq!(bits(&batch[&Tap::Fc7]), bits(&want7));
-    assert_eq!(bits(&batch[&Tap::Fc8]), bits(&fc8.forward(&want7).unwrap()));
 }
 
 #[test]
