@@ -371,17 +371,16 @@ impl C3d {
 
     /// `x`: `[b, 3, 16, 112, 112]` -> pool5 `[b, 8192]` (paper profile).
     fn features(&self, x: &Tensor) -> candle_core::Result<Tensor> {
-        let relu = |t: Tensor| t.relu();
         let c = &self.convs;
         let p = &self.pools;
-        let x = p[0].forward(&relu(c[0].forward(x)?)?)?; // [b, 64, 16, 56, 56]
-        let x = p[1].forward(&relu(c[1].forward(&x)?)?)?; // [b, 128, 8, 28, 28]
-        let x = relu(c[2].forward(&x)?)?;
-        let x = p[2].forward(&relu(c[3].forward(&x)?)?)?; // [b, 256, 4, 14, 14]
-        let x = relu(c[4].forward(&x)?)?;
-        let x = p[3].forward(&relu(c[5].forward(&x)?)?)?; // [b, 512, 2, 7, 7]
-        let x = relu(c[6].forward(&x)?)?;
-        let x = relu(c[7].forward(&x)?)?;
+        let x = p[0].forward(&c[0].forward_relu(x)?)?; // [b, 64, 16, 56, 56]
+        let x = p[1].forward(&c[1].forward_relu(&x)?)?; // [b, 128, 8, 28, 28]
+        let x = c[2].forward_relu(&x)?;
+        let x = p[2].forward(&c[3].forward_relu(&x)?)?; // [b, 256, 4, 14, 14]
+        let x = c[4].forward_relu(&x)?;
+        let x = p[3].forward(&c[5].forward_relu(&x)?)?; // [b, 512, 2, 7, 7]
+        let x = c[6].forward_relu(&x)?;
+        let x = c[7].forward_relu(&x)?;
         let x = x.pad_with_zeros(3, 1, 0)?.pad_with_zeros(4, 1, 0)?; // [b, 512, 2, 8, 8]
         let x = p[4].forward(&x)?; // [b, 512, 1, 4, 4]
         x.flatten_from(1) // [b, 8192]

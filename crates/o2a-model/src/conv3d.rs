@@ -1,10 +1,20 @@
 //! 3D convolution for candle, as im2col + matrix product.
 //!
-//! The im2col step is a candle [`CustomOp1`] written here (with its adjoint,
-//! col2im, as the backward pass); the product is candle's own `matmul` (the
-//! `gemm` crate), so autograd covers weights and bias for free.
+//! Training: the im2col step is a candle [`CustomOp1`] written here (with
+//! its adjoint, col2im, as the backward pass); the product is candle's own
+//! `matmul` (the `gemm` crate), so autograd covers weights and bias for free.
+//!
+//! Inference (no tensor tracks gradients): one fused op, [`FusedConv3d`],
+//! the fallback where oneDNN is missing. candle has no Conv3d, and its
+//! matmul + broadcast_add + relu would write three output-sized tensors and
+//! a whole-layer im2col matrix (conv2 of C3D: 347 MB) per call; the fused op
+//! writes im2col a few output frames at a time into one reused buffer,
+//! multiplies each block with `gemm` straight into the output (pre-filled
+//! with the bias), and applies ReLU while the block is in cache.
 
-use candle_core::{CpuStorage, CustomOp1, Layout, Module, Shape, Tensor};
+use std::cell::RefCell;
+
+use candle_core::{CpuStorage, CustomOp1, CustomOp3, Layout, Module, Shape, Tensor};
 use candle_nn::VarBuilder;
 use rayon::prelude::*;
 
@@ -107,6 +117,56 @@ impl Conv3d {
 impl Module for Conv3d {
     /// `x`: `[batch, in, t, h, w]` -> `[batch, out, t', h', w']`.
     fn forward(&self, x: &Tensor) -> candle_core::Result<Tensor> {
+        self.forward_act(x, false)
+    }
+}
+
+impl Conv3d {
+    /// `relu(conv(x) + bias)`, fused where nothing tracks gradients.
+    pub fn forward_relu(&self, x: &Tensor) -> candle_core::Result<Tensor> {
+        self.forward_act(x, true)
+    }
+
+    fn forward_act(&self, x: &Tensor, relu: bool) -> candle_core::Result<Tensor> {
+        let o = self.weight.dim(0)?;
+        let inference = self.onednn.is_none()
+            && !x.track_op()
+            && !self.weight.track_op()
+            && !self.bias.as_ref().is_some_and(Tensor::track_op)
+            && x.dtype() == candle_core::DType::F32
+            && x.device().is_cpu();
+        if inference {
+            let bias = match &self.bias {
+                Some(b) => b.clone(),
+                None => Tensor::zeros(o, x.dtype(), x.device())?,
+            };
+            let op = FusedConv3d {
+                im2col: self.im2col_op()?,
+                relu,
+                block_floats: FusedConv3d::BLOCK_FLOATS,
+            };
+            return x.contiguous()?.apply_op3_no_bwd(
+                &self.weight.contiguous()?,
+                &bias.contiguous()?,
+                &op,
+            );
+        }
+        let y = self.forward_tracked(x)?;
+        if relu { y.relu() } else { Ok(y) }
+    }
+
+    fn im2col_op(&self) -> candle_core::Result<Im2Col3d> {
+        let (_, _, kt, kh, kw) = self.weight.dims5()?;
+        Ok(Im2Col3d {
+            kernel: (kt, kh, kw),
+            padding: self.config.padding,
+            padding_after: self.config.after(),
+            stride: self.config.stride,
+        })
+    }
+
+    /// The autograd path: oneDNN's training primitives, or im2col + matmul.
+    fn forward_tracked(&self, x: &Tensor) -> candle_core::Result<Tensor> {
         let (b, _c, _t, _h, _w) = x.dims5()?;
         let (o, ci, kt, kh, kw) = self.weight.dims5()?;
         if let Some(plans) = &self.onednn {
@@ -126,19 +186,10 @@ impl Module for Conv3d {
                 plans,
             );
         }
-        let op = Im2Col3d {
-            kernel: (kt, kh, kw),
-            padding: self.config.padding,
-            padding_after: self.config.after(),
-            stride: self.config.stride,
-        };
+        let op = self.im2col_op()?;
         let (to, ho, wo) = op.out_dims(x.dims5()?);
-        let pointwise = (kt, kh, kw) == (1, 1, 1)
-            && op.stride == (1, 1, 1)
-            && op.padding == (0, 0, 0)
-            && op.padding_after == (0, 0, 0);
         // A 1x1x1 convolution's im2col is the input itself: a plain GEMM.
-        let col = if pointwise {
+        let col = if op.pointwise() {
             x.reshape((b, ci, to * ho * wo))?
         } else {
             x.contiguous()?.apply_op1(op)? // [b, ci*kt*kh*kw, t'*h'*w']
@@ -189,6 +240,14 @@ pub struct Im2Col3d {
 }
 
 impl Im2Col3d {
+    /// A 1x1x1 kernel at stride 1 without padding: im2col is the identity.
+    fn pointwise(&self) -> bool {
+        self.kernel == (1, 1, 1)
+            && self.stride == (1, 1, 1)
+            && self.padding == (0, 0, 0)
+            && self.padding_after == (0, 0, 0)
+    }
+
     fn out_dims(
         &self,
         (_, _, t, h, w): (usize, usize, usize, usize, usize),
@@ -225,21 +284,23 @@ fn valid_cols(wo: usize, w: usize, kw: usize, s: usize, pw: usize) -> (usize, us
 }
 
 /// Visits the valid spans of one (batch, channel) slice's im2col block
-/// `[kt*kh*kw, t'*h'*w']`: `f(col, src, len)` says columns `col..col+len` of
-/// the block read input elements `src, src+sw, ..` (`len` of them, `sw` the
-/// width stride) of the slice. Columns not visited read zero padding. im2col
+/// `[kt*kh*kw, |ots|*h'*w']` for the output frames `ots`: `f(col, src, len)`
+/// says columns `col..col+len` of the block read input elements `src,
+/// src+sw, ..` (`len` of them, `sw` the width stride) of the slice. Columns
+/// not visited read zero padding. im2col (whole or a few frames at a time)
 /// and its adjoint col2im share this walk.
 fn for_each_span(
     dims: (usize, usize, usize, usize, usize),
     op: &Im2Col3d,
+    ots: std::ops::Range<usize>,
     mut f: impl FnMut(usize, usize, usize),
 ) {
     let (_b, _c, t, h, w) = dims;
     let (kt, kh, kw) = op.kernel;
     let (pt, ph, pw) = op.padding;
     let (st, sh, sw) = op.stride;
-    let (to, ho, wo) = op.out_dims(dims);
-    let n = to * ho * wo;
+    let (_, ho, wo) = op.out_dims(dims);
+    let n = ots.len() * ho * wo;
     for a in 0..kt {
         for bb in 0..kh {
             for cc in 0..kw {
@@ -248,13 +309,13 @@ fn for_each_span(
                 if hi <= lo {
                     continue;
                 }
-                for ot in 0..to {
+                for ot in ots.clone() {
                     for oh in 0..ho {
                         if let (Some(it), Some(ih)) =
                             (src(ot, a, st, pt, t), src(oh, bb, sh, ph, h))
                         {
                             f(
-                                row + (ot * ho + oh) * wo + lo,
+                                row + ((ot - ots.start) * ho + oh) * wo + lo,
                                 (it * h + ih) * w + lo * sw + cc - pw,
                                 hi - lo,
                             );
@@ -266,24 +327,31 @@ fn for_each_span(
     }
 }
 
-/// `out` must be zeroed: padding columns are left untouched.
+/// im2col of the output frames `ots` of every (batch, channel) slice of
+/// `x`. Padding columns are left untouched: `out` must be zeroed, or
+/// `zero` set to zero it here (in parallel, by channel).
 fn im2col_f32(
     x: &[f32],
     dims: (usize, usize, usize, usize, usize),
     op: &Im2Col3d,
+    ots: std::ops::Range<usize>,
+    zero: bool,
     out: &mut [f32],
 ) {
     let (_b, _c, t, h, w) = dims;
     let (kt, kh, kw) = op.kernel;
-    let (to, ho, wo) = op.out_dims(dims);
-    let block = kt * kh * kw * to * ho * wo;
+    let (_, ho, wo) = op.out_dims(dims);
+    let block = kt * kh * kw * ots.len() * ho * wo;
     let vol = t * h * w;
     let sw = op.stride.2;
     out.par_chunks_mut(block)
         .enumerate()
         .for_each(|(bc, chunk)| {
             let s = &x[bc * vol..(bc + 1) * vol];
-            for_each_span(dims, op, |col, src, len| {
+            if zero {
+                chunk.fill(0.0);
+            }
+            for_each_span(dims, op, ots.clone(), |col, src, len| {
                 if sw == 1 {
                     chunk[col..col + len].copy_from_slice(&s[src..src + len])
                 } else {
@@ -314,7 +382,7 @@ fn col2im_f32(
     let sw = op.stride.2;
     out.par_chunks_mut(vol).enumerate().for_each(|(bc, g)| {
         let chunk = &col[bc * block..(bc + 1) * block];
-        for_each_span(dims, op, |c, src, len| {
+        for_each_span(dims, op, 0..to, |c, src, len| {
             for (gi, ci) in g[src..].iter_mut().step_by(sw).zip(&chunk[c..c + len]) {
                 *gi += ci;
             }
@@ -359,7 +427,7 @@ impl CustomOp1 for Im2Col3d {
         }
         let k = c * self.kernel.0 * self.kernel.1 * self.kernel.2;
         let mut out = vec![0f32; b * k * to * ho * wo];
-        im2col_f32(x, dims, self, &mut out);
+        im2col_f32(x, dims, self, 0..to, false, &mut out);
         Ok((CpuStorage::F32(out), Shape::from((b, k, to * ho * wo))))
     }
 
@@ -399,6 +467,149 @@ impl CustomOp1 for Col2Im3d {
         let mut out = vec![0f32; b * c * t * h * w];
         col2im_f32(col, self.input_dims, &self.im2col, &mut out);
         Ok((CpuStorage::F32(out), Shape::from(self.input_dims)))
+    }
+}
+
+/// Inference convolution `act(conv(x, weight) + bias)` on (x, weight,
+/// bias), without backward (module doc): im2col a block of output frames at
+/// a time into a reused per-thread buffer, `gemm` into the output that
+/// holds the bias, ReLU while the block is in cache. Blocks depend on the
+/// shapes alone, and `gemm` splits rows and columns (never the sum) between
+/// threads, so the bits do not depend on the thread count.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FusedConv3d {
+    im2col: Im2Col3d,
+    relu: bool,
+    /// Target size of one im2col block, in floats (at least one frame).
+    block_floats: usize,
+}
+
+impl FusedConv3d {
+    /// 4 Mi floats (16 MiB): conv2 of C3D (1728 rows x 3136 columns per
+    /// frame) takes one frame a block, conv5 its whole output.
+    const BLOCK_FLOATS: usize = 4 << 20;
+}
+
+thread_local! {
+    /// The im2col block, reused across layers and calls on this thread.
+    static IM2COL_BLOCK: RefCell<Vec<f32>> = const { RefCell::new(Vec::new()) };
+}
+
+impl CustomOp3 for FusedConv3d {
+    fn name(&self) -> &'static str {
+        "fused-conv3d"
+    }
+
+    fn cpu_fwd(
+        &self,
+        s1: &CpuStorage,
+        l1: &Layout,
+        s2: &CpuStorage,
+        l2: &Layout,
+        s3: &CpuStorage,
+        l3: &Layout,
+    ) -> candle_core::Result<(CpuStorage, Shape)> {
+        let x = contiguous_f32(s1, l1, self.name())?;
+        let w = contiguous_f32(s2, l2, self.name())?;
+        let bias = contiguous_f32(s3, l3, self.name())?;
+        let dims = l1.shape().dims5()?;
+        let (b, c, ..) = dims;
+        let (o, wc, kt, kh, kw) = l2.shape().dims5()?;
+        let op = &self.im2col;
+        if wc != c || (kt, kh, kw) != op.kernel || bias.len() != o {
+            candle_core::bail!(
+                "fused-conv3d: input {dims:?}, weight {:?}, bias [{}] do not agree",
+                l2.dims(),
+                bias.len()
+            );
+        }
+        let (to, ho, wo) = op.out_dims(dims);
+        let n = to * ho * wo;
+        if n == 0 {
+            candle_core::bail!(
+                "fused-conv3d: input {dims:?} is smaller than the kernel {:?}",
+                op.kernel
+            );
+        }
+        let k = c * kt * kh * kw;
+        let vol = c * dims.2 * dims.3 * dims.4;
+        // The output starts as the bias: gemm adds the products to it.
+        let mut out = Vec::with_capacity(b * o * n);
+        for _ in 0..b {
+            for &v in bias {
+                out.resize(out.len() + n, v);
+            }
+        }
+        // The current rayon pool's threads (0), as im2col uses.
+        let par = if rayon::current_num_threads() > 1 {
+            gemm::Parallelism::Rayon(0)
+        } else {
+            gemm::Parallelism::None
+        };
+        let frame = ho * wo;
+        let per_block = (self.block_floats / (k * frame).max(1)).clamp(1, to);
+        IM2COL_BLOCK.with_borrow_mut(|col| {
+            for bi in 0..b {
+                let xb = &x[bi * vol..(bi + 1) * vol];
+                let one = (1, c, dims.2, dims.3, dims.4);
+                let mut t0 = 0;
+                while t0 < to {
+                    let ots = t0..(t0 + per_block).min(to);
+                    let cols = ots.len() * frame;
+                    let rhs = if op.pointwise() {
+                        &xb[t0 * frame..]
+                    } else {
+                        // Grown to the largest block seen, never shrunk;
+                        // im2col zeroes the part it fills.
+                        if col.len() < k * cols {
+                            col.resize(k * cols, 0.0);
+                        }
+                        im2col_f32(xb, one, op, ots.clone(), true, &mut col[..k * cols]);
+                        &col[..]
+                    };
+                    // Row stride of the right-hand side: the whole frame
+                    // axis for the input itself, the block's for im2col.
+                    let rhs_rs = if op.pointwise() { n } else { cols };
+                    let dst = &mut out[bi * o * n + t0 * frame..];
+                    // SAFETY: dst holds o rows of n floats from the block's
+                    // first column (row stride n, the block `cols` wide,
+                    // cols <= n - t0 * frame); lhs is the [o, k] weight and
+                    // rhs [k, cols] with row stride rhs_rs, both in bounds.
+                    unsafe {
+                        gemm::gemm(
+                            o,
+                            cols,
+                            k,
+                            dst.as_mut_ptr(),
+                            1,
+                            n as isize,
+                            true,
+                            w.as_ptr(),
+                            1,
+                            k as isize,
+                            rhs.as_ptr(),
+                            1,
+                            rhs_rs as isize,
+                            1.0,
+                            1.0,
+                            false,
+                            false,
+                            false,
+                            par,
+                        );
+                    }
+                    if self.relu {
+                        for r in 0..o {
+                            for v in &mut dst[r * n..r * n + cols] {
+                                *v = v.max(0.0);
+                            }
+                        }
+                    }
+                    t0 = ots.end;
+                }
+            }
+        });
+        Ok((CpuStorage::F32(out), Shape::from((b, o, to, ho, wo))))
     }
 }
 
@@ -462,6 +673,86 @@ mod tests {
             }
         }
         out
+    }
+
+    /// The fused inference op against the autograd path (im2col + matmul,
+    /// taken because the weight is a Var) and the naive definition: with and
+    /// without ReLU, whole and in blocks of one output frame, pointwise and
+    /// strided TF-SAME kernels, batch 2.
+    #[test]
+    fn fused_inference_matches_the_autograd_path_and_the_definition() {
+        for (cfg, shape, kernel) in [
+            (Conv3dConfig::default(), [2, 3, 5, 6, 7], 3),
+            (
+                Conv3dConfig::tf_same((3, 3, 3), (2, 2, 2), (7, 9, 8)),
+                [2, 2, 7, 9, 8],
+                3,
+            ),
+            (Conv3dConfig::padded((0, 0, 0)), [2, 5, 4, 3, 6], 1),
+        ] {
+            let x = seq(&shape, 0.1);
+            let w = seq(&[4, shape[1], kernel, kernel, kernel], 0.05);
+            let b = seq(&[4], 0.3);
+            let tracked = Conv3d::new(
+                Var::from_tensor(&w).unwrap().as_tensor().clone(),
+                Some(b.clone()),
+                cfg,
+            );
+            let fused = Conv3d::new(w.clone(), Some(b.clone()), cfg);
+            let want = naive(&x, &w, &b, cfg);
+            for relu in [false, true] {
+                let slow = if relu {
+                    tracked.forward_relu(&x)
+                } else {
+                    tracked.forward(&x)
+                }
+                .unwrap();
+                assert!(slow.track_op(), "the Var weight takes the autograd path");
+                let slow = slow.flatten_all().unwrap().to_vec1::<f32>().unwrap();
+                for block_floats in [1, FusedConv3d::BLOCK_FLOATS] {
+                    let op = FusedConv3d {
+                        im2col: fused.im2col_op().unwrap(),
+                        relu,
+                        block_floats,
+                    };
+                    let y = x.apply_op3_no_bwd(&w, &b, &op).unwrap();
+                    assert_eq!(y.dims(), &tracked.forward(&x).unwrap().dims()[..]);
+                    let got = y.flatten_all().unwrap().to_vec1::<f32>().unwrap();
+                    for ((g, s), d) in got.iter().zip(&slow).zip(&want) {
+                        let d = if relu { d.max(0.0) } else { *d };
+                        assert!((g - s).abs() < 1e-5, "{cfg:?} relu {relu}: {g} vs {s}");
+                        assert!((g - d).abs() < 1e-4, "{cfg:?} relu {relu}: {g} vs {d}");
+                    }
+                }
+            }
+            // forward_relu on plain tensors takes the fused op.
+            let y = fused.forward_relu(&x).unwrap();
+            assert!(!y.track_op());
+            let v = y.flatten_all().unwrap().to_vec1::<f32>().unwrap();
+            assert!(v.iter().all(|v| *v >= 0.0) && v.iter().any(|v| *v > 0.0));
+        }
+    }
+
+    #[test]
+    fn fused_inference_bits_do_not_depend_on_the_thread_count() {
+        let x = seq(&[1, 8, 6, 20, 20], 0.01);
+        let w = seq(&[32, 8, 3, 3, 3], 0.02);
+        let b = seq(&[32], 0.1);
+        let conv = Conv3d::new(w, Some(b), Conv3dConfig::default());
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| conv.forward_relu(&x).unwrap())
+                .flatten_all()
+                .unwrap()
+                .to_vec1::<f32>()
+                .unwrap()
+        };
+        let one = run(1);
+        assert_eq!(one, run(2));
+        assert_eq!(one, run(3));
     }
 
     #[test]

@@ -71,24 +71,17 @@ struct Unit {
 
 impl Unit {
     fn forward(&self, x: &Tensor, relu: bool) -> candle_core::Result<Tensor> {
-        let (b, c, t, h, w) = x.dims5()?;
-        let y = if self.kernel == 1 && self.stride == 1 {
-            // A 1x1x1 convolution is a plain matrix product over the channels.
-            let o = self.conv.weight().dim(0)?;
-            let wm = self.conv.weight().reshape((o, c))?;
-            let y = wm.broadcast_matmul(&x.reshape((b, c, t * h * w))?)?;
-            let y = match self.conv.bias() {
-                Some(bias) => y.broadcast_add(&bias.reshape((1, o, 1))?)?,
-                None => y,
-            };
-            y.reshape((b, o, t, h, w))?
+        let (_, _, t, h, w) = x.dims5()?;
+        let (k, s) = (self.kernel, self.stride);
+        // TF "SAME" depends on the input; a 1x1x1 unit pads nothing, and
+        // Conv3d runs it as a plain matrix product.
+        let cfg = Conv3dConfig::tf_same((k, k, k), (s, s, s), (t, h, w));
+        let conv = Conv3d::new(self.conv.weight().clone(), self.conv.bias().cloned(), cfg);
+        if relu {
+            conv.forward_relu(x)
         } else {
-            let k = self.kernel;
-            let s = self.stride;
-            let cfg = Conv3dConfig::tf_same((k, k, k), (s, s, s), (t, h, w));
-            Conv3d::new(self.conv.weight().clone(), self.conv.bias().cloned(), cfg).forward(x)?
-        };
-        if relu { y.relu() } else { Ok(y) }
+            conv.forward(x)
+        }
     }
 }
 

@@ -94,6 +94,26 @@ fn taps_have_their_widths_and_agree_with_each_other() {
     assert!(d.to_scalar::<f32>().unwrap() < 1e-6);
 }
 
+/// A batch on the candle backend gives each clip's pool5 the bits it gets
+/// alone: the fused convolutions run clip by clip, their im2col blocks and
+/// gemm shapes set by one clip's shape.
+#[test]
+fn a_batch_gives_each_clips_pool5_the_bits_it_gets_alone() {
+    let cfg = small();
+    let vb = init::random_var_builder(&cfg, 4, &Device::Cpu).unwrap();
+    let net = C3d::new(cfg, vb).unwrap().with_onednn(None).unwrap();
+    let x = Tensor::rand(0f32, 1.0, (5, 3, 16, 32, 32), &Device::Cpu).unwrap();
+    let batch = net.forward_taps(&x, &[Tap::Pool5]).unwrap();
+    for i in 0..5 {
+        let one = net
+            .forward_taps(&x.narrow(0, i, 1).unwrap(), &[Tap::Pool5])
+            .unwrap();
+        let a = batch[&Tap::Pool5].get(i).unwrap().to_vec1::<f32>().unwrap();
+        let b = one[&Tap::Pool5].get(0).unwrap().to_vec1::<f32>().unwrap();
+        assert_eq!(a, b, "clip {i}");
+    }
+}
+
 #[test]
 fn same_seed_same_weights_other_seed_other_weights() {
     let cfg = small();
