@@ -556,8 +556,10 @@ impl CustomOp3 for FusedConv3d {
                 while t0 < to {
                     let ots = t0..(t0 + per_block).min(to);
                     let cols = ots.len() * frame;
-                    let rhs = if op.pointwise() {
-                        &xb[t0 * frame..]
+                    // The right-hand side and its row stride: the input
+                    // itself (the whole frame axis), or the im2col block.
+                    let (rhs, rhs_rs) = if op.pointwise() {
+                        (&xb[t0 * frame..], n)
                     } else {
                         // Grown to the largest block seen, never shrunk;
                         // im2col zeroes the part it fills.
@@ -565,11 +567,8 @@ impl CustomOp3 for FusedConv3d {
                             col.resize(k * cols, 0.0);
                         }
                         im2col_f32(xb, one, op, ots.clone(), true, &mut col[..k * cols]);
-                        &col[..]
+                        (&col[..], cols)
                     };
-                    // Row stride of the right-hand side: the whole frame
-                    // axis for the input itself, the block's for im2col.
-                    let rhs_rs = if op.pointwise() { n } else { cols };
                     let dst = &mut out[bi * o * n + t0 * frame..];
                     // SAFETY: dst holds o rows of n floats from the block's
                     // first column (row stride n, the block `cols` wide,
