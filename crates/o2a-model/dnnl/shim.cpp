@@ -29,6 +29,25 @@ engine& cpu() {
     return e;
 }
 
+// Every primitive is created under this one lock. oneDNN 2.6.3 (Debian's)
+// sometimes makes a wrong convolution when two threads create convolutions
+// at once, inference or training ones: every later run of it is wrong, in
+// f32 and bf16 alike (relative errors from 0.8 to 1e37, from garbage reads).
+// Measured on Zen 4 (brgconv:avx512_core and avx512_core_bf16) with the
+// test `concurrent_creation_gives_correct_primitives` (6 threads creating
+// 3-channel stems, C3D's and I3D's first layer, and training convolutions):
+// 39 of 100 runs failed unlocked; 13 of 100 with only inference
+// convolutions locked (training ones still created beside them); 0 of 100
+// with inference and training convolutions locked, and 0 of 300 with every
+// creation locked. Where in the library the race lies was not found.
+// Reorders were not seen to race but take the lock too: creation happens
+// once per layer and shape, so serialising it costs next to nothing, and
+// executions (the per-clip work) still run concurrently.
+std::mutex& creation_mu() {
+    static std::mutex mu;
+    return mu;
+}
+
 void set_err(char* err, size_t n, const std::string& msg) {
     if (err && n) {
         std::strncpy(err, msg.c_str(), n - 1);
@@ -99,6 +118,7 @@ o2a_dnnl_conv* o2a_dnnl_conv_create(const int64_t* src_dims, int64_t oc, const i
                                     const int64_t* pad_r, const float* w, const float* b,
                                     int act, int64_t groups, int bf16, int act_bf16, char* err,
                                     size_t errlen) {
+    std::lock_guard<std::mutex> creating(creation_mu());
     try {
         memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
         memory::dims dst;
@@ -231,6 +251,7 @@ struct o2a_dnnl_pool {
 o2a_dnnl_pool* o2a_dnnl_pool_create(const int64_t* src_dims, const int64_t* kernel,
                                     const int64_t* stride, const int64_t* pad_l,
                                     const int64_t* pad_r, int bf16, char* err, size_t errlen) {
+    std::lock_guard<std::mutex> creating(creation_mu());
     try {
         memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};
         memory::dims dst = {src_dims[0], src_dims[1], 0, 0, 0};
@@ -294,6 +315,7 @@ o2a_dnnl_reorder* o2a_dnnl_reorder_create(int ndims, const int64_t* dims,
                                           const int64_t* src_strides, int src_bf16,
                                           const int64_t* dst_strides, int dst_bf16, char* err,
                                           size_t errlen) {
+    std::lock_guard<std::mutex> creating(creation_mu());
     try {
         memory::dims d(dims, dims + ndims);
         auto dt = [](int b) { return b ? memory::data_type::bf16 : memory::data_type::f32; };
@@ -338,6 +360,7 @@ struct o2a_dnnl_concat {
 // channels) along the channels, f32 or bf16.
 o2a_dnnl_concat* o2a_dnnl_concat_create(int64_t n, const int64_t* dims, int bf16, char* err,
                                         size_t errlen) {
+    std::lock_guard<std::mutex> creating(creation_mu());
     try {
         auto dt = bf16 ? memory::data_type::bf16 : memory::data_type::f32;
         std::vector<memory::desc> srcs;
@@ -476,6 +499,7 @@ o2a_dnnl_conv_train* o2a_dnnl_conv_train_create(const int64_t* src_dims, int64_t
                                                 const int64_t* kernel, const int64_t* stride,
                                                 const int64_t* pad_l, const int64_t* pad_r,
                                                 char* err, size_t errlen) {
+    std::lock_guard<std::mutex> creating(creation_mu());
     try {
         TrainThreads pin;  // oneDNN fixes its work split when the primitive is made
         memory::dims src = {src_dims[0], src_dims[1], src_dims[2], src_dims[3], src_dims[4]};

@@ -375,11 +375,23 @@ mod tests {
             size: 64,
             frames: 2,
         };
+        // Seeded weights and a fixed input: with candle's unseeded ones a
+        // 1e-3 gradient bound failed about once in 100 runs (1.4e-3, ReLUs
+        // flipping near zero); with these the ratio is 6e-7 (1.6e-6 over
+        // seeds 0-7), so the bound is 1e-4.
         let dev = Device::Cpu;
-        let varmap = candle_nn::VarMap::new();
-        let vb = VarBuilder::from_varmap(&varmap, DType::F32, &dev);
+        let seed = 0;
+        let (varmap, vb) = crate::init::random_var_map_for(
+            &cfg.param_shapes(),
+            seed,
+            crate::init::Init::Glorot,
+            &dev,
+        )
+        .unwrap();
         let net = FrameCnn::new(cfg, vb, &dev).unwrap();
-        let x = Tensor::randn(0f32, 1.0, (3, 3, 64, 64), &dev).unwrap();
+        let n = 3 * 3 * 64 * 64;
+        let x: Vec<f32> = (0..n).map(|i| (i as f32 * 0.7311).sin() * 1.7).collect();
+        let x = Tensor::from_vec(x, (3, 3, 64, 64), &dev).unwrap();
         let a = net.forward(&x).unwrap();
         let b = net.forward_train(&x).unwrap();
         let max_abs = |t: &Tensor| -> f32 {
@@ -399,7 +411,7 @@ mod tests {
             let (da, db) = (ga.get(&var).unwrap(), gb.get(&var).unwrap());
             let (d, m) = (max_abs(&(da - db).unwrap()), max_abs(da));
             assert!(m > 0.0);
-            assert!(d <= 1e-3 * m, "{d} of {m}");
+            assert!(d <= 1e-4 * m, "{d} of {m}");
         }
     }
 

@@ -613,3 +613,77 @@ fn training_conv_bits_do_not_depend_on_the_thread_count() {
     assert_eq!(bits(&one.1), bits(&two.1), "backward data");
     assert_eq!(bits(&one.2), bits(&two.2), "backward weights");
 }
+
+/// Threads creating primitives at once get primitives that compute the
+/// convolution. Without the shim's creation lock, oneDNN 2.6.3 now and then
+/// made a 3-channel stem convolution (the shape of C3D's and I3D's first
+/// layer) whose every run was wrong, with relative errors from 0.9 to 1e36,
+/// when other threads were creating primitives at the same moment (see
+/// `o2a_dnnl_conv_create` in dnnl/shim.cpp for the measurements). Every
+/// shape here is new, so each creation generates its kernels (no cache hit).
+#[test]
+fn concurrent_creation_gives_correct_primitives() {
+    const ITERS: usize = 12;
+    let precisions: Vec<(Precision, f32)> = conv_precisions(1e-5, 2e-2);
+    std::thread::scope(|s| {
+        for t in 0..6 {
+            let precisions = &precisions;
+            s.spawn(move || {
+                for i in 0..ITERS {
+                    let w = 9 + t * ITERS + i; // a shape no other creation has
+                    if i % 3 == 2 {
+                        // a training convolution, its forward against candle
+                        let src = [1, 4, 3, 5, w];
+                        let shape = TrainShape {
+                            src,
+                            weight: [8, 4, 3, 3, 3],
+                            stride: [1; 3],
+                            pad_before: [1; 3],
+                            pad_after: [1; 3],
+                        };
+                        let x = seq(src.iter().product(), 7, 0.05);
+                        let wt = seq(8 * 4 * 27, 5, 0.03);
+                        let b = seq(8, 3, 0.1);
+                        let (want, dims) =
+                            candle_conv_ndhwc(&x, src, &wt, &b, [3; 3], [1; 3], [1; 3], [1; 3]);
+                        let y = DnnlTrainConv::new(shape)
+                            .unwrap()
+                            .forward(&x, &wt, &b)
+                            .unwrap();
+                        let y: Vec<f32> = y.iter().map(|v| v.max(0.0)).collect();
+                        let got = to_ndhwc(&y, [dims[0], dims[1], dims[2], dims[3], dims[4]]);
+                        let err = rel_err(&got, &want);
+                        assert!(err <= 1e-5, "training {src:?}: relative error {err:.2e}");
+                        continue;
+                    }
+                    let (precision, tol) = precisions[(t + i) % precisions.len()];
+                    let src = [1, 3, 9, 17, w];
+                    let x = seq(3 * 9 * 17 * w, 7, 0.05);
+                    let wt = seq(8 * 3 * 343, 5, 0.02);
+                    let b = seq(8, 3, 0.1);
+                    let (k, st, pl, pr) = ([7; 3], [2; 3], [2; 3], [3; 3]);
+                    let (want, _) = candle_conv_ndhwc(&x, src, &wt, &b, k, st, pl, pr);
+                    let shape = ConvShape {
+                        src,
+                        out_channels: 8,
+                        kernel: k,
+                        stride: st,
+                        pad_before: pl,
+                        pad_after: pr,
+                        act: Activation::Relu,
+                        groups: 1,
+                        precision,
+                        io: Dt::of(precision),
+                    };
+                    let conv = DnnlInputConv::new(shape, &wt, &b).unwrap();
+                    let xt = Tensor::from_vec(x, (1, 3, 9, 17, w), &Device::Cpu).unwrap();
+                    let err = rel_err(&conv.apply(&xt).unwrap().v.to_f32(), &want);
+                    assert!(
+                        err <= tol,
+                        "{precision:?} stem {src:?}: relative error {err:.2e}"
+                    );
+                }
+            });
+        }
+    });
+}
