@@ -48,6 +48,32 @@ fn candle_conv_ndhwc(
     (want, dims)
 }
 
+/// A convolution with a fused ReLU, ungrouped: the shape most tests check.
+#[allow(clippy::too_many_arguments)]
+fn relu_conv(
+    src: [usize; 5],
+    out_channels: usize,
+    kernel: [usize; 3],
+    stride: [usize; 3],
+    pad_before: [usize; 3],
+    pad_after: [usize; 3],
+    precision: Precision,
+    io: Dt,
+) -> ConvShape {
+    ConvShape {
+        src,
+        out_channels,
+        kernel,
+        stride,
+        pad_before,
+        pad_after,
+        act: Activation::Relu,
+        groups: 1,
+        precision,
+        io,
+    }
+}
+
 /// `max |got - want| / max |want|`.
 fn rel_err(got: &[f32], want: &[f32]) -> f32 {
     let scale = want.iter().fold(0f32, |m, v| m.max(v.abs()));
@@ -102,18 +128,7 @@ fn matches_candle_conv3d() {
         let b = seq(oc, 3, 0.1);
         let (want, dims) = candle_conv_ndhwc(&x, src, &wt, &b, k, s, pl, pr);
         for (precision, tol) in conv_precisions(1e-5, 2e-2) {
-            let shape = ConvShape {
-                src,
-                out_channels: oc,
-                kernel: k,
-                stride: s,
-                pad_before: pl,
-                pad_after: pr,
-                act: Activation::Relu,
-                groups: 1,
-                precision,
-                io: Dt::F32,
-            };
+            let shape = relu_conv(src, oc, k, s, pl, pr, precision, Dt::F32);
             let conv = DnnlConv::new(shape, &wt, &b).unwrap();
             assert_eq!(conv.dst_dims.to_vec(), dims);
             let got = f32s(conv.apply(&Data::F32(to_ndhwc(&x, src))).unwrap());
@@ -424,18 +439,16 @@ fn space_to_depth_input_conv_matches_candle() {
         let xt = Tensor::from_vec(x.clone(), (n, c, d, h, w), &Device::Cpu).unwrap();
         let (want, wd) = candle_conv_ndhwc(&x, src, &wt, &b, [k; 3], [2; 3], pl, pr);
         for (precision, tol) in conv_precisions(1e-5, 2e-2) {
-            let shape = ConvShape {
+            let shape = relu_conv(
                 src,
-                out_channels: oc,
-                kernel: [k; 3],
-                stride: [2; 3],
-                pad_before: pl,
-                pad_after: pr,
-                act: Activation::Relu,
-                groups: 1,
+                oc,
+                [k; 3],
+                [2; 3],
+                pl,
+                pr,
                 precision,
-                io: Dt::of(precision),
-            };
+                Dt::of(precision),
+            );
             let conv = DnnlInputConv::new(shape, &wt, &b).unwrap();
             let rearranged = conv.conv.src_dims[1] == 8 * c;
             assert_eq!(
@@ -663,18 +676,7 @@ fn concurrent_creation_gives_correct_primitives() {
                     let b = seq(8, 3, 0.1);
                     let (k, st, pl, pr) = ([7; 3], [2; 3], [2; 3], [3; 3]);
                     let (want, _) = candle_conv_ndhwc(&x, src, &wt, &b, k, st, pl, pr);
-                    let shape = ConvShape {
-                        src,
-                        out_channels: 8,
-                        kernel: k,
-                        stride: st,
-                        pad_before: pl,
-                        pad_after: pr,
-                        act: Activation::Relu,
-                        groups: 1,
-                        precision,
-                        io: Dt::of(precision),
-                    };
+                    let shape = relu_conv(src, 8, k, st, pl, pr, precision, Dt::of(precision));
                     let conv = DnnlInputConv::new(shape, &wt, &b).unwrap();
                     let xt = Tensor::from_vec(x, (1, 3, 9, 17, w), &Device::Cpu).unwrap();
                     let err = rel_err(&conv.apply(&xt).unwrap().v.to_f32(), &want);
