@@ -376,9 +376,9 @@ mod tests {
             frames: 2,
         };
         // Seeded weights and a fixed input: with candle's unseeded ones a
-        // 1e-3 gradient bound failed about once in 100 runs (1.4e-3, ReLUs
-        // flipping near zero); with these the ratio is 6e-7 (1.6e-6 over
-        // seeds 0-7), so the bound is 1e-4.
+        // 1e-3 gradient bound failed about once in 100 runs (1.4e-3); with
+        // these the ratio is 6e-7 (1.6e-6 over seeds 0-7), so the bound is
+        // 1e-4.
         let dev = Device::Cpu;
         let seed = 0;
         let (varmap, vb) = crate::init::random_var_map_for(

@@ -628,12 +628,10 @@ fn training_conv_bits_do_not_depend_on_the_thread_count() {
 }
 
 /// Threads creating primitives at once get primitives that compute the
-/// convolution. Without the shim's creation lock, oneDNN 2.6.3 now and then
-/// made a 3-channel stem convolution (the shape of C3D's and I3D's first
-/// layer) whose every run was wrong, with relative errors from 0.9 to 1e36,
-/// when other threads were creating primitives at the same moment (see
-/// `o2a_dnnl_conv_create` in dnnl/shim.cpp for the measurements). Every
-/// shape here is new, so each creation generates its kernels (no cache hit).
+/// convolution: the shim's creation lock (`creation_mu` in dnnl/shim.cpp,
+/// which gives the failure rates without it). The stems are 3-channel, the
+/// shape of C3D's and I3D's first layer. Every shape here is new, so each
+/// creation generates its kernels (no primitive-cache hit).
 #[test]
 fn concurrent_creation_gives_correct_primitives() {
     const ITERS: usize = 12;
