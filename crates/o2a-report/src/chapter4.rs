@@ -130,20 +130,13 @@ pub(crate) fn write_chapter(
         // within the method and averaged over its runs (rewards of different
         // extractors have different scales), and the oracle's completion.
         for r in &all_runs {
-            let text = read_text(&r.dir.join("episodes.csv"))?;
             let mut acc: BTreeMap<(String, usize), (f64, usize)> = BTreeMap::new();
             let mut per_method: BTreeMap<String, Vec<(usize, f64)>> = BTreeMap::new();
-            for line in text.lines().skip(1) {
-                let f: Vec<&str> = line.split(',').collect();
-                if f.len() < 4 {
-                    continue;
-                }
-                if let (Ok(ep), Ok(rw)) = (f[2].parse::<usize>(), f[3].parse::<f64>()) {
-                    per_method
-                        .entry(f[0].to_string())
-                        .or_default()
-                        .push((ep, rw));
-                }
+            for e in read_episodes(r)? {
+                per_method
+                    .entry(e.method)
+                    .or_default()
+                    .push((e.episode, e.reward));
             }
             for (m, v) in &per_method {
                 let (lo, hi) = v.iter().fold((f64::MAX, f64::MIN), |(a, b), (_, x)| {
@@ -293,15 +286,37 @@ pub(crate) fn write_chapter(
     let p = out.join("table_4_5.csv");
     write(&p, &csv)?;
     written.files.push(p);
-    readme.push_str(
-        "Tables: [Table 4.5](table_4_5.md) ([CSV](table_4_5.csv)).\n\nPer-experiment tables:\n\n",
-    );
+    readme.push_str("Tables: [Table 4.5](table_4_5.md) ([CSV](table_4_5.csv)).\n\n");
+    let mut pages = String::new();
+    // (from episode 0, figures) of the canonical runs and of their
+    // simulated-demonstration variants: Fig 4.7's bars.
+    let (mut real, mut simulated) = ((0, 0), (0, 0));
     for s in sims {
         let p = out.join(format!("{}.md", s.name));
-        write(&p, &s.table_md)?;
+        let (section, first, total) = best_episodes_section(s)?;
+        write(&p, &format!("{}{section}", s.table_md))?;
         written.files.push(p);
-        readme.push_str(&format!("- [{}]({}.md)\n", s.name, s.name));
+        pages.push_str(&format!("- [{}]({}.md)\n", s.name, s.name));
+        let acc = if s.canonical {
+            Some(&mut real)
+        } else if s.simulated_demo() {
+            Some(&mut simulated)
+        } else {
+            None
+        };
+        if let Some(acc) = acc {
+            acc.0 += first;
+            acc.1 += total;
+        }
     }
+    if real.1 + simulated.1 > 0 {
+        readme.push_str(&format!(
+            "Where Fig 4.7's completion figures come from (each top run's highest-reward episode; each page below lists them): {} of {} from episode 0 in the runs from the real demonstrations, {} of {} in those from the simulator's. Under the sparse reward, episode 0 is taken before any reward reaches the learner, so those figures do not depend on the reward.\n\n",
+            real.0, real.1, simulated.0, simulated.1
+        ));
+    }
+    readme.push_str("Per-experiment tables:\n\n");
+    readme.push_str(&pages);
 
     Ok(claims)
 }
@@ -451,6 +466,112 @@ fn in_table_order<'a>(names: impl Iterator<Item = &'a String>) -> Vec<String> {
 /// manipulator path, from `trajectories.csv`; and the learning world's goal
 /// from `world.json`.
 pub(crate) type EpisodePaths = BTreeMap<(String, usize, usize), EpisodePath>;
+
+/// One row of a sim run's `episodes.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct EpisodeRow {
+    pub method: String,
+    pub run: usize,
+    pub episode: usize,
+    pub reward: f64,
+    pub completion: f64,
+}
+
+/// The rows of `episodes.csv` (`method,run,episode,reward,completion,...`);
+/// a line that does not parse is left out.
+pub(crate) fn read_episodes(r: &SimRun) -> Result<Vec<EpisodeRow>, ReportError> {
+    let text = read_text(&r.dir.join("episodes.csv"))?;
+    Ok(text
+        .lines()
+        .skip(1)
+        .filter_map(|line| {
+            let f: Vec<&str> = line.split(',').collect();
+            Some(EpisodeRow {
+                method: f.first()?.to_string(),
+                run: f.get(1)?.parse().ok()?,
+                episode: f.get(2)?.parse().ok()?,
+                reward: f.get(3)?.parse().ok()?,
+                completion: f.get(4)?.parse().ok()?,
+            })
+        })
+        .collect())
+}
+
+/// Which episode each top run's completion figure comes from: its
+/// highest-reward episode (the first of equals, as the learner keeps it),
+/// for the runs `metrics.csv` lists as top (`top_completion`). Under the
+/// sparse reward, episode 0 is taken wholly before its one reward arrives,
+/// so it is the same under every reward and shift (same seed); the section
+/// says how many figures come from it. Returns the section and (figures from
+/// episode 0, figures) where the reward is sparse, else (0, 0).
+fn best_episodes_section(r: &SimRun) -> Result<(String, usize, usize), ReportError> {
+    let episodes = read_episodes(r)?;
+    let mut body = String::new();
+    let (mut from_first, mut total) = (0, 0);
+    for method in in_table_order(r.rows.iter().map(|x| &x.variant)) {
+        let top: Vec<&MetricRow> = r
+            .rows
+            .iter()
+            .filter(|x| x.variant == method && x.metric == "top_completion")
+            .collect();
+        if top.is_empty() {
+            continue;
+        }
+        let mut cells = vec![];
+        let mut first_here = 0;
+        for t in &top {
+            let best = episodes
+                .iter()
+                .filter(|e| e.method == method && e.run == t.seed as usize)
+                .fold(None::<&EpisodeRow>, |b, e| match b {
+                    Some(b) if b.reward >= e.reward => Some(b),
+                    _ => Some(e),
+                });
+            let Some(best) = best else {
+                cells.push(format!("run {}: not in episodes.csv", t.seed));
+                continue;
+            };
+            // episodes.csv rounds to 6 decimals.
+            if (best.completion - t.value).abs() > 1e-5 {
+                cells.push(format!(
+                    "run {}: episode {} of completion {:.3}, but the table's figure is {:.3}",
+                    t.seed, best.episode, best.completion, t.value
+                ));
+                continue;
+            }
+            first_here += usize::from(best.episode == 0);
+            cells.push(format!(
+                "run {}: episode {} ({:.3})",
+                t.seed, best.episode, best.completion
+            ));
+        }
+        from_first += first_here;
+        total += top.len();
+        body.push_str(&format!(
+            "| {method} | {} | {first_here} of {} |\n",
+            cells.join("; "),
+            top.len()
+        ));
+    }
+    if body.is_empty() {
+        return Ok((String::new(), 0, 0));
+    }
+    let mut md = String::from(
+        "\n## Where the completion figures come from\n\nEach top run's task completion is that of its highest-reward episode (§4.3.2). Those episodes:\n\n| method | top run: best episode (completion) | from episode 0 |\n|---|---|---|\n",
+    );
+    md.push_str(&body);
+    if r.sparse && from_first > 0 {
+        md.push_str(&format!(
+            "\n{from_first} of these {total} figures come from episode 0. Under the sparse reward its every action is taken before its one reward reaches the learner, so episode 0 is the same under every reward and shift (same seed): such a figure measures the initial actor and its exploration noise, not what the reward taught.\n"
+        ));
+    }
+    let counts = if r.sparse {
+        (from_first, total)
+    } else {
+        (0, 0)
+    };
+    Ok((md, counts.0, counts.1))
+}
 
 /// An episode's reward and its manipulator path.
 pub(crate) type EpisodePath = (f64, Vec<(f64, f64)>);

@@ -78,6 +78,8 @@ struct SimRun {
     dir: PathBuf,
     rows: Vec<MetricRow>,
     table_md: String,
+    /// One reward per episode, at its end (the thesis's setting).
+    sparse: bool,
 }
 
 impl SimRun {
@@ -416,6 +418,7 @@ pub fn generate(
                 shift,
                 dir,
                 table_md,
+                sparse: sim.reward == o2a_experiment::RewardMode::Sparse,
             });
         } else if !table_md.is_empty() {
             analyses.push((name, dir, table_md));

@@ -349,6 +349,65 @@ fn a_companion_runs_own_taps_get_their_trajectory_maps() {
     );
 }
 
+/// Each sim run's page says which episode each top run's completion comes
+/// from (the first highest-reward one) and counts those from episode 0.
+#[test]
+fn a_sim_page_names_the_episode_behind_each_completion_figure() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    fake_sim_run_of(&results, "reach", "I", "o2a_pool5", 0.8, 0.6);
+    // o2a_pool5's run 1: episodes 1 and 2 share the highest reward, the
+    // first is kept (completion 0.6); the oracle's best is its episode 0.
+    std::fs::write(
+        results.join("sim_reach_I/seed0/episodes.csv"),
+        "method,run,episode,reward,completion,noise_scale\n\
+         o2a_pool5,1,0,-1.0,0.100000,1.0\n\
+         o2a_pool5,1,1,-0.5,0.600000,0.9\n\
+         o2a_pool5,1,2,-0.5,0.300000,0.8\n\
+         o2a_pool5,0,0,-0.1,0.950000,1.0\n\
+         oracle,1,0,-0.1,0.900000,1.0\n\
+         oracle,1,1,-0.2,0.500000,0.9\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    o2a_report::generate(&results, &out, &reference).unwrap();
+    let page = std::fs::read_to_string(out.join("sim_reach_I.md")).unwrap();
+    assert!(
+        page.contains("| o2a_pool5 | run 1: episode 1 (0.600) | 0 of 1 |"),
+        "{page}"
+    );
+    assert!(
+        page.contains("| oracle | run 1: episode 0 (0.900) | 1 of 1 |"),
+        "{page}"
+    );
+    assert!(
+        page.contains("1 of these 2 figures come from episode 0."),
+        "{page}"
+    );
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains("1 of 2 from episode 0 in the runs from the real demonstrations, 0 of 0 in those from the simulator's."),
+        "{readme}"
+    );
+    // A figure its episodes do not bear out is said so, not counted.
+    std::fs::write(
+        results.join("sim_reach_I/seed0/episodes.csv"),
+        "method,run,episode,reward,completion,noise_scale\n\
+         o2a_pool5,1,0,-1.0,0.100000,1.0\n",
+    )
+    .unwrap();
+    o2a_report::generate(&results, &out, &reference).unwrap();
+    let page = std::fs::read_to_string(out.join("sim_reach_I.md")).unwrap();
+    assert!(
+        page.contains("run 1: episode 0 of completion 0.100, but the table's figure is 0.600"),
+        "{page}"
+    );
+    assert!(
+        page.contains("| oracle | run 1: not in episodes.csv | 0 of 1 |"),
+        "{page}"
+    );
+}
+
 #[test]
 fn the_layout_verdict_names_each_task_and_counts_the_failures() {
     let tmp = tempfile::tempdir().unwrap();
