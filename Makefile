@@ -169,7 +169,7 @@ bench: $(O2A)
 	$(O2A) bench train --repeats 5 --out $(BENCH)/train.csv
 	$(O2A) bench env --task push --shift I --out $(BENCH)/env.csv
 	$(O2A) env xml --task push --shift I > target/bench-env.xml
-	python3 scripts/bench_mujoco_py.py target/bench-env.xml $(BENCH)/env.csv 2000 push I
+	python3 scripts/bench_mujoco_py.py target/bench-env.xml $(BENCH)/env.csv 2000 push I $(BENCH)/env.render.json
 	$(O2A) bench ddpg --out $(BENCH)/ddpg.csv
 	$(O2A) bench serve --extractor hog,i3d --trials 20 --out $(BENCH)/serve.csv
 	python3 scripts/bench_table.py $(BENCH)
