@@ -501,8 +501,9 @@ pub(crate) fn read_episodes(r: &SimRun) -> Result<Vec<EpisodeRow>, ReportError> 
 /// highest-reward episode (the first of equals, as the learner keeps it),
 /// for the runs `metrics.csv` lists as top (`top_completion`). Under the
 /// sparse reward, episode 0 is taken wholly before its one reward arrives,
-/// so it is the same under every reward and shift (same seed); the section
-/// says how many figures come from it. Returns the section and (figures from
+/// so the reward cannot have shaped it (with the same seed it repeats under
+/// every shift that leaves the learner's world as it is); the section says
+/// how many figures come from it. Returns the section and (figures from
 /// episode 0, figures) where the reward is sparse, else (0, 0).
 fn best_episodes_section(r: &SimRun) -> Result<(String, usize, usize), ReportError> {
     let episodes = read_episodes(r)?;
@@ -562,7 +563,7 @@ fn best_episodes_section(r: &SimRun) -> Result<(String, usize, usize), ReportErr
     md.push_str(&body);
     if r.sparse && from_first > 0 {
         md.push_str(&format!(
-            "\n{from_first} of these {total} figures come from episode 0. Under the sparse reward its every action is taken before its one reward reaches the learner, so episode 0 is the same under every reward and shift (same seed): such a figure measures the initial actor and its exploration noise, not what the reward taught.\n"
+            "\n{from_first} of these {total} figures come from episode 0. Under the sparse reward every action of episode 0 is taken before its one reward reaches the learner, so the reward cannot have shaped it: such a figure measures the initial actor and its exploration noise, not what the reward taught.\n"
         ));
     }
     let counts = if r.sparse {
