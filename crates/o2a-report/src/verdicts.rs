@@ -179,41 +179,55 @@ pub(crate) fn write_verdicts(
     }
     // §4.3.6: under a changed layout the demonstration shows another task, so
     // O2A should fail: we call a run a failure where O2A's completion is
-    // below half the oracle's under the same layout.
-    let mut layout: Vec<(Task, Shift, &str, f64, f64)> = sims
-        .iter()
-        .filter(|s| s.canonical && s.shift.is_layout())
-        .filter_map(|s| {
-            let m = crate::primary_o2a(&s.rows)?;
-            Some((
-                s.task,
-                s.shift,
-                m,
-                metric(&s.rows, m, "completion_mean")?,
-                metric(&s.rows, "oracle", "completion_mean")?,
-            ))
-        })
-        .collect();
-    layout.sort_by_key(|(t, s, ..)| (t.name(), s.name()));
-    readme.push_str("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | ");
-    readme.push_str(&if layout.is_empty() {
-        "not yet run |\n".to_string()
-    } else {
-        let fails = layout.iter().filter(|(_, _, _, o, k)| *o < 0.5 * k).count();
-        format!(
-            "{} (ours: {fails} of {} fail; {}) |\n",
-            if fails == layout.len() {
-                "holds"
-            } else {
-                "does not hold"
-            },
-            layout.len(),
-            layout
-                .iter()
-                .map(|(t, s, m, o, k)| format!("{t} {s} {m} {o:.3} vs oracle {k:.3}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    });
+    // below half the oracle's under the same layout. Judged on the runs from
+    // the real demonstrations, and apart on those from the simulator's.
+    let kinds: [(&str, fn(&SimRun) -> bool); 2] = [
+        ("", |s| s.canonical),
+        (
+            ", from the simulator's demonstration",
+            SimRun::simulated_demo,
+        ),
+    ];
+    for (label, kind) in kinds {
+        let mut layout: Vec<(Task, Shift, &str, f64, f64)> = sims
+            .iter()
+            .filter(|s| kind(s) && s.shift.is_layout())
+            .filter_map(|s| {
+                let m = crate::primary_o2a(&s.rows)?;
+                Some((
+                    s.task,
+                    s.shift,
+                    m,
+                    metric(&s.rows, m, "completion_mean")?,
+                    metric(&s.rows, "oracle", "completion_mean")?,
+                ))
+            })
+            .collect();
+        // The simulated-demonstration line only where such runs exist.
+        if layout.is_empty() && !label.is_empty() {
+            continue;
+        }
+        layout.sort_by_key(|(t, s, ..)| (t.name(), s.name()));
+        readme.push_str(&format!("| Layout shifts L-L / L-R{label}: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | "));
+        readme.push_str(&if layout.is_empty() {
+            "not yet run |\n".to_string()
+        } else {
+            let fails = layout.iter().filter(|(_, _, _, o, k)| *o < 0.5 * k).count();
+            format!(
+                "{} (ours: {fails} of {} fail; {}) |\n",
+                if fails == layout.len() {
+                    "holds"
+                } else {
+                    "does not hold"
+                },
+                layout.len(),
+                layout
+                    .iter()
+                    .map(|(t, s, m, o, k)| format!("{t} {s} {m} {o:.3} vs oracle {k:.3}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        });
+    }
     Ok(())
 }

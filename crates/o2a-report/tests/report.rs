@@ -422,6 +422,20 @@ fn the_layout_verdict_names_each_task_and_counts_the_failures() {
         readme.contains("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | does not hold (ours: 1 of 2 fail; push LR o2a_pool5 0.200 vs oracle 0.900, reach LL o2a_pool5 0.600 vs oracle 0.900) |"),
         "{readme}"
     );
+    // No simulated-demonstration layout run: no line for them.
+    assert!(
+        !readme.contains("L-L / L-R, from the simulator's"),
+        "{readme}"
+    );
+    // A layout run from the simulator's demonstration is judged apart.
+    fake_sim_run_with(&results, "push", "LL_simdemo", 0.1, 0.3);
+    o2a_report::generate(&results, &out, &reference).unwrap();
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains("| Layout shifts L-L / L-R, from the simulator's demonstration: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | holds (ours: 1 of 1 fail; push LL o2a_pool5 0.300 vs oracle 0.900) |"),
+        "{readme}"
+    );
+    assert!(readme.contains("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | does not hold (ours: 1 of 2 fail;"), "{readme}");
 }
 
 /// Width and height from a PNG's IHDR chunk.
