@@ -7,6 +7,7 @@
 
 pub mod bench;
 pub mod ddpg;
+pub mod glibc_f32;
 pub mod nn;
 pub mod optimiser;
 pub mod protocol;

@@ -122,21 +122,29 @@ pub fn softplus(x: f32) -> f32 {
 }
 
 /// Softplus of every element and its derivative (the sigmoid), sharing one
-/// exponential per element.
+/// exponential per element (four lanes at a time where `make setup` built
+/// glibc's expf/logf in: [`crate::glibc_f32`], the same bits).
 pub fn softplus_with_grad(z: &Array2<f32>) -> (Array2<f32>, Array2<f32>) {
-    let mut h = z.clone();
-    let mut d = z.clone();
-    ndarray::Zip::from(&mut h).and(&mut d).for_each(|h, d| {
-        let x = *h;
-        let e = (-x.abs()).exp();
-        *h = x.max(0.0) + (1.0 + e).ln();
-        *d = if x >= 0.0 {
-            1.0 / (1.0 + e)
-        } else {
-            e / (1.0 + e)
-        };
-    });
+    let mut h = Array2::zeros(z.raw_dim());
+    let mut d = Array2::zeros(z.raw_dim());
+    match (z.as_slice(), h.as_slice_mut(), d.as_slice_mut()) {
+        (Some(zs), Some(hs), Some(ds)) => crate::glibc_f32::softplus_grad_into(zs, hs, ds),
+        _ => ndarray::Zip::from(&mut h)
+            .and(&mut d)
+            .and(z)
+            .for_each(|h, d, &x| (*h, *d) = crate::glibc_f32::softplus_and_grad(x)),
+    }
     (h, d)
+}
+
+/// Softplus of every element (as [`softplus_with_grad`], without the
+/// derivative).
+pub fn softplus_all(mut z: Array2<f32>) -> Array2<f32> {
+    match z.as_slice_mut() {
+        Some(zs) => crate::glibc_f32::softplus_in_place(zs),
+        None => z.mapv_inplace(softplus),
+    }
+    z
 }
 
 /// d softplus / dx = sigmoid(x).
@@ -241,8 +249,8 @@ impl Actor {
     }
 
     pub fn forward(&self, x: ArrayView2<f32>) -> Array2<f32> {
-        let h1 = self.l1.forward(x).mapv(softplus);
-        let h2 = self.l2.forward(h1.view()).mapv(softplus);
+        let h1 = softplus_all(self.l1.forward(x));
+        let h2 = softplus_all(self.l2.forward(h1.view()));
         self.l3.forward(h2.view()).mapv(f32::tanh)
     }
 
@@ -317,9 +325,9 @@ impl Critic {
 
     /// Q values `[n, 1]`.
     pub fn forward(&self, x: ArrayView2<f32>, a: ArrayView2<f32>) -> Array2<f32> {
-        let h1 = self.l1.forward(x).mapv(softplus);
+        let h1 = softplus_all(self.l1.forward(x));
         let cat = Self::concat(&h1, a);
-        let h2 = self.l2.forward(cat.view()).mapv(softplus);
+        let h2 = softplus_all(self.l2.forward(cat.view()));
         self.l3.forward(h2.view())
     }
 

@@ -176,6 +176,23 @@ fn bench_ddpg(repeats: usize, out: &Path) -> Result<ExitCode> {
             &mut csv,
         );
     }
+    // O2A's reward as the sim runs build it (the installed Kinetics-400 I3D,
+    // backend auto): 16 frames of 112x112 resized to 224x224, to mixed_5c.
+    let i3d_spec = o2a_model::spec::ExtractorSpec::kinetics_i3d(None);
+    if matches!(&i3d_spec.weights, o2a_model::spec::WeightsSpec::File { path } if path.is_file()) {
+        let (model, preprocess) = o2a_model::extractor::build(&i3d_spec, None, &device)?;
+        let enc = o2a_learners::reward::ActionNetEncoder {
+            model,
+            taps: vec![o2a_model::Tap::Mixed5c],
+            preprocess,
+            device: device.clone(),
+        };
+        add(
+            "encode_i3d_mixed_5c",
+            time_ms(repeats.min(5), || enc.encode(&frames).map(|_| ()))?,
+            &mut csv,
+        );
+    }
     let hog = o2a_model::frames::HogConfig::default();
     add(
         "encode_hog",
