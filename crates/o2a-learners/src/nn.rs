@@ -103,10 +103,14 @@ impl Dense {
 
     /// Soft update towards `src`: `θ' ← τ θ + (1 − τ) θ'` (Eqs 4.5–4.6).
     pub fn soft_update(&mut self, src: &Dense, tau: f32) {
-        self.w
-            .zip_mut_with(&src.w, |t, &s| *t = tau * s + (1.0 - tau) * *t);
-        self.b
-            .zip_mut_with(&src.b, |t, &s| *t = tau * s + (1.0 - tau) * *t);
+        match (self.w.as_slice_mut(), src.w.as_slice()) {
+            (Some(t), Some(s)) => elementwise::soft(t, s, tau),
+            _ => self.w.zip_mut_with(&src.w, |t, &s| soft_element(t, s, tau)),
+        }
+        match (self.b.as_slice_mut(), src.b.as_slice()) {
+            (Some(t), Some(s)) => elementwise::soft(t, s, tau),
+            _ => self.b.zip_mut_with(&src.b, |t, &s| soft_element(t, s, tau)),
+        }
     }
 
     pub fn num_params(&self) -> usize {
@@ -200,16 +204,121 @@ fn adam_update<D: ndarray::Dimension>(
     c1: f32,
     c2: f32,
 ) {
-    let (b1, b2) = (Adam::BETA1, Adam::BETA2);
+    if let (Some(ps), Some(ms), Some(vs), Some(gs)) = (
+        p.as_slice_mut(),
+        m.as_slice_mut(),
+        v.as_slice_mut(),
+        g.as_slice(),
+    ) {
+        return elementwise::adam(ps, ms, vs, gs, lr, c1, c2);
+    }
     ndarray::Zip::from(p)
         .and(m)
         .and(v)
         .and(g)
-        .for_each(|p, m, v, &g| {
-            *m = b1 * *m + (1.0 - b1) * g;
-            *v = b2 * *v + (1.0 - b2) * g * g;
-            *p -= lr * (*m / c1) / ((*v / c2).sqrt() + Adam::EPS);
-        });
+        .for_each(|p, m, v, &g| adam_element(p, m, v, g, lr, c1, c2));
+}
+
+#[inline(always)]
+fn adam_element(p: &mut f32, m: &mut f32, v: &mut f32, g: f32, lr: f32, c1: f32, c2: f32) {
+    let (b1, b2) = (Adam::BETA1, Adam::BETA2);
+    *m = b1 * *m + (1.0 - b1) * g;
+    *v = b2 * *v + (1.0 - b2) * g * g;
+    *p -= lr * (*m / c1) / ((*v / c2).sqrt() + Adam::EPS);
+}
+
+#[inline(always)]
+fn soft_element(t: &mut f32, s: f32, tau: f32) {
+    *t = tau * s + (1.0 - tau) * *t;
+}
+
+/// Adam's and the soft update's element loops over contiguous slices,
+/// compiled a second time for AVX2 (eight lanes where the baseline build has
+/// four) and chosen at run time. Only IEEE additions, products, quotients
+/// and square roots, never fused: the same bits at any width.
+mod elementwise {
+    use super::{adam_element, soft_element};
+
+    #[inline(always)]
+    fn adam_body(
+        p: &mut [f32],
+        m: &mut [f32],
+        v: &mut [f32],
+        g: &[f32],
+        lr: f32,
+        c1: f32,
+        c2: f32,
+    ) {
+        for (((p, m), v), &g) in p.iter_mut().zip(m.iter_mut()).zip(v.iter_mut()).zip(g) {
+            adam_element(p, m, v, g, lr, c1, c2);
+        }
+    }
+
+    #[inline(always)]
+    fn soft_body(t: &mut [f32], s: &[f32], tau: f32) {
+        for (t, &s) in t.iter_mut().zip(s) {
+            soft_element(t, s, tau);
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn adam_avx2(
+        p: &mut [f32],
+        m: &mut [f32],
+        v: &mut [f32],
+        g: &[f32],
+        lr: f32,
+        c1: f32,
+        c2: f32,
+    ) {
+        adam_body(p, m, v, g, lr, c1, c2)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn soft_avx2(t: &mut [f32], s: &[f32], tau: f32) {
+        soft_body(t, s, tau)
+    }
+
+    fn avx2() -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            std::arch::is_x86_feature_detected!("avx2")
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            false
+        }
+    }
+
+    pub(super) fn adam(
+        p: &mut [f32],
+        m: &mut [f32],
+        v: &mut [f32],
+        g: &[f32],
+        lr: f32,
+        c1: f32,
+        c2: f32,
+    ) {
+        assert!(p.len() == m.len() && p.len() == v.len() && p.len() == g.len());
+        #[cfg(target_arch = "x86_64")]
+        if avx2() {
+            // SAFETY: AVX2 was detected.
+            return unsafe { adam_avx2(p, m, v, g, lr, c1, c2) };
+        }
+        adam_body(p, m, v, g, lr, c1, c2)
+    }
+
+    pub(super) fn soft(t: &mut [f32], s: &[f32], tau: f32) {
+        assert_eq!(t.len(), s.len());
+        #[cfg(target_arch = "x86_64")]
+        if avx2() {
+            // SAFETY: AVX2 was detected.
+            return unsafe { soft_avx2(t, s, tau) };
+        }
+        soft_body(t, s, tau)
+    }
 }
 
 /// The actor of Fig 4.5: state → hidden1 (softplus) → hidden2 (softplus) →
@@ -473,6 +582,47 @@ mod tests {
             l.w
         );
         assert!((l.b[0] + 0.01).abs() < 1e-6 && (l.b[1] - 0.01).abs() < 1e-6);
+    }
+
+    /// The slice loops (AVX2 where the CPU has it) give the per-element
+    /// formulas' bits: nothing fused or reordered.
+    #[test]
+    fn elementwise_loops_match_the_per_element_formulas_bit_for_bit() {
+        let n = 1003;
+        let val = |i: usize, k: u32| {
+            f32::from_bits(0x3000_0000 + (i as u32).wrapping_mul(2_654_435_761 ^ k) % 0x1800_0000)
+                * if i % 3 == 0 { -1.0 } else { 1.0 }
+        };
+        let g: Vec<f32> = (0..n).map(|i| val(i, 1)).collect();
+        let (mut p, mut m, mut v): (Vec<f32>, Vec<f32>, Vec<f32>) = (
+            (0..n).map(|i| val(i, 2)).collect(),
+            (0..n).map(|i| val(i, 3)).collect(),
+            (0..n).map(|i| val(i, 4).abs()).collect(),
+        );
+        let (mut p2, mut m2, mut v2) = (p.clone(), m.clone(), v.clone());
+        elementwise::adam(&mut p, &mut m, &mut v, &g, 1e-3, 0.19, 0.002);
+        for i in 0..n {
+            adam_element(
+                &mut p2[i],
+                &mut m2[i],
+                &mut v2[i],
+                std::hint::black_box(g[i]),
+                1e-3,
+                0.19,
+                0.002,
+            );
+        }
+        let bits = |x: &[f32]| x.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            (bits(&p), bits(&m), bits(&v)),
+            (bits(&p2), bits(&m2), bits(&v2))
+        );
+        let mut t2 = p2.clone();
+        elementwise::soft(&mut p2, &g, 1e-3);
+        for i in 0..n {
+            soft_element(&mut t2[i], std::hint::black_box(g[i]), 1e-3);
+        }
+        assert_eq!(bits(&p2), bits(&t2));
     }
 
     #[test]
