@@ -81,5 +81,19 @@ for x in env:
         s = float(x["us_per_env_step"])
         p = peer.get(x["case"])
         print(f"| simulator, {x['case']} ({x['task']} {x['shift']}) | {x['impl']} | {s / 1e6:.6f} | {p / 1e6:.6f} (MuJoCo Python) | {s / p:.2f} |")
-for x in rows("ddpg.csv"):
-    print(f"| DDPG / rewards, {x['case']} | o2a | {float(x['ms']) / 1e3:.4f} | — (no peer) | — |")
+PER_ELEMENT = "_per_element_softplus"
+ddpg = rows("ddpg.csv")
+ddpg_ms = {x["case"]: float(x["ms"]) for x in ddpg}
+for x in ddpg:
+    case = x["case"]
+    if case.endswith(PER_ELEMENT):
+        continue
+    ms = float(x["ms"])
+    peer = ddpg_ms.get(case + PER_ELEMENT)
+    if peer is None:
+        print(f"| DDPG / rewards, {case} | o2a | {ms / 1e3:.4f} | — (no peer) | — |")
+    else:
+        print(
+            f"| DDPG / rewards, {case} | o2a, four-lane glibc softplus | {ms / 1e3:.4f} "
+            f"| {peer / 1e3:.4f} (o2a, per-element libm softplus) | {ms / peer:.2f} |"
+        )

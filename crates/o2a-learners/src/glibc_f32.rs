@@ -66,10 +66,27 @@ pub fn softplus_and_grad(x: f32) -> (f32, f32) {
     (h, d)
 }
 
-/// Whether the four-lane path runs here (the tables were built in and the
-/// CPU has AVX2 and FMA).
+/// Whether the four-lane path runs here (the tables were built in, the CPU
+/// has AVX2 and FMA, and the calling thread is not inside [`per_element`]).
 pub fn vectorised() -> bool {
-    simd::available()
+    !PER_ELEMENT.with(|c| c.get()) && simd::available()
+}
+
+thread_local! {
+    static PER_ELEMENT: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` with softplus computed per element by the C library on this
+/// thread: the peer of `o2a bench ddpg`, and the tests' reference.
+pub fn per_element<R>(f: impl FnOnce() -> R) -> R {
+    struct Restore(bool);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            PER_ELEMENT.with(|c| c.set(self.0));
+        }
+    }
+    let _restore = Restore(PER_ELEMENT.with(|c| c.replace(true)));
+    f()
 }
 
 #[cfg(all(o2a_glibc_f32, target_arch = "x86_64"))]
@@ -91,10 +108,10 @@ mod simd {
     /// # Safety
     /// `z`, `h` and `d` valid for `n` floats.
     pub unsafe fn softplus(z: *const f32, h: *mut f32, d: Option<*mut f32>, n: usize) -> usize {
-        if !available() {
+        if !super::vectorised() {
             return 0;
         }
-        // SAFETY: AVX2 and FMA were detected above; the caller vouches for
+        // SAFETY: AVX2 and FMA were detected (vectorised); the caller vouches for
         // the pointers.
         unsafe { softplus_avx2(z, h, d, n) }
     }
@@ -323,6 +340,49 @@ mod tests {
         };
         check(&mut (1.0f32.to_bits()..=2.0f32.to_bits()));
         check(&mut (f32::MIN_POSITIVE.to_bits()..f32::MAX.to_bits()).step_by(997));
+    }
+
+    /// DDPG updates (Table 4.4's sizes) leave the same actor and critic,
+    /// bit for bit, with the four-lane and the per-element softplus.
+    #[test]
+    fn ddpg_updates_are_the_same_with_either_softplus() {
+        use crate::ddpg::{Ddpg, DdpgConfig, ReplayBuffer, Transition};
+        use rand::SeedableRng;
+        let run = || {
+            let cfg = DdpgConfig::default();
+            let mut agent = Ddpg::new(cfg.clone(), 9, 3, 7).unwrap();
+            let mut buf = ReplayBuffer::new(cfg.buffer_size);
+            for i in 0..200 {
+                let f = i as f32 * 0.37;
+                buf.push(Transition {
+                    s: (0..9).map(|j| (f + j as f32).sin() * 4.0).collect(),
+                    a: (0..3).map(|j| (f * j as f32).cos()).collect(),
+                    r: -f.sin().abs(),
+                    s2: (0..9).map(|j| (f + 0.3 + j as f32).cos() * 4.0).collect(),
+                    done: i % 50 == 49,
+                });
+            }
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+            for _ in 0..30 {
+                agent.update(&buf, &mut rng);
+            }
+            let mut bits = vec![];
+            for l in agent
+                .actor
+                .layers()
+                .into_iter()
+                .chain(agent.critic.layers())
+            {
+                bits.extend(l.w.iter().chain(l.b.iter()).map(|v| v.to_bits()));
+            }
+            bits
+        };
+        let fast = run();
+        let reference = per_element(run);
+        assert!(
+            fast == reference,
+            "the two softplus paths trained different networks"
+        );
     }
 
     /// The slice functions give the per-element formula's bits on every

@@ -120,6 +120,13 @@ fn bench_ddpg(repeats: usize, out: &Path) -> Result<ExitCode> {
         ddpg_update_ms(&cfg, 9, 3, repeats)?,
         &mut csv,
     );
+    // Its peer: the same update with softplus per element by the C library
+    // (the same bits; o2a_learners::glibc_f32).
+    add(
+        "ddpg_update_400_300_batch64_per_element_softplus",
+        o2a_learners::glibc_f32::per_element(|| ddpg_update_ms(&cfg, 9, 3, repeats))?,
+        &mut csv,
+    );
     let mut env = o2a_envs::Env::new(o2a_envs::WorldSpec::new(o2a_envs::Task::Reach))?;
     let cam = env.spec.camera;
     env.reset(0);
