@@ -110,21 +110,27 @@ fn bench_ddpg(repeats: usize, out: &Path) -> Result<ExitCode> {
         .map(|n| n.get())
         .unwrap_or(1);
     let mut csv = String::from("case,ms,repeats,threads\n");
-    let add = |case: &str, ms: f64, csv: &mut String| {
-        println!("{case:<40} {ms:9.3} ms");
-        csv.push_str(&format!("{case},{ms:.4},{repeats},{threads}\n"));
+    let add_n = |case: &str, ms: f64, n: usize, csv: &mut String| {
+        println!("{case:<50} {ms:9.3} ms");
+        csv.push_str(&format!("{case},{ms:.4},{n},{threads}\n"));
     };
+    let add = |case: &str, ms: f64, csv: &mut String| add_n(case, ms, repeats, csv);
     let cfg = o2a_learners::ddpg::DdpgConfig::default();
-    add(
+    // At least 300 updates: the first tens run slower (the allocator and the
+    // page cache settling), and 50 moved the ratio below by a fifth.
+    let updates = repeats.max(300);
+    add_n(
         "ddpg_update_400_300_batch64",
-        ddpg_update_ms(&cfg, 9, 3, repeats)?,
+        ddpg_update_ms(&cfg, 9, 3, updates)?,
+        updates,
         &mut csv,
     );
     // Its peer: the same update with softplus per element by the C library
     // (the same bits; o2a_learners::glibc_f32).
-    add(
+    add_n(
         "ddpg_update_400_300_batch64_per_element_softplus",
-        o2a_learners::glibc_f32::per_element(|| ddpg_update_ms(&cfg, 9, 3, repeats))?,
+        o2a_learners::glibc_f32::per_element(|| ddpg_update_ms(&cfg, 9, 3, updates))?,
+        updates,
         &mut csv,
     );
     let mut env = o2a_envs::Env::new(o2a_envs::WorldSpec::new(o2a_envs::Task::Reach))?;
