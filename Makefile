@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 table-4.7 thesis real-robot sim-reach sim-push sim-layout sim-pretrained sim-pretraining fig-4.10 fig-4.11 fig-4.12 fig-4.13 fig-4.14 fig-4.15 reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 table-4.7 table-3.6-bf16 pretrain-onednn sim-simdemo sim-networks thesis real-robot sim-reach sim-push sim-layout sim-pretrained sim-pretraining fig-4.10 fig-4.11 fig-4.12 fig-4.13 fig-4.14 fig-4.15 reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -41,8 +41,19 @@ table-3.6: $(O2A)
 	$(O2A) run experiments/table_3_6_synth_lmd_narrow.yaml
 	$(O2A) run experiments/table_3_6_synth_lmd_layers.yaml
 	$(O2A) run experiments/table_3_6_thesis_demos_layers.yaml
+	$(O2A) run experiments/table_3_6_thesis_demos_i3d.yaml
+	$(O2A) run experiments/table_3_6_thesis_demos_i3d_random.yaml
 	$(O2A) report --results results --out reports
 table-3.7 table-3.8 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12: table-3.6
+## Table 3.6's bf16 rows (issue 16: the effect of bf16 on the ARI), where
+## oneDNN has bf16 kernels (AVX-512 and up; `o2a model backends` says);
+## elsewhere they are skipped, saying why, and the committed runs stand.
+table-3.6-bf16: $(O2A)
+	@if $(O2A) model backends --require bf16 >/dev/null; then \
+	  $(O2A) run experiments/table_3_6_synth_lmd_pretrained_bf16.yaml && \
+	  $(O2A) run experiments/table_3_6_thesis_demos_i3d_bf16.yaml && \
+	  $(O2A) report --results results --out reports; \
+	else echo "table-3.6-bf16: skipped: this CPU has no oneDNN bf16 kernels"; fi
 
 ## Table 3.9 / Fig 3.13: ARI along the pre-training checkpoints (needs the
 ## checkpoints of `make pretrain`, which are not committed; pre-trains first
@@ -71,6 +82,18 @@ sim-push: $(O2A)
 	for f in $(SIM_PUSH); do $(O2A) run $$f || exit 1; done
 sim-layout: $(O2A)
 	for f in $(SIM_LAYOUT); do $(O2A) run $$f || exit 1; done
+## The same tasks, shifts and layouts learned from the simulator's scripted
+## demonstration instead of the real one (the reports judge each claim on
+## both).
+SIM_SIMDEMO := $(foreach t,reach push,$(foreach s,I V Obj ObjV BG M LL LR,experiments/sim_$(t)_$(s)_simdemo.yaml))
+sim-simdemo: $(O2A)
+	for f in $(SIM_SIMDEMO); do $(O2A) run $$f || exit 1; done
+## Reach under V with other networks in the rewards: the Kinetics-400 I3D
+## beside its random twin, this project's pre-trained C3D, and Baseline-1 on
+## the ImageNet network and on the VGG16/8 stand-in (reduced protocol).
+SIM_NETWORKS := $(foreach n,i3d pretrained baseline1 baseline1_vgg,experiments/sim_reach_V_$(n).yaml)
+sim-networks: $(O2A)
+	for f in $(SIM_NETWORKS); do $(O2A) run $$f || exit 1; done
 ## §4.3.5, Figs 4.10-4.15: O2A on the CPU-profile C3D pre-trained on the
 ## narrow manipulation set (NN:MIME stand-in) and on the generic action set
 ## (NN:UCF101 stand-in), per task and shift, beside the canonical runs'
@@ -108,11 +131,16 @@ fig-4.23 fig-4.24: real-robot
 table-4.7: $(O2A)
 	$(O2A) run experiments/pretrain_cpu_narrow.yaml
 	$(O2A) report --results results --out reports
+## Both pre-trainings again on oneDNN's training primitives (issue 16: time
+## and accuracy beside candle's; their weights are not installed).
+pretrain-onednn: $(O2A)
+	$(O2A) run experiments/pretrain_cpu_generic_onednn.yaml
+	$(O2A) run experiments/pretrain_cpu_narrow_onednn.yaml
 ## Every table and figure of the thesis: the runs of the targets above in
 ## order (finished runs are kept), then reports/, and the time it took.
 thesis: $(O2A)
 	@start=$$(date +%s); \
-	$(MAKE) table-3.6 table-3.9 fig-6.2 table-4.7 sim-reach sim-push sim-layout sim-pretraining fig-4.18 real-robot reports && \
+	$(MAKE) table-3.6 table-3.6-bf16 table-3.9 fig-6.2 table-4.7 pretrain-onednn sim-reach sim-push sim-layout sim-simdemo sim-networks sim-pretraining fig-4.18 real-robot reports && \
 	echo "make thesis: $$(( ($$(date +%s) - start) / 60 )) min on $$(nproc) cores"
 ## Every table and figure in reports/, regenerated from results/ only.
 reports: $(O2A)

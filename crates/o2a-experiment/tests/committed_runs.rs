@@ -74,3 +74,57 @@ fn every_committed_run_is_its_experiment_file_as_it_stands() {
         "rerun since: remove from STALE: {stale_ok:?}"
     );
 }
+
+/// Runs with their own make target, outside `make thesis`, and why.
+const OUTSIDE_THESIS: [(&str, &str); 1] = [(
+    "leaderboard",
+    "the reward leaderboard, not a thesis table: `make leaderboard`",
+)];
+
+/// `make thesis` regenerates every committed run: each results/<name> is
+/// the output of an experiment file that `make -n thesis` names (dry run:
+/// make prints the commands, running only its own recursive calls).
+#[test]
+fn make_thesis_regenerates_every_committed_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let out = std::process::Command::new("make")
+        .args(["-n", "thesis", "O2A=o2a"])
+        .current_dir(&root)
+        .output()
+        .expect("make (CI installs it)");
+    assert!(
+        out.status.success(),
+        "make -n thesis: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let named: std::collections::BTreeSet<&str> = text
+        .split(|c: char| c.is_whitespace() || c == ';' || c == '&')
+        .filter_map(|w| w.strip_prefix("experiments/")?.strip_suffix(".yaml"))
+        .collect();
+    assert!(
+        named.len() > 60,
+        "make -n thesis names {} experiment files",
+        named.len()
+    );
+    let mut missing = vec![];
+    for e in std::fs::read_dir(root.join("results"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+    {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if !e.path().join("seed0/run.json").is_file()
+            || OUTSIDE_THESIS.iter().any(|(n, _)| *n == name)
+        {
+            continue;
+        }
+        if !named.contains(name.as_str()) {
+            missing.push(name);
+        }
+    }
+    missing.sort();
+    assert!(
+        missing.is_empty(),
+        "committed runs that `make thesis` does not regenerate: {missing:?}"
+    );
+}

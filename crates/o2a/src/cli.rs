@@ -592,6 +592,13 @@ pub enum ModelCommand {
         #[arg(long, value_enum, default_value = "paper")]
         profile: ProfileArg,
     },
+    /// The convolution backends this build and CPU offer (oneDNN f32, bf16;
+    /// candle always); with --require, exit 1 when one is missing (for make).
+    Backends {
+        /// onednn or bf16: exit 1, printing why, when it is not available.
+        #[arg(long, value_parser = ["onednn", "bf16"])]
+        require: Option<String>,
+    },
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug)]
