@@ -386,13 +386,26 @@ mod tests {
     }
 
     /// The slice functions give the per-element formula's bits on every
-    /// 61st float of the whole line (both signs, NaNs, infinities), with
+    /// 613th float of the whole line (both signs, NaNs), the infinities and
+    /// zeros, with
     /// lengths that leave a remainder.
     #[test]
     fn slices_match_the_per_element_formula_bit_for_bit() {
-        let z: Vec<f32> = (0..=u32::MAX / 61)
-            .map(|i| f32::from_bits(i * 61))
+        let mut z: Vec<f32> = (0..=u32::MAX / 613)
+            .map(|i| f32::from_bits(i * 613))
             .collect();
+        z.extend([
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            0.0,
+            -0.0,
+            1e-45,
+            -1e-45,
+            103.98,
+            -103.98,
+            88.0,
+        ]);
         for len in [z.len(), 7, 3] {
             let z = &z[..len];
             let (mut h, mut h2, mut d) = (vec![0f32; len], vec![0f32; len], vec![0f32; len]);
