@@ -210,18 +210,27 @@ fn adam_update<D: ndarray::Dimension>(
         v.as_slice_mut(),
         g.as_slice(),
     ) {
-        return elementwise::adam(ps, ms, vs, gs, lr, c1, c2);
+        return elementwise::adam(ps, ms, vs, gs, AdamStep { lr, c1, c2 });
     }
     ndarray::Zip::from(p)
         .and(m)
         .and(v)
         .and(g)
-        .for_each(|p, m, v, &g| adam_element(p, m, v, g, lr, c1, c2));
+        .for_each(|p, m, v, &g| adam_element(p, m, v, g, AdamStep { lr, c1, c2 }));
+}
+
+/// One Adam step's learning rate and bias corrections `1 - β^t`.
+#[derive(Debug, Clone, Copy)]
+struct AdamStep {
+    lr: f32,
+    c1: f32,
+    c2: f32,
 }
 
 #[inline(always)]
-fn adam_element(p: &mut f32, m: &mut f32, v: &mut f32, g: f32, lr: f32, c1: f32, c2: f32) {
+fn adam_element(p: &mut f32, m: &mut f32, v: &mut f32, g: f32, k: AdamStep) {
     let (b1, b2) = (Adam::BETA1, Adam::BETA2);
+    let AdamStep { lr, c1, c2 } = k;
     *m = b1 * *m + (1.0 - b1) * g;
     *v = b2 * *v + (1.0 - b2) * g * g;
     *p -= lr * (*m / c1) / ((*v / c2).sqrt() + Adam::EPS);
@@ -237,20 +246,12 @@ fn soft_element(t: &mut f32, s: f32, tau: f32) {
 /// four) and chosen at run time. Only IEEE additions, products, quotients
 /// and square roots, never fused: the same bits at any width.
 mod elementwise {
-    use super::{adam_element, soft_element};
+    use super::{AdamStep, adam_element, soft_element};
 
     #[inline(always)]
-    fn adam_body(
-        p: &mut [f32],
-        m: &mut [f32],
-        v: &mut [f32],
-        g: &[f32],
-        lr: f32,
-        c1: f32,
-        c2: f32,
-    ) {
+    fn adam_body(p: &mut [f32], m: &mut [f32], v: &mut [f32], g: &[f32], k: AdamStep) {
         for (((p, m), v), &g) in p.iter_mut().zip(m.iter_mut()).zip(v.iter_mut()).zip(g) {
-            adam_element(p, m, v, g, lr, c1, c2);
+            adam_element(p, m, v, g, k);
         }
     }
 
@@ -263,16 +264,8 @@ mod elementwise {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    fn adam_avx2(
-        p: &mut [f32],
-        m: &mut [f32],
-        v: &mut [f32],
-        g: &[f32],
-        lr: f32,
-        c1: f32,
-        c2: f32,
-    ) {
-        adam_body(p, m, v, g, lr, c1, c2)
+    fn adam_avx2(p: &mut [f32], m: &mut [f32], v: &mut [f32], g: &[f32], k: AdamStep) {
+        adam_body(p, m, v, g, k)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -292,22 +285,14 @@ mod elementwise {
         }
     }
 
-    pub(super) fn adam(
-        p: &mut [f32],
-        m: &mut [f32],
-        v: &mut [f32],
-        g: &[f32],
-        lr: f32,
-        c1: f32,
-        c2: f32,
-    ) {
+    pub(super) fn adam(p: &mut [f32], m: &mut [f32], v: &mut [f32], g: &[f32], k: AdamStep) {
         assert!(p.len() == m.len() && p.len() == v.len() && p.len() == g.len());
         #[cfg(target_arch = "x86_64")]
         if avx2() {
             // SAFETY: AVX2 was detected.
-            return unsafe { adam_avx2(p, m, v, g, lr, c1, c2) };
+            return unsafe { adam_avx2(p, m, v, g, k) };
         }
-        adam_body(p, m, v, g, lr, c1, c2)
+        adam_body(p, m, v, g, k)
     }
 
     pub(super) fn soft(t: &mut [f32], s: &[f32], tau: f32) {
@@ -600,16 +585,19 @@ mod tests {
             (0..n).map(|i| val(i, 4).abs()).collect(),
         );
         let (mut p2, mut m2, mut v2) = (p.clone(), m.clone(), v.clone());
-        elementwise::adam(&mut p, &mut m, &mut v, &g, 1e-3, 0.19, 0.002);
+        let k = AdamStep {
+            lr: 1e-3,
+            c1: 0.19,
+            c2: 0.002,
+        };
+        elementwise::adam(&mut p, &mut m, &mut v, &g, k);
         for i in 0..n {
             adam_element(
                 &mut p2[i],
                 &mut m2[i],
                 &mut v2[i],
                 std::hint::black_box(g[i]),
-                1e-3,
-                0.19,
-                0.002,
+                k,
             );
         }
         let bits = |x: &[f32]| x.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
