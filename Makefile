@@ -73,34 +73,40 @@ fig-6.2: $(O2A)
 ## thesis scene from the real demonstrations (10 runs x 20 episodes x 6
 ## methods each; measured times in reports/README.md's run list), then Table
 ## 4.5 and Fig 4.7 in reports/.
+## THREADS=N runs N units (a method's run) of each sim and STO run at once
+## (default: the files' own, sim.threads 2 and sto.threads 1). The units are
+## independent, so no result depends on it, and the committed runs stay
+## finished runs of the same configuration: `make thesis THREADS=16`.
+SIM_SET := $(if $(THREADS),--set sim.threads=$(THREADS))
+STO_SET := $(if $(THREADS),--set sto.threads=$(THREADS))
 SIM_REACH := $(foreach s,I V Obj ObjV BG M,experiments/sim_reach_$(s).yaml)
 SIM_PUSH := $(foreach s,I V Obj ObjV BG M,experiments/sim_push_$(s).yaml)
 SIM_LAYOUT := $(foreach t,reach push,$(foreach s,LL LR,experiments/sim_$(t)_$(s).yaml))
 sim-reach: $(O2A)
-	for f in $(SIM_REACH); do $(O2A) run $$f || exit 1; done
+	for f in $(SIM_REACH); do $(O2A) run $$f $(SIM_SET) || exit 1; done
 sim-push: $(O2A)
-	for f in $(SIM_PUSH); do $(O2A) run $$f || exit 1; done
+	for f in $(SIM_PUSH); do $(O2A) run $$f $(SIM_SET) || exit 1; done
 sim-layout: $(O2A)
-	for f in $(SIM_LAYOUT); do $(O2A) run $$f || exit 1; done
+	for f in $(SIM_LAYOUT); do $(O2A) run $$f $(SIM_SET) || exit 1; done
 ## The same tasks, shifts and layouts learned from the simulator's scripted
 ## demonstration instead of the real one (the reports judge each claim on
 ## both).
 SIM_SIMDEMO := $(foreach t,reach push,$(foreach s,I V Obj ObjV BG M LL LR,experiments/sim_$(t)_$(s)_simdemo.yaml))
 sim-simdemo: $(O2A)
-	for f in $(SIM_SIMDEMO); do $(O2A) run $$f || exit 1; done
+	for f in $(SIM_SIMDEMO); do $(O2A) run $$f $(SIM_SET) || exit 1; done
 ## Reach under V with other networks in the rewards: the Kinetics-400 I3D
 ## beside its random twin, this project's pre-trained C3D, and Baseline-1 on
 ## the ImageNet network and on the VGG16/8 stand-in (reduced protocol).
 SIM_NETWORKS := $(foreach n,i3d pretrained baseline1 baseline1_vgg,experiments/sim_reach_V_$(n).yaml)
 sim-networks: $(O2A)
-	for f in $(SIM_NETWORKS); do $(O2A) run $$f || exit 1; done
+	for f in $(SIM_NETWORKS); do $(O2A) run $$f $(SIM_SET) || exit 1; done
 ## §4.3.5, Figs 4.10-4.15: O2A on the CPU-profile C3D pre-trained on the
 ## narrow manipulation set (NN:MIME stand-in) and on the generic action set
 ## (NN:UCF101 stand-in), per task and shift, beside the canonical runs'
 ## Baseline-R and I3D; then reports/pretraining_sets.md and the figures.
 SIM_PRETRAINING := $(foreach t,reach push,$(foreach s,I V Obj ObjV BG M,$(foreach n,narrow generic,experiments/sim_$(t)_$(s)_$(n).yaml)))
 sim-pretraining: $(O2A)
-	for f in $(SIM_PRETRAINING); do $(O2A) run $$f || exit 1; done
+	for f in $(SIM_PRETRAINING); do $(O2A) run $$f $(SIM_SET) || exit 1; done
 	$(O2A) report --results results --out reports
 fig-4.10 fig-4.11 fig-4.12 fig-4.13 fig-4.14 fig-4.15: sim-pretraining
 ## Reach under V with the pre-trained (generic) extractor in the O2A rewards.
@@ -123,7 +129,7 @@ fig-4.19: fig-4.18
 REAL_ROBOT := $(foreach s,I V Obj ObjV BG M,experiments/real_push_$(s).yaml experiments/real_hammer_$(s).yaml) \
 	$(foreach t,sweep strike,$(foreach s,I V M,experiments/real_$(t)_$(s).yaml))
 real-robot: $(O2A)
-	for f in $(REAL_ROBOT); do $(O2A) run $$f || exit 1; done
+	for f in $(REAL_ROBOT); do $(O2A) run $$f $(STO_SET) || exit 1; done
 	$(O2A) report --results results --out reports
 fig-4.23 fig-4.24: real-robot
 

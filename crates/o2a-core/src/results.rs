@@ -344,8 +344,25 @@ fn same_config(dir: &Path, recorded_sha: &str, config_yaml: &str) -> bool {
     let Ok(recorded) = fs::read_to_string(dir.join("config.yaml")) else {
         return false;
     };
-    sha256_hex(recorded.as_bytes()) == recorded_sha
-        && installed_paths_unrooted(&recorded) == installed_paths_unrooted(config_yaml)
+    sha256_hex(recorded.as_bytes()) == recorded_sha && identity(&recorded) == identity(config_yaml)
+}
+
+/// What makes two resolved configs the same run: the text, with installed
+/// weights named from `vendor/weights/` on and without the sections'
+/// `threads:` (`sim.threads`, `sto.threads`: how many of a run's independent
+/// units run at once, which never changes a result; o2a_runner::units). So a
+/// run started on 2 threads resumes on 16, and `make thesis THREADS=16`
+/// shows the committed runs instead of refusing them.
+fn identity(text: &str) -> String {
+    let kept: String = text
+        .lines()
+        .filter(|l| {
+            !l.strip_prefix("  threads: ")
+                .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .map(|l| format!("{l}\n"))
+        .collect();
+    installed_paths_unrooted(&kept)
 }
 
 /// A path through `vendor/weights/` from there on; any other as it is.

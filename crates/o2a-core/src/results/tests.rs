@@ -336,3 +336,40 @@ fn a_resume_checks_weights_recorded_under_another_checkout() {
         "{e}"
     );
 }
+
+/// A thread count only schedules a run's independent units: a finished run
+/// is shown, and an interrupted one resumes, on another count; any other
+/// change to the section is still refused, and so is a `threads:` line
+/// deeper in the file (another field of that name, not the section's).
+#[test]
+fn another_thread_count_is_the_same_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let two = "kind: sim\nsim:\n  runs: 10\n  threads: 2\n  methods:\n  - oracle\n";
+    let done = tmp.path().join("done/seed0");
+    let (mut run, _) = RunDir::open(&done, "done", "seed0", 0, two).unwrap();
+    run.finish(&[]).unwrap();
+    check_finished_config(&done, &two.replace("threads: 2", "threads: 16")).unwrap();
+    assert!(check_finished_config(&done, &two.replace("runs: 10", "runs: 9")).is_err());
+    let nested = two.replace("  threads: 2\n", "  x:\n    threads: 2\n");
+    let (mut run, _) = RunDir::open(&tmp.path().join("n/seed0"), "n", "seed0", 0, &nested).unwrap();
+    run.finish(&[]).unwrap();
+    assert!(
+        check_finished_config(
+            &tmp.path().join("n/seed0"),
+            &nested.replace("threads: 2", "threads: 3")
+        )
+        .is_err()
+    );
+
+    let part = tmp.path().join("part/seed0");
+    drop(RunDir::open(&part, "part", "seed0", 0, two).unwrap());
+    let (_, opened) = RunDir::open(
+        &part,
+        "part",
+        "seed0",
+        0,
+        &two.replace("threads: 2", "threads: 1"),
+    )
+    .unwrap();
+    assert_eq!(opened, Opened::Resumed);
+}
