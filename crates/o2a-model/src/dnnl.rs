@@ -699,6 +699,4 @@ pub use layout::*;
 mod tests;
 
 mod train;
-#[cfg(all(test, o2a_dnnl))]
-use train::set_omp_threads;
-pub use train::{DnnlTrainConv, TrainPlans, TrainShape, conv3d_train};
+pub use train::{DnnlTrainConv, TrainPlans, TrainShape, conv3d_train, set_omp_threads};

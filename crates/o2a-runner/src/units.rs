@@ -61,12 +61,19 @@ pub fn map_units<U: Sync, R: Send>(
     let next = AtomicUsize::new(0);
     let (tx, rx) = mpsc::channel::<()>();
     let mut results: Vec<Option<Result<R, RunError>>> = (0..units.len()).map(|_| None).collect();
+    let workers = threads.clamp(1, units.len().max(1));
+    // Each worker's oneDNN primitives (a reward's network) get its share of
+    // the cores, not all of them: `workers` teams of every core's size would
+    // fight over the cores. The bits do not depend on it (o2a-model's tests).
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let omp = (cores / workers).max(1);
     std::thread::scope(|scope| {
         let mut handles = vec![];
-        for _ in 0..threads.clamp(1, units.len().max(1)) {
+        for _ in 0..workers {
             let tx = tx.clone();
             let (next, f) = (&next, &f);
             handles.push(scope.spawn(move || {
+                o2a_model::dnnl::set_omp_threads(omp);
                 let mut out = vec![];
                 loop {
                     let i = next.fetch_add(1, Ordering::SeqCst);

@@ -627,6 +627,63 @@ fn training_conv_bits_do_not_depend_on_the_thread_count() {
     assert_eq!(bits(&one.2), bits(&two.2), "backward weights");
 }
 
+/// Inference convolutions give the same bits on 1, 2 and 3 OpenMP threads
+/// (forward convolutions split no sums between threads): a unit of a sim
+/// run may run its reward's network on fewer threads than the machine has
+/// (THREADS=N beside OMP_NUM_THREADS) without changing a result. I3D's
+/// shapes: the strided 7x7x7 stem, a 3x3x3 and a 1x1x1 of Mixed_5c.
+#[test]
+fn inference_conv_bits_do_not_depend_on_the_thread_count() {
+    for (src, oc, k, s, pl, pr) in [
+        (
+            [1, 3, 8, 32, 32],
+            64,
+            [7, 7, 7],
+            [2, 2, 2],
+            [2, 2, 2],
+            [3, 3, 3],
+        ),
+        (
+            [1, 48, 2, 7, 7],
+            128,
+            [3, 3, 3],
+            [1, 1, 1],
+            [1, 1, 1],
+            [1, 1, 1],
+        ),
+        (
+            [1, 832, 2, 7, 7],
+            384,
+            [1, 1, 1],
+            [1, 1, 1],
+            [0, 0, 0],
+            [0, 0, 0],
+        ),
+    ] {
+        let [n, c, d, h, w] = src;
+        let x = to_ndhwc(&seq(n * c * d * h * w, 7, 0.05), src);
+        let wt = seq(oc * c * k.iter().product::<usize>(), 5, 0.02);
+        let b = seq(oc, 3, 0.1);
+        let run = |threads: usize| {
+            set_omp_threads(threads);
+            let conv = DnnlConv::new(
+                relu_conv(src, oc, k, s, pl, pr, Precision::F32, Dt::F32),
+                &wt,
+                &b,
+            )
+            .unwrap();
+            let y = f32s(conv.apply(&Data::F32(x.clone())).unwrap());
+            set_omp_threads(2);
+            y.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+        };
+        let one = run(1);
+        assert!(
+            one == run(2) && one == run(3),
+            "{src:?} k{k:?}: the bits depend on the thread count"
+        );
+    }
+}
+
 /// Threads creating primitives at once get primitives that compute the
 /// convolution: the shim's creation lock (`creation_mu` in dnnl/shim.cpp,
 /// which gives the failure rates without it). The stems are 3-channel, the

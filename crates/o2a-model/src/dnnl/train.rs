@@ -60,19 +60,23 @@ mod ffi {
             errlen: usize,
         ) -> c_int;
         pub fn o2a_dnnl_conv_train_impl(c: *const TrainConv) -> *const c_char;
-        #[cfg(test)]
         pub fn o2a_dnnl_set_threads(n: c_int);
         pub fn o2a_dnnl_conv_train_destroy(c: *mut TrainConv);
     }
 }
 
-/// Sets the calling thread's OpenMP thread count, as `OMP_NUM_THREADS` would
-/// (the training primitives run on a fixed count whatever it is; tests
-/// check that).
-#[cfg(all(test, o2a_dnnl))]
-pub(crate) fn set_omp_threads(n: usize) {
+/// Sets the calling thread's OpenMP thread count, as `OMP_NUM_THREADS` would,
+/// for the oneDNN primitives it runs from then on (the training primitives
+/// run on a fixed count whatever it is). Neither kind's bits depend on it
+/// (tests check both). A no-op without oneDNN.
+pub fn set_omp_threads(n: usize) {
+    #[cfg(o2a_dnnl)]
     // SAFETY: sets an OpenMP setting of the calling thread; no memory is touched.
-    unsafe { ffi::o2a_dnnl_set_threads(n as std::os::raw::c_int) }
+    unsafe {
+        ffi::o2a_dnnl_set_threads(n.max(1) as std::os::raw::c_int)
+    }
+    #[cfg(not(o2a_dnnl))]
+    let _ = n;
 }
 
 /// The geometry of one training convolution: input `[n, c, d, h, w]`,
