@@ -286,13 +286,16 @@ fn bench_env(world: &WorldArgs, steps: usize, out: &Path) -> Result<ExitCode> {
     // world's viewport (the thesis scene renders 640x360), resized to 112.
     let (vw, vh) = env.spec.viewport.map_or((112, 112), |[w, h]| (w, h));
     let peer = out.with_extension("render.json");
-    // (Finite floats: Rust's shortest round-trip forms are valid JSON numbers.)
-    let [x, y, z] = cam.lookat;
-    let json = format!(
-        "{{\"lookat\": [{x:?}, {y:?}, {z:?}], \"distance\": {:?}, \"azimuth\": {:?}, \"elevation\": {:?}, \"render_width\": {vw}, \"render_height\": {vh}, \"size\": 112}}\n",
-        cam.distance, cam.azimuth_deg, cam.elevation_deg
-    );
-    o2a_core::atomic::write_atomic(&peer, json.as_bytes())?;
+    let json = serde_json::json!({
+        "lookat": cam.lookat,
+        "distance": cam.distance,
+        "azimuth": cam.azimuth_deg,
+        "elevation": cam.elevation_deg,
+        "render_width": vw,
+        "render_height": vh,
+        "size": 112,
+    });
+    o2a_core::atomic::write_atomic(&peer, format!("{json}\n").as_bytes())?;
     println!(
         "wrote {} and {} (peer: o2a env xml --task {} --shift {} > w.xml; python3 scripts/bench_mujoco_py.py w.xml {} 2000 {} {} {})",
         out.display(),
