@@ -5,7 +5,7 @@
 //! them (`__expf_fma`, `__logf_fma`, which x86-64 glibc runs on CPUs with
 //! FMA). Its tables come from glibc's source, fetched by `make setup` from
 //! Debian's glibc-source (scripts/glibc_float_tables.py; build.rs writes them
-//! as constants). So [`softplus_into`] and [`softplus_grad_into`] give the
+//! as constants). So [`softplus_in_place`] and [`softplus_grad_into`] give the
 //! bits of the per-element `f32::exp`/`f32::ln` formula of [`crate::nn`],
 //! which every committed run computed, at a fraction of the cost: the two
 //! libm calls per unit took a quarter of a DDPG update. The tests compare
@@ -19,16 +19,6 @@
 //! both functions fall back to the per-element formula.
 
 use crate::nn::softplus;
-
-/// `softplus(z[i])` into `h[i]`.
-pub fn softplus_into(z: &[f32], h: &mut [f32]) {
-    assert_eq!(z.len(), h.len(), "softplus_into: lengths differ");
-    // SAFETY: z and h are valid for z.len() elements each.
-    let done = unsafe { simd::softplus(z.as_ptr(), h.as_mut_ptr(), None, z.len()) };
-    for (x, h) in z[done..].iter().zip(&mut h[done..]) {
-        *h = softplus(*x);
-    }
-}
 
 /// `softplus(v[i])` in place.
 pub fn softplus_in_place(v: &mut [f32]) {
@@ -408,11 +398,10 @@ mod tests {
         ]);
         for len in [z.len(), 7, 3] {
             let z = &z[..len];
-            let (mut h, mut h2, mut d) = (vec![0f32; len], vec![0f32; len], vec![0f32; len]);
-            softplus_into(z, &mut h);
+            let (mut h2, mut d) = (vec![0f32; len], vec![0f32; len]);
+            let mut h = z.to_vec();
+            softplus_in_place(&mut h);
             softplus_grad_into(z, &mut h2, &mut d);
-            let mut inplace = z.to_vec();
-            softplus_in_place(&mut inplace);
             for i in 0..len {
                 let (wh, wd) = softplus_and_grad(z[i]);
                 let same =
@@ -429,7 +418,6 @@ mod tests {
                     "softplus_grad({:e})",
                     z[i]
                 );
-                assert!(same(inplace[i], h[i]), "softplus_in_place({:e})", z[i]);
             }
         }
     }
