@@ -196,6 +196,7 @@ list: $(O2A)
 ## the folder: one per machine kind (results/bench is the AVX2 EPYC's).
 BENCH ?= results/bench
 bench: $(O2A)
+	$(O2A) bench peak --out $(BENCH)/peak.csv
 	$(O2A) bench c3d --profile paper --repeats 5 --out $(BENCH)/c3d.csv
 	python3 scripts/bench_onnx.py target/bench-c3d $(BENCH)/c3d.csv 5
 	$(O2A) bench i3d --repeats 5 --out $(BENCH)/i3d.csv
@@ -208,6 +209,7 @@ bench: $(O2A)
 	$(O2A) bench serve --extractor hog,i3d --trials 20 --out $(BENCH)/serve.csv
 	python3 scripts/bench_table.py $(BENCH)
 	python3 scripts/bench_table.py $(BENCH) serve
+	python3 scripts/bench_table.py $(BENCH) peak
 
 clean:
 	$(CARGO) clean

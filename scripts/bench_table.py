@@ -15,7 +15,10 @@ import sys
 root = sys.argv[1] if len(sys.argv) > 1 else "results/bench"
 # `serve`: only the reward service's table (results/bench/serve.csv, from
 # `o2a bench serve`), which the README gives in its own section.
+# `peak`: only the f32 timings against this machine's FMA peak
+# (results/bench/peak.csv, from `o2a bench peak`).
 only_serve = len(sys.argv) > 2 and sys.argv[2] == "serve"
+only_peak = len(sys.argv) > 2 and sys.argv[2] == "peak"
 
 
 def rows(name):
@@ -46,8 +49,47 @@ def serve_table():
             print(f"| {what} | {x['clients']} clients at once, {x['trials']} trials: s per {unit} ({float(x['per_sec']):.1f} {unit}s/s) | {s:.4f} | — | — |")
 
 
+# A goal of issue 16, set beside the peak: C3D f32 at 0.75x onnxruntime's time.
+GOAL = 0.75
+
+
+def peak_table():
+    """Each f32 whole-clip timing as a share of its floor, the clip's
+    in-frame FLOP over the measured f32 FMA peak (1.00 = the peak), and what
+    the goal would need."""
+    peak = {(x["network"], x["case"]): x for x in rows("peak.csv")}
+    if not peak:
+        print(f"(no peak.csv in {root})")
+        return
+    any_peak = next(iter(peak.values()))
+    print(
+        f"f32 FMA peak: {float(any_peak['peak_gflop_per_s']):.1f} GFLOP/s "
+        f"({any_peak['isa']}, {any_peak['threads']} threads, best of {any_peak['repeats']})"
+    )
+    print()
+    print("| network, case | GFLOP | floor s | implementation | median s | share of the peak |")
+    print("|---|---:|---:|---|---:|---:|")
+    for name, net, label in [("c3d.csv", "c3d", "C3D paper profile"), ("i3d.csv", "i3d", "I3D Kinetics-400")]:
+        r = [x for x in rows(name) if x["case"].startswith("clip_") and "bf16" not in x["impl"]]
+        ort = {x["case"]: float(x["median_secs"]) for x in r if x["impl"].startswith("onnxruntime")}
+        for x in r:
+            case = x["case"].removesuffix("_batch8")
+            p = peak.get((net, case))
+            if p is None:
+                continue
+            floor, s = float(p["floor_secs"]), float(x["median_secs"])
+            what = f"{label}, {x['case']}"
+            print(f"| {what} | {float(p['gflop']):.1f} | {floor:.3f} | {x['impl']} | {s:.3f} | {floor / s:.2f} |")
+            if x["impl"].startswith("onnxruntime") and net == "c3d":
+                g = GOAL * s
+                print(f"| {what} | {float(p['gflop']):.1f} | {floor:.3f} | goal: {GOAL}x onnxruntime | {g:.3f} | {floor / g:.2f} |")
+
+
 if only_serve:
     serve_table()
+    sys.exit(0)
+if only_peak:
+    peak_table()
     sys.exit(0)
 
 print("| network, case | implementation | median s | peer s, same run (onnxruntime unless named) | ratio o2a / peer |")

@@ -5,6 +5,8 @@
 //! - `o2a bench i3d` (results/bench/i3d.csv): each block of the Kinetics-400
 //!   I3D and the whole clip to mixed_5c and to the logits; peer
 //!   scripts/bench_onnx_i3d.py.
+//! - `o2a bench peak` (results/bench/peak.csv): this machine's f32 FMA peak
+//!   ([`peak`]) and each whole clip's floor under it.
 
 use std::time::Instant;
 
@@ -14,6 +16,8 @@ use crate::ActionNet;
 use crate::c3d::{C3d, C3dConfig, CONV_NAMES, Tap};
 use crate::conv3d::{Conv3d, Conv3dConfig};
 use crate::i3d::I3d;
+
+pub mod peak;
 
 /// One measurement.
 #[derive(Debug, Clone)]
@@ -50,28 +54,12 @@ fn shape_name(dims: &[usize]) -> String {
         .join("x")
 }
 
-/// Input shape (c, t, h, w) of each conv layer.
-pub fn conv_input_shapes(cfg: &C3dConfig) -> Vec<(usize, usize, usize, usize)> {
-    let c = cfg.channels;
-    let (t, s) = (cfg.frames, cfg.size);
-    vec![
-        (3, t, s, s),
-        (c[0], t, s / 2, s / 2),
-        (c[1], t / 2, s / 4, s / 4),
-        (c[2], t / 2, s / 4, s / 4),
-        (c[3], t / 4, s / 8, s / 8),
-        (c[4], t / 4, s / 8, s / 8),
-        (c[5], t / 8, s / 16, s / 16),
-        (c[6], t / 8, s / 16, s / 16),
-    ]
-}
-
 /// Times every conv layer of `net` on its input shape, then the whole clip to pool5 and to fc6.
 pub fn time_c3d(net: &C3d, x: &Tensor, repeats: usize) -> candle_core::Result<Vec<Timing>> {
     let cfg = &net.config;
     let mut out = Vec::new();
     let dev = Device::Cpu;
-    for (i, &(c, t, h, w)) in conv_input_shapes(cfg).iter().enumerate() {
+    for (i, &(c, t, h, w)) in cfg.conv_input_shapes().iter().enumerate() {
         let o = cfg.channels[i];
         let input = Tensor::rand(0f32, 1.0, (1, c, t, h, w), &dev)?;
         let weight = Tensor::rand(-0.05f32, 0.05, (o, c, 3, 3, 3), &dev)?;

@@ -123,6 +123,54 @@ impl C3dConfig {
         }
     }
 
+    /// Input shape (c, t, h, w) of each conv layer (3x3x3, stride 1, pad 1:
+    /// the output has the input's t, h, w).
+    pub fn conv_input_shapes(&self) -> Vec<(usize, usize, usize, usize)> {
+        let c = self.channels;
+        let (t, s) = (self.frames, self.size);
+        vec![
+            (3, t, s, s),
+            (c[0], t, s / 2, s / 2),
+            (c[1], t / 2, s / 4, s / 4),
+            (c[2], t / 2, s / 4, s / 4),
+            (c[3], t / 4, s / 8, s / 8),
+            (c[4], t / 4, s / 8, s / 8),
+            (c[5], t / 8, s / 16, s / 16),
+            (c[6], t / 8, s / 16, s / 16),
+        ]
+    }
+
+    /// Floating-point operations of one clip's forward to `tap`, counting a
+    /// multiply-add as two: the convolutions' multiply-adds on inputs inside
+    /// the frame ([`crate::conv3d::in_bounds_taps`]: 3x3x3 with padding 1
+    /// gives 3n - 2 taps along an axis of n, not 3n) and the fully connected
+    /// layers'; pools, biases and ReLUs, outside any multiply-add, are left
+    /// out. 65.9 GFLOP to pool5 for the paper profile (77.0 with the
+    /// padding's taps). `None` for another architecture's tap.
+    pub fn flops(&self, tap: Tap) -> Option<u64> {
+        self.tap_len(tap)?;
+        let axis = |n: usize| crate::conv3d::in_bounds_taps(n, 3, 1, 1, n);
+        let convs: u64 = self
+            .conv_input_shapes()
+            .iter()
+            .zip(self.channels)
+            .map(|(&(c, t, h, w), o)| 2 * (c * o * axis(t) * axis(h) * axis(w)) as u64)
+            .sum();
+        let fc = |i: usize, o: usize| 2 * (i * o) as u64;
+        let mut f = convs;
+        for (t, (i, o)) in [
+            (Tap::Fc6, (self.pool5_len(), self.fc)),
+            (Tap::Fc7, (self.fc, self.fc)),
+            (Tap::Fc8, (self.fc, self.num_classes)),
+        ] {
+            if tap < t {
+                break;
+            }
+            f += fc(i, o);
+        }
+        Some(f)
+    }
+
     /// Expected parameter tensors: name -> shape, c3d-pytorch naming.
     pub fn param_shapes(&self) -> BTreeMap<String, Vec<usize>> {
         let mut m = BTreeMap::new();

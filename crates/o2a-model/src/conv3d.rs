@@ -78,6 +78,21 @@ pub fn tf_same_pad(k: usize, s: usize, n: usize) -> (usize, usize) {
     (total / 2, total - total / 2)
 }
 
+/// The (output, kernel tap) pairs of one axis whose input index falls inside
+/// the input, of a convolution with kernel `k`, stride `s` and `before`
+/// padding before an input of `n`, giving `out` outputs: the multiply-adds
+/// a direct convolution does along that axis (taps on zero padding need
+/// none; an im2col convolution multiplies them too).
+pub fn in_bounds_taps(n: usize, k: usize, s: usize, before: usize, out: usize) -> usize {
+    (0..out)
+        .map(|o| {
+            (0..k)
+                .filter(|&j| (o * s + j).checked_sub(before).is_some_and(|i| i < n))
+                .count()
+        })
+        .sum()
+}
+
 /// A 3D convolution layer: weight `[out, in, kt, kh, kw]` (PyTorch/c3d-pytorch layout), bias `[out]`.
 #[derive(Debug, Clone)]
 pub struct Conv3d {

@@ -468,3 +468,20 @@ fn onednn_matches_candle_on_pool5_and_fc6() {
         }
     }
 }
+
+/// The known answer is scripts/conv_flops.py's, counted another way (numpy
+/// window sums of each axis's inside-the-frame indicator): the eight 3x3x3
+/// convolutions of Table 3.2 at their inputs, taps on the padding left out;
+/// fc6 adds 2 x 8192 x 4096, fc7 2 x 4096 x 4096, fc8 2 x 4096 x 101.
+#[test]
+fn flops_of_the_paper_profile_are_table_3_2s() {
+    let cfg = C3dConfig::paper(101);
+    let pool5 = 65_919_374_336u64;
+    let fc6 = pool5 + 2 * 8192 * 4096;
+    let fc7 = fc6 + 2 * 4096 * 4096;
+    assert_eq!(cfg.flops(Tap::Pool5), Some(pool5));
+    assert_eq!(cfg.flops(Tap::Fc6), Some(fc6));
+    assert_eq!(cfg.flops(Tap::Fc7), Some(fc7));
+    assert_eq!(cfg.flops(Tap::Fc8), Some(fc7 + 2 * 4096 * 101));
+    assert_eq!(cfg.flops(Tap::Mixed5c), None);
+}

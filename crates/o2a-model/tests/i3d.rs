@@ -252,3 +252,18 @@ fn a_changed_byte_fails_the_sidecar_check() {
         .to_string();
     assert!(e.contains("does not match"), "{e}");
 }
+
+/// The known answers are scripts/conv_flops.py's, counted another way
+/// (numpy window sums of each axis's inside-the-frame indicator under TF
+/// "SAME" padding) from `i3d.py`'s widths: the stem at stride 2 on
+/// 16x224x224, Conv3d_2b/2c at 8x56x56, the mixed modules at 8x28x28,
+/// 4x14x14 and 2x7x7; the logits' 1x1x1 conv adds 2 x 1024 x 400 on the one
+/// step the 2x7x7 average leaves of 16 frames.
+#[test]
+fn flops_to_each_tap_are_the_independently_counted_ones() {
+    let cfg = I3dConfig::default();
+    assert_eq!(cfg.flops(Tap::Mixed4f), Some(47_700_814_848));
+    assert_eq!(cfg.flops(Tap::Mixed5c), Some(48_307_739_648));
+    assert_eq!(cfg.flops(Tap::Logits), Some(48_308_558_848));
+    assert_eq!(cfg.flops(Tap::Pool5), None);
+}

@@ -459,6 +459,18 @@ pub enum BenchCommand {
         #[arg(long)]
         weights: Option<PathBuf>,
     },
+    /// Measure this machine's f32 multiply-add peak (every core at once, the
+    /// widest vectors it has) and write each whole-clip case's floor: its
+    /// FLOP count over that rate, for C3D (paper profile) and I3D.
+    Peak {
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+        /// Threads (default: every core).
+        #[arg(long)]
+        threads: Option<usize>,
+        #[arg(long, default_value = "results/bench/peak.csv")]
+        out: PathBuf,
+    },
 }
 
 #[derive(Subcommand, Debug)]

@@ -81,6 +81,50 @@ impl I3dConfig {
         }
     }
 
+    /// Floating-point operations of one clip's forward to `tap`, counting a
+    /// multiply-add as two: the convolution units' (BatchNorm folded in)
+    /// multiply-adds on inputs inside the frame, TF "SAME" padding's taps
+    /// left out ([`crate::conv3d::in_bounds_taps`]); pools, biases, ReLUs
+    /// and the means, outside any multiply-add, are left out too. The stem
+    /// reads the clip at stride 2; every other unit keeps its block's t x h x
+    /// w ([`I3dConfig::summary`]'s shapes); the logits' 1x1x1 conv runs on
+    /// the t5 - 1 steps the 2x7x7 average leaves. `None` for a C3D tap.
+    pub fn flops(&self, tap: Tap) -> Option<u64> {
+        self.tap_len(tap)?;
+        let t1 = self.frames.div_ceil(2);
+        let s1 = self.size.div_ceil(2);
+        let s2 = s1.div_ceil(2);
+        // (t, side) of Mixed_3x, Mixed_4x, Mixed_5x
+        let m3 = (t1, s2.div_ceil(2));
+        let m4 = (m3.0.div_ceil(2), m3.1.div_ceil(2));
+        let m5 = (m4.0.div_ceil(2), m4.1.div_ceil(2));
+        let mut total = 0u64;
+        for u in self.units() {
+            // the unit's input (t, side)
+            let (t, s) = match u.name.split('/').next().unwrap_or_default() {
+                "Conv3d_1a_7x7" => (self.frames, self.size),
+                "Conv3d_2b_1x1" | "Conv3d_2c_3x3" => (t1, s2),
+                "Logits" => (m5.0 - 1, 1),
+                m if m.starts_with("Mixed_3") => m3,
+                m if m.starts_with("Mixed_4") => m4,
+                _ => m5,
+            };
+            if u.name.starts_with("Mixed_5") && tap == Tap::Mixed4f
+                || u.name.starts_with("Logits") && tap != Tap::Logits
+            {
+                break;
+            }
+            let (k, st) = (u.kernel, u.stride);
+            let axis = |n: usize| {
+                let (before, _) = crate::conv3d::tf_same_pad(k, st, n);
+                crate::conv3d::in_bounds_taps(n, k, st, before, n.div_ceil(st))
+            };
+            let taps = axis(t) * axis(s) * axis(s);
+            total += 2 * (taps * u.cin * u.cout) as u64;
+        }
+        Some(total)
+    }
+
     /// Every convolution unit in graph order (the logits' conv last, with
     /// kernel 1 and no BatchNorm).
     pub fn units(&self) -> Vec<UnitSpec> {

@@ -37,7 +37,60 @@ pub fn run(cmd: BenchCommand) -> Result<ExitCode> {
             out,
         } => bench_train(repeats, batch, &out),
         BenchCommand::Serve(a) => crate::commands::serve::bench(a),
+        BenchCommand::Peak {
+            repeats,
+            threads,
+            out,
+        } => bench_peak(repeats, threads, &out),
     }
+}
+
+/// The f32 FMA peak and each whole-clip case's floor under it: the cases of
+/// `bench c3d` (paper profile) and `bench i3d`, with their inputs' shapes,
+/// so scripts/bench_table.py sets each floor beside the timings.
+fn bench_peak(repeats: usize, threads: Option<usize>, out: &Path) -> Result<ExitCode> {
+    let threads = threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let peak = o2a_model::bench::peak::f32_fma_peak(threads, repeats);
+    let gflops = peak.flop_per_s / 1e9;
+    println!(
+        "f32 FMA peak: {gflops:.1} GFLOP/s ({}, {threads} threads, best of {repeats})",
+        peak.isa
+    );
+    let c3d = profile_config(ProfileArg::Paper, 101);
+    let i3d = o2a_model::I3dConfig::default();
+    let c3d_shape = format!("1x3x{}x{}x{}", c3d.frames, c3d.size, c3d.size);
+    let i3d_shape = format!("1x3x{}x{}x{}", i3d.frames, i3d.size, i3d.size);
+    let cases = [
+        ("c3d", "clip_pool5", &c3d_shape, c3d.flops(Tap::Pool5)),
+        ("c3d", "clip_fc6", &c3d_shape, c3d.flops(Tap::Fc6)),
+        ("i3d", "clip_mixed_5c", &i3d_shape, i3d.flops(Tap::Mixed5c)),
+        ("i3d", "clip_logits", &i3d_shape, i3d.flops(Tap::Logits)),
+    ];
+    let mut csv =
+        String::from("network,case,shape,gflop,isa,threads,peak_gflop_per_s,floor_secs,repeats\n");
+    for (net, case, shape, flops) in cases {
+        let flops = flops.context("a tap of the other network")? as f64;
+        let floor = flops / peak.flop_per_s;
+        csv.push_str(&format!(
+            "{net},{case},{shape},{:.3},{},{threads},{gflops:.2},{floor:.6},{repeats}\n",
+            flops / 1e9,
+            peak.isa
+        ));
+        println!(
+            "{net:<4} {case:<14} {:>7.2} GFLOP  floor {floor:.4} s",
+            flops / 1e9
+        );
+    }
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    o2a_core::atomic::write_atomic(out, csv.as_bytes())?;
+    println!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
 }
 
 /// tract-onnx on the exported C3D (the same weights and input as `bench
