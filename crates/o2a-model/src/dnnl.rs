@@ -81,28 +81,150 @@ impl Data {
     /// `len` elements of `dt` written by `write`, which must write every one
     /// of them (a oneDNN primitive writes its whole dense destination): the
     /// buffer is not zeroed first, since at a clip's sizes zeroing costs as
-    /// much as the copy primitives themselves.
+    /// much as the copy primitives themselves. It comes from [`buffers`],
+    /// where dropped activations go, so a forward reuses the pages the last
+    /// one touched.
     #[cfg(o2a_dnnl)]
     fn produce(
         dt: Dt,
         len: usize,
         write: impl FnOnce(*mut c_void) -> Result<(), String>,
     ) -> Result<Data, String> {
+        let mut d = buffers::take(dt, len);
+        write(d.ptr().cast_mut())?;
+        // SAFETY: `write` succeeded, so all `len` elements within the
+        // capacity are initialised (the contract above).
+        unsafe {
+            match &mut d {
+                Data::F32(v) => v.set_len(len),
+                Data::Bf16(v) => v.set_len(len),
+            }
+        }
+        Ok(d)
+    }
+
+    /// `len` zeros of `dt` (from [`buffers`], zeroed).
+    #[cfg(o2a_dnnl)]
+    fn zeros(dt: Dt, len: usize) -> Data {
+        let mut d = buffers::take(dt, len);
+        match &mut d {
+            Data::F32(v) => v.resize(len, 0.0),
+            Data::Bf16(v) => v.resize(len, 0),
+        }
+        d
+    }
+
+    /// The f32 elements, taken out (`Data` returns its buffer when dropped,
+    /// so its elements cannot be moved out by a pattern).
+    pub fn take_f32(mut self) -> Option<Vec<f32>> {
+        match &mut self {
+            Data::F32(v) => Some(std::mem::take(v)),
+            Data::Bf16(_) => None,
+        }
+    }
+
+    /// The bf16 bit patterns, taken out (as [`Data::take_f32`]).
+    pub fn take_bf16(mut self) -> Option<Vec<u16>> {
+        match &mut self {
+            Data::Bf16(v) => Some(std::mem::take(v)),
+            Data::F32(_) => None,
+        }
+    }
+}
+
+impl Drop for Data {
+    /// The buffer goes back to [`buffers`] for the next activation.
+    fn drop(&mut self) {
+        buffers::give(self);
+    }
+}
+
+/// Activation buffers kept between forwards. A fresh buffer's pages fault
+/// on first touch, and the kernel zeroes each one: on these 2-core VMs 100 MB
+/// of first touches take about 65 ms, and a C3D paper-profile clip touches
+/// about 100 MB of activations (an I3D clip more), about a tenth of its
+/// forward. Buffers dropped go here, up to [`buffers::KEEP`] bytes, and each
+/// new activation takes the smallest one that holds it: the same writes
+/// into pages already mapped, so the same bits. The standard allocator
+/// hands such sizes back to the system on free (mmap), so it cannot keep
+/// them itself.
+mod buffers {
+    use super::{Data, Dt};
+    use std::sync::Mutex;
+
+    /// Bytes kept at most (beyond that, dropped buffers are freed).
+    pub const KEEP: usize = 1 << 30;
+
+    #[derive(Default)]
+    struct Kept {
+        f32: Vec<Vec<f32>>,
+        bf16: Vec<Vec<u16>>,
+        bytes: usize,
+    }
+
+    static KEPT: Mutex<Kept> = Mutex::new(Kept {
+        f32: Vec::new(),
+        bf16: Vec::new(),
+        bytes: 0,
+    });
+
+    /// The smallest kept buffer of at least `len`, and at most 4x it (a
+    /// small activation does not pin a large buffer), else none.
+    fn best<T>(kept: &mut Vec<Vec<T>>, len: usize) -> Option<Vec<T>> {
+        let i = kept
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.capacity() >= len && v.capacity() <= len.saturating_mul(4))
+            .min_by_key(|(_, v)| v.capacity())?
+            .0;
+        Some(kept.swap_remove(i))
+    }
+
+    /// An empty buffer of `dt` with room for `len` elements.
+    pub(super) fn take(dt: Dt, len: usize) -> Data {
+        let mut k = KEPT.lock().unwrap_or_else(|e| e.into_inner());
         match dt {
             Dt::F32 => {
-                let mut v = Vec::<f32>::with_capacity(len);
-                write(v.as_mut_ptr().cast())?;
-                // SAFETY: `write` succeeded, so all `len` elements within the
-                // capacity are initialised (the contract above).
-                unsafe { v.set_len(len) };
-                Ok(Data::F32(v))
+                let v = best(&mut k.f32, len);
+                if let Some(v) = &v {
+                    k.bytes -= v.capacity() * 4;
+                }
+                Data::F32(v.unwrap_or_else(|| Vec::with_capacity(len)))
             }
             Dt::Bf16 => {
-                let mut v = Vec::<u16>::with_capacity(len);
-                write(v.as_mut_ptr().cast())?;
-                // SAFETY: as above.
-                unsafe { v.set_len(len) };
-                Ok(Data::Bf16(v))
+                let v = best(&mut k.bf16, len);
+                if let Some(v) = &v {
+                    k.bytes -= v.capacity() * 2;
+                }
+                Data::Bf16(v.unwrap_or_else(|| Vec::with_capacity(len)))
+            }
+        }
+    }
+
+    /// Keeps `d`'s buffer, emptied, if it fits under [`KEEP`].
+    pub(super) fn give(d: &mut Data) {
+        let bytes = match d {
+            Data::F32(v) => v.capacity() * 4,
+            Data::Bf16(v) => v.capacity() * 2,
+        };
+        if bytes == 0 {
+            return;
+        }
+        let mut k = KEPT.lock().unwrap_or_else(|e| e.into_inner());
+        if k.bytes + bytes > KEEP {
+            return;
+        }
+        k.bytes += bytes;
+        match d {
+            Data::F32(v) => {
+                let mut v = std::mem::take(v);
+                v.clear();
+                k.f32.push(v);
+            }
+            Data::Bf16(v) => {
+                let mut v = std::mem::take(v);
+                v.clear();
+                k.bf16.push(v);
             }
         }
     }

@@ -170,10 +170,7 @@ impl DnnlReorder {
                 })
             };
             if self.padded {
-                let mut out = match self.dst.dt {
-                    Dt::F32 => Data::F32(vec![0.0; self.dst.len]),
-                    Dt::Bf16 => Data::Bf16(vec![0; self.dst.len]),
-                };
+                let mut out = Data::zeros(self.dst.dt, self.dst.len);
                 let ptr = match &mut out {
                     Data::F32(v) => v.as_mut_ptr().cast(),
                     Data::Bf16(v) => v.as_mut_ptr().cast(),
@@ -418,9 +415,9 @@ impl Act {
 
     /// Back to an NCDHW f32 tensor through `output` ([`DnnlReorder::to_ncdhw`]).
     pub fn to_tensor(&self, output: &DnnlReorder, device: &Device) -> candle_core::Result<Tensor> {
-        match output.apply(&self.v).map_err(msg)? {
-            Data::F32(v) => Tensor::from_vec(v, self.d.to_vec(), device),
-            Data::Bf16(_) => candle_core::bail!("oneDNN output reorder must give f32"),
+        match output.apply(&self.v).map_err(msg)?.take_f32() {
+            Some(v) => Tensor::from_vec(v, self.d.to_vec(), device),
+            None => candle_core::bail!("oneDNN output reorder must give f32"),
         }
     }
 

@@ -85,9 +85,9 @@ fn rel_err(got: &[f32], want: &[f32]) -> f32 {
 
 /// The elements of f32 data.
 fn f32s(d: Data) -> Vec<f32> {
-    match d {
-        Data::F32(v) => v,
-        Data::Bf16(_) => panic!("f32 data expected"),
+    match d.take_f32() {
+        Some(v) => v,
+        None => panic!("f32 data expected"),
     }
 }
 
@@ -280,17 +280,17 @@ fn reorders_change_layout_type_and_slice_channels() {
     let x = seq(dims.iter().product(), 7, 0.3);
     let nh = to_ndhwc(&x, dims);
     let r = DnnlReorder::from_ncdhw(dims, Dt::F32).unwrap();
-    let Data::F32(got) = r.apply(&Data::F32(x.clone())).unwrap() else {
+    let Some(got) = r.apply(&Data::F32(x.clone())).unwrap().take_f32() else {
         panic!("f32 expected")
     };
     assert_eq!(got, nh);
     let r = DnnlReorder::from_ncdhw(dims, Dt::Bf16).unwrap();
-    let Data::Bf16(got) = r.apply(&Data::F32(x.clone())).unwrap() else {
+    let Some(got) = r.apply(&Data::F32(x.clone())).unwrap().take_bf16() else {
         panic!("bf16 expected")
     };
     assert_eq!(got, bf16s(&nh));
     let back = DnnlReorder::to_ncdhw(dims, Dt::Bf16).unwrap();
-    let Data::F32(got) = back.apply(&Data::Bf16(bf16s(&nh))).unwrap() else {
+    let Some(got) = back.apply(&Data::Bf16(bf16s(&nh))).unwrap().take_f32() else {
         panic!("f32 expected")
     };
     let want: Vec<f32> = x.iter().map(|&v| bf16_to_f32(f32_to_bf16(v))).collect();
@@ -389,10 +389,10 @@ fn bf16_activations_equal_rounded_f32_activations() {
     let f = DnnlConv::new(shape(Dt::F32), &w, &b).unwrap();
     let h = DnnlConv::new(shape(Dt::Bf16), &w, &b).unwrap();
     let xb: Vec<f32> = x.iter().map(|&v| bf16_to_f32(f32_to_bf16(v))).collect();
-    let Data::F32(yf) = f.apply(&Data::F32(xb)).unwrap() else {
+    let Some(yf) = f.apply(&Data::F32(xb)).unwrap().take_f32() else {
         panic!()
     };
-    let Data::Bf16(yh) = h.apply(&Data::Bf16(bf16s(&x))).unwrap() else {
+    let Some(yh) = h.apply(&Data::Bf16(bf16s(&x))).unwrap().take_bf16() else {
         panic!()
     };
     assert_eq!(yh, bf16s(&yf));
@@ -400,10 +400,10 @@ fn bf16_activations_equal_rounded_f32_activations() {
     let d = h.dst_dims;
     let pf = DnnlMaxPool::new(d, [2, 2, 2], [2, 2, 2], [0; 3], [0; 3], Dt::F32).unwrap();
     let ph = DnnlMaxPool::new(d, [2, 2, 2], [2, 2, 2], [0; 3], [0; 3], Dt::Bf16).unwrap();
-    let Data::F32(pooled) = pf.apply(&Data::F32(yf)).unwrap() else {
+    let Some(pooled) = pf.apply(&Data::F32(yf)).unwrap().take_f32() else {
         panic!()
     };
-    let Data::Bf16(got) = ph.apply(&Data::Bf16(yh)).unwrap() else {
+    let Some(got) = ph.apply(&Data::Bf16(yh)).unwrap().take_bf16() else {
         panic!()
     };
     assert_eq!(got, bf16s(&pooled));
@@ -743,4 +743,70 @@ fn concurrent_creation_gives_correct_primitives() {
             });
         }
     });
+}
+
+/// A dropped activation's buffer is what the next activation of its type
+/// and about its size gets (no fresh pages), the smallest one that holds it,
+/// and never one more than 4x too large.
+#[test]
+fn dropped_buffers_are_reused_best_fit() {
+    // Sizes no other test uses, so that concurrent tests take none of these.
+    let (small, large) = (1_234_567, 2_345_678);
+    let a = buffers::take(Dt::F32, small);
+    let b = buffers::take(Dt::F32, large);
+    let ptr = |d: &Data| d.ptr() as usize;
+    let (pa, pb) = (ptr(&a), ptr(&b));
+    drop(a);
+    drop(b);
+    let c = buffers::take(Dt::F32, small - 7);
+    assert_eq!(ptr(&c), pa, "the smallest kept buffer that holds it");
+    let d = buffers::take(Dt::F32, large - 7);
+    assert_eq!(ptr(&d), pb);
+    let e = buffers::take(Dt::Bf16, small);
+    assert_ne!(ptr(&e), pa, "another element type never shares");
+    drop(d);
+    let tiny = buffers::take(Dt::F32, large / 5);
+    assert_ne!(ptr(&tiny), pb, "more than 4x its size: not pinned");
+    assert!(
+        c.is_empty() && tiny.is_empty(),
+        "taken buffers hold nothing yet"
+    );
+}
+
+/// A convolution into a reused buffer (one that held another input's
+/// output) gives the bits it gives into a fresh one: every destination
+/// element is written, none read.
+#[test]
+fn a_reused_buffer_gives_the_bits_of_a_fresh_one() {
+    let src = [1, 16, 4, 6, 5];
+    let (oc, k) = (24, [3, 3, 3]);
+    let [n, c, d, h, w] = src;
+    let wt = seq(oc * c * 27, 5, 0.02);
+    let b = seq(oc, 3, 0.1);
+    let shape = relu_conv(src, oc, k, [1; 3], [1; 3], [1; 3], Precision::F32, Dt::F32);
+    let conv = DnnlConv::new(shape, &wt, &b).unwrap();
+    let x = to_ndhwc(&seq(n * c * d * h * w, 7, 0.05), src);
+    let other = to_ndhwc(&seq(n * c * d * h * w, 11, 0.5), src);
+    let first = f32s(conv.apply(&Data::F32(x.clone())).unwrap());
+    for _ in 0..3 {
+        drop(conv.apply(&Data::F32(other.clone())).unwrap());
+        let again = f32s(conv.apply(&Data::F32(x.clone())).unwrap());
+        assert!(
+            first
+                .iter()
+                .zip(&again)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+    }
+    let (want, _) = candle_conv_ndhwc(
+        &seq(n * c * d * h * w, 7, 0.05),
+        src,
+        &wt,
+        &b,
+        k,
+        [1; 3],
+        [1; 3],
+        [1; 3],
+    );
+    assert!(rel_err(&first, &want) <= 1e-5);
 }
