@@ -124,8 +124,10 @@ mod simd {
                 // show, as logf(1 + e) > 0 wherever x is not below -103.
                 _mm_storeu_ps(h.add(i), _mm_add_ps(_mm_max_ps(x, zero), logf4(u)));
                 if let Some(d) = d {
+                    // e / u below zero, 1 / u from zero up: one division
+                    // of the chosen numerator, lane by lane the same quotient.
                     let pos = _mm_cmp_ps::<_CMP_GE_OQ>(x, zero);
-                    let g = _mm_blendv_ps(_mm_div_ps(e, u), _mm_div_ps(one, u), pos);
+                    let g = _mm_div_ps(_mm_blendv_ps(e, one, pos), u);
                     _mm_storeu_ps(d.add(i), g);
                 }
             }
