@@ -103,6 +103,26 @@ impl Data {
         Ok(d)
     }
 
+    /// The f32 elements of `x` (contiguous or not), copied into a buffer
+    /// from [`buffers`]: a clip's input is 10 MB at 16x224x224, whose fresh
+    /// pages would fault as the activations' did.
+    fn copy_of(x: &Tensor) -> candle_core::Result<Data> {
+        let x = x.to_dtype(candle_core::DType::F32)?.contiguous()?;
+        let (storage, layout) = x.storage_and_layout();
+        let candle_core::Storage::Cpu(cpu) = &*storage else {
+            candle_core::bail!("oneDNN reads CPU tensors only");
+        };
+        let Some((start, end)) = layout.contiguous_offsets() else {
+            candle_core::bail!("a contiguous tensor without contiguous offsets");
+        };
+        let src = &cpu.as_slice::<f32>()?[start..end];
+        let mut d = buffers::take(Dt::F32, src.len());
+        if let Data::F32(v) = &mut d {
+            v.extend_from_slice(src);
+        }
+        Ok(d)
+    }
+
     /// `len` zeros of `dt` (from [`buffers`], zeroed).
     #[cfg(o2a_dnnl)]
     fn zeros(dt: Dt, len: usize) -> Data {

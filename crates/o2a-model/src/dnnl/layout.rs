@@ -406,7 +406,7 @@ impl Act {
     /// From an NCDHW tensor through `input` (the one reorder at a network's
     /// input, [`DnnlReorder::from_ncdhw`]).
     pub fn from_tensor(x: &Tensor, input: &DnnlReorder) -> candle_core::Result<Act> {
-        let v = Data::F32(x.flatten_all()?.to_vec1::<f32>()?);
+        let v = Data::copy_of(x)?;
         Ok(Act {
             v: input.apply(&v).map_err(msg)?,
             d: input.dst_dims,

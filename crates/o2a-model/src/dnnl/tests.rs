@@ -810,3 +810,22 @@ fn a_reused_buffer_gives_the_bits_of_a_fresh_one() {
     );
     assert!(rel_err(&first, &want) <= 1e-5);
 }
+
+/// An input tensor's elements reach oneDNN in row-major order, whether the
+/// tensor is contiguous, a transposed view or a narrowed one.
+#[test]
+fn a_tensors_elements_are_copied_in_row_major_order() {
+    let dev = Device::Cpu;
+    let x = Tensor::arange(0f32, 24.0, &dev)
+        .unwrap()
+        .reshape((2, 3, 4))
+        .unwrap();
+    for t in [
+        x.clone(),
+        x.transpose(1, 2).unwrap(),
+        x.narrow(2, 1, 2).unwrap(),
+    ] {
+        let want = t.flatten_all().unwrap().to_vec1::<f32>().unwrap();
+        assert_eq!(f32s(Data::copy_of(&t).unwrap()), want);
+    }
+}
