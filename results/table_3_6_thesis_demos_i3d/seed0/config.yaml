@@ -28,7 +28,7 @@ extractor:
   profile: paper
   weights:
     kind: file
-    path: /work/main/vendor/weights/i3d_kinetics400.safetensors
+    path: vendor/weights/i3d_kinetics400.safetensors
   num_classes: 400
   frames: 16
   size: 224
