@@ -145,8 +145,7 @@ pub fn f32_fma_peak(threads: usize, repeats: usize) -> Peak {
                 });
             }
             barrier.wait();
-            let start = Instant::now();
-            start
+            Instant::now()
         })
         .elapsed()
         .as_secs_f64();
