@@ -81,39 +81,45 @@ mod x86 {
     use super::{A, B, CHAINS, X0};
     use std::arch::x86_64::*;
 
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) unsafe fn avx2(iters: u64) -> Vec<f32> {
-        let (a, b) = (_mm256_set1_ps(A), _mm256_set1_ps(B));
-        let mut acc = [_mm256_set1_ps(X0); CHAINS];
-        for _ in 0..iters {
-            for x in acc.iter_mut() {
-                *x = _mm256_fmadd_ps(*x, a, b);
+    /// One kernel per vector width: `CHAINS` accumulators of `$lanes` f32,
+    /// each stepped `iters` times by one fused multiply-add.
+    macro_rules! chains {
+        ($name:ident, $feature:literal, $lanes:literal, $set1:ident, $fmadd:ident, $storeu:ident) => {
+            #[target_feature(enable = $feature)]
+            pub(super) unsafe fn $name(iters: u64) -> Vec<f32> {
+                let (a, b) = ($set1(A), $set1(B));
+                let mut acc = [$set1(X0); CHAINS];
+                for _ in 0..iters {
+                    for x in acc.iter_mut() {
+                        *x = $fmadd(*x, a, b);
+                    }
+                }
+                let mut out = vec![0f32; CHAINS * $lanes];
+                for (x, o) in acc.iter().zip(out.chunks_exact_mut($lanes)) {
+                    // SAFETY: `o` holds one vector's lanes.
+                    unsafe { $storeu(o.as_mut_ptr(), *x) };
+                }
+                out
             }
-        }
-        let mut out = vec![0f32; CHAINS * 8];
-        for (x, o) in acc.iter().zip(out.chunks_exact_mut(8)) {
-            // SAFETY: `o` holds 8 f32.
-            unsafe { _mm256_storeu_ps(o.as_mut_ptr(), *x) };
-        }
-        out
+        };
     }
 
-    #[target_feature(enable = "avx512f")]
-    pub(super) unsafe fn avx512(iters: u64) -> Vec<f32> {
-        let (a, b) = (_mm512_set1_ps(A), _mm512_set1_ps(B));
-        let mut acc = [_mm512_set1_ps(X0); CHAINS];
-        for _ in 0..iters {
-            for x in acc.iter_mut() {
-                *x = _mm512_fmadd_ps(*x, a, b);
-            }
-        }
-        let mut out = vec![0f32; CHAINS * 16];
-        for (x, o) in acc.iter().zip(out.chunks_exact_mut(16)) {
-            // SAFETY: `o` holds 16 f32.
-            unsafe { _mm512_storeu_ps(o.as_mut_ptr(), *x) };
-        }
-        out
-    }
+    chains!(
+        avx2,
+        "avx2,fma",
+        8,
+        _mm256_set1_ps,
+        _mm256_fmadd_ps,
+        _mm256_storeu_ps
+    );
+    chains!(
+        avx512,
+        "avx512f",
+        16,
+        _mm512_set1_ps,
+        _mm512_fmadd_ps,
+        _mm512_storeu_ps
+    );
 }
 
 /// The fastest of `repeats` runs of `threads` threads at once, each long
