@@ -175,7 +175,6 @@ mod buffers {
     /// Bytes kept at most (beyond that, dropped buffers are freed).
     pub const KEEP: usize = 1 << 30;
 
-    #[derive(Default)]
     struct Kept {
         f32: Vec<Vec<f32>>,
         bf16: Vec<Vec<u16>>,
