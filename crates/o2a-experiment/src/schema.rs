@@ -204,6 +204,18 @@ impl SimMethod {
         "oracle",
     ];
 
+    /// The index of a method's seed streams (`stream_seed(seed, index,
+    /// run)`): its place in [`Self::NAMES`], and 99 for every other name.
+    ///
+    /// A known flaw, kept so that the committed runs stay what the code
+    /// computes: the names outside `NAMES` (I3D's `o2a_mixed_5c` and
+    /// `o2a_logits` among them) share index 99, so they run on the same
+    /// streams (experiments/README.md, "Seeds"). Giving each name its own
+    /// index changes those methods' results, and waits for a full rerun.
+    pub fn seed_index(name: &str) -> u64 {
+        Self::NAMES.iter().position(|n| *n == name).unwrap_or(99) as u64
+    }
+
     pub fn parse(s: &str) -> Option<SimMethod> {
         match s {
             "baseline_1" => Some(SimMethod::Baseline1),
@@ -447,4 +459,24 @@ fn c3d_network() -> PretrainNetwork {
 /// The `meta.tsv` column that labels a video by default.
 pub(super) fn class_label() -> String {
     "class".into()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::SimMethod;
+
+    /// The committed sim and STO runs were seeded by these indexes: the
+    /// seven names of `NAMES` by their place, every other name by 99 (the
+    /// flaw `seed_index` documents). A change here changes those runs.
+    #[test]
+    fn seed_indexes_of_the_committed_runs() {
+        let of = |n: &str| SimMethod::seed_index(n);
+        assert_eq!(of("o2a_pool5"), 0);
+        assert_eq!(of("o2a_pool5+fc6"), 2);
+        assert_eq!(of("baseline_r"), 3);
+        assert_eq!(of("baseline_1"), 4);
+        assert_eq!(of("oracle"), 6);
+        assert_eq!(of("o2a_mixed_5c"), 99);
+        assert_eq!(of("o2a_logits"), 99);
+    }
 }

@@ -332,10 +332,7 @@ fn run_unit(
         StateMode::Image => Some(frame_cnn(&s.frame_cnn, &device)?),
         StateMode::Proprio => None,
     };
-    let method_index = SimMethod::NAMES
-        .iter()
-        .position(|n| *n == name)
-        .unwrap_or(99) as u64;
+    let method_index = SimMethod::seed_index(&name);
     let settings = RunSettings {
         // Resolved and checked by the learner's own rule (DdpgConfig::validate).
         ddpg: s.ddpg.clone(),

@@ -283,10 +283,7 @@ fn run_unit(
                     completion: e.completion,
                 })
             };
-            let method_index = SimMethod::NAMES
-                .iter()
-                .position(|n| *n == name)
-                .unwrap_or(99) as u64;
+            let method_index = SimMethod::seed_index(&name);
             let mut opt = StoRun {
                 sto: params,
                 initial: initial_sequence(s),
