@@ -396,9 +396,24 @@ impl C3d {
         })
     }
 
-    /// pool5 on oneDNN: channels-last from the input's one reorder, back to
-    /// NCDHW before the flatten so fc6 sees c3d-pytorch's order.
+    /// pool5 on oneDNN, clip by clip (see [`crate::dnnl::clip_by_clip`]).
     fn features_onednn(&self, x: &Tensor, precision: Precision) -> candle_core::Result<Tensor> {
+        let mut pool5 = crate::dnnl::clip_by_clip(x, |clip| {
+            Ok(vec![self.clip_features_onednn(clip, precision)?])
+        })?;
+        pool5
+            .pop()
+            .ok_or_else(|| candle_core::Error::Msg("C3D: no pool5".into()))
+    }
+
+    /// One clip's pool5 on oneDNN: channels-last from the input's one
+    /// reorder, back to NCDHW before the flatten so fc6 sees c3d-pytorch's
+    /// order.
+    fn clip_features_onednn(
+        &self,
+        x: &Tensor,
+        precision: Precision,
+    ) -> candle_core::Result<Tensor> {
         let (n, c, t, h, w) = x.dims5()?;
         let plan = self.plan([n, c, t, h, w], precision)?;
         let mut a = plan.conv1.apply(x)?;

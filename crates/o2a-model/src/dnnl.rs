@@ -319,6 +319,40 @@ pub fn require(precision: Option<Precision>) -> crate::Result<Option<Precision>>
     Ok(precision)
 }
 
+/// Runs a network's oneDNN layers on a batch `[n, ...]` clip by clip, through
+/// the primitives of one clip's shape, and stacks what `f` gives for each
+/// clip (its outputs in a fixed order, each `[1, ...]`) along the batch axis.
+///
+/// Why not one batch primitive: with two threads, oneDNN 2.6 gained nothing
+/// from running 8 clips in one call and lost 2-9% per clip against a single
+/// clip (`o2a bench c3d` and `bench i3d`, rows `*_batch8`, at 5ceb0e6 on the
+/// AVX2 EPYC; 1.02x on Sapphire Rapids). One clip's conv1 output (C3D,
+/// 64x16x112x112 f32, 51 MB) is already far past the caches, so a batch only
+/// multiplies the working set. The bits are a batch primitive's: each clip's
+/// pool5 and mixed_5c were the same floats either way (tests
+/// `a_batch_on_onednn_gives_each_clip_the_bits_it_gets_alone`). Layers after
+/// the trunk (fc6, the logits) still see the whole batch.
+pub fn clip_by_clip<F>(x: &Tensor, mut f: F) -> candle_core::Result<Vec<Tensor>>
+where
+    F: FnMut(&Tensor) -> candle_core::Result<Vec<Tensor>>,
+{
+    let n = x.dim(0)?;
+    if n == 1 {
+        return f(x);
+    }
+    let mut per_clip = Vec::with_capacity(n);
+    for i in 0..n {
+        per_clip.push(f(&x.narrow(0, i, 1)?)?);
+    }
+    let outputs = per_clip.first().map_or(0, Vec::len);
+    (0..outputs)
+        .map(|k| {
+            let parts: Vec<&Tensor> = per_clip.iter().map(|clip| &clip[k]).collect();
+            Tensor::cat(&parts, 0)
+        })
+        .collect()
+}
+
 /// A network's backend: oneDNN at a precision (`Some`) or candle, and its
 /// oneDNN primitives per input shape.
 #[derive(Debug)]

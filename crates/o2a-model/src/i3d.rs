@@ -377,14 +377,44 @@ impl I3d {
         })
     }
 
-    /// The oneDNN forward: activations stay channels-last from the input's
-    /// one reorder to the taps.
+    /// The oneDNN forward, clip by clip (see [`crate::dnnl::clip_by_clip`]);
+    /// the logits from the batch's Mixed_5c, as the candle path has them.
     fn forward_onednn(
         &self,
         x: &Tensor,
         taps: &[Tap],
         precision: Precision,
     ) -> candle_core::Result<BTreeMap<Tap, Tensor>> {
+        let mut parts =
+            crate::dnnl::clip_by_clip(x, |clip| self.clip_forward_onednn(clip, taps, precision))?
+                .into_iter();
+        let mut next = |what: &str| {
+            parts
+                .next()
+                .ok_or_else(|| candle_core::Error::Msg(format!("I3D on oneDNN: no {what}")))
+        };
+        let mut out = BTreeMap::new();
+        for tap in [Tap::Mixed4f, Tap::Mixed5c] {
+            if taps.contains(&tap) {
+                out.insert(tap, next(tap.name())?);
+            }
+        }
+        if taps.contains(&Tap::Logits) {
+            out.insert(Tap::Logits, self.logits_of(&next("Mixed_5c")?)?);
+        }
+        Ok(out)
+    }
+
+    /// One clip on oneDNN, activations channels-last from the input's one
+    /// reorder on. It gives, in this order, the means at mixed_4f and
+    /// mixed_5c that `taps` asks for, then Mixed_5c itself (NCDHW) where
+    /// the logits are asked for; nothing past the deepest tap is computed.
+    fn clip_forward_onednn(
+        &self,
+        x: &Tensor,
+        taps: &[Tap],
+        precision: Precision,
+    ) -> candle_core::Result<Vec<Tensor>> {
         let (n, c, t, h, w) = x.dims5()?;
         let dims = [n, c, t, h, w];
         let plan = self.plan(dims, precision)?;
@@ -392,7 +422,7 @@ impl I3d {
         let run = |c: &DnnlConv, a: &Act| a.conv(c);
         let pool = |p: &DnnlMaxPool, a: &Act| a.pool(p);
         let deepest = taps.iter().max().copied().unwrap_or(Tap::Mixed4f);
-        let mut out = BTreeMap::new();
+        let mut out = Vec::new();
         let a = pool(&plan.pools[0], &plan.stem.apply(x)?)?;
         let a = run(&plan.conv2b, &a)?;
         let mut a = pool(&plan.pools[1], &run(&plan.conv2c, &a)?)?;
@@ -402,7 +432,7 @@ impl I3d {
             }
             if i == 7 {
                 if taps.contains(&Tap::Mixed4f) {
-                    out.insert(Tap::Mixed4f, a.mean(dev)?);
+                    out.push(a.mean(dev)?);
                 }
                 if deepest == Tap::Mixed4f {
                     return Ok(out);
@@ -417,16 +447,12 @@ impl I3d {
             a = concat(cat, &[&b0, &b1, &b2, &b3])?;
         }
         if taps.contains(&Tap::Mixed5c) {
-            out.insert(Tap::Mixed5c, a.mean(dev)?);
+            out.push(a.mean(dev)?);
         }
         if deepest == Tap::Mixed5c {
             return Ok(out);
         }
-        // The logits from the NCDHW view of Mixed_5c, as the candle path does.
-        out.insert(
-            Tap::Logits,
-            self.logits_of(&a.to_tensor(&plan.output, dev)?)?,
-        );
+        out.push(a.to_tensor(&plan.output, dev)?);
         Ok(out)
     }
 

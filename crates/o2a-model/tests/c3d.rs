@@ -485,3 +485,51 @@ fn flops_of_the_paper_profile_are_table_3_2s() {
     assert_eq!(cfg.flops(Tap::Fc8), Some(fc7 + 2 * 4096 * 101));
     assert_eq!(cfg.flops(Tap::Mixed5c), None);
 }
+
+/// A batch on oneDNN gives each clip the pool5 bits it gets alone (the
+/// paper profile's shapes, where oneDNN picks its kernels by shape).
+#[test]
+fn a_batch_on_onednn_gives_each_clip_the_bits_it_gets_alone() {
+    if std::env::var_os("O2A_NO_DNNL").is_some() {
+        eprintln!("O2A_NO_DNNL set: the oneDNN backend is not tested");
+        return;
+    }
+    assert!(
+        o2a_model::dnnl::available(),
+        "this build has no oneDNN: install libdnnl-dev (`make setup`) and rebuild, or set O2A_NO_DNNL=1"
+    );
+    use o2a_model::dnnl::Precision;
+    let cfg = C3dConfig::paper(101);
+    let vb = o2a_model::init::random_var_builder(&cfg, 7, &Device::Cpu).unwrap();
+    let mut precisions = vec![Precision::F32];
+    if o2a_model::dnnl::bf16_supported() {
+        precisions.push(Precision::Bf16);
+    }
+    let candle = C3d::new(cfg, vb).unwrap();
+    let x = Tensor::rand(0f32, 1.0, (3, 3, 16, 112, 112), &Device::Cpu).unwrap();
+    for p in precisions {
+        let net = candle.clone().with_onednn(Some(p)).unwrap();
+        let batch = net.forward_taps(&x, &[Tap::Pool5, Tap::Fc6]).unwrap();
+        for i in 0..3 {
+            let one = net
+                .forward_taps(&x.narrow(0, i, 1).unwrap(), &[Tap::Pool5, Tap::Fc6])
+                .unwrap();
+            let a = batch[&Tap::Pool5].get(i).unwrap().to_vec1::<f32>().unwrap();
+            let b = one[&Tap::Pool5].get(0).unwrap().to_vec1::<f32>().unwrap();
+            assert_eq!(a, b, "{p:?} pool5 clip {i}");
+            // fc6 is candle's matmul on the whole batch, whose kernels
+            // depend on the batch's size: the same to rounding, not bits.
+            let a = batch[&Tap::Fc6].get(i).unwrap().to_vec1::<f32>().unwrap();
+            let b = one[&Tap::Fc6].get(0).unwrap().to_vec1::<f32>().unwrap();
+            let scale = b.iter().fold(0f32, |m, v| m.max(v.abs()));
+            let err = a
+                .iter()
+                .zip(&b)
+                .fold(0f32, |m, (x, y)| m.max((x - y).abs()));
+            assert!(
+                err <= 1e-5 * scale,
+                "{p:?} fc6 clip {i}: {err:e} of {scale:e}"
+            );
+        }
+    }
+}

@@ -267,3 +267,43 @@ fn flops_to_each_tap_are_the_independently_counted_ones() {
     assert_eq!(cfg.flops(Tap::Logits), Some(48_308_558_848));
     assert_eq!(cfg.flops(Tap::Pool5), None);
 }
+
+/// A batch on oneDNN gives each clip the mixed_4f and mixed_5c bits it gets
+/// alone, and its logits to rounding (the 1x1 logits convolution runs on
+/// candle over the whole batch), at the Kinetics input size.
+#[test]
+fn a_batch_on_onednn_gives_each_clip_the_bits_it_gets_alone() {
+    if !common::onednn_required() {
+        return;
+    }
+    let cfg = I3dConfig {
+        frames: 16,
+        ..Default::default()
+    };
+    let mut precisions = vec![Precision::F32];
+    if o2a_model::dnnl::bf16_supported() {
+        precisions.push(Precision::Bf16);
+    }
+    let candle = I3d::random(cfg, 5, &Device::Cpu).unwrap();
+    let x = Tensor::rand(-1f32, 1.0, (2, 3, 16, 224, 224), &Device::Cpu).unwrap();
+    for p in precisions {
+        let net = candle.clone().with_onednn(Some(p)).unwrap();
+        let batch = net.forward_taps(&x, &Tap::I3D).unwrap();
+        for i in 0..2 {
+            let one = net
+                .forward_taps(&x.narrow(0, i, 1).unwrap(), &Tap::I3D)
+                .unwrap();
+            for tap in Tap::I3D {
+                let a = batch[&tap].get(i).unwrap().to_vec1::<f32>().unwrap();
+                let b = one[&tap].get(0).unwrap().to_vec1::<f32>().unwrap();
+                if tap == Tap::Logits {
+                    let want: Vec<f64> = b.iter().map(|v| *v as f64).collect();
+                    let e = common::rel_err(&a, &want);
+                    assert!(e <= 1e-5, "{p:?} logits clip {i}: {e:e}");
+                } else {
+                    assert_eq!(a, b, "{p:?} {tap:?} clip {i}");
+                }
+            }
+        }
+    }
+}
