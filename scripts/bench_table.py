@@ -19,6 +19,11 @@ root = sys.argv[1] if len(sys.argv) > 1 else "results/bench"
 # (results/bench/peak.csv, from `o2a bench peak`).
 only_serve = len(sys.argv) > 2 and sys.argv[2] == "serve"
 only_peak = len(sys.argv) > 2 and sys.argv[2] == "peak"
+# `batch`: only each o2a batch row's seconds per clip over its single clip's
+# (issue 16: a batch at least as efficient per clip). CSVs written since
+# `time_alternating` (crates/o2a-model/src/bench.rs) time the two in
+# alternation; older ones timed all single clips, then all batches.
+only_batch = len(sys.argv) > 2 and sys.argv[2] == "batch"
 
 
 def rows(name):
@@ -85,6 +90,25 @@ def peak_table():
                 print(f"| {what} | {float(p['gflop']):.1f} | {floor:.3f} | goal: {GOAL}x onnxruntime | {g:.3f} | {floor / g:.2f} |")
 
 
+def batch_table():
+    print("| network, case | implementation | single clip s | batch of 8, s per clip | batch / single |")
+    print("|---|---|---:|---:|---:|")
+    for name, label in [("c3d.csv", "C3D paper profile"), ("i3d.csv", "I3D Kinetics-400")]:
+        r = rows(name)
+        single = {(x["impl"], x["case"]): float(x["median_secs"]) for x in r}
+        for x in r:
+            if not (x["impl"].startswith("o2a") and x["case"].endswith("_batch8")):
+                continue
+            one = single.get((x["impl"], x["case"].removesuffix("_batch8")))
+            if one is None:
+                continue
+            b = float(x["median_secs"])
+            print(f"| {label}, {x['case'].removesuffix('_batch8')} | {x['impl']} | {one:.3f} | {b:.3f} | {b / one:.2f} |")
+
+
+if only_batch:
+    batch_table()
+    sys.exit(0)
 if only_serve:
     serve_table()
     sys.exit(0)

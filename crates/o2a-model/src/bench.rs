@@ -46,6 +46,29 @@ pub fn time<E, F: FnMut() -> Result<(), E>>(repeats: usize, mut f: F) -> Result<
     Ok(median(t))
 }
 
+/// Median seconds of `f` and of `g` over `repeats` rounds, each round one
+/// call of `f` then one of `g` (after one warm-up call of each): a drift of
+/// the machine (other tenants, clock changes) falls on both alike, so their
+/// ratio is fair where separate runs of each would not be.
+pub fn time_alternating<E, F, G>(repeats: usize, mut f: F, mut g: G) -> Result<(f64, f64), E>
+where
+    F: FnMut() -> Result<(), E>,
+    G: FnMut() -> Result<(), E>,
+{
+    f()?;
+    g()?;
+    let (mut tf, mut tg) = (Vec::with_capacity(repeats), Vec::with_capacity(repeats));
+    for _ in 0..repeats {
+        let s = Instant::now();
+        f()?;
+        tf.push(s.elapsed().as_secs_f64());
+        let s = Instant::now();
+        g()?;
+        tg.push(s.elapsed().as_secs_f64());
+    }
+    Ok((median(tf), median(tg)))
+}
+
 /// `1x3x16x112x112`, as the CSVs write shapes.
 fn shape_name(dims: &[usize]) -> String {
     dims.iter()
@@ -127,7 +150,8 @@ pub const BATCH: usize = 8;
 
 /// One row per (oneDNN precision, case): the whole clip to each `cases`
 /// tap on oneDNN f32 and bf16, then the same taps for [`BATCH`] copies of
-/// the clip at once (case `<case>_batch8`, seconds per clip), with the
+/// the clip at once (case `<case>_batch8`, seconds per clip; each timed in
+/// alternation with its single clip, [`time_alternating`]), with the
 /// relative difference of `check` from candle's on the same input
 /// (`max |a - b| / max |b|`). Empty where this build has no oneDNN.
 pub fn time_onednn(
@@ -164,33 +188,35 @@ pub fn time_onednn(
             .zip(&want)
             .fold(0f32, |m, (a, b)| m.max((a - b).abs()))
             / scale;
-        for (case, tap) in cases {
-            let secs = time(repeats, || n.forward_taps(x, &[*tap]).map(|_| ()))?;
-            out.push((
-                label,
-                Timing {
-                    case: case.to_string(),
-                    shape: shape.clone(),
-                    median_secs: secs,
-                    repeats,
-                },
-                err,
-            ));
-        }
+        // Single clip and batch in alternation: their ratio is the goal
+        // (a batch at least as efficient per clip), so the machine's drift
+        // must not fall on one of them only.
         let batch = Tensor::cat(&vec![x; BATCH], 0)?;
+        let mut batched = Vec::new();
         for (case, tap) in cases {
-            let secs = time(repeats, || n.forward_taps(&batch, &[*tap]).map(|_| ()))?;
-            out.push((
+            let (single, whole) = time_alternating(
+                repeats,
+                || n.forward_taps(x, &[*tap]).map(|_| ()),
+                || n.forward_taps(&batch, &[*tap]).map(|_| ()),
+            )?;
+            let timing = |case: String, shape: String, median_secs: f64| Timing {
+                case,
+                shape,
+                median_secs,
+                repeats,
+            };
+            out.push((label, timing(case.to_string(), shape.clone(), single), err));
+            batched.push((
                 label,
-                Timing {
-                    case: format!("{case}_batch{BATCH}"),
-                    shape: shape_name(batch.dims()),
-                    median_secs: secs / BATCH as f64,
-                    repeats,
-                },
+                timing(
+                    format!("{case}_batch{BATCH}"),
+                    shape_name(batch.dims()),
+                    whole / BATCH as f64,
+                ),
                 err,
             ));
         }
+        out.extend(batched);
     }
     Ok(out)
 }
@@ -277,4 +303,45 @@ pub fn time_training(
         ));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn alternating_timing_calls_each_once_per_round_after_one_warm_up() {
+        let calls = std::cell::RefCell::new(String::new());
+        let (tf, tg) = time_alternating::<(), _, _>(
+            3,
+            || {
+                calls.borrow_mut().push('f');
+                Ok(())
+            },
+            || {
+                calls.borrow_mut().push('g');
+                std::thread::sleep(std::time::Duration::from_millis(2));
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert_eq!(calls.into_inner(), "fgfgfgfg");
+        // g sleeps 2 ms each call, f returns at once: the medians are theirs.
+        assert!(tg >= 0.002 && tf < tg, "{tf} {tg}");
+    }
+
+    #[test]
+    fn an_error_stops_the_timing() {
+        let mut n = 0;
+        let r = time_alternating(
+            5,
+            || Ok(()),
+            || {
+                n += 1;
+                if n == 3 { Err("third") } else { Ok(()) }
+            },
+        );
+        assert_eq!(r, Err("third"));
+        assert_eq!(n, 3);
+    }
 }
