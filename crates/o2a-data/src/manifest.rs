@@ -85,7 +85,7 @@ fn merr(path: &Path, message: impl Into<String>) -> DataError {
 
 impl Manifest {
     pub fn load(path: &Path) -> Result<Manifest, DataError> {
-        let text = std::fs::read_to_string(path).map_err(DataError::io(&path))?;
+        let text = std::fs::read_to_string(path).map_err(DataError::io(path))?;
         let m: Manifest = yaml_serde::from_str(&text).map_err(|e| merr(path, e.to_string()))?;
         for f in &m.files {
             if let Some(s) = &f.sha256

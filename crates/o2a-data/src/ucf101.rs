@@ -43,7 +43,7 @@ fn bad(path: &Path, line: usize, message: impl Into<String>) -> DataError {
 }
 
 fn read(path: &Path) -> Result<String, DataError> {
-    std::fs::read_to_string(path).map_err(DataError::io(&path))
+    std::fs::read_to_string(path).map_err(DataError::io(path))
 }
 
 /// The class names of `classInd.txt`, in id order.

@@ -169,7 +169,7 @@ pub fn write_video(clip: &Clip, path: &Path, fps: u32) -> Result<(), DataError> 
             }
         }
     }
-    let out = child.wait_with_output().map_err(DataError::io(&path))?;
+    let out = child.wait_with_output().map_err(DataError::io(path))?;
     if refused || !out.status.success() {
         let _ = std::fs::remove_file(&tmp);
         let why = String::from_utf8_lossy(&out.stderr);
@@ -185,5 +185,5 @@ pub fn write_video(clip: &Clip, path: &Path, fps: u32) -> Result<(), DataError> 
             message: format!("ffmpeg could not encode: {}{hint}", why.trim()),
         });
     }
-    std::fs::rename(&tmp, path).map_err(DataError::io(&path))
+    std::fs::rename(&tmp, path).map_err(DataError::io(path))
 }

@@ -127,7 +127,7 @@ fn pose(class: &str, k: usize, t: f64, p: &Params) -> ([f64; 3], f64, f64) {
         }
         "zigzag" => {
             let seg = (tt * 4.0).fract();
-            let side = if (tt * 4.0) as usize % 2 == 0 {
+            let side = if ((tt * 4.0) as usize).is_multiple_of(2) {
                 seg
             } else {
                 1.0 - seg

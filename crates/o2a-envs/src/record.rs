@@ -34,7 +34,7 @@ pub fn record_demo(
 
 /// Writes a clip as `000.png`, `001.png`, ... into `dir` (created).
 pub fn write_png_frames(clip: &Clip, dir: &Path) -> Result<(), EnvError> {
-    std::fs::create_dir_all(dir).map_err(EnvError::io(&dir))?;
+    std::fs::create_dir_all(dir).map_err(EnvError::io(dir))?;
     for (i, f) in clip.frames.iter().enumerate() {
         let p = dir.join(format!("{i:03}.png"));
         let tmp = dir.join(format!(".{i:03}.png.tmp"));

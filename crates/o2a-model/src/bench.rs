@@ -191,7 +191,7 @@ pub fn time_onednn(
         // Single clip and batch in alternation: their ratio is the goal
         // (a batch at least as efficient per clip), so the machine's drift
         // must not fall on one of them only.
-        let batch = Tensor::cat(&vec![x; BATCH], 0)?;
+        let batch = Tensor::cat(&[x; BATCH], 0)?;
         let mut batched = Vec::new();
         for (case, tap) in cases {
             let (single, whole) = time_alternating(

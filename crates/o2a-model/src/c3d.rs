@@ -104,7 +104,7 @@ impl C3dConfig {
     pub fn pool5_dims(&self) -> (usize, usize, usize) {
         let t = self.frames / 2 / 2 / 2 / 2;
         let s = self.size / 2 / 2 / 2 / 2;
-        (t, (s + 1) / 2, (s + 1) / 2)
+        (t, s.div_ceil(2), s.div_ceil(2))
     }
 
     /// Width of the flattened pool5 output (8192 in the paper profile).

@@ -230,6 +230,9 @@ pub fn resample(pts: &[[f64; 3]], n: usize) -> Vec<[f64; 3]> {
 /// The arm's rest pose before every execution: the gripper above the task
 /// area, tool down (found by [`ur5::inverse`] from a hand-picked seed).
 pub fn home_pose(task: RobotTask) -> [f64; 6] {
+    // -1.5708 as it was picked, not FRAC_PI_2: the committed STO runs start
+    // from the pose this seed converges to.
+    #[allow(clippy::approx_constant)]
     let seed = [0.0, -1.0, 1.6, -2.17, -1.5708, 0.0];
     let home = [-0.05, 0.0, 0.25];
     ur5::inverse(to_base(home), seed, tool_length(task)).0

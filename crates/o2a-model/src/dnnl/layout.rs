@@ -242,7 +242,9 @@ impl DnnlInputConv {
             && shape.groups == 1
             && c <= 4
             && shape.stride == [S; 3]
-            && (0..3).all(|i| shape.pad_before[i] % S == 0 && shape.src[2 + i] % S == 0);
+            && (0..3).all(|i| {
+                shape.pad_before[i].is_multiple_of(S) && shape.src[2 + i].is_multiple_of(S)
+            });
         let whole = shape.out_channels * c * shape.kernel.iter().product::<usize>();
         if !fits || weights.len() != whole {
             return Ok(None); // the plain path reports wrong weights
