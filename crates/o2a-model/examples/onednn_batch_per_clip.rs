@@ -9,7 +9,8 @@
 //! ```
 //!
 //! Prints each round's seconds per clip both ways and minor page faults
-//! (`/proc/self/stat`), then the medians and their ratio. Random weights and
+//! (`/proc/self/stat`), then the medians and their ratio, and the process's
+//! peak resident memory (`VmHWM` in `/proc/self/status`). Random weights and
 //! input: the time does not depend on the values.
 
 use candle_core::{Device, Tensor};
@@ -25,6 +26,21 @@ fn minflt() -> Result<u64, Box<dyn std::error::Error>> {
     let after_name = s.rsplit(')').next().ok_or("no ')' in /proc/self/stat")?;
     let f: Vec<&str> = after_name.split_whitespace().collect();
     Ok(f.get(7).ok_or("short /proc/self/stat")?.parse()?)
+}
+
+/// The process's peak resident set so far, in MiB (`VmHWM`).
+fn peak_mib() -> Result<f64, Box<dyn std::error::Error>> {
+    let s = std::fs::read_to_string("/proc/self/status")?;
+    let line = s
+        .lines()
+        .find(|l| l.starts_with("VmHWM:"))
+        .ok_or("no VmHWM in /proc/self/status")?;
+    let kib: f64 = line
+        .split_whitespace()
+        .nth(1)
+        .ok_or("short VmHWM line")?
+        .parse()?;
+    Ok(kib / 1024.0)
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -79,5 +95,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "median: single {s:.3} s/clip, batch {b:.3} s/clip, batch/single {:.3}",
         b / s
     );
+    println!("peak resident memory: {:.0} MiB", peak_mib()?);
     Ok(())
 }
