@@ -14,19 +14,12 @@
 //! input: the time does not depend on the values.
 
 use candle_core::{Device, Tensor};
-use o2a_model::dnnl::Precision;
-use o2a_model::{ActionNet, C3d, C3dConfig, I3d, I3dConfig, Tap, init};
+use common::minflt;
+
+mod common;
 
 const BATCH: usize = 8;
 const ROUNDS: usize = 6;
-
-/// The process's minor faults so far (field 10 of `/proc/self/stat`).
-fn minflt() -> Result<u64, Box<dyn std::error::Error>> {
-    let s = std::fs::read_to_string("/proc/self/stat")?;
-    let after_name = s.rsplit(')').next().ok_or("no ')' in /proc/self/stat")?;
-    let f: Vec<&str> = after_name.split_whitespace().collect();
-    Ok(f.get(7).ok_or("short /proc/self/stat")?.parse()?)
-}
 
 /// The process's peak resident set so far, in MiB (`VmHWM`).
 fn peak_mib() -> Result<f64, Box<dyn std::error::Error>> {
@@ -51,23 +44,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dev = Device::Cpu;
     let arch = std::env::args().nth(1).unwrap_or_else(|| "c3d".into());
-    let (net, x, tap) = if arch == "i3d" {
-        let n = I3d::random(I3dConfig::default(), 0, &dev)?.with_onednn(Some(Precision::F32))?;
-        (
-            ActionNet::I3d(n),
-            Tensor::rand(0f32, 1.0, (1, 3, 16, 224, 224), &dev)?,
-            Tap::Mixed5c,
-        )
-    } else {
-        let cfg = C3dConfig::paper(101);
-        let (_varmap, vb) = init::random_var_map_with(&cfg, 0, init::Init::He, &dev)?;
-        let n = C3d::new(cfg, vb)?.with_onednn(Some(Precision::F32))?;
-        (
-            ActionNet::C3d(n),
-            Tensor::rand(0f32, 1.0, (1, 3, 16, 112, 112), &dev)?,
-            Tap::Pool5,
-        )
-    };
+    let (net, x, tap) = common::onednn_net(&arch, &dev)?;
     let batch = Tensor::cat(&vec![&x; BATCH], 0)?;
     net.forward_taps(&x, &[tap])?;
     net.forward_taps(&batch, &[tap])?;

@@ -7,6 +7,8 @@ use candle_core::{DType, Device, Tensor};
 use o2a_model::c3d::{C3d, C3dConfig, Tap};
 use o2a_model::{init, weights};
 
+mod common;
+
 #[test]
 fn parameter_counts_equal_the_thesis() {
     // Table 3.3 (NN:UCF101, NC=101) and Table 4.7 (NN:MIME, NC=20).
@@ -408,14 +410,9 @@ fn installed_weights_are_checked_against_their_sidecar() {
 /// (AMX where the CPU has it) to 1e-2 relative, on pool5 and fc6.
 #[test]
 fn onednn_matches_candle_on_pool5_and_fc6() {
-    if std::env::var_os("O2A_NO_DNNL").is_some() {
-        eprintln!("O2A_NO_DNNL set: the oneDNN backend is not tested");
+    if !common::onednn_required() {
         return;
     }
-    assert!(
-        o2a_model::dnnl::available(),
-        "this build has no oneDNN: install libdnnl-dev (`make setup`) and rebuild, or set O2A_NO_DNNL=1"
-    );
     use o2a_model::dnnl::Precision;
     let cfg = C3dConfig::paper(101);
     let vb = o2a_model::init::random_var_builder(&cfg, 7, &Device::Cpu).unwrap();
@@ -490,14 +487,9 @@ fn flops_of_the_paper_profile_are_table_3_2s() {
 /// paper profile's shapes, where oneDNN picks its kernels by shape).
 #[test]
 fn a_batch_on_onednn_gives_each_clip_the_bits_it_gets_alone() {
-    if std::env::var_os("O2A_NO_DNNL").is_some() {
-        eprintln!("O2A_NO_DNNL set: the oneDNN backend is not tested");
+    if !common::onednn_required() {
         return;
     }
-    assert!(
-        o2a_model::dnnl::available(),
-        "this build has no oneDNN: install libdnnl-dev (`make setup`) and rebuild, or set O2A_NO_DNNL=1"
-    );
     use o2a_model::dnnl::Precision;
     let cfg = C3dConfig::paper(101);
     let vb = o2a_model::init::random_var_builder(&cfg, 7, &Device::Cpu).unwrap();
