@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dev = Device::Cpu;
     let arch = std::env::args().nth(1).unwrap_or_else(|| "c3d".into());
     let (net, x, tap) = common::onednn_net(&arch, &dev)?;
-    let batch = Tensor::cat(&vec![&x; BATCH], 0)?;
+    let batch = Tensor::cat(&[&x; BATCH], 0)?;
     net.forward_taps(&x, &[tap])?;
     net.forward_taps(&batch, &[tap])?;
     let (mut singles, mut batches) = (vec![], vec![]);
