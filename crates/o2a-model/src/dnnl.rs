@@ -324,9 +324,10 @@ pub fn require(precision: Option<Precision>) -> crate::Result<Option<Precision>>
 /// clip (its outputs in a fixed order, each `[1, ...]`) along the batch axis.
 ///
 /// Why not one batch primitive: with two threads, oneDNN 2.6 gained nothing
-/// from running 8 clips in one call and lost 2-9% per clip against a single
-/// clip (`o2a bench c3d` and `bench i3d`, rows `*_batch8`, at 5ceb0e6 on the
-/// AVX2 EPYC; 1.02x on Sapphire Rapids). One clip's conv1 output (C3D,
+/// from running 8 clips in one call: 0.96-1.08x a single clip's time per
+/// clip, six rows of eight above 1 (`python3 scripts/bench_table.py DIR
+/// batch` on `results/bench` and `results/bench/5ceb0e6-repeat`, AVX2 EPYC;
+/// f32 0.89-1.02x in `results/bench/sapphire-rapids`). One clip's conv1 output (C3D,
 /// 64x16x112x112 f32, 51 MB) is already far past the caches, so a batch only
 /// multiplies the working set. The bits are a batch primitive's: each clip's
 /// pool5 and mixed_5c were the same floats either way (tests

@@ -513,15 +513,9 @@ fn a_batch_on_onednn_gives_each_clip_the_bits_it_gets_alone() {
             // depend on the batch's size: the same to rounding, not bits.
             let a = batch[&Tap::Fc6].get(i).unwrap().to_vec1::<f32>().unwrap();
             let b = one[&Tap::Fc6].get(0).unwrap().to_vec1::<f32>().unwrap();
-            let scale = b.iter().fold(0f32, |m, v| m.max(v.abs()));
-            let err = a
-                .iter()
-                .zip(&b)
-                .fold(0f32, |m, (x, y)| m.max((x - y).abs()));
-            assert!(
-                err <= 1e-5 * scale,
-                "{p:?} fc6 clip {i}: {err:e} of {scale:e}"
-            );
+            let want: Vec<f64> = b.iter().map(|v| *v as f64).collect();
+            let e = common::rel_err(&a, &want);
+            assert!(e <= 1e-5, "{p:?} fc6 clip {i}: relative error {e:e}");
         }
     }
 }
