@@ -8,8 +8,19 @@ The committed runs ran on more than one machine and some beside other jobs,
 so the sum is an estimate of `make thesis`'s time, not a measurement of it
 (`make thesis` prints that when it finishes).
 
+Below the table, the time of the DDPG updates alone: the updates the sim
+runs make (one per step once the buffer holds a batch, Algorithm 1; counted
+from each committed run's episodes.csv and config.yaml) times the time of
+one update that `o2a bench ddpg` measured (results/bench/ddpg.csv, Table
+4.4's sizes). An update runs on one thread (o2a-learners' gemm calls take no
+parallelism) and a sim run trains `sim.threads` units at once, so that time
+is divided by the bench's core count: the least the updates could take if
+every core did nothing else. Simulating, rendering and the rewards' networks
+come on top of it.
+
 usage: scripts/thesis_time.py [results]
 """
+import csv
 import datetime as dt
 import json
 import os
@@ -45,6 +56,7 @@ def minutes(meta):
 
 
 sums = {g: [0.0, 0] for g, _ in GROUPS}
+machines = {}
 resumed, absent = [], []
 for name in named:
     p = os.path.join(root, name, "seed0", "run.json")
@@ -52,6 +64,10 @@ for name in named:
         absent.append(name)
         continue
     meta = json.load(open(p))
+    # run.json names its machines since 2026-12-24; a run on two kinds of
+    # machine is a mixture of their floating point (README, "Using it").
+    kind = " then ".join(meta.get("machines", [])) or "not recorded"
+    machines[kind] = machines.get(kind, 0) + 1
     if meta.get("resumed", 0) > 0:
         resumed.append(name)
         continue
@@ -68,7 +84,53 @@ for g, _ in GROUPS:
     print(f"| {g} | {n} | {m:.0f} |")
 total = sum(m for m, _ in sums.values())
 print(f"| total | {sum(n for _, n in sums.values())} | {total:.0f} ({total / 60:.1f} h) |")
+print("\n| machine (run.json) | committed runs |")
+print("|---|---:|")
+for kind, n in sorted(machines.items()):
+    print(f"| {kind} | {n} |")
 if resumed:
     print(f"\nresumed, so not timed: {', '.join(resumed)}")
 if absent:
     print(f"\nnot committed: {', '.join(absent)}")
+
+
+# Steps per episode where a config leaves `sim.steps` null: Task::episode_len_steps
+# (crates/o2a-envs/src/task.rs).
+EPISODE_STEPS = {"reach": 60, "push": 160, "reach_push": 160}
+
+
+def field(text, indent, key):
+    """A scalar of o2a's resolved config.yaml: `key` at `indent` spaces."""
+    m = re.search(rf"^{' ' * indent}{key}: (\S+)$", text, re.M)
+    return m.group(1) if m else None
+
+
+bench = os.path.join(root, "bench", "ddpg.csv")
+if os.path.exists(bench):
+    rows = {r["case"]: r for r in csv.DictReader(open(bench))}
+    row = rows["ddpg_update_400_300_batch64"]
+    updates, sim_runs = 0, 0
+    for name in named:
+        run = os.path.join(root, name, "seed0")
+        if not os.path.exists(os.path.join(run, "config.yaml")):
+            continue
+        text = open(os.path.join(run, "config.yaml")).read()
+        if field(text, 0, "kind") != "sim":
+            continue
+        steps = field(text, 2, "steps")
+        steps = EPISODE_STEPS[field(text, 2, "task")] if steps == "null" else int(steps)
+        batch = int(field(text, 4, "batch_size"))
+        per_step = int(field(text, 4, "updates_per_step"))
+        # One row per episode a unit (a method's run) learned from.
+        episodes = list(csv.DictReader(open(os.path.join(run, "episodes.csv"))))
+        units = {(e["method"], e["run"]) for e in episodes}
+        # Algorithm 1 starts updating once the buffer holds one batch.
+        updates += len(episodes) * steps * per_step - len(units) * (batch - 1) * per_step
+        sim_runs += 1
+    ms, cores = float(row["ms"]), int(row["threads"])
+    updates_min = updates * ms / cores / 6e4
+    print(
+        f"\nDDPG updates alone: the {sim_runs} sim runs make {updates}; at {ms:.2f} ms each "
+        f"({bench}), one per core on {cores} cores, they take {updates_min:.0f} min "
+        f"({updates_min / 60:.1f} h) before any simulating, rendering or reward network"
+    )

@@ -7,6 +7,7 @@ pub mod atomic;
 pub mod config;
 pub mod installed;
 pub mod locate;
+pub mod machine;
 pub mod results;
 
 pub use installed::installed_weights;

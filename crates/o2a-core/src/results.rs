@@ -115,6 +115,10 @@ pub enum RunStatus {
     Failed,
 }
 
+/// `run.json`'s `machines` entry for the sessions of a run begun before the
+/// field existed.
+pub const UNRECORDED_MACHINE: &str = "not recorded";
+
 /// `run.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunMeta {
@@ -136,6 +140,11 @@ pub struct RunMeta {
     /// Why a failed run stopped.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
+    /// Each machine that worked on the run ([`crate::machine::fingerprint`]),
+    /// in order, one entry per change: a run resumed on another machine kind
+    /// mixes two kinds' floating point (runs before this field: empty).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub machines: Vec<String>,
 }
 
 /// An open run directory.
@@ -466,6 +475,14 @@ impl RunDir {
             meta.resumed += 1;
             meta.status = RunStatus::Running;
             meta.error = None;
+            let machine = crate::machine::fingerprint();
+            if meta.machines.is_empty() {
+                // Started before run.json named its machines.
+                meta.machines.push(UNRECORDED_MACHINE.into());
+            }
+            if meta.machines.last() != Some(&machine) {
+                meta.machines.push(machine);
+            }
             remove_stale_temporaries(dir);
             let run = RunDir {
                 dir: dir.to_path_buf(),
@@ -494,6 +511,7 @@ impl RunDir {
                 config_sha256,
                 weights_sha256: BTreeMap::new(),
                 error: None,
+                machines: vec![crate::machine::fingerprint()],
             },
             _lock: lock,
         };

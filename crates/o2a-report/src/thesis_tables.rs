@@ -384,6 +384,20 @@ fn table_4_7(results: &Path) -> Result<Option<String>, ReportError> {
             (Some(a), Some(b)) => minutes_between(a, b),
             _ => None,
         };
+        // run.json names its machines since the field came; earlier runs
+        // ran on 2-core machines.
+        let hardware = meta["machines"]
+            .as_array()
+            .filter(|m| !m.is_empty())
+            .map_or_else(
+                || "2 CPU cores".to_string(),
+                |m| {
+                    m.iter()
+                        .filter_map(|v| v.as_str())
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                },
+            );
         let size = x.map_or_else(
             || "—".into(),
             |x| {
@@ -407,7 +421,7 @@ fn table_4_7(results: &Path) -> Result<Option<String>, ReportError> {
              | Number of classes | 20 | {classes} |\n\
              | Batch size | 16 | {} |\n\
              | Input size | (16, 16, 112, 112, 3) | {size} |\n\
-             | Hardware | 2 x Nvidia P100 | 2 CPU cores |\n\
+             | Hardware | 2 x Nvidia P100 | {hardware} |\n\
              | Training time | 48 hrs | {} |\n\
              | Optimizer | ADAGRAD | Adagrad |\n\
              | Learning rate | 0.001 | {} |\n\

@@ -34,6 +34,7 @@ fn write_run_json(dir: &Path, experiment: &str, started: &str, finished: &str) {
         config_sha256: "0".into(),
         weights_sha256: Default::default(),
         error: None,
+        machines: vec![],
     };
     std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
 }

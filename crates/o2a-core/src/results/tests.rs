@@ -373,3 +373,46 @@ fn another_thread_count_is_the_same_run() {
     .unwrap();
     assert_eq!(opened, Opened::Resumed);
 }
+
+/// run.json names the machine a run began on, once per change: a resume
+/// on the same machine adds nothing, one after another machine (or after a
+/// run.json from before the field) adds this one.
+#[test]
+fn run_json_records_each_machine_that_worked_on_the_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("exp/seed0");
+    let here = crate::machine::fingerprint();
+    let (run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(run.meta.machines, vec![here.clone()]);
+    drop(run);
+    let (run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(run.meta.machines, vec![here.clone()]);
+    let read = |d: &Path| -> RunMeta {
+        serde_json::from_str(&fs::read_to_string(d.join("run.json")).unwrap()).unwrap()
+    };
+    assert_eq!(read(&dir).machines, vec![here.clone()]);
+
+    // As if the run had begun on another machine.
+    let mut meta = run.meta.clone();
+    meta.machines = vec!["x86_64, another CPU, 64 cores".into()];
+    drop(run);
+    fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
+    let (run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(
+        run.meta.machines,
+        vec!["x86_64, another CPU, 64 cores".to_string(), here.clone()]
+    );
+    drop(run);
+
+    // A run.json from before the field: the earlier sessions' machine is unknown.
+    let mut text: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    text.as_object_mut().unwrap().remove("machines");
+    fs::write(dir.join("run.json"), text.to_string()).unwrap();
+    assert!(read(&dir).machines.is_empty());
+    let (run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(
+        run.meta.machines,
+        vec![UNRECORDED_MACHINE.to_string(), here]
+    );
+}

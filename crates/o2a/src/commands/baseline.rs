@@ -48,7 +48,7 @@ pub fn nightly(args: NightlyArgs) -> Result<ExitCode> {
 fn compare_and_print(results: &Path, baseline: &Path) -> Result<ExitCode> {
     let base = o2a_report::compare::read_baseline(baseline)?;
     let now = o2a_report::compare::collect_metrics(results)?;
-    let machine = o2a_report::compare::machine_fingerprint();
+    let machine = o2a_core::machine::fingerprint();
     let rows = o2a_report::compare::compare(&now, &base, &machine)?;
     println!(
         "baseline {} (machine {}, date {}, commit {})",
@@ -115,7 +115,7 @@ fn run_nightly(
     }
     if update {
         let now = o2a_report::compare::collect_metrics(out)?;
-        let machine = o2a_report::compare::machine_fingerprint();
+        let machine = o2a_core::machine::fingerprint();
         let b = o2a_report::compare::make_baseline(
             &now,
             &machine,
