@@ -1,8 +1,8 @@
 //! Which machine computed a result. Runs repeat to the bit on one machine
-//! kind, but on another CPU oneDNN and gemm pick other kernels, and DDPG
-//! turns the last-digit differences into other learning outcomes; so
-//! `run.json` records each machine that worked on a run, and a baseline the
-//! machine that measured it.
+//! kind; on another CPU oneDNN and gemm may pick other kernels, and DDPG
+//! turns last-digit differences into other learning outcomes. So `run.json`
+//! records each machine that worked on a run, and a baseline the machine
+//! that measured it.
 
 /// What identifies a machine for results and baselines: architecture, CPU model (name,
 /// and family/model/stepping, since a virtual machine may name every
