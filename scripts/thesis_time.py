@@ -10,13 +10,13 @@ so the sum is an estimate of `make thesis`'s time, not a measurement of it
 
 Below the table, the time of the DDPG updates alone: the updates the sim
 runs make (one per step once the buffer holds a batch, Algorithm 1; counted
-from each committed run's episodes.csv and config.yaml) times the time of
-one update that `o2a bench ddpg` measured (results/bench/ddpg.csv, Table
-4.4's sizes). An update runs on one thread (o2a-learners' gemm calls take no
-parallelism) and a sim run trains `sim.threads` units at once, so that time
-is divided by the bench's core count: the least the updates could take if
-every core did nothing else. Simulating, rendering and the rewards' networks
-come on top of it.
+from each committed run's episodes.csv, trajectories.csv and config.yaml)
+times the time of one update that `o2a bench ddpg` measured
+(results/bench/ddpg.csv, Table 4.4's sizes). An update runs on one thread
+(o2a-learners' gemm calls take no parallelism) and a sim run trains
+`sim.threads` units at once, so that time is divided by the bench's core
+count: the least the updates could take if every core did nothing else.
+Simulating, rendering and the rewards' networks come on top of it.
 
 usage: scripts/thesis_time.py [results]
 """
@@ -94,11 +94,6 @@ if absent:
     print(f"\nnot committed: {', '.join(absent)}")
 
 
-# Steps per episode where a config leaves `sim.steps` null: Task::episode_len_steps
-# (crates/o2a-envs/src/task.rs).
-EPISODE_STEPS = {"reach": 60, "push": 160, "reach_push": 160}
-
-
 def field(text, indent, key):
     """A scalar of o2a's resolved config.yaml: `key` at `indent` spaces."""
     m = re.search(rf"^{' ' * indent}{key}: (\S+)$", text, re.M)
@@ -117,8 +112,10 @@ if os.path.exists(bench):
         text = open(os.path.join(run, "config.yaml")).read()
         if field(text, 0, "kind") != "sim":
             continue
-        steps = field(text, 2, "steps")
-        steps = EPISODE_STEPS[field(text, 2, "task")] if steps == "null" else int(steps)
+        # Steps per episode as the run took them: a recorded path
+        # (trajectories.csv) holds its start and one point per step.
+        paths = csv.DictReader(open(os.path.join(run, "trajectories.csv")))
+        steps = max(int(p["step"]) for p in paths)
         batch = int(field(text, 4, "batch_size"))
         per_step = int(field(text, 4, "updates_per_step"))
         # One row per episode a unit (a method's run) learned from.
