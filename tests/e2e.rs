@@ -103,6 +103,12 @@ fn tiny_experiment_runs_resumes_and_reproduces() {
         meta.contains("\"status\": \"complete\"") && meta.contains("across/v0"),
         "{meta}"
     );
+    // The binary names the commit of the sources it was compiled from: this
+    // checkout's, as cargo just built it.
+    let recorded: serde_json::Value = serde_json::from_str(&meta).unwrap();
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let build = o2a_core::git::checkout_commit(here, &o2a_core::git::BUILD_SOURCES).unwrap();
+    assert_eq!(recorded["builds"], serde_json::json!([build]), "{meta}");
     let metrics = std::fs::read_to_string(run_dir.join("metrics.csv")).unwrap();
     assert!(metrics.starts_with("experiment,variant,seed,step,metric,value\n"));
     assert_eq!(metrics.matches(",eval/ari,").count(), 3 * 3, "{metrics}");

@@ -115,9 +115,9 @@ pub enum RunStatus {
     Failed,
 }
 
-/// `run.json`'s `machines` entry for the sessions of a run begun before the
-/// field existed.
-pub const UNRECORDED_MACHINE: &str = "not recorded";
+/// `run.json`'s `machines` (or `builds`) entry for the sessions of a run
+/// begun before the field existed, or by a program that named no build.
+pub const NOT_RECORDED: &str = "not recorded";
 
 /// `run.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -145,6 +145,13 @@ pub struct RunMeta {
     /// mixes two kinds' floating point (runs before this field: empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub machines: Vec<String>,
+    /// Each build of the program that worked on the run
+    /// ([`crate::program::build`]: the commit it was compiled from), in
+    /// order, one entry per change. A committed result's builds are its
+    /// `git_commit`: the code that computed it is the checkout's (runs before
+    /// this field, and programs that name no build: empty).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub builds: Vec<String>,
 }
 
 /// An open run directory.
@@ -410,31 +417,22 @@ pub fn git_commit() -> String {
 /// count: rerunning a committed result deletes and rewrites its own folder,
 /// which says nothing about the code that produced it.
 pub fn git_commit_in(dir: &Path) -> String {
-    let run = |args: &[&str]| {
-        std::process::Command::new("git")
-            .arg("-C")
-            .arg(dir)
-            .args(args)
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-    };
-    match run(&["rev-parse", "HEAD"]) {
-        Some(c) => {
-            let dirty = run(&[
-                "status",
-                "--porcelain",
-                "--untracked-files=no",
-                "--",
-                ":/",
-                ":(top,exclude)results",
-                ":(top,exclude)reports",
-            ])
-            .is_some_and(|s| !s.is_empty());
-            if dirty { format!("{c}+dirty") } else { c }
-        }
-        None => "unknown".to_string(),
+    crate::git::checkout_commit(
+        dir,
+        &[":/", ":(top,exclude)results", ":(top,exclude)reports"],
+    )
+    .unwrap_or_else(|| "unknown".to_string())
+}
+
+/// Says when the program was not compiled from the checkout it runs in: its
+/// results will not be what the checkout's commit computes.
+fn warn_other_build(build: &str, checkout: &str) {
+    if build != checkout {
+        tracing::warn!(
+            build,
+            checkout,
+            "this program was not built from the checkout it runs in (run.json records both): rebuild it here for results of the checkout's commit"
+        );
     }
 }
 
@@ -478,10 +476,20 @@ impl RunDir {
             let machine = crate::machine::fingerprint();
             if meta.machines.is_empty() {
                 // Started before run.json named its machines.
-                meta.machines.push(UNRECORDED_MACHINE.into());
+                meta.machines.push(NOT_RECORDED.into());
             }
             if meta.machines.last() != Some(&machine) {
                 meta.machines.push(machine);
+            }
+            if let Some(build) = crate::program::build() {
+                if meta.builds.is_empty() {
+                    // Started before run.json named its builds.
+                    meta.builds.push(NOT_RECORDED.into());
+                }
+                if meta.builds.last().map(String::as_str) != Some(build) {
+                    meta.builds.push(build.to_string());
+                }
+                warn_other_build(build, &git_commit());
             }
             remove_stale_temporaries(dir);
             let run = RunDir {
@@ -512,9 +520,16 @@ impl RunDir {
                 weights_sha256: BTreeMap::new(),
                 error: None,
                 machines: vec![crate::machine::fingerprint()],
+                builds: crate::program::build()
+                    .map(String::from)
+                    .into_iter()
+                    .collect(),
             },
             _lock: lock,
         };
+        if let Some(build) = crate::program::build() {
+            warn_other_build(build, &run.meta.git_commit);
+        }
         run.write_meta()?;
         Ok((run, Opened::Fresh))
     }

@@ -42,8 +42,11 @@ fn every_committed_run_is_its_experiment_file_as_it_stands() {
     }
     assert!(checked > 60, "{checked} committed runs");
     // Every committed run, with or without an experiment file, was computed
-    // by committed code: its run.json's commit has no `+dirty`.
+    // by committed code: its run.json's commit has no `+dirty`, and the
+    // program that ran it was built from that commit (each of its `builds`,
+    // where run.json names them).
     let mut dirty = vec![];
+    let mut other_build = vec![];
     let runs = std::fs::read_dir("results")
         .unwrap()
         .filter_map(|e| std::fs::read_dir(e.ok()?.path()).ok())
@@ -59,11 +62,19 @@ fn every_committed_run_is_its_experiment_file_as_it_stands() {
             {
                 dirty.push(meta.display().to_string());
             }
+            let builds = v["builds"].as_array().map_or(&[][..], Vec::as_slice);
+            if builds.iter().any(|b| *b != v["git_commit"]) {
+                other_build.push(format!("{}: {}", meta.display(), v["builds"]));
+            }
         }
     }
     assert!(
         dirty.is_empty(),
         "committed results from a tree with uncommitted changes (rerun them at a clean commit): {dirty:?}"
+    );
+    assert!(
+        other_build.is_empty(),
+        "committed results from a program not built from their commit (rebuild at the commit and rerun them): {other_build:?}"
     );
     assert!(
         refused.is_empty(),

@@ -40,6 +40,7 @@ fn tune_allocator() {
 
 fn main() -> ExitCode {
     tune_allocator();
+    o2a_core::program::set_build(env!("O2A_BUILD_COMMIT"));
     let cli = Cli::parse();
     init_tracing(cli.verbose);
     match dispatch(cli.command) {

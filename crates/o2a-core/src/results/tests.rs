@@ -411,8 +411,91 @@ fn run_json_records_each_machine_that_worked_on_the_run() {
     fs::write(dir.join("run.json"), text.to_string()).unwrap();
     assert!(read(&dir).machines.is_empty());
     let (run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(run.meta.machines, vec![NOT_RECORDED.to_string(), here]);
+}
+
+/// run.json names the build of the program that computed a run, once per
+/// change, like its machines: a resume by the same build adds nothing, one
+/// by another build (or after a run.json from before the field) adds it.
+/// The build is process-wide, so this is the one test that names one.
+#[test]
+fn run_json_records_each_build_that_worked_on_the_run() {
+    let this = "0123456789abcdef0123456789abcdef01234567";
+    crate::program::set_build(this);
+    assert_eq!(crate::program::build(), Some(this));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("exp/seed0");
+    let (run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(run.meta.builds, vec![this.to_string()]);
+    drop(run);
+    let (run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(run.meta.builds, vec![this.to_string()]);
+
+    // As if another build (an edited tree's) had begun the run.
+    let mut meta = run.meta.clone();
+    meta.builds = vec![format!("{this}+dirty")];
+    drop(run);
+    fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
+    let (run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
     assert_eq!(
-        run.meta.machines,
-        vec![UNRECORDED_MACHINE.to_string(), here]
+        run.meta.builds,
+        vec![format!("{this}+dirty"), this.to_string()]
     );
+    drop(run);
+
+    // A run.json from before the field: the earlier sessions' build is unknown.
+    let mut text: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    text.as_object_mut().unwrap().remove("builds");
+    fs::write(dir.join("run.json"), text.to_string()).unwrap();
+    let (run, _) = RunDir::open(&dir, "exp", "seed0", 0, "a: 1\n").unwrap();
+    assert_eq!(
+        run.meta.builds,
+        vec![NOT_RECORDED.to_string(), this.to_string()]
+    );
+}
+
+/// A checkout's commit as git names it, `+dirty` only for changes inside the
+/// pathspec given: a scratch repository with one commit, then an edit.
+#[test]
+fn checkout_commit_is_dirty_only_for_changes_in_its_pathspec() {
+    let tmp = tempfile::tempdir().unwrap();
+    let repo = tmp.path();
+    let git = |args: &[&str]| crate::git::git_in(repo, args).unwrap();
+    git(&["init", "-q"]);
+    fs::create_dir_all(repo.join("crates")).unwrap();
+    fs::write(repo.join("crates/a.rs"), "1").unwrap();
+    fs::write(repo.join("README.md"), "1").unwrap();
+    git(&["add", "."]);
+    git(&[
+        "-c",
+        "user.name=t",
+        "-c",
+        "user.email=t@t",
+        "commit",
+        "-q",
+        "-m",
+        "one",
+    ]);
+    let head = git(&["rev-parse", "HEAD"]);
+    assert_eq!(head.len(), 40);
+    let sources = crate::git::BUILD_SOURCES;
+    assert_eq!(
+        crate::git::checkout_commit(repo, &sources),
+        Some(head.clone())
+    );
+    fs::write(repo.join("README.md"), "2").unwrap();
+    assert_eq!(
+        crate::git::checkout_commit(repo, &sources),
+        Some(head.clone())
+    );
+    assert_eq!(git_commit_in(repo), format!("{head}+dirty"));
+    fs::write(repo.join("crates/a.rs"), "2").unwrap();
+    assert_eq!(
+        crate::git::checkout_commit(repo, &sources),
+        Some(format!("{head}+dirty"))
+    );
+    // Outside a checkout there is no commit.
+    let bare = tempfile::tempdir().unwrap();
+    assert_eq!(crate::git::checkout_commit(bare.path(), &sources), None);
 }
