@@ -9,7 +9,12 @@ use clap::{Parser, Subcommand};
 /// One-shot observational learning with action vectors (O2A): reproduce the
 /// thesis's tables and figures from declarative experiment files.
 #[derive(Parser, Debug)]
-#[command(name = "o2a", version, about)]
+// `--version` names the commit the binary was compiled from (build.rs).
+#[command(
+    name = "o2a",
+    version = concat!(env!("CARGO_PKG_VERSION"), " (built from ", env!("O2A_BUILD_COMMIT"), ")"),
+    about
+)]
 pub struct Cli {
     /// More log output (-v info, -vv debug, -vvv trace); RUST_LOG overrides.
     #[arg(short, long, action = clap::ArgAction::Count, global = true)]
