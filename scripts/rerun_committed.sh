@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Reruns committed experiments at this checkout's commit, from a clean
 # worktree of it, one at a time, and compares each with its committed
-# results/<EXPERIMENT>/seed0 byte for byte (every file but run.json, the
-# checkpoints and the lock). With --take, the rerun replaces the committed
+# results/<EXPERIMENT>/seed0 byte for byte (the files git keeps, run.json
+# aside). With --take, the rerun replaces the committed
 # run: its files that git does not ignore are copied in, and committed files
 # it no longer writes are removed. Commit them yourself, with the reports
 # regenerated (`make reports`).
@@ -13,7 +13,8 @@
 # leaderboard, ...). The binary (default target/release/o2a) must be built
 # from this commit (`o2a --version` names it, and run.json records it under
 # `builds`), so the worktree does not need a build of its own; vendor/ is
-# linked into it. Run nothing else meanwhile: the times in run.json are the
+# linked into it, and O2A_DATA (unset: this checkout's ../shared/data) names
+# the data. Run nothing else meanwhile: the times in run.json are the
 # ones `scripts/thesis_time.py` adds up, and two runs at once double them.
 # Exits 1 if any rerun differs from its committed run or fails.
 set -uo pipefail
@@ -43,18 +44,30 @@ wt=$tmp/worktree out=$tmp/out
 git worktree add -q --detach "$wt" "$commit" || exit 2
 trap 'git worktree remove --force "$wt"; git worktree prune' EXIT
 [ -d vendor ] && ln -s "$root/vendor" "$wt/vendor"
-cp "$bin" "$tmp/o2a"
+# Where it finds vendor/'s shared libraries (its rpath is relative).
+mkdir -p "$wt/target/release" && cp "$bin" "$wt/target/release/o2a"
+# The worktree lies elsewhere: it finds the data this checkout finds.
+if [ -z "${O2A_DATA:-}" ] && [ -d "$root/../shared/data" ]; then
+  export O2A_DATA=$(cd "$root/../shared/data" && pwd)
+fi
 status=0
 for e in "$@"; do
   s=$(date +%s)
   if grep -q '^kind: *leaderboard' "experiments/$e.yaml"; then cmd=leaderboard; else cmd=run; fi
-  (cd "$wt" && "$tmp/o2a" $cmd "experiments/$e.yaml" --out "$out") > "$tmp/$e.log" 2>&1
+  (cd "$wt" && ./target/release/o2a $cmd "experiments/$e.yaml" --out "$out") > "$tmp/$e.log" 2>&1
   rc=$?
   if [ $rc -ne 0 ]; then
     echo "$e: FAILED (rc=$rc, log $tmp/$e.log)"; status=1; continue
   fi
   new=$out/$e/seed0 old=results/$e/seed0
-  diff -rq -x run.json -x checkpoints -x .lock "$old" "$new" > "$tmp/$e.diff" 2>&1
+  # The files a commit would hold (git ignores the checkpoints, vectors and
+  # weights), run.json aside: on one side only, or different.
+  { (cd "$new" && find . -type f -printf '%P\n'); [ -d "$old" ] && (cd "$old" && find . -type f -printf '%P\n'); } |
+    sort -u | while read -r f; do
+      [ "$f" = run.json ] && continue
+      git check-ignore -q "$old/$f" && continue
+      cmp -s "$old/$f" "$new/$f" 2>/dev/null || echo "$f"
+    done > "$tmp/$e.diff"
   n=$(wc -l < "$tmp/$e.diff")
   if [ "$n" -eq 0 ]; then verdict="byte-identical to $old"; else verdict="$n files differ from $old ($tmp/$e.diff)"; status=1; fi
   echo "$e: $verdict; $(( $(date +%s) - s )) s"
