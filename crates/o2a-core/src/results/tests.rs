@@ -114,25 +114,19 @@ fn json_floats_round_trip_bit_identically() {
     }
 }
 
-/// A changed source file makes the record dirty; a rewritten result does not.
+/// A changed source file makes the record dirty; a rewritten result does
+/// not. A build's record (`git::BUILD_SOURCES`) is dirty only for the
+/// sources it compiles, not for an edited README.
 #[test]
 fn dirty_means_the_code_differs() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let git = |args: &[&str]| {
-        assert!(
-            std::process::Command::new("git")
-                .arg("-C")
-                .arg(d)
-                .args(args)
-                .status()
-                .unwrap()
-                .success()
-        );
-    };
+    let git = |args: &[&str]| crate::git::git_in(d, args).expect("git");
     git(&["init", "-q"]);
     std::fs::create_dir_all(d.join("results/x")).unwrap();
-    std::fs::write(d.join("src.rs"), "a").unwrap();
+    std::fs::create_dir_all(d.join("crates")).unwrap();
+    std::fs::write(d.join("crates/src.rs"), "a").unwrap();
+    std::fs::write(d.join("README.md"), "a").unwrap();
     std::fs::write(d.join("results/x/run.json"), "1").unwrap();
     git(&["add", "."]);
     git(&[
@@ -144,14 +138,27 @@ fn dirty_means_the_code_differs() {
         "-qm",
         "c",
     ]);
-    assert!(!git_commit_in(d).ends_with("+dirty"));
+    let head = git(&["rev-parse", "HEAD"]);
+    let build = || crate::git::checkout_commit(d, &crate::git::BUILD_SOURCES).unwrap();
+    assert_eq!(git_commit_in(d), head);
+    assert_eq!(build(), head);
     std::fs::remove_file(d.join("results/x/run.json")).unwrap();
-    assert!(
-        !git_commit_in(d).ends_with("+dirty"),
+    assert_eq!(
+        git_commit_in(d),
+        head,
         "a rewritten result is not dirty code"
     );
-    std::fs::write(d.join("src.rs"), "b").unwrap();
-    assert!(git_commit_in(d).ends_with("+dirty"));
+    std::fs::write(d.join("README.md"), "b").unwrap();
+    assert_eq!(git_commit_in(d), format!("{head}+dirty"));
+    assert_eq!(build(), head, "the build compiles no README");
+    std::fs::write(d.join("crates/src.rs"), "b").unwrap();
+    assert_eq!(build(), format!("{head}+dirty"));
+    // Outside a checkout there is no commit.
+    let bare = tempfile::tempdir().unwrap();
+    assert_eq!(
+        crate::git::checkout_commit(bare.path(), &crate::git::BUILD_SOURCES),
+        None
+    );
 }
 
 #[test]
@@ -453,49 +460,4 @@ fn run_json_records_each_build_that_worked_on_the_run() {
         run.meta.builds,
         vec![NOT_RECORDED.to_string(), this.to_string()]
     );
-}
-
-/// A checkout's commit as git names it, `+dirty` only for changes inside the
-/// pathspec given: a scratch repository with one commit, then an edit.
-#[test]
-fn checkout_commit_is_dirty_only_for_changes_in_its_pathspec() {
-    let tmp = tempfile::tempdir().unwrap();
-    let repo = tmp.path();
-    let git = |args: &[&str]| crate::git::git_in(repo, args).unwrap();
-    git(&["init", "-q"]);
-    fs::create_dir_all(repo.join("crates")).unwrap();
-    fs::write(repo.join("crates/a.rs"), "1").unwrap();
-    fs::write(repo.join("README.md"), "1").unwrap();
-    git(&["add", "."]);
-    git(&[
-        "-c",
-        "user.name=t",
-        "-c",
-        "user.email=t@t",
-        "commit",
-        "-q",
-        "-m",
-        "one",
-    ]);
-    let head = git(&["rev-parse", "HEAD"]);
-    assert_eq!(head.len(), 40);
-    let sources = crate::git::BUILD_SOURCES;
-    assert_eq!(
-        crate::git::checkout_commit(repo, &sources),
-        Some(head.clone())
-    );
-    fs::write(repo.join("README.md"), "2").unwrap();
-    assert_eq!(
-        crate::git::checkout_commit(repo, &sources),
-        Some(head.clone())
-    );
-    assert_eq!(git_commit_in(repo), format!("{head}+dirty"));
-    fs::write(repo.join("crates/a.rs"), "2").unwrap();
-    assert_eq!(
-        crate::git::checkout_commit(repo, &sources),
-        Some(format!("{head}+dirty"))
-    );
-    // Outside a checkout there is no commit.
-    let bare = tempfile::tempdir().unwrap();
-    assert_eq!(crate::git::checkout_commit(bare.path(), &sources), None);
 }
