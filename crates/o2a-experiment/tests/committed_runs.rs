@@ -139,3 +139,102 @@ fn make_thesis_regenerates_every_committed_run() {
         "committed runs that `make thesis` does not regenerate: {missing:?}"
     );
 }
+
+/// The oracle's reward is task completion in the learner's world, so its
+/// units learn the same wherever only what the reward sees differs: the
+/// demonstration, the other methods, the shifts that change the
+/// demonstrator or what a camera sees (I, V, Obj, Obj+V, BG and M leave the
+/// learner's dynamics as they are; L-L and L-R move its goal, which
+/// `world.json` records). Committed sim runs that share the learner's world
+/// (`world.json`), seed and learning settings must hold the same oracle rows
+/// in `episodes.csv`: a run whose rows differ from its peers' was not
+/// computed by the code that computed theirs. (Seven `*_simdemo` runs of
+/// 2026-12-21 were such runs: every method moved, the oracle included.)
+#[test]
+fn the_oracle_learns_the_same_where_only_the_reward_s_inputs_differ() {
+    use o2a_experiment::{Spec, StateMode};
+    use std::collections::BTreeMap;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut groups: BTreeMap<String, Vec<(String, String)>> = BTreeMap::new();
+    for e in std::fs::read_dir(root.join("experiments")).unwrap() {
+        let f = e.unwrap().path();
+        if f.extension().is_none_or(|x| x != "yaml") {
+            continue;
+        }
+        let exp = load_experiment(&f, &[]).unwrap();
+        let Spec::Sim(s) = &exp.spec else { continue };
+        let dir = root.join("results").join(&exp.name).join("seed0");
+        let (Ok(world), Ok(episodes)) = (
+            std::fs::read_to_string(dir.join("world.json")),
+            std::fs::read_to_string(dir.join("episodes.csv")),
+        ) else {
+            continue;
+        };
+        let oracle: String = episodes
+            .lines()
+            .filter(|l| l.starts_with("oracle,"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        if oracle.is_empty() {
+            continue;
+        }
+        // What the oracle's units depend on, and nothing else.
+        let frames = match s.state {
+            StateMode::Image => format!("{:?}", s.frame_cnn),
+            StateMode::Proprio => String::new(),
+        };
+        let key = format!(
+            "{world} seed {} {:?} {frames} {:?}",
+            exp.seed,
+            (
+                s.task,
+                s.degree,
+                s.scene,
+                s.runs,
+                s.episodes,
+                s.steps,
+                s.reward,
+                s.dense_frames,
+                s.state,
+                s.render_size
+            ),
+            s.ddpg
+        );
+        groups.entry(key).or_default().push((exp.name, oracle));
+    }
+    let shared: Vec<_> = groups.values().filter(|g| g.len() > 1).collect();
+    assert!(
+        shared.iter().map(|g| g.len()).sum::<usize>() >= 30,
+        "committed sim runs that share a learner: {shared:?}"
+    );
+    let mut odd = vec![];
+    for g in shared {
+        let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+        for (_, rows) in g {
+            *counts.entry(rows).or_default() += 1;
+        }
+        if counts.len() == 1 {
+            continue;
+        }
+        let names: Vec<&str> = g.iter().map(|(n, _)| n.as_str()).collect();
+        // The runs off the rows most of the group holds; without a strict
+        // majority, the group as a whole.
+        let mut by_count: Vec<(usize, &str)> = counts.iter().map(|(r, c)| (*c, *r)).collect();
+        by_count.sort();
+        let (top, most) = by_count[by_count.len() - 1];
+        if by_count[by_count.len() - 2].0 == top {
+            odd.push(format!("{names:?} disagree"));
+            continue;
+        }
+        for (name, rows) in g {
+            if rows != most {
+                odd.push(format!("{name} (against {names:?})"));
+            }
+        }
+    }
+    odd.sort();
+    assert!(
+        odd.is_empty(),
+        "committed runs whose oracle learned otherwise than in their peers (rerun them at a clean commit: scripts/rerun_committed.sh): {odd:?}"
+    );
+}
