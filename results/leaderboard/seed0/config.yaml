@@ -136,7 +136,7 @@ leaderboard:
       profile: paper
       weights:
         kind: file
-        path: /tmp/rerunB/vendor/weights/i3d_kinetics400.safetensors
+        path: vendor/weights/i3d_kinetics400.safetensors
       num_classes: 400
       frames: 16
       size: null
@@ -153,7 +153,7 @@ leaderboard:
       arch: efficientnet_lite0
       weights:
         kind: file
-        path: /tmp/rerunB/vendor/weights/efficientnet_lite0.safetensors
+        path: vendor/weights/efficientnet_lite0.safetensors
       width_div: 8
       size: 112
   - name: baseline_2
