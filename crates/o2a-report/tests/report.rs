@@ -35,6 +35,7 @@ fn write_run_json(dir: &Path, experiment: &str, started: &str, finished: &str) {
         weights_sha256: Default::default(),
         error: None,
         machines: vec![],
+        builds: vec![],
     };
     std::fs::write(dir.join("run.json"), serde_json::to_string(&meta).unwrap()).unwrap();
 }
