@@ -424,10 +424,18 @@ pub fn git_commit_in(dir: &Path) -> String {
     .unwrap_or_else(|| "unknown".to_string())
 }
 
-/// Says when the program was not compiled from the checkout it runs in: its
-/// results will not be what the checkout's commit computes.
+/// Says when the program was not compiled from the checkout it runs in, or
+/// from uncommitted sources: its results are not what the checkout's commit
+/// computes. (A checkout dirty outside the compiled sources, an edited
+/// README, is the same code.)
 fn warn_other_build(build: &str, checkout: &str) {
-    if build != checkout {
+    let commit = |c: &str| c.trim_end_matches("+dirty").to_string();
+    if build.ends_with("+dirty") {
+        tracing::warn!(
+            build,
+            "this program was built from uncommitted sources (run.json records it): its results are no commit's"
+        );
+    } else if commit(build) != commit(checkout) {
         tracing::warn!(
             build,
             checkout,
