@@ -24,7 +24,7 @@ for e in "$@"; do
   "$old" run "$f" --out "$tmp/old" --force > "$tmp/$e.old.log" 2>&1; a=$?
   "$new" run "$f" --out "$tmp/new" --force > "$tmp/$e.new.log" 2>&1; b=$?
   diff -r -x run.json -x checkpoints -x '*.lock' "$tmp/old/$e" "$tmp/new/$e" > "$tmp/$e.diff" 2>&1; d=$?
-  c=$(diff -rq -x run.json -x checkpoints -x '*.lock' -x '*.png' -x '*.svg' "results/$e" "$tmp/new/$e" 2>/dev/null | wc -l)
+  c=$(diff -rq -x run.json -x checkpoints -x '*.lock' -x '*.png' -x '*.svg' -x '*.npy' -x weights.safetensors "results/$e" "$tmp/new/$e" 2>/dev/null | wc -l)
   verdict=identical; [ "$a$b$d" = "000" ] || { verdict=DIFFERENT; status=1; }
   echo "$e: old rc=$a, new rc=$b, $verdict (diff in $tmp/$e.diff); $c files differ from results/$e; $(( $(date +%s) - s )) s"
 done

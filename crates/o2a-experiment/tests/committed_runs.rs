@@ -148,7 +148,7 @@ fn make_thesis_regenerates_every_committed_run() {
 /// `world.json` records). Committed sim runs that share the learner's world
 /// (`world.json`), seed and learning settings must hold the same oracle rows
 /// in `episodes.csv`: a run whose rows differ from its peers' was not
-/// computed by the code that computed theirs. (Seven `*_simdemo` runs of
+/// computed by the code that computed theirs. (Thirteen `*_simdemo` runs of
 /// 2026-12-21 were such runs: every method moved, the oracle included.)
 #[test]
 fn the_oracle_learns_the_same_where_only_the_reward_s_inputs_differ() {
@@ -219,15 +219,18 @@ fn the_oracle_learns_the_same_where_only_the_reward_s_inputs_differ() {
         let names: Vec<&str> = g.iter().map(|(n, _)| n.as_str()).collect();
         // The runs off the rows most of the group holds; without a strict
         // majority, the group as a whole.
-        let mut by_count: Vec<(usize, &str)> = counts.iter().map(|(r, c)| (*c, *r)).collect();
-        by_count.sort();
-        let (top, most) = by_count[by_count.len() - 1];
-        if by_count[by_count.len() - 2].0 == top {
+        let top = *counts.values().max().unwrap();
+        let most: Vec<&str> = counts
+            .iter()
+            .filter(|(_, c)| **c == top)
+            .map(|(r, _)| *r)
+            .collect();
+        if most.len() > 1 {
             odd.push(format!("{names:?} disagree"));
             continue;
         }
         for (name, rows) in g {
-            if rows != most {
+            if rows != most[0] {
                 odd.push(format!("{name} (against {names:?})"));
             }
         }
