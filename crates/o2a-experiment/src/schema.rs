@@ -205,16 +205,36 @@ impl SimMethod {
     ];
 
     /// The index of a method's seed streams (`stream_seed(seed, index,
-    /// run)`): its place in [`Self::NAMES`], and 99 for every other name.
+    /// run)`), distinct for every name: its place in [`Self::NAMES`] for
+    /// the seven names of the C3D era, 99 for I3D's default tap
+    /// `o2a_mixed_5c`, and [`Self::HASHED_SEED_INDEX`] plus the 32-bit
+    /// FNV-1a hash of the name for every other one.
     ///
-    /// A known flaw, kept so that the committed runs stay what the code
-    /// computes: the names outside `NAMES` (I3D's `o2a_mixed_5c` and
-    /// `o2a_logits` among them) share index 99, so they run on the same
-    /// streams (experiments/README.md, "Seeds"). Giving each name its own
-    /// index changes those methods' results, and waits for a full rerun.
+    /// Until 2026-12-24 every name outside `NAMES` had 99, so the methods
+    /// outside it shared their streams (`o2a_mixed_5c` and `o2a_logits` in
+    /// 33 sim runs; experiments/README.md, "Seeds"). `o2a_mixed_5c` keeps
+    /// that index, so its rows, and every STO run's, stay what they were; a
+    /// hash rather than a table, because a method's taps (`o2a_mixed_4f+logits`,
+    /// `baseline_r_fc7`) are open-ended. FNV-1a is written out (not std's
+    /// `DefaultHasher`, whose output may change between Rust releases).
     pub fn seed_index(name: &str) -> u64 {
-        Self::NAMES.iter().position(|n| *n == name).unwrap_or(99) as u64
+        if let Some(i) = Self::NAMES.iter().position(|n| *n == name) {
+            return i as u64;
+        }
+        if name == "o2a_mixed_5c" {
+            return 99;
+        }
+        let mut h: u32 = 0x811C_9DC5;
+        for b in name.bytes() {
+            h ^= u32::from(b);
+            h = h.wrapping_mul(0x0100_0193);
+        }
+        Self::HASHED_SEED_INDEX + u64::from(h)
     }
+
+    /// Where the hashed seed indexes of [`Self::seed_index`] begin, clear of
+    /// the places of `NAMES` and of 99.
+    pub const HASHED_SEED_INDEX: u64 = 1000;
 
     pub fn parse(s: &str) -> Option<SimMethod> {
         match s {
@@ -466,8 +486,9 @@ mod tests {
     use super::SimMethod;
 
     /// The committed sim and STO runs were seeded by these indexes: the
-    /// seven names of `NAMES` by their place, every other name by 99 (the
-    /// flaw `seed_index` documents). A change here changes those runs.
+    /// seven names of `NAMES` by their place, `o2a_mixed_5c` by 99, other
+    /// names by 1000 + FNV-1a (hand-worked below: "a" is 0xE40C292C, the
+    /// published FNV-1a test value). A change here changes those runs.
     #[test]
     fn seed_indexes_of_the_committed_runs() {
         let of = |n: &str| SimMethod::seed_index(n);
@@ -477,6 +498,39 @@ mod tests {
         assert_eq!(of("baseline_1"), 4);
         assert_eq!(of("oracle"), 6);
         assert_eq!(of("o2a_mixed_5c"), 99);
-        assert_eq!(of("o2a_logits"), 99);
+        assert_eq!(of("a"), 1000 + 0xE40C_292C);
+        assert_eq!(of(""), 1000 + 0x811C_9DC5);
+    }
+
+    /// No two methods a run can name share streams: the names of the
+    /// committed runs and the taps of both networks, alone and fused.
+    #[test]
+    fn every_method_has_its_own_seed_streams() {
+        let taps = [
+            "pool5", "fc6", "fc7", "fc8", "mixed_4f", "mixed_5c", "logits",
+        ];
+        let mut names: Vec<String> = SimMethod::NAMES.iter().map(|n| n.to_string()).collect();
+        for a in taps {
+            for prefix in ["o2a_", "baseline_r_"] {
+                names.push(format!("{prefix}{a}"));
+                for b in taps {
+                    if a != b {
+                        names.push(format!("{prefix}{a}+{b}"));
+                    }
+                }
+            }
+        }
+        names.sort();
+        names.dedup();
+        let mut seen = std::collections::BTreeMap::new();
+        for n in &names {
+            if let Some(other) = seen.insert(SimMethod::seed_index(n), n) {
+                panic!(
+                    "{n} and {other} share seed index {}",
+                    SimMethod::seed_index(n)
+                );
+            }
+        }
+        assert!(seen.len() > 90, "{} names", seen.len());
     }
 }
