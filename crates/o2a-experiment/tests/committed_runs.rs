@@ -241,3 +241,127 @@ fn the_oracle_learns_the_same_where_only_the_reward_s_inputs_differ() {
         "committed runs whose oracle learned otherwise than in their peers (rerun them at a clean commit: scripts/rerun_committed.sh): {odd:?}"
     );
 }
+
+/// The commit from which each method name has its own seed streams
+/// (`SimMethod::seed_index`); before it every name outside
+/// `SimMethod::NAMES` had index 99, `o2a_logits` (and `baseline_r_mixed_5c`)
+/// on `o2a_mixed_5c`'s streams (experiments/README.md, "Seeds").
+const DISTINCT_STREAMS_SINCE: &str = "5678d52450486304356a67b0f03299179c0ba638";
+
+/// Committed runs computed before that commit with a learner whose seed index
+/// it changed: their rows of that method are not independent samples. Each
+/// leaves the list when rerun (`scripts/rerun_committed.sh --take`).
+const SHARED_STREAMS: [&str; 33] = [
+    "sim_push_BG",
+    "sim_push_BG_simdemo",
+    "sim_push_I",
+    "sim_push_I_simdemo",
+    "sim_push_LL",
+    "sim_push_LL_simdemo",
+    "sim_push_LR",
+    "sim_push_LR_simdemo",
+    "sim_push_M",
+    "sim_push_M_simdemo",
+    "sim_push_Obj",
+    "sim_push_ObjV",
+    "sim_push_ObjV_simdemo",
+    "sim_push_Obj_simdemo",
+    "sim_push_V",
+    "sim_push_V_simdemo",
+    "sim_reach_BG",
+    "sim_reach_BG_simdemo",
+    "sim_reach_I",
+    "sim_reach_I_simdemo",
+    "sim_reach_LL",
+    "sim_reach_LL_simdemo",
+    "sim_reach_LR",
+    "sim_reach_LR_simdemo",
+    "sim_reach_M",
+    "sim_reach_M_simdemo",
+    "sim_reach_Obj",
+    "sim_reach_ObjV",
+    "sim_reach_ObjV_simdemo",
+    "sim_reach_Obj_simdemo",
+    "sim_reach_V",
+    "sim_reach_V_i3d",
+    "sim_reach_V_simdemo",
+];
+
+/// Every committed sim or STO run whose methods' seed indexes changed at
+/// [`DISTINCT_STREAMS_SINCE`] and whose commit comes before it is listed in
+/// [`SHARED_STREAMS`], and no run computed since is.
+#[test]
+fn runs_seeded_on_shared_streams_are_listed_until_rerun() {
+    use o2a_experiment::{SimMethod, Spec};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    // The index each name had before: its place in NAMES, else 99.
+    let before = |n: &str| {
+        SimMethod::NAMES
+            .iter()
+            .position(|m| *m == n)
+            .map_or(99, |i| i as u64)
+    };
+    let (mut changed, mut unlisted, mut rerun) = (0, vec![], vec![]);
+    for e in std::fs::read_dir(root.join("experiments")).unwrap() {
+        let f = e.unwrap().path();
+        if f.extension().is_none_or(|x| x != "yaml") {
+            continue;
+        }
+        let exp = load_experiment(&f, &[]).unwrap();
+        let methods = match &exp.spec {
+            Spec::Sim(s) => &s.methods,
+            Spec::Sto(s) => &s.methods,
+            _ => continue,
+        };
+        if methods
+            .iter()
+            .all(|m| SimMethod::seed_index(&m.name()) == before(&m.name()))
+        {
+            continue;
+        }
+        let meta = root.join("results").join(&exp.name).join("seed0/run.json");
+        let Ok(text) = std::fs::read_to_string(&meta) else {
+            continue;
+        };
+        changed += 1;
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let commit = v["git_commit"].as_str().unwrap().to_string();
+        let out = std::process::Command::new("git")
+            .args([
+                "merge-base",
+                "--is-ancestor",
+                DISTINCT_STREAMS_SINCE,
+                &commit,
+            ])
+            .current_dir(&root)
+            .output()
+            .expect("git (CI clones the repository)");
+        let since = match out.status.code() {
+            Some(0) => true,
+            Some(1) => false,
+            _ => panic!(
+                "git merge-base {DISTINCT_STREAMS_SINCE} {commit} ({}): {}; a shallow clone lacks the history this test reads",
+                meta.display(),
+                String::from_utf8_lossy(&out.stderr)
+            ),
+        };
+        let listed = SHARED_STREAMS.contains(&exp.name.as_str());
+        if !since && !listed {
+            unlisted.push(exp.name.clone());
+        } else if since && listed {
+            rerun.push(exp.name.clone());
+        }
+    }
+    assert!(
+        changed >= SHARED_STREAMS.len(),
+        "{changed} committed runs whose seed indexes changed"
+    );
+    assert!(
+        unlisted.is_empty(),
+        "committed runs on the shared seed streams, not listed in SHARED_STREAMS (rerun them, or list them): {unlisted:?}"
+    );
+    assert!(
+        rerun.is_empty(),
+        "rerun since: remove from SHARED_STREAMS: {rerun:?}"
+    );
+}
