@@ -106,6 +106,19 @@ primitive_attr user_scratchpad() {
 
 extern "C" {
 
+// Caps the ISA oneDNN dispatches to at AVX2 (with FMA) for the rest of the
+// process; 0 on success. Must come before the first primitive is created
+// (oneDNN refuses it afterwards).
+int o2a_dnnl_cap_isa_avx2(char* err, size_t errlen) {
+    try {
+        set_max_cpu_isa(cpu_isa::avx2);
+        return 0;
+    } catch (const error& e) {
+        set_err(err, errlen, e.what());
+        return 1;
+    }
+}
+
 // dims: src n, c, d, h, w; kernel, stride, pad_l, pad_r: d, h, w.
 // weights: [oc, ic, kd, kh, kw] f32 (PyTorch layout); bias: [oc] f32.
 // groups: 1, or the channel count for a depthwise convolution (weights then

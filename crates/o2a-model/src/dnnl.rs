@@ -281,6 +281,60 @@ pub fn available() -> bool {
     cfg!(o2a_dnnl)
 }
 
+/// Whether [`cap_isa_at_avx2`] capped this process's kernels (or why it could not).
+static CAPPED: std::sync::OnceLock<Result<bool, String>> = std::sync::OnceLock::new();
+
+/// The environment variables through which oneDNN itself takes a cap on its
+/// kernels' ISA; where one is set, [`cap_isa_at_avx2`] leaves the choice to it.
+pub const ISA_ENV: [&str; 2] = ["ONEDNN_MAX_CPU_ISA", "DNNL_MAX_CPU_ISA"];
+
+/// Caps oneDNN's kernels at AVX2 (with FMA) for the rest of the process, so
+/// f32 results come out the same, to the byte, on every x86-64 CPU with
+/// AVX2: on an AVX-512 CPU oneDNN otherwise picks avx512_core kernels,
+/// whose other summation order moves the last bits of every action vector,
+/// and DDPG turns those into other learning outcomes. Measured with
+/// `o2a run experiments/sim_reach_I.yaml` on an AVX-512 AMD EPYC (family 26
+/// model 2): every file byte-identical to the committed run of the AVX2 Zen 3
+/// with the cap (and gemm without its AVX-512 kernels, Cargo.toml), the
+/// rows of every network-rewarded method moved without it.
+///
+/// Call it before any oneDNN primitive exists (the binary does, first
+/// thing, for every command but `bench` and bf16 experiments: bf16 kernels
+/// need AVX-512). Returns whether the cap was set: not where this build has
+/// no oneDNN, or where one of [`ISA_ENV`] is set (oneDNN then follows it).
+/// Calling it again is a no-op that returns the first answer.
+pub fn cap_isa_at_avx2() -> crate::Result<bool> {
+    CAPPED
+        .get_or_init(|| {
+            if !available() || ISA_ENV.iter().any(|v| std::env::var_os(v).is_some()) {
+                return Ok(false);
+            }
+            cap_isa_ffi().map(|()| true)
+        })
+        .clone()
+        .map_err(crate::ModelError::Config)
+}
+
+#[cfg(o2a_dnnl)]
+fn cap_isa_ffi() -> Result<(), String> {
+    let mut err = vec![0u8; 512];
+    // SAFETY: the buffer outlives the call, which writes at most its length
+    // (NUL-terminated) into it.
+    let rc = unsafe { ffi::o2a_dnnl_cap_isa_avx2(err.as_mut_ptr().cast(), err.len()) };
+    if rc == 0 {
+        return Ok(());
+    }
+    Err(format!(
+        "capping oneDNN's kernels at AVX2: {} (the cap must come before the first oneDNN primitive)",
+        message(&err)
+    ))
+}
+
+#[cfg(not(o2a_dnnl))]
+fn cap_isa_ffi() -> Result<(), String> {
+    Ok(())
+}
+
 /// What a bf16 network on a CPU without bf16 kernels is told.
 pub const BF16_UNSUPPORTED: &str = "extractor.precision: bf16, but oneDNN 2.6 has no bf16 kernels on this CPU (they need AVX-512, avx512_core, and run fast on AMX); set `precision: f32` (the default)";
 
@@ -314,6 +368,11 @@ pub fn require(precision: Option<Precision>) -> crate::Result<Option<Precision>>
         ));
     }
     if precision == Some(Precision::Bf16) && !bf16_supported() {
+        if matches!(CAPPED.get(), Some(Ok(true))) {
+            return Err(crate::ModelError::Config(
+                "extractor.precision: bf16, but this process capped oneDNN's kernels at AVX2 (reproducible f32 results), and bf16 kernels need AVX-512: `o2a run` leaves an experiment whose extractor is bf16 uncapped; elsewhere set ONEDNN_MAX_CPU_ISA=ALL to lift the cap".into(),
+            ));
+        }
         return Err(crate::ModelError::Config(BF16_UNSUPPORTED.into()));
     }
     Ok(precision)
@@ -495,6 +554,7 @@ mod ffi {
     opaque!(Conv, Pool, Reorder, Concat);
 
     unsafe extern "C" {
+        pub fn o2a_dnnl_cap_isa_avx2(err: *mut c_char, errlen: usize) -> c_int;
         pub fn o2a_dnnl_conv_create(
             src_dims: *const i64,
             oc: i64,

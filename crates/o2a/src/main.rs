@@ -53,6 +53,13 @@ fn main() -> ExitCode {
 }
 
 fn dispatch(cmd: Command) -> Result<ExitCode> {
+    // Every command computes on the kernels that give the same bytes on any
+    // x86-64 CPU with AVX2 (`o2a_model::dnnl::cap_isa_at_avx2`), but `bench`,
+    // which measures the CPU's fastest, and `run`, which caps them itself
+    // unless its experiment asks for bf16 (whose kernels need AVX-512).
+    if !matches!(cmd, Command::Bench(_) | Command::Run(_)) {
+        o2a_model::dnnl::cap_isa_at_avx2()?;
+    }
     match cmd {
         Command::Run(a) => experiment::run(a),
         Command::Leaderboard(a) => experiment::leaderboard(a),

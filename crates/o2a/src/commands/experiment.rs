@@ -49,6 +49,13 @@ pub fn run(args: RunArgs) -> Result<ExitCode> {
         set.push(format!("seed={s}"));
     }
     let exp = load_experiment(&file, &set)?;
+    let bf16 = exp
+        .extractor
+        .as_ref()
+        .is_some_and(|e| e.precision == o2a_model::dnnl::Precision::Bf16);
+    if !bf16 {
+        o2a_model::dnnl::cap_isa_at_avx2()?;
+    }
     let opts = RunOptions { results_root: out };
     if dry_run {
         println!(
