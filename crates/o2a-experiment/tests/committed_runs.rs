@@ -251,8 +251,7 @@ const DISTINCT_STREAMS_SINCE: &str = "5678d52450486304356a67b0f03299179c0ba638";
 /// Committed runs computed before that commit with a learner whose seed index
 /// it changed: their rows of that method are not independent samples. Each
 /// leaves the list when rerun (`scripts/rerun_committed.sh --take`).
-const SHARED_STREAMS: [&str; 1] = [
-    "sim_push_LR_simdemo",
+const SHARED_STREAMS: [&str; 0] = [
 ];
 
 /// Every committed sim or STO run whose methods' seed indexes changed at
