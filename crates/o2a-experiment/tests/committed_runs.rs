@@ -250,9 +250,15 @@ const DISTINCT_STREAMS_SINCE: &str = "5678d52450486304356a67b0f03299179c0ba638";
 
 /// Committed runs computed before that commit with a learner whose seed index
 /// it changed: their rows of that method are not independent samples. Each
-/// leaves the list when rerun (`scripts/rerun_committed.sh --take`).
-const SHARED_STREAMS: [&str; 0] = [
-];
+/// leaves the list when rerun (`scripts/rerun_committed.sh --take`). Empty
+/// since 2026-12-24: all 33 were rerun (README, "Reproducibility").
+const SHARED_STREAMS: [&str; 0] = [];
+
+/// The committed sim runs with a learner whose seed index changed at
+/// [`DISTINCT_STREAMS_SINCE`] when it landed (every run with `o2a_logits`,
+/// and `sim_reach_V_i3d`): the test must find at least these, or it reads
+/// nothing.
+const REINDEXED_RUNS: usize = 33;
 
 /// Every committed sim or STO run whose methods' seed indexes changed at
 /// [`DISTINCT_STREAMS_SINCE`] and whose commit comes before it is listed in
@@ -320,8 +326,8 @@ fn runs_seeded_on_shared_streams_are_listed_until_rerun() {
         }
     }
     assert!(
-        changed >= SHARED_STREAMS.len(),
-        "{changed} committed runs whose seed indexes changed"
+        changed >= REINDEXED_RUNS,
+        "only {changed} committed runs with a learner whose seed index changed, {REINDEXED_RUNS} expected: are experiments/ and results/ there?"
     );
     assert!(
         unlisted.is_empty(),
