@@ -251,7 +251,7 @@ const DISTINCT_STREAMS_SINCE: &str = "5678d52450486304356a67b0f03299179c0ba638";
 /// Committed runs computed before that commit with a learner whose seed index
 /// it changed: their rows of that method are not independent samples. Each
 /// leaves the list when rerun (`scripts/rerun_committed.sh --take`). Empty
-/// since 2026-12-24: all 33 were rerun (README, "Reproducibility").
+/// since 2026-12-24: all 33 were rerun (README, "Using it").
 const SHARED_STREAMS: [&str; 0] = [];
 
 /// The committed sim runs with a learner whose seed index changed at
