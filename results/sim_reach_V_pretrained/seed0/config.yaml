@@ -76,7 +76,7 @@ sim:
     arch: efficientnet_lite0
     weights:
       kind: file
-      path: /tmp/rerun2/vendor/weights/efficientnet_lite0.safetensors
+      path: vendor/weights/efficientnet_lite0.safetensors
     width_div: 8
     size: 112
   ddpg:
