@@ -77,23 +77,28 @@ fig-6.2: $(O2A)
 ## (default: the files' own, sim.threads 2 and sto.threads 1). The units are
 ## independent, so no result depends on it, and the committed runs stay
 ## finished runs of the same configuration: `make thesis THREADS=16`.
+## SEEDS="0 1 2" runs each canonical simulation file (and each _simdemo one)
+## under every seed listed, into results/<experiment>/seed<N>/; Table 4.5,
+## Fig 4.7 and the verdicts then take each method's mean ± std over the
+## seeds (o2a-report's seeds.rs). Default: the seed each file names.
+SEED_ARGS := $(if $(SEEDS),$(foreach s,$(SEEDS),"--seed $(s)"),"")
 SIM_SET := $(if $(THREADS),--set sim.threads=$(THREADS))
 STO_SET := $(if $(THREADS),--set sto.threads=$(THREADS))
 SIM_REACH := $(foreach s,I V Obj ObjV BG M,experiments/sim_reach_$(s).yaml)
 SIM_PUSH := $(foreach s,I V Obj ObjV BG M,experiments/sim_push_$(s).yaml)
 SIM_LAYOUT := $(foreach t,reach push,$(foreach s,LL LR,experiments/sim_$(t)_$(s).yaml))
 sim-reach: $(O2A)
-	for f in $(SIM_REACH); do $(O2A) run $$f $(SIM_SET) || exit 1; done
+	for s in $(SEED_ARGS); do for f in $(SIM_REACH); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
 sim-push: $(O2A)
-	for f in $(SIM_PUSH); do $(O2A) run $$f $(SIM_SET) || exit 1; done
+	for s in $(SEED_ARGS); do for f in $(SIM_PUSH); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
 sim-layout: $(O2A)
-	for f in $(SIM_LAYOUT); do $(O2A) run $$f $(SIM_SET) || exit 1; done
+	for s in $(SEED_ARGS); do for f in $(SIM_LAYOUT); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
 ## The same tasks, shifts and layouts learned from the simulator's scripted
 ## demonstration instead of the real one (the reports judge each claim on
 ## both).
 SIM_SIMDEMO := $(foreach t,reach push,$(foreach s,I V Obj ObjV BG M LL LR,experiments/sim_$(t)_$(s)_simdemo.yaml))
 sim-simdemo: $(O2A)
-	for f in $(SIM_SIMDEMO); do $(O2A) run $$f $(SIM_SET) || exit 1; done
+	for s in $(SEED_ARGS); do for f in $(SIM_SIMDEMO); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
 ## Reach under V with other networks in the rewards: the Kinetics-400 I3D
 ## beside its random twin, this project's pre-trained C3D, and Baseline-1 on
 ## the ImageNet network and on the VGG16/8 stand-in (reduced protocol).

@@ -381,6 +381,23 @@ fn identity(text: &str) -> String {
     installed_paths_unrooted(&kept)
 }
 
+/// Whether two resolved configs are the same run but for the experiment's
+/// top-level `seed:` (and, as for a resume, `threads:` and where the
+/// installed weights lie): the runs `results/<experiment>/seed<N>/` that a
+/// multi-seed protocol (`o2a run --seed N`) puts side by side. Any other
+/// difference (the file edited between seeds) makes them different
+/// experiments, which no report may average.
+pub fn same_run_but_seed(a: &str, b: &str) -> bool {
+    let unseeded = |t: &str| -> String {
+        identity(t)
+            .lines()
+            .filter(|l| !l.starts_with("seed: "))
+            .map(|l| format!("{l}\n"))
+            .collect()
+    };
+    unseeded(a) == unseeded(b)
+}
+
 /// A path through `vendor/weights/` from there on; any other as it is.
 fn unrooted(path: &str) -> &str {
     const VENDOR: &str = "vendor/weights/";

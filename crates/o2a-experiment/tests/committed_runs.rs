@@ -25,6 +25,7 @@ fn every_committed_run_is_its_experiment_file_as_it_stands() {
         .collect();
     files.sort();
     let (mut checked, mut refused, mut stale_ok) = (0, vec![], vec![]);
+    let mut other_seeds = 0;
     for f in &files {
         let exp = load_experiment(f, &[]).unwrap();
         let dir = Path::new("results").join(&exp.name).join("seed0");
@@ -39,7 +40,25 @@ fn every_committed_run_is_its_experiment_file_as_it_stands() {
             (true, true) => stale_ok.push(exp.name.clone()),
             _ => {}
         }
+        // Its other seeds (`o2a run FILE --seed N`, `make ... SEEDS=`): each
+        // the file as it stands under that seed.
+        for e in std::fs::read_dir(dir.parent().unwrap()).unwrap() {
+            let d = e.unwrap().path();
+            let Some(seed) = d
+                .file_name()
+                .and_then(|n| n.to_str()?.strip_prefix("seed")?.parse::<u64>().ok())
+                .filter(|s| *s != 0)
+            else {
+                continue;
+            };
+            other_seeds += 1;
+            let seeded = load_experiment(f, &[format!("seed={seed}")]).unwrap();
+            if check_finished_config(&d, &seeded.to_yaml()).is_err() {
+                refused.push(d.display().to_string());
+            }
+        }
     }
+    eprintln!("{checked} committed runs, and {other_seeds} runs of another seed");
     assert!(checked > 60, "{checked} committed runs");
     // Every committed run, with or without an experiment file, was computed
     // by committed code: its run.json's commit has no `+dirty`, and the

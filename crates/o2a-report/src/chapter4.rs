@@ -24,10 +24,10 @@ pub(crate) fn write_chapter(
     // Chapter 4.
     readme.push_str("## Chapter 4: observational learning in simulation\n\n");
     let mut table45 = String::from(
-        "# Table 4.5 — Pearson correlation of per-episode rewards with the oracle (top runs)\n\nOurs (mean ± std over the top runs) / thesis.\n\n",
+        "# Table 4.5 — Pearson correlation of per-episode rewards with the oracle (top runs)\n\nOurs (mean ± std over the top runs; a cell marked [n seeds] is the mean ± std over n seeds of each seed's mean over its top runs, reports/README.md's Seeds) / thesis.\n\n",
     );
     let mut csv = String::from(
-        "task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std,demonstration\n",
+        "task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std,demonstration,seeds\n",
     );
     let mut claims: Vec<(String, String)> = Vec::new();
     let canonical: Vec<&SimRun> = sims.iter().filter(|s| s.canonical).collect();
@@ -294,7 +294,8 @@ pub(crate) fn write_chapter(
     for s in sims {
         let p = out.join(format!("{}.md", s.name));
         let (section, first, total) = best_episodes_section(s)?;
-        write(&p, &format!("{}{section}", s.table_md))?;
+        let seeds = crate::seeds::page_section(&s.name, &s.rows, &s.per_seed);
+        write(&p, &format!("{}{section}{seeds}", s.table_md))?;
         written.files.push(p);
         pages.push_str(&format!("- [{}]({}.md)\n", s.name, s.name));
         let acc = if s.canonical {
@@ -359,14 +360,20 @@ fn table45_section(md: &mut String, csv: &mut String, s: &Section) -> Vec<Vec<Op
             let rho = get("pearson_mean").zip(get("pearson_std"));
             let comp = get("completion_mean").zip(get("completion_std"));
             let th = (s.thesis_pearson)(s.task, *sh, m);
-            cells.push(format!("{} / {}", pm(rho), pm(th)));
+            let seeds = get(crate::seeds::SEEDS).unwrap_or(1.0);
+            let over = if seeds > 1.0 {
+                format!(" [{seeds} seeds]")
+            } else {
+                String::new()
+            };
+            cells.push(format!("{}{over} / {}", pm(rho), pm(th)));
             bars.push(comp);
             let f = |v: Option<(f64, f64)>| {
                 v.map(|(a, b)| format!("{a:.6},{b:.6}"))
                     .unwrap_or_else(|| ",".into())
             };
             csv.push_str(&format!(
-                "{},{m},{sh},{},{},{},{}\n",
+                "{},{m},{sh},{},{},{},{},{seeds}\n",
                 s.task,
                 f(rho),
                 f(comp),
@@ -404,12 +411,24 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
             Some((r.shift, metric(&r.rows, m, "pearson_mean")?))
         })
         .collect();
+    // Where a shift's run has several seeds, its figures are means over
+    // them (crate::seeds), and the verdict says over how many.
+    let seeds: Vec<String> = runs
+        .iter()
+        .filter(|r| !r.shift.is_layout() && !r.per_seed.is_empty())
+        .map(|r| format!("{} {}", r.shift, r.per_seed.len()))
+        .collect();
+    let seeds = if seeds.is_empty() {
+        String::new()
+    } else {
+        format!("; means over seeds: {}", seeds.join(", "))
+    };
     if !o2a_rhos.is_empty() {
         let holds = o2a_rhos.iter().all(|(_, r)| *r > 0.5);
         claims.push((
             format!("{task}{label}: O2A rewards correlate with the oracle, ρ > 0.5 under every shift (Table 4.5)"),
             format!(
-                "{} (ours, {}: {} of {} shifts above 0.5; {})",
+                "{} (ours, {}: {} of {} shifts above 0.5; {}{seeds})",
                 if holds { "holds" } else { "does not hold" },
                 o2a_names.join(", "),
                 o2a_rhos.iter().filter(|(_, r)| *r > 0.5).count(),
@@ -440,7 +459,7 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
         claims.push((
             format!("{task}{label}: O2A outperforms both baselines in task completion (Fig 4.7)"),
             format!(
-                "{} (ours, {}: better than both under {wins} of {total} shifts)",
+                "{} (ours, {}: better than both under {wins} of {total} shifts{seeds})",
                 if wins == total {
                     "holds"
                 } else {
@@ -455,7 +474,7 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
 
 /// The distinct method names of `names`: those of [`METHODS`] in its
 /// order, then any other alphabetically.
-fn in_table_order<'a>(names: impl Iterator<Item = &'a String>) -> Vec<String> {
+pub(crate) fn in_table_order<'a>(names: impl Iterator<Item = &'a String>) -> Vec<String> {
     let distinct: std::collections::BTreeSet<&String> = names.collect();
     let mut v: Vec<String> = distinct.into_iter().cloned().collect();
     v.sort_by_key(|m| METHODS.iter().position(|x| x == m).unwrap_or(METHODS.len()));

@@ -71,11 +71,12 @@ pub fn means_by_key(rows: &[MetricRow]) -> PolarsResult<BTreeMap<String, f64>> {
 }
 
 /// The summary metrics Table 4.5 and Fig 4.7 show.
-const SIM_SUMMARY: [&str; 4] = [
+const SIM_SUMMARY: [&str; 5] = [
     "pearson_mean",
     "pearson_std",
     "completion_mean",
     "completion_std",
+    crate::seeds::SEEDS,
 ];
 
 /// One cell of Table 4.5 / Fig 4.7: task, shift, method, summary metric.
@@ -104,7 +105,7 @@ pub(crate) fn sim_summary(runs: &[&SimRun]) -> PolarsResult<BTreeMap<SimCell, f6
         .iter()
         .map(|m| col("metric").eq(lit(*m)))
         .reduce(|a, b| a.or(b))
-        .expect("four metrics");
+        .expect("five metrics");
     let cells = df
         .lazy()
         .filter(wanted)

@@ -14,6 +14,7 @@ pub mod compare;
 pub mod frame;
 mod leaderboard;
 pub mod plots;
+mod seeds;
 mod thesis_tables;
 mod verdicts;
 
@@ -80,6 +81,10 @@ struct SimRun {
     table_md: String,
     /// One reward per episode, at its end (the thesis's setting).
     sparse: bool,
+    /// Every seed's metrics (`results/<name>/seed<N>/`) where the
+    /// experiment ran under several; `rows` then holds their summaries over
+    /// the seeds ([`seeds::across`]). Empty for a run of one seed.
+    per_seed: Vec<(u64, Vec<MetricRow>)>,
 }
 
 impl SimRun {
@@ -88,6 +93,43 @@ impl SimRun {
     fn simulated_demo(&self) -> bool {
         self.name == format!("sim_{}_{}_simdemo", self.task, self.shift)
     }
+}
+
+/// The report's paragraph on the experiments run under several seeds
+/// (experiment, its seeds, whether it is a simulation run): see [`seeds`].
+fn seeds_note(multi: &[(String, Vec<u64>, bool)]) -> String {
+    let mut s = String::from("**Seeds.** ");
+    if multi.is_empty() {
+        s.push_str(
+            "Every experiment in `results/` ran under one seed (the seed its file names). `o2a run FILE --seed N` runs another into `results/<experiment>/seed<N>/` (`make table-4.5 SEEDS=\"0 1 2\"`: every canonical simulation run under each); a simulation run's Table 4.5, Fig 4.7 and verdict figures are then the mean ± std over its seeds.\n\n",
+        );
+        return s;
+    }
+    let list = |sim: bool| {
+        multi
+            .iter()
+            .filter(|m| m.2 == sim)
+            .map(|(n, seeds, _)| {
+                let seeds: Vec<String> = seeds.iter().map(u64::to_string).collect();
+                format!("`{n}` (seeds {})", seeds.join(", "))
+            })
+            .collect::<Vec<_>>()
+    };
+    let (sims, others) = (list(true), list(false));
+    if !sims.is_empty() {
+        s.push_str(&format!(
+            "Simulation runs under several seeds: {}. Their figures in Table 4.5, Fig 4.7, the verdicts and the leaderboard's cross-reference are each method's mean ± std (population) over the seeds of that seed's mean over its top runs (§4.3.2's protocol, once per seed; a cell over several seeds says how many); the run's page, reward curves and trajectory maps are its lowest seed's, and the page ends with every seed's figures. ",
+            sims.join(", ")
+        ));
+    }
+    if !others.is_empty() {
+        s.push_str(&format!(
+            "Reported from their lowest seed only: {}. ",
+            others.join(", ")
+        ));
+    }
+    s.push_str("Any other experiment ran under one seed.\n\n");
+    s
 }
 
 fn read_text(p: &Path) -> Result<String, ReportError> {
@@ -343,13 +385,27 @@ pub fn generate(
     let mut robots = Vec::new();
     // (run, method, network, Pearson, completion) of every DDPG method.
     let mut learning: Vec<leaderboard::Learning> = Vec::new();
-    for dir in compare::run_dirs(results)? {
+    let dirs = compare::run_dirs(results)?;
+    let seed_groups = seeds::group(&dirs);
+    // (experiment, its seeds) of each experiment with more than one.
+    let mut multi_seed: Vec<(String, Vec<u64>, bool)> = Vec::new();
+    for dir in dirs {
         let name = dir
             .parent()
             .and_then(|p| p.file_name())
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         if name == "baselines" || name.starts_with("nightly") {
+            continue;
+        }
+        // A later seed of an experiment: its metrics go to metrics.parquet
+        // and, for a simulation run, into the lowest seed's summaries.
+        let siblings = seed_groups
+            .get(&name)
+            .map(Vec::as_slice)
+            .unwrap_or_default();
+        if siblings.first().is_some_and(|(_, d)| *d != dir) && seeds::seed_of(&dir).is_some() {
+            all_rows.extend(read_metrics_csv(&dir.join("metrics.csv"))?);
             continue;
         }
         // Tables written before runs named data portably keep machine paths.
@@ -363,6 +419,24 @@ pub fn generate(
             &config_path,
             &read_text(&config_path)?,
         )?;
+        let is_sim = exp.sim().is_some() && dir.join("episodes.csv").exists();
+        if siblings.len() > 1 {
+            multi_seed.push((
+                name.clone(),
+                siblings.iter().map(|(s, _)| *s).collect(),
+                is_sim,
+            ));
+        }
+        let per_seed = if is_sim {
+            seeds::per_seed(&dir, &rows_here, siblings)?
+        } else {
+            vec![]
+        };
+        let rows_here = if per_seed.is_empty() {
+            rows_here
+        } else {
+            seeds::across(&rows_here, &per_seed)
+        };
         if let Some(spec) = exp.sto().cloned() {
             robots.push(chapter4_robot::RobotRun {
                 name,
@@ -412,7 +486,8 @@ pub fn generate(
             let (task, shift) = (sim.task, sim.shift);
             sims.push(SimRun {
                 canonical: name == format!("sim_{task}_{shift}"),
-                rows: read_metrics_csv(&dir.join("metrics.csv"))?,
+                rows: rows_here,
+                per_seed,
                 name,
                 task,
                 shift,
@@ -433,6 +508,7 @@ pub fn generate(
          (the canonical `sim_<task>_<shift>` runs: the real one chosen for the shift, `experiments/README.md`) and in which scene (the thesis's own, or the earlier wide one). \
          UCF101, LMD, MIME and the UR5 robot are not available here.\n\n",
     );
+    readme.push_str(&seeds_note(&multi_seed));
     readme.push_str(&extractor_note(results, &extractors)?);
     if !b1_runs.is_empty() {
         let m = results.join("pretrain_frame_cnn_shapes/seed0/metrics.csv");

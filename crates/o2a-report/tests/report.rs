@@ -253,9 +253,9 @@ fn reports_are_deterministic_and_judge_the_claims() {
     let csv = std::fs::read_to_string(a.join("table_4_5.csv")).unwrap();
     assert!(
         csv.contains(
-            "reach,o2a_pool5,I,0.800000,0.050000,0.600000,0.100000,0.856700,0.007900,real\n"
+            "reach,o2a_pool5,I,0.800000,0.050000,0.600000,0.100000,0.856700,0.007900,real,1\n"
         ) && csv.contains(
-            "reach,o2a_pool5,I,0.900000,0.050000,0.600000,0.100000,0.856700,0.007900,simulated\n"
+            "reach,o2a_pool5,I,0.900000,0.050000,0.600000,0.100000,0.856700,0.007900,simulated,1\n"
         ),
         "{csv}"
     );
@@ -438,6 +438,93 @@ fn the_layout_verdict_names_each_task_and_counts_the_failures() {
         "{readme}"
     );
     assert!(readme.contains("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | does not hold (ours: 1 of 2 fail;"), "{readme}");
+}
+
+/// `fake_sim_run_of`'s run, as `o2a run --seed SEED` writes it: under
+/// `seed<SEED>/`, its config's `seed:` set.
+fn fake_sim_seed(root: &Path, task: &str, shift: &str, seed: u64, rho: f64, completion: f64) {
+    let scratch = tempfile::tempdir().unwrap();
+    fake_sim_run_of(scratch.path(), task, shift, "o2a_pool5", rho, completion);
+    let name = format!("sim_{task}_{shift}");
+    let from = scratch.path().join(&name).join("seed0");
+    let config = std::fs::read_to_string(from.join("config.yaml")).unwrap();
+    assert!(config.contains("\nseed: 0\n"));
+    std::fs::write(
+        from.join("config.yaml"),
+        config.replace("\nseed: 0\n", &format!("\nseed: {seed}\n")),
+    )
+    .unwrap();
+    let to = root.join(&name).join(format!("seed{seed}"));
+    std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+    std::fs::rename(&from, &to).unwrap();
+}
+
+#[test]
+fn several_seeds_of_a_sim_run_are_averaged_in_table_4_5_and_the_verdicts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    // Reach I under three seeds: O2A's Pearson 0.8, 0.2, 0.5 (mean 0.5, by
+    // hand population std sqrt(0.18/3) = 0.245) and completion 0.6, 0.9,
+    // 0.9 (mean 0.8, std sqrt(0.06/3) = 0.141); V under one.
+    fake_sim_seed(&results, "reach", "I", 0, 0.8, 0.6);
+    fake_sim_seed(&results, "reach", "I", 1, 0.2, 0.9);
+    fake_sim_seed(&results, "reach", "I", 2, 0.5, 0.9);
+    fake_sim_seed(&results, "reach", "V", 0, 0.7, 0.8);
+    let out = tmp.path().join("out");
+    o2a_report::generate(&results, &out, &reference).unwrap();
+    let t45 = std::fs::read_to_string(out.join("table_4_5.md")).unwrap();
+    assert!(
+        t45.contains("| o2a_pool5 | 0.500 ± 0.245 [3 seeds] / 0.857 ± 0.008 | 0.700 ± 0.050 / — |"),
+        "{t45}"
+    );
+    let csv = std::fs::read_to_string(out.join("table_4_5.csv")).unwrap();
+    assert!(
+        csv.contains(
+            "reach,o2a_pool5,I,0.500000,0.244949,0.800000,0.141421,0.856700,0.007900,real,3\n"
+        ),
+        "{csv}"
+    );
+    // Baseline-2 completes 0.7 in each seed: over the seeds O2A (0.8) beats
+    // both baselines under I, where seed 0 alone (0.6) did not.
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains(
+            "(ours, o2a_pool5: better than both under 2 of 2 shifts; means over seeds: I 3)"
+        ),
+        "{readme}"
+    );
+    assert!(
+        readme.contains("does not hold (ours, o2a_pool5: 1 of 2 shifts above 0.5; I 0.50, V 0.70; means over seeds: I 3)"),
+        "{readme}"
+    );
+    assert!(
+        readme.contains("Simulation runs under several seeds: `sim_reach_I` (seeds 0, 1, 2)."),
+        "{readme}"
+    );
+    // The page is seed 0's, and lists every seed.
+    let page = std::fs::read_to_string(out.join("sim_reach_I.md")).unwrap();
+    assert!(
+        page.contains("| o2a_pool5 | 0.600 / 0.800 | 0.900 / 0.200 | 0.900 / 0.500 | 0.800 ± 0.141 / 0.500 ± 0.245 |"),
+        "{page}"
+    );
+    assert!(
+        !std::fs::read_to_string(out.join("sim_reach_V.md"))
+            .unwrap()
+            .contains("## Seeds")
+    );
+
+    // A seed run from an edited file is refused, naming it and the fix.
+    let c = results.join("sim_reach_I/seed2/config.yaml");
+    let text = std::fs::read_to_string(&c).unwrap();
+    std::fs::write(&c, text.replace("runs: 10", "runs: 3")).unwrap();
+    let e = o2a_report::generate(&results, &out, &reference)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("sim_reach_I/seed2/config.yaml") && e.contains("runs: 3"),
+        "{e}"
+    );
+    assert!(e.contains("--seed 2 --force"), "{e}");
 }
 
 /// Width and height from a PNG's IHDR chunk.

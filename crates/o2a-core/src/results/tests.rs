@@ -461,3 +461,20 @@ fn run_json_records_each_build_that_worked_on_the_run() {
         vec![NOT_RECORDED.to_string(), this.to_string()]
     );
 }
+
+#[test]
+fn runs_differing_only_in_their_seed_are_one_experiment() {
+    let a = "kind: sim\nseed: 0\nextractor:\n  weights:\n    kind: random\n    seed: 0\nsim:\n  threads: 2\n  frame_cnn:\n    path: /tmp/x/vendor/weights/e.safetensors\n";
+    // Another seed, thread count and checkout: the same experiment.
+    let b = a
+        .replace("\nseed: 0\n", "\nseed: 7\n")
+        .replace("threads: 2", "threads: 16")
+        .replace("/tmp/x/vendor", "vendor");
+    assert!(same_run_but_seed(a, &b));
+    // The network's own seed is part of the experiment, not the run's seed.
+    let c = a.replace("    seed: 0\n", "    seed: 1\n");
+    assert_ne!(a, c);
+    assert!(!same_run_but_seed(a, &c));
+    // Any other edit too.
+    assert!(!same_run_but_seed(a, &a.replace("kind: sim", "kind: sto")));
+}
