@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 table-4.7 table-3.6-bf16 pretrain-onednn sim-simdemo sim-networks thesis real-robot sim-reach sim-push sim-layout sim-pretrained sim-pretraining fig-4.10 fig-4.11 fig-4.12 fig-4.13 fig-4.14 fig-4.15 reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 table-4.7 table-3.6-bf16 pretrain-onednn sim-simdemo sim-seeds sim-networks thesis real-robot sim-reach sim-push sim-layout sim-pretrained sim-pretraining fig-4.10 fig-4.11 fig-4.12 fig-4.13 fig-4.14 fig-4.15 reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -93,6 +93,11 @@ sim-push: $(O2A)
 	for s in $(SEED_ARGS); do for f in $(SIM_PUSH); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
 sim-layout: $(O2A)
 	for s in $(SEED_ARGS); do for f in $(SIM_LAYOUT); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
+## The committed extra seeds (README, "Several seeds"): reach under each
+## shift beside the files' seed 0, so its Table 4.5 cells, Fig 4.7 bars and
+## verdicts are over three seeds.
+sim-seeds: $(O2A)
+	$(MAKE) sim-reach SEEDS="1 2"
 ## The same tasks, shifts and layouts learned from the simulator's scripted
 ## demonstration instead of the real one (the reports judge each claim on
 ## both).
@@ -151,7 +156,7 @@ pretrain-onednn: $(O2A)
 ## order (finished runs are kept), then reports/, and the time it took.
 thesis: $(O2A)
 	@start=$$(date +%s); \
-	$(MAKE) table-3.6 table-3.6-bf16 table-3.9 fig-6.2 table-4.7 pretrain-onednn sim-reach sim-push sim-layout sim-simdemo sim-networks sim-pretraining fig-4.18 real-robot reports && \
+	$(MAKE) table-3.6 table-3.6-bf16 table-3.9 fig-6.2 table-4.7 pretrain-onednn sim-reach sim-seeds sim-push sim-layout sim-simdemo sim-networks sim-pretraining fig-4.18 real-robot reports && \
 	echo "make thesis: $$(( ($$(date +%s) - start) / 60 )) min on $$(nproc) cores"
 ## Every table and figure in reports/, regenerated from results/ only.
 reports: $(O2A)

@@ -40,6 +40,7 @@ out = subprocess.run(
 named = sorted(set(re.findall(r"experiments/([A-Za-z0-9_]+)\.yaml", out)))
 
 GROUPS = [
+    ("Chapter 4, the extra seeds of reach (sim-seeds)", r" seed[1-9][0-9]*$"),
     ("Chapter 4, learned from the simulator's demonstration (sim-simdemo)", r"^sim_.*_simdemo$"),
     ("§4.3.5, the two pre-training sets (sim-pretraining)", r"^sim_.*_(narrow|generic)$"),
     ("reach under V with other networks (sim-networks)", r"^sim_reach_V_"),
@@ -55,15 +56,28 @@ def minutes(meta):
     return (t[1] - t[0]).total_seconds() / 60
 
 
+def seeds(name):
+    """The run folders `seed<N>` of a committed experiment, seed 0 first
+    (`make thesis` runs sim-seeds' other seeds of the same files)."""
+    d = os.path.join(root, name)
+    found = [int(f[4:]) for f in os.listdir(d) if re.fullmatch(r"seed[0-9]+", f)] if os.path.isdir(d) else []
+    return sorted(found) or [0]
+
+
 sums = {g: [0.0, 0] for g, _ in GROUPS}
 machines = {}
 resumed, absent = [], []
-for name in named:
-    p = os.path.join(root, name, "seed0", "run.json")
+for name, seed in [(n, s) for n in named for s in seeds(n)]:
+    p = os.path.join(root, name, f"seed{seed}", "run.json")
     if not os.path.exists(p):
         absent.append(name)
         continue
+    if seed != 0:
+        name = f"{name} seed{seed}"
     meta = json.load(open(p))
+    if meta.get("status") != "complete":
+        absent.append(f"{name} ({meta.get('status')})")
+        continue
     # run.json names its machines since 2026-12-24; a run on two kinds of
     # machine is a mixture of their floating point (README, "Using it").
     kind = " then ".join(meta.get("machines", [])) or "not recorded"
@@ -105,10 +119,10 @@ if os.path.exists(bench):
     rows = {r["case"]: r for r in csv.DictReader(open(bench))}
     row = rows["ddpg_update_400_300_batch64"]
     updates, sim_runs = 0, 0
-    for name in named:
-        run = os.path.join(root, name, "seed0")
-        if not os.path.exists(os.path.join(run, "config.yaml")):
-            continue
+    for name, seed in [(n, s) for n in named for s in seeds(n)]:
+        run = os.path.join(root, name, f"seed{seed}")
+        if not os.path.exists(os.path.join(run, "trajectories.csv")):
+            continue  # not finished
         text = open(os.path.join(run, "config.yaml")).read()
         if field(text, 0, "kind") != "sim":
             continue

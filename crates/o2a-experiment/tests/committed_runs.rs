@@ -42,15 +42,11 @@ fn every_committed_run_is_its_experiment_file_as_it_stands() {
         }
         // Its other seeds (`o2a run FILE --seed N`, `make ... SEEDS=`): each
         // the file as it stands under that seed.
-        for e in std::fs::read_dir(dir.parent().unwrap()).unwrap() {
-            let d = e.unwrap().path();
-            let Some(seed) = d
-                .file_name()
-                .and_then(|n| n.to_str()?.strip_prefix("seed")?.parse::<u64>().ok())
-                .filter(|s| *s != 0)
-            else {
-                continue;
-            };
+        for seed in seeds_of(dir.parent().unwrap())
+            .into_iter()
+            .filter(|s| *s != 0)
+        {
+            let d = dir.with_file_name(format!("seed{seed}"));
             other_seeds += 1;
             let seeded = load_experiment(f, &[format!("seed={seed}")]).unwrap();
             if check_finished_config(&d, &seeded.to_yaml()).is_err() {
@@ -105,6 +101,25 @@ fn every_committed_run_is_its_experiment_file_as_it_stands() {
     );
 }
 
+/// The seeds of the finished and unfinished runs under `results/<name>/`
+/// (its `seed<N>/` folders), in order.
+fn seeds_of(dir: &Path) -> Vec<u64> {
+    let mut v: Vec<u64> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .filter_map(|e| {
+            e.ok()?
+                .file_name()
+                .to_str()?
+                .strip_prefix("seed")?
+                .parse()
+                .ok()
+        })
+        .collect();
+    v.sort();
+    v
+}
+
 /// Runs with their own make target, outside `make thesis`, and why.
 const OUTSIDE_THESIS: [(&str, &str); 1] = [(
     "leaderboard",
@@ -149,7 +164,15 @@ fn make_thesis_regenerates_every_committed_run() {
             continue;
         }
         if !named.contains(name.as_str()) {
-            missing.push(name);
+            missing.push(name.clone());
+        }
+        // Another seed's run: a line of the dry run runs the file with it.
+        for seed in seeds_of(&e.path()).into_iter().filter(|s| *s != 0) {
+            let file = format!("experiments/{name}.yaml");
+            let flag = format!("\"--seed {seed}\"");
+            if !text.lines().any(|l| l.contains(&file) && l.contains(&flag)) {
+                missing.push(format!("{name} seed {seed}"));
+            }
         }
     }
     missing.sort();
@@ -180,46 +203,56 @@ fn the_oracle_learns_the_same_where_only_the_reward_s_inputs_differ() {
         if f.extension().is_none_or(|x| x != "yaml") {
             continue;
         }
-        let exp = load_experiment(&f, &[]).unwrap();
-        let Spec::Sim(s) = &exp.spec else { continue };
-        let dir = root.join("results").join(&exp.name).join("seed0");
-        let (Ok(world), Ok(episodes)) = (
-            std::fs::read_to_string(dir.join("world.json")),
-            std::fs::read_to_string(dir.join("episodes.csv")),
-        ) else {
-            continue;
-        };
-        let oracle: String = episodes
-            .lines()
-            .filter(|l| l.starts_with("oracle,"))
-            .map(|l| format!("{l}\n"))
-            .collect();
-        if oracle.is_empty() {
-            continue;
+        let file_exp = load_experiment(&f, &[]).unwrap();
+        // Each committed seed of it (seed0 and any `--seed N`'s).
+        for seed in seeds_of(&root.join("results").join(&file_exp.name)) {
+            let exp = load_experiment(&f, &[format!("seed={seed}")]).unwrap();
+            let Spec::Sim(s) = &exp.spec else { continue };
+            let dir = root
+                .join("results")
+                .join(&exp.name)
+                .join(format!("seed{seed}"));
+            let (Ok(world), Ok(episodes)) = (
+                std::fs::read_to_string(dir.join("world.json")),
+                std::fs::read_to_string(dir.join("episodes.csv")),
+            ) else {
+                continue;
+            };
+            let oracle: String = episodes
+                .lines()
+                .filter(|l| l.starts_with("oracle,"))
+                .map(|l| format!("{l}\n"))
+                .collect();
+            if oracle.is_empty() {
+                continue;
+            }
+            // What the oracle's units depend on, and nothing else.
+            let frames = match s.state {
+                StateMode::Image => format!("{:?}", s.frame_cnn),
+                StateMode::Proprio => String::new(),
+            };
+            let key = format!(
+                "{world} seed {} {:?} {frames} {:?}",
+                exp.seed,
+                (
+                    s.task,
+                    s.degree,
+                    s.scene,
+                    s.runs,
+                    s.episodes,
+                    s.steps,
+                    s.reward,
+                    s.dense_frames,
+                    s.state,
+                    s.render_size
+                ),
+                s.ddpg
+            );
+            groups
+                .entry(key)
+                .or_default()
+                .push((format!("{} seed {seed}", exp.name), oracle));
         }
-        // What the oracle's units depend on, and nothing else.
-        let frames = match s.state {
-            StateMode::Image => format!("{:?}", s.frame_cnn),
-            StateMode::Proprio => String::new(),
-        };
-        let key = format!(
-            "{world} seed {} {:?} {frames} {:?}",
-            exp.seed,
-            (
-                s.task,
-                s.degree,
-                s.scene,
-                s.runs,
-                s.episodes,
-                s.steps,
-                s.reward,
-                s.dense_frames,
-                s.state,
-                s.render_size
-            ),
-            s.ddpg
-        );
-        groups.entry(key).or_default().push((exp.name, oracle));
     }
     let shared: Vec<_> = groups.values().filter(|g| g.len() > 1).collect();
     assert!(
