@@ -195,6 +195,43 @@ pub(crate) fn page_section(
     t
 }
 
+/// The report's paragraph on the experiments run under several seeds
+/// (experiment, its seeds, whether it is a simulation run): see this module.
+pub(crate) fn readme_note(multi: &[(String, Vec<u64>, bool)]) -> String {
+    let mut s = String::from("**Seeds.** ");
+    if multi.is_empty() {
+        s.push_str(
+            "Every experiment in `results/` ran under one seed (the seed its file names). `o2a run FILE --seed N` runs another into `results/<experiment>/seed<N>/` (`make table-4.5 SEEDS=\"0 1 2\"`: every canonical simulation run under each); a simulation run's Table 4.5, Fig 4.7 and verdict figures are then the mean ± std over its seeds.\n\n",
+        );
+        return s;
+    }
+    let list = |sim: bool| {
+        multi
+            .iter()
+            .filter(|m| m.2 == sim)
+            .map(|(n, seeds, _)| {
+                let seeds: Vec<String> = seeds.iter().map(u64::to_string).collect();
+                format!("`{n}` (seeds {})", seeds.join(", "))
+            })
+            .collect::<Vec<_>>()
+    };
+    let (sims, others) = (list(true), list(false));
+    if !sims.is_empty() {
+        s.push_str(&format!(
+            "Simulation runs under several seeds: {}. Their figures in Table 4.5, Fig 4.7, the verdicts and the leaderboard's cross-reference are each method's mean ± std (population) over the seeds of that seed's mean over its top runs (§4.3.2's protocol, once per seed; a cell over several seeds says how many); the run's page, reward curves and trajectory maps are its lowest seed's, and the page ends with every seed's figures. ",
+            sims.join(", ")
+        ));
+    }
+    if !others.is_empty() {
+        s.push_str(&format!(
+            "Reported from their lowest seed only: {}. ",
+            others.join(", ")
+        ));
+    }
+    s.push_str("Any other experiment ran under one seed.\n\n");
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
