@@ -40,7 +40,7 @@ out = subprocess.run(
 named = sorted(set(re.findall(r"experiments/([A-Za-z0-9_]+)\.yaml", out)))
 
 GROUPS = [
-    ("Chapter 4, the extra seeds of reach (sim-seeds)", r" seed[1-9][0-9]*$"),
+    ("Chapter 4, the extra seeds of reach and push (sim-seeds)", r" seed[1-9][0-9]*$"),
     ("Chapter 4, learned from the simulator's demonstration (sim-simdemo)", r"^sim_.*_simdemo$"),
     ("§4.3.5, the two pre-training sets (sim-pretraining)", r"^sim_.*_(narrow|generic)$"),
     ("reach under V with other networks (sim-networks)", r"^sim_reach_V_"),
