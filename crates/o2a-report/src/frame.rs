@@ -35,6 +35,20 @@ pub fn metrics_frame(rows: &[MetricRow]) -> PolarsResult<DataFrame> {
     )
 }
 
+/// The rows of several runs as one frame, with a `run` column (the run's
+/// folder: `seed0`, `seed1`, ...) after `experiment`, so the seeds of one
+/// experiment stay apart; runs in their order, rows in theirs.
+pub fn runs_frame(runs: &[(String, Vec<MetricRow>)]) -> PolarsResult<DataFrame> {
+    let rows: Vec<MetricRow> = runs.iter().flat_map(|(_, r)| r.iter().cloned()).collect();
+    let run: Vec<&str> = runs
+        .iter()
+        .flat_map(|(name, r)| std::iter::repeat_n(name.as_str(), r.len()))
+        .collect();
+    let mut df = metrics_frame(&rows)?;
+    df.insert_column(1, Column::new("run".into(), run))?;
+    Ok(df)
+}
+
 /// Mean of each (experiment, variant, metric) over its seeds and steps,
 /// ignoring NaN and infinite values; sorted by the three keys.
 pub fn means(df: &DataFrame) -> PolarsResult<DataFrame> {
@@ -175,6 +189,48 @@ mod tests {
                 .unwrap()
                 .contains_key("e/a/x")
         );
+    }
+
+    #[test]
+    fn runs_frame_keeps_each_seed_folder_apart() {
+        // Two seed folders of one experiment, whose repeats both count from 0.
+        let runs = [
+            (
+                "seed0".to_string(),
+                vec![
+                    MetricRow::summary("e", "a", 0, "top_pearson", 0.5),
+                    MetricRow::summary("e", "a", 1, "top_pearson", 0.7),
+                ],
+            ),
+            (
+                "seed1".to_string(),
+                vec![MetricRow::summary("e", "a", 0, "top_pearson", -0.25)],
+            ),
+        ];
+        let df = runs_frame(&runs).unwrap();
+        let names: Vec<&str> = df.get_column_names().iter().map(|s| s.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "experiment",
+                "run",
+                "variant",
+                "seed",
+                "step",
+                "metric",
+                "value"
+            ]
+        );
+        let run = df.column("run").unwrap().str().unwrap();
+        let value = df.column("value").unwrap().f64().unwrap();
+        let got: Vec<(&str, f64)> = (0..df.height())
+            .map(|i| (run.get(i).unwrap(), value.get(i).unwrap()))
+            .collect();
+        assert_eq!(got, [("seed0", 0.5), ("seed0", 0.7), ("seed1", -0.25)]);
+        // the repeat index alone does not tell the two 0s apart; the folder does
+        let seed = df.column("seed").unwrap().u64().unwrap();
+        assert_eq!((seed.get(0), seed.get(2)), (Some(0), Some(0)));
+        assert_eq!(runs_frame(&[]).unwrap().height(), 0);
     }
 
     #[test]

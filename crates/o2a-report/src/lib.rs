@@ -328,6 +328,13 @@ fn extractor_note(
     Ok(s)
 }
 
+/// The name of a run's folder under its experiment's (`seed0`, `seed1`, ...).
+fn run_folder(dir: &Path) -> String {
+    dir.file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
 pub fn generate(
     results: &Path,
     out: &Path,
@@ -335,8 +342,9 @@ pub fn generate(
 ) -> Result<Written, ReportError> {
     std::fs::create_dir_all(out.join("figures")).map_err(ReportError::io(out))?;
     let mut written = Written::default();
-    // The metrics of every run the report covers, for metrics.parquet.
-    let mut all_rows: Vec<MetricRow> = Vec::new();
+    // (run folder, its rows) of every run the report covers, for
+    // metrics.parquet: the folder tells an experiment's seeds apart.
+    let mut all_rows: Vec<(String, Vec<MetricRow>)> = Vec::new();
     let mut sims = Vec::new();
     let mut analyses: Vec<(String, PathBuf, String)> = Vec::new();
     let mut graded: Vec<(String, Vec<MetricRow>, String)> = Vec::new();
@@ -368,7 +376,10 @@ pub fn generate(
             .map(Vec::as_slice)
             .unwrap_or_default();
         if siblings.first().is_some_and(|(_, d)| *d != dir) && seeds::seed_of(&dir).is_some() {
-            all_rows.extend(read_metrics_csv(&dir.join("metrics.csv"))?);
+            all_rows.push((
+                run_folder(&dir),
+                read_metrics_csv(&dir.join("metrics.csv"))?,
+            ));
             continue;
         }
         // Tables written before runs named data portably keep machine paths.
@@ -376,7 +387,7 @@ pub fn generate(
             &std::fs::read_to_string(dir.join("table.md")).unwrap_or_default(),
         );
         let rows_here = read_metrics_csv(&dir.join("metrics.csv"))?;
-        all_rows.extend(rows_here.iter().cloned());
+        all_rows.push((run_folder(&dir), rows_here.clone()));
         let config_path = dir.join("config.yaml");
         let exp = o2a_experiment::Experiment::from_resolved_yaml(
             &config_path,
@@ -519,10 +530,10 @@ pub fn generate(
     verdicts::write_verdicts(&sims, &analyses, &graded, claims, anova_claims, &mut readme)?;
     // Every run's metrics in one table, for notebooks (polars, pandas, R).
     let p = out.join("metrics.parquet");
-    frame::write_parquet(&mut frame::metrics_frame(&all_rows)?, &p)?;
+    frame::write_parquet(&mut frame::runs_frame(&all_rows)?, &p)?;
     written.files.push(p);
     readme.push_str(
-        "\nAll metrics of these runs, one row per value (`experiment, variant, seed, step, metric, value`): [metrics.parquet](metrics.parquet).\n",
+        "\nAll metrics of these runs, one row per value (`experiment, run, variant, seed, step, metric, value`; `run` is the run's folder, `seed<N>` for `o2a run --seed N`, and `seed` the repeat inside it: a run of §4.3.2's protocol, a clustering seed): [metrics.parquet](metrics.parquet).\n",
     );
     let p = out.join("README.md");
     write(&p, &readme)?;

@@ -512,6 +512,32 @@ fn several_seeds_of_a_sim_run_are_averaged_in_table_4_5_and_the_verdicts() {
             .unwrap()
             .contains("## Seeds")
     );
+    // metrics.parquet keeps each seed's own rows, told apart by `run`: O2A's
+    // pearson_mean is 0.8, 0.2 and 0.5 in seed0, seed1 and seed2.
+    let df = o2a_report::frame::read_parquet(&out.join("metrics.parquet")).unwrap();
+    let text = |c: &str| df.column(c).unwrap().str().unwrap().clone();
+    let (exp, run, variant, metric) = (
+        text("experiment"),
+        text("run"),
+        text("variant"),
+        text("metric"),
+    );
+    let value = df.column("value").unwrap().f64().unwrap().clone();
+    let got: Vec<(&str, f64)> = (0..df.height())
+        .filter(|&i| {
+            exp.get(i) == Some("sim_reach_I")
+                && variant.get(i) == Some("o2a_pool5")
+                && metric.get(i) == Some("pearson_mean")
+        })
+        .map(|i| (run.get(i).unwrap(), value.get(i).unwrap()))
+        .collect();
+    assert_eq!(got, [("seed0", 0.8), ("seed1", 0.2), ("seed2", 0.5)]);
+    assert!(
+        readme.contains(
+            "(`experiment, run, variant, seed, step, metric, value`; `run` is the run's folder"
+        ),
+        "{readme}"
+    );
 
     // A seed run from an edited file is refused, naming it and the fix.
     let c = results.join("sim_reach_I/seed2/config.yaml");
