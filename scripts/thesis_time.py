@@ -38,6 +38,12 @@ out = subprocess.run(
     check=True,
 ).stdout
 named = sorted(set(re.findall(r"experiments/([A-Za-z0-9_]+)\.yaml", out)))
+# The seeds beyond a file's own that `make thesis` runs it under: a line
+# `for s in "--seed 1" "--seed 2"; do for f in experiments/....yaml ...`.
+asked = {n: {0} for n in named}
+for line in out.splitlines():
+    for n in re.findall(r"experiments/([A-Za-z0-9_]+)\.yaml", line):
+        asked[n] |= {int(x) for x in re.findall(r'"--seed ([0-9]+)"', line)}
 
 GROUPS = [
     ("Chapter 4, the extra seeds of reach and push (sim-seeds)", r" seed[1-9][0-9]*$"),
@@ -57,11 +63,12 @@ def minutes(meta):
 
 
 def seeds(name):
-    """The run folders `seed<N>` of a committed experiment, seed 0 first
-    (`make thesis` runs sim-seeds' other seeds of the same files)."""
+    """The seeds of an experiment: those `make thesis` runs it under
+    (sim-seeds' `--seed N` beside the file's own 0) and any other committed
+    run folder `seed<N>`, seed 0 first."""
     d = os.path.join(root, name)
     found = [int(f[4:]) for f in os.listdir(d) if re.fullmatch(r"seed[0-9]+", f)] if os.path.isdir(d) else []
-    return sorted(found) or [0]
+    return sorted(set(found) | asked.get(name, {0}))
 
 
 sums = {g: [0.0, 0] for g, _ in GROUPS}
@@ -69,11 +76,11 @@ machines = {}
 resumed, absent = [], []
 for name, seed in [(n, s) for n in named for s in seeds(n)]:
     p = os.path.join(root, name, f"seed{seed}", "run.json")
+    if seed != 0:
+        name = f"{name} seed{seed}"
     if not os.path.exists(p):
         absent.append(name)
         continue
-    if seed != 0:
-        name = f"{name} seed{seed}"
     meta = json.load(open(p))
     if meta.get("status") != "complete":
         absent.append(f"{name} ({meta.get('status')})")
@@ -105,7 +112,7 @@ for kind, n in sorted(machines.items()):
 if resumed:
     print(f"\nresumed, so not timed: {', '.join(resumed)}")
 if absent:
-    print(f"\nnot committed: {', '.join(absent)}")
+    print(f"\nnot committed, so not timed (make thesis computes them): {', '.join(absent)}")
 
 
 def field(text, indent, key):
