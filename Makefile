@@ -94,11 +94,12 @@ sim-push: $(O2A)
 sim-layout: $(O2A)
 	for s in $(SEED_ARGS); do for f in $(SIM_LAYOUT); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
 ## The extra seeds (README, "Several seeds"): reach and push under each
-## shift beside the files' seed 0, so their Table 4.5 cells, Fig 4.7 bars and
-## verdicts are over three seeds.
+## shift and each layout beside the files' seed 0, so their Table 4.5 cells,
+## Fig 4.7 bars and verdicts (the layout one included) are over three seeds.
 sim-seeds: $(O2A)
 	$(MAKE) sim-reach SEEDS="1 2"
 	$(MAKE) sim-push SEEDS="1 2"
+	$(MAKE) sim-layout SEEDS="1 2"
 ## The same tasks, shifts and layouts learned from the simulator's scripted
 ## demonstration instead of the real one (the reports judge each claim on
 ## both).

@@ -328,13 +328,6 @@ fn extractor_note(
     Ok(s)
 }
 
-/// The name of a run's folder under its experiment's (`seed0`, `seed1`, ...).
-fn run_folder(dir: &Path) -> String {
-    dir.file_name()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default()
-}
-
 pub fn generate(
     results: &Path,
     out: &Path,
@@ -361,11 +354,7 @@ pub fn generate(
     // (experiment, its seeds) of each experiment with more than one.
     let mut multi_seed: Vec<(String, Vec<u64>, bool)> = Vec::new();
     for dir in dirs {
-        let name = dir
-            .parent()
-            .and_then(|p| p.file_name())
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
+        let name = seeds::experiment_of(&dir);
         if name == "baselines" || name.starts_with("nightly") {
             continue;
         }
@@ -377,7 +366,7 @@ pub fn generate(
             .unwrap_or_default();
         if siblings.first().is_some_and(|(_, d)| *d != dir) && seeds::seed_of(&dir).is_some() {
             all_rows.push((
-                run_folder(&dir),
+                seeds::run_folder(&dir),
                 read_metrics_csv(&dir.join("metrics.csv"))?,
             ));
             continue;
@@ -387,7 +376,7 @@ pub fn generate(
             &std::fs::read_to_string(dir.join("table.md")).unwrap_or_default(),
         );
         let rows_here = read_metrics_csv(&dir.join("metrics.csv"))?;
-        all_rows.push((run_folder(&dir), rows_here.clone()));
+        all_rows.push((seeds::run_folder(&dir), rows_here.clone()));
         let config_path = dir.join("config.yaml");
         let exp = o2a_experiment::Experiment::from_resolved_yaml(
             &config_path,

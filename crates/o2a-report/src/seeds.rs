@@ -36,20 +36,27 @@ pub(crate) fn seed_of(dir: &Path) -> Option<u64> {
         .ok()
 }
 
+/// The name of a run's folder under its experiment's (`seed0`, `seed1`, ...).
+pub(crate) fn run_folder(dir: &Path) -> String {
+    dir.file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// The experiment a run directory belongs to: its parent folder's name.
+pub(crate) fn experiment_of(dir: &Path) -> String {
+    dir.parent().map(run_folder).unwrap_or_default()
+}
+
 /// The run directories of each experiment (the parent folder's name) that
 /// are named `seed<N>`, sorted by seed.
 pub(crate) fn group(dirs: &[PathBuf]) -> BTreeMap<String, Vec<(u64, PathBuf)>> {
     let mut by: BTreeMap<String, Vec<(u64, PathBuf)>> = BTreeMap::new();
     for d in dirs {
-        let (Some(seed), Some(name)) = (
-            seed_of(d),
-            d.parent()
-                .and_then(|p| p.file_name())
-                .map(|n| n.to_string_lossy()),
-        ) else {
+        let Some(seed) = seed_of(d) else {
             continue;
         };
-        by.entry(name.into_owned())
+        by.entry(experiment_of(d))
             .or_default()
             .push((seed, d.clone()));
     }

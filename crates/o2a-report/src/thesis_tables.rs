@@ -410,11 +410,7 @@ fn table_4_7(results: &Path) -> Result<Option<String>, ReportError> {
             },
         );
         let classes = x.map_or_else(|| "—".into(), |x| x.num_classes.to_string());
-        let name = dir
-            .parent()
-            .and_then(|p| p.file_name())
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
+        let name = crate::seeds::experiment_of(&dir);
         any = true;
         t.push_str(&format!(
             "| | NN:MIME (thesis) | {name} (ours: the narrow manipulation set, stand-in for MIME) |\n|---|---|---|\n\
