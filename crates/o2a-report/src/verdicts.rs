@@ -189,7 +189,9 @@ pub(crate) fn write_verdicts(
         ),
     ];
     for (label, kind) in kinds {
-        let mut layout: Vec<(Task, Shift, &str, f64, f64)> = sims
+        // (task, layout, O2A method, its completion, the oracle's, over how
+        // many seeds: a run with several has means over them, crate::seeds).
+        let mut layout: Vec<(Task, Shift, &str, f64, f64, usize)> = sims
             .iter()
             .filter(|s| kind(s) && s.shift.is_layout())
             .filter_map(|s| {
@@ -200,6 +202,7 @@ pub(crate) fn write_verdicts(
                     m,
                     metric(&s.rows, m, "completion_mean")?,
                     metric(&s.rows, "oracle", "completion_mean")?,
+                    s.per_seed.len(),
                 ))
             })
             .collect();
@@ -212,9 +215,22 @@ pub(crate) fn write_verdicts(
         readme.push_str(&if layout.is_empty() {
             "not yet run |\n".to_string()
         } else {
-            let fails = layout.iter().filter(|(_, _, _, o, k)| *o < 0.5 * k).count();
+            let fails = layout
+                .iter()
+                .filter(|(_, _, _, o, k, _)| *o < 0.5 * k)
+                .count();
+            let seeds: Vec<String> = layout
+                .iter()
+                .filter(|l| l.5 > 1)
+                .map(|(t, s, .., n)| format!("{t} {s} {n}"))
+                .collect();
+            let seeds = if seeds.is_empty() {
+                String::new()
+            } else {
+                format!("; means over seeds: {}", seeds.join(", "))
+            };
             format!(
-                "{} (ours: {fails} of {} fail; {}) |\n",
+                "{} (ours: {fails} of {} fail; {}{seeds}) |\n",
                 if fails == layout.len() {
                     "holds"
                 } else {
@@ -223,7 +239,7 @@ pub(crate) fn write_verdicts(
                 layout.len(),
                 layout
                     .iter()
-                    .map(|(t, s, m, o, k)| format!("{t} {s} {m} {o:.3} vs oracle {k:.3}"))
+                    .map(|(t, s, m, o, k, _)| format!("{t} {s} {m} {o:.3} vs oracle {k:.3}"))
                     .collect::<Vec<_>>()
                     .join(", ")
             )

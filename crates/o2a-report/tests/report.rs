@@ -438,6 +438,17 @@ fn the_layout_verdict_names_each_task_and_counts_the_failures() {
         "{readme}"
     );
     assert!(readme.contains("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | does not hold (ours: 1 of 2 fail;"), "{readme}");
+    // Push L-R under two more seeds, completing 0.8 each: over the three
+    // seeds O2A's completion is (0.2 + 0.8 + 0.8) / 3 = 0.6, above half the
+    // oracle's 0.9, so L-R no longer fails, and the line says over how many.
+    fake_sim_seed(&results, "push", "LR", 1, 0.1, 0.8);
+    fake_sim_seed(&results, "push", "LR", 2, 0.1, 0.8);
+    o2a_report::generate(&results, &out, &reference).unwrap();
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | does not hold (ours: 0 of 2 fail; push LR o2a_pool5 0.600 vs oracle 0.900, reach LL o2a_pool5 0.600 vs oracle 0.900; means over seeds: push LR 3) |"),
+        "{readme}"
+    );
 }
 
 /// `fake_sim_run_of`'s run, as `o2a run --seed SEED` writes it: under
