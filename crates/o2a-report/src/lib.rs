@@ -522,7 +522,7 @@ pub fn generate(
     frame::write_parquet(&mut frame::runs_frame(&all_rows)?, &p)?;
     written.files.push(p);
     readme.push_str(
-        "\nAll metrics of these runs, one row per value (`experiment, run, variant, seed, step, metric, value`; `run` is the run's folder, `seed<N>` for `o2a run --seed N`, and `seed` the repeat inside it: a run of §4.3.2's protocol, a clustering seed): [metrics.parquet](metrics.parquet).\n",
+        "\nAll metrics of these runs, one row per value (`experiment, run, variant, seed, step, metric, value`; `run` is the run's folder, `seed<N>` for `o2a run --seed N`, and `seed` the repeat inside it, a run of §4.3.2's protocol or a clustering seed, except on a summary over the repeats (`<x>_mean`, `<x>_std`, the demonstration's completion), where it is the run's own seed): [metrics.parquet](metrics.parquet).\n",
     );
     let p = out.join("README.md");
     write(&p, &readme)?;
