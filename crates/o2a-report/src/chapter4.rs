@@ -413,16 +413,11 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
         .collect();
     // Where a shift's run has several seeds, its figures are means over
     // them (crate::seeds), and the verdict says over how many.
-    let seeds: Vec<String> = runs
-        .iter()
-        .filter(|r| !r.shift.is_layout() && !r.per_seed.is_empty())
-        .map(|r| format!("{} {}", r.shift, r.per_seed.len()))
-        .collect();
-    let seeds = if seeds.is_empty() {
-        String::new()
-    } else {
-        format!("; means over seeds: {}", seeds.join(", "))
-    };
+    let seeds = crate::seeds::means_over(
+        runs.iter()
+            .filter(|r| !r.shift.is_layout())
+            .map(|r| (r.shift.to_string(), r.per_seed.len())),
+    );
     if !o2a_rhos.is_empty() {
         let holds = o2a_rhos.iter().all(|(_, r)| *r > 0.5);
         claims.push((

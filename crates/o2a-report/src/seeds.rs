@@ -48,6 +48,21 @@ pub(crate) fn experiment_of(dir: &Path) -> String {
     dir.parent().map(run_folder).unwrap_or_default()
 }
 
+/// A verdict's note of the runs whose figures are means over several seeds:
+/// "; means over seeds: I 3, V 3" from ("I", 3), ("V", 3); empty when none.
+pub(crate) fn means_over(counts: impl IntoIterator<Item = (String, usize)>) -> String {
+    let over: Vec<String> = counts
+        .into_iter()
+        .filter(|(_, n)| *n > 1)
+        .map(|(run, n)| format!("{run} {n}"))
+        .collect();
+    if over.is_empty() {
+        String::new()
+    } else {
+        format!("; means over seeds: {}", over.join(", "))
+    }
+}
+
 /// The run directories of each experiment (the parent folder's name) that
 /// are named `seed<N>`, sorted by seed.
 pub(crate) fn group(dirs: &[PathBuf]) -> BTreeMap<String, Vec<(u64, PathBuf)>> {

@@ -219,16 +219,9 @@ pub(crate) fn write_verdicts(
                 .iter()
                 .filter(|(_, _, _, o, k, _)| *o < 0.5 * k)
                 .count();
-            let seeds: Vec<String> = layout
-                .iter()
-                .filter(|l| l.5 > 1)
-                .map(|(t, s, .., n)| format!("{t} {s} {n}"))
-                .collect();
-            let seeds = if seeds.is_empty() {
-                String::new()
-            } else {
-                format!("; means over seeds: {}", seeds.join(", "))
-            };
+            let seeds = crate::seeds::means_over(
+                layout.iter().map(|(t, s, .., n)| (format!("{t} {s}"), *n)),
+            );
             format!(
                 "{} (ours: {fails} of {} fail; {}{seeds}) |\n",
                 if fails == layout.len() {
