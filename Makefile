@@ -2,7 +2,7 @@
 O2A := target/release/o2a
 CARGO ?= cargo
 
-.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 table-4.7 table-3.6-bf16 pretrain-onednn sim-simdemo sim-seeds sim-networks thesis real-robot sim-reach sim-push sim-layout sim-pretrained sim-pretraining fig-4.10 fig-4.11 fig-4.12 fig-4.13 fig-4.14 fig-4.15 reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
+.PHONY: setup test demo table-3.6 table-3.7 table-3.8 table-3.9 fig-3.13 table-6.3 fig-3.9 fig-3.10 fig-3.11 fig-3.12 fig-6.2 table-4.5 fig-4.7 fig-4.18 fig-4.19 fig-4.23 fig-4.24 table-4.7 table-3.6-bf16 pretrain-onednn sim-simdemo sim-simdemo-reach sim-simdemo-push sim-seeds sim-networks thesis real-robot sim-reach sim-push sim-layout sim-pretrained sim-pretraining fig-4.10 fig-4.11 fig-4.12 fig-4.13 fig-4.14 fig-4.15 reports leaderboard leaderboard-quick nightly nightly-baseline test-slurm pretrain data validate list bench clean
 
 setup:
 	scripts/setup
@@ -95,17 +95,24 @@ sim-layout: $(O2A)
 	for s in $(SEED_ARGS); do for f in $(SIM_LAYOUT); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
 ## The extra seeds (README, "Several seeds"): reach and push under each
 ## shift and each layout beside the files' seed 0, so their Table 4.5 cells,
-## Fig 4.7 bars and verdicts (the layout one included) are over three seeds.
+## Fig 4.7 bars and verdicts (the layout one included) are over three seeds;
+## and reach from the simulator's demonstration, whose verdicts are the
+## nearest to the thesis's (push's simulated-demonstration runs keep one seed).
 sim-seeds: $(O2A)
 	$(MAKE) sim-reach SEEDS="1 2"
 	$(MAKE) sim-push SEEDS="1 2"
 	$(MAKE) sim-layout SEEDS="1 2"
+	$(MAKE) sim-simdemo-reach SEEDS="1 2"
 ## The same tasks, shifts and layouts learned from the simulator's scripted
 ## demonstration instead of the real one (the reports judge each claim on
-## both).
-SIM_SIMDEMO := $(foreach t,reach push,$(foreach s,I V Obj ObjV BG M LL LR,experiments/sim_$(t)_$(s)_simdemo.yaml))
-sim-simdemo: $(O2A)
-	for s in $(SEED_ARGS); do for f in $(SIM_SIMDEMO); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
+## both); sim-simdemo-reach and sim-simdemo-push run one task's eight files.
+SIM_SIMDEMO_REACH := $(foreach s,I V Obj ObjV BG M LL LR,experiments/sim_reach_$(s)_simdemo.yaml)
+SIM_SIMDEMO_PUSH := $(foreach s,I V Obj ObjV BG M LL LR,experiments/sim_push_$(s)_simdemo.yaml)
+sim-simdemo-reach: $(O2A)
+	for s in $(SEED_ARGS); do for f in $(SIM_SIMDEMO_REACH); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
+sim-simdemo-push: $(O2A)
+	for s in $(SEED_ARGS); do for f in $(SIM_SIMDEMO_PUSH); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
+sim-simdemo: sim-simdemo-reach sim-simdemo-push
 ## Reach under V with other networks in the rewards: the Kinetics-400 I3D
 ## beside its random twin, this project's pre-trained C3D, and Baseline-1 on
 ## the ImageNet network and on the VGG16/8 stand-in (reduced protocol).
