@@ -396,6 +396,11 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
     if runs.is_empty() {
         return claims;
     }
+    // Shifts in the thesis's order (Table 4.3, `Shift`'s), whatever order
+    // the run names sort in (`sim_reach_ObjV_simdemo` before
+    // `sim_reach_Obj_simdemo`).
+    let mut runs = runs.to_vec();
+    runs.sort_by_key(|r| r.shift);
     let o2a_names: Vec<&str> = runs
         .iter()
         .filter(|r| !r.shift.is_layout())

@@ -151,8 +151,12 @@ fn reports_are_deterministic_and_judge_the_claims() {
     fake_analysis_run(&results);
     fake_sim_run(&results, "reach", "I", 0.8);
     fake_sim_run(&results, "reach", "V", 0.3);
-    // The simulated-demonstration variant of I: judged apart.
+    // The simulated-demonstration variants of I, Obj+V and Obj: judged
+    // apart, their shifts in the thesis's order (Obj before Obj+V, though
+    // `sim_reach_ObjV_simdemo` sorts before `sim_reach_Obj_simdemo`).
     fake_sim_run(&results, "reach", "I_simdemo", 0.9);
+    fake_sim_run(&results, "reach", "ObjV_simdemo", 0.2);
+    fake_sim_run(&results, "reach", "Obj_simdemo", 0.6);
     let a = tmp.path().join("a");
     let b = tmp.path().join("b");
     let wa = o2a_report::generate(&results, &a, &reference).unwrap();
@@ -196,7 +200,7 @@ fn reports_are_deterministic_and_judge_the_claims() {
         "{readme}"
     );
     assert!(
-        readme.contains("| reach, from the simulator's demonstration: O2A rewards correlate with the oracle, ρ > 0.5 under every shift (Table 4.5) | holds (ours, o2a_pool5: 1 of 1 shifts above 0.5; I 0.90) |"),
+        readme.contains("| reach, from the simulator's demonstration: O2A rewards correlate with the oracle, ρ > 0.5 under every shift (Table 4.5) | does not hold (ours, o2a_pool5: 2 of 3 shifts above 0.5; I 0.90, Obj 0.60, ObjV 0.20) |"),
         "{readme}"
     );
     assert!(
@@ -243,11 +247,13 @@ fn reports_are_deterministic_and_judge_the_claims() {
         .expect("a simulated-demonstration section");
     assert!(!real.contains("0.900 ± 0.050"), "{t45}");
     assert!(
-        simulated.contains("## reach, from the simulator's demonstration (`sim_reach_<shift>_simdemo`)\n\n| method | I |\n"),
+        simulated.contains("## reach, from the simulator's demonstration (`sim_reach_<shift>_simdemo`)\n\n| method | I | Obj | ObjV |\n"),
         "{t45}"
     );
     assert!(
-        simulated.contains("| o2a_pool5 | 0.900 ± 0.050 / 0.857 ± 0.008 |"),
+        simulated.contains(
+            "| o2a_pool5 | 0.900 ± 0.050 / 0.857 ± 0.008 | 0.600 ± 0.050 / — | 0.200 ± 0.050 / — |"
+        ),
         "{t45}"
     );
     let csv = std::fs::read_to_string(a.join("table_4_5.csv")).unwrap();
