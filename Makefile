@@ -96,13 +96,13 @@ sim-layout: $(O2A)
 ## The extra seeds (README, "Several seeds"): reach and push under each
 ## shift and each layout beside the files' seed 0, so their Table 4.5 cells,
 ## Fig 4.7 bars and verdicts (the layout one included) are over three seeds;
-## and reach from the simulator's demonstration, whose verdicts are the
-## nearest to the thesis's (push's simulated-demonstration runs keep one seed).
+## and both tasks learned from the simulator's demonstration, whose reach
+## verdicts are the nearest to the thesis's.
 sim-seeds: $(O2A)
 	$(MAKE) sim-reach SEEDS="1 2"
 	$(MAKE) sim-push SEEDS="1 2"
 	$(MAKE) sim-layout SEEDS="1 2"
-	$(MAKE) sim-simdemo-reach SEEDS="1 2"
+	$(MAKE) sim-simdemo SEEDS="1 2"
 ## The same tasks, shifts and layouts learned from the simulator's scripted
 ## demonstration instead of the real one (the reports judge each claim on
 ## both); sim-simdemo-reach and sim-simdemo-push run one task's eight files.
