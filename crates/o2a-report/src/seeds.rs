@@ -48,18 +48,30 @@ pub(crate) fn experiment_of(dir: &Path) -> String {
     dir.parent().map(run_folder).unwrap_or_default()
 }
 
-/// A verdict's note of the runs whose figures are means over several seeds:
-/// "; means over seeds: I 3, V 3" from ("I", 3), ("V", 3); empty when none.
+/// A verdict's note of the runs whose figures are means over several seeds,
+/// the runs of one seed count together in the order they come:
+/// "; means over 3 seeds: I, V; over 2 seeds: BG" from ("I", 3), ("V", 3),
+/// ("BG", 2), ("M", 1); empty when none has more than one.
 pub(crate) fn means_over(counts: impl IntoIterator<Item = (String, usize)>) -> String {
-    let over: Vec<String> = counts
-        .into_iter()
-        .filter(|(_, n)| *n > 1)
-        .map(|(run, n)| format!("{run} {n}"))
+    let mut by_count: Vec<(usize, Vec<String>)> = Vec::new();
+    for (run, n) in counts.into_iter().filter(|(_, n)| *n > 1) {
+        match by_count.iter_mut().find(|(m, _)| *m == n) {
+            Some((_, runs)) => runs.push(run),
+            None => by_count.push((n, vec![run])),
+        }
+    }
+    let parts: Vec<String> = by_count
+        .iter()
+        .enumerate()
+        .map(|(i, (n, runs))| {
+            let lead = if i == 0 { "means over" } else { "over" };
+            format!("{lead} {n} seeds: {}", runs.join(", "))
+        })
         .collect();
-    if over.is_empty() {
+    if parts.is_empty() {
         String::new()
     } else {
-        format!("; means over seeds: {}", over.join(", "))
+        format!("; {}", parts.join("; "))
     }
 }
 
@@ -271,6 +283,18 @@ mod tests {
             row("o2a", seed, "pearson_mean", pearson),
             row("o2a", seed, "pearson_std", 0.25),
         ]
+    }
+
+    #[test]
+    fn means_over_groups_the_runs_by_their_seed_count() {
+        let c = |v: &[(&str, usize)]| means_over(v.iter().map(|(r, n)| (r.to_string(), *n)));
+        assert_eq!(
+            c(&[("I", 3), ("V", 3), ("BG", 2), ("M", 1), ("Obj", 3)]),
+            "; means over 3 seeds: I, V, Obj; over 2 seeds: BG"
+        );
+        assert_eq!(c(&[("push LR", 3)]), "; means over 3 seeds: push LR");
+        assert_eq!(c(&[("I", 1), ("V", 1)]), "");
+        assert_eq!(c(&[]), "");
     }
 
     #[test]

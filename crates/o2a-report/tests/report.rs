@@ -452,7 +452,7 @@ fn the_layout_verdict_names_each_task_and_counts_the_failures() {
     o2a_report::generate(&results, &out, &reference).unwrap();
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
     assert!(
-        readme.contains("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | does not hold (ours: 0 of 2 fail; push LR o2a_pool5 0.600 vs oracle 0.900, reach LL o2a_pool5 0.600 vs oracle 0.900; means over seeds: push LR 3) |"),
+        readme.contains("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | does not hold (ours: 0 of 2 fail; push LR o2a_pool5 0.600 vs oracle 0.900, reach LL o2a_pool5 0.600 vs oracle 0.900; means over 3 seeds: push LR) |"),
         "{readme}"
     );
 }
@@ -506,12 +506,12 @@ fn several_seeds_of_a_sim_run_are_averaged_in_table_4_5_and_the_verdicts() {
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
     assert!(
         readme.contains(
-            "(ours, o2a_pool5: better than both under 2 of 2 shifts; means over seeds: I 3)"
+            "(ours, o2a_pool5: better than both under 2 of 2 shifts; means over 3 seeds: I)"
         ),
         "{readme}"
     );
     assert!(
-        readme.contains("does not hold (ours, o2a_pool5: 1 of 2 shifts above 0.5; I 0.50, V 0.70; means over seeds: I 3)"),
+        readme.contains("does not hold (ours, o2a_pool5: 1 of 2 shifts above 0.5; I 0.50, V 0.70; means over 3 seeds: I)"),
         "{readme}"
     );
     assert!(
