@@ -96,13 +96,16 @@ sim-layout: $(O2A)
 ## The extra seeds (README, "Several seeds"): reach and push under each
 ## shift and each layout beside the files' seed 0, so their Table 4.5 cells,
 ## Fig 4.7 bars and verdicts (the layout one included) are over three seeds;
-## and both tasks learned from the simulator's demonstration, whose reach
-## verdicts are the nearest to the thesis's.
+## both tasks learned from the simulator's demonstration, whose reach
+## verdicts are the nearest to the thesis's; reach under V with the other
+## networks; and the two pre-training sets of §4.3.5 (generic > narrow).
 sim-seeds: $(O2A)
 	$(MAKE) sim-reach SEEDS="1 2"
 	$(MAKE) sim-push SEEDS="1 2"
 	$(MAKE) sim-layout SEEDS="1 2"
 	$(MAKE) sim-simdemo SEEDS="1 2"
+	$(MAKE) sim-networks SEEDS="1 2"
+	$(MAKE) sim-pretraining SEEDS="1 2"
 ## The same tasks, shifts and layouts learned from the simulator's scripted
 ## demonstration instead of the real one (the reports judge each claim on
 ## both); sim-simdemo-reach and sim-simdemo-push run one task's eight files.
@@ -118,14 +121,14 @@ sim-simdemo: sim-simdemo-reach sim-simdemo-push
 ## the ImageNet network and on the VGG16/8 stand-in (reduced protocol).
 SIM_NETWORKS := $(foreach n,i3d pretrained baseline1 baseline1_vgg,experiments/sim_reach_V_$(n).yaml)
 sim-networks: $(O2A)
-	for f in $(SIM_NETWORKS); do $(O2A) run $$f $(SIM_SET) || exit 1; done
+	for s in $(SEED_ARGS); do for f in $(SIM_NETWORKS); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
 ## §4.3.5, Figs 4.10-4.15: O2A on the CPU-profile C3D pre-trained on the
 ## narrow manipulation set (NN:MIME stand-in) and on the generic action set
 ## (NN:UCF101 stand-in), per task and shift, beside the canonical runs'
 ## Baseline-R and I3D; then reports/pretraining_sets.md and the figures.
 SIM_PRETRAINING := $(foreach t,reach push,$(foreach s,I V Obj ObjV BG M,$(foreach n,narrow generic,experiments/sim_$(t)_$(s)_$(n).yaml)))
 sim-pretraining: $(O2A)
-	for f in $(SIM_PRETRAINING); do $(O2A) run $$f $(SIM_SET) || exit 1; done
+	for s in $(SEED_ARGS); do for f in $(SIM_PRETRAINING); do $(O2A) run $$f $$s $(SIM_SET) || exit 1; done; done
 	$(O2A) report --results results --out reports
 fig-4.10 fig-4.11 fig-4.12 fig-4.13 fig-4.14 fig-4.15: sim-pretraining
 ## Reach under V with the pre-trained (generic) extractor in the O2A rewards.
