@@ -278,3 +278,45 @@ fn anova_selection_reads_a_second_dataset_and_resumes() {
         std::fs::read_to_string(run_dir.join("metrics.csv")).unwrap()
     );
 }
+
+/// `o2a model backends` and `o2a extract --precision bf16` see the CPU's own
+/// oneDNN kernels, not the AVX2 cap every other command computes under: bf16
+/// kernels need AVX-512, so under the cap the binary said "bf16: no" on
+/// every CPU and `make table-3.6-bf16` skipped where it can run. The answer
+/// must be the one this (uncapped) test process probes.
+#[test]
+fn backends_and_bf16_extraction_see_the_cpus_own_kernels() {
+    let bf16 = o2a_model::dnnl::available() && o2a_model::dnnl::bf16_supported();
+    let text = run_ok(&mut o2a().args(["model", "backends"]));
+    let want = format!("onednn bf16: {}", if bf16 { "yes" } else { "no" });
+    assert!(text.lines().any(|l| l == want), "want '{want}' in:\n{text}");
+    let required = o2a()
+        .args(["model", "backends", "--require", "bf16"])
+        .output()
+        .unwrap();
+    assert_eq!(required.status.success(), bf16, "{required:?}");
+
+    let tmp = tempfile::tempdir().unwrap();
+    make_dataset(tmp.path());
+    let out = tmp.path().join("v.npy");
+    let extract = o2a()
+        .args(
+            "extract --arch c3d --weights random --profile cpu --classes 4 --backend onednn --precision bf16"
+                .split(' '),
+        )
+        .arg("--video")
+        .arg(tmp.path().join("across/v0"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&extract.stderr);
+    if bf16 {
+        assert!(extract.status.success(), "{stderr}");
+        assert!(out.exists());
+    } else if o2a_model::dnnl::available() {
+        assert!(!extract.status.success());
+        let why = o2a_model::dnnl::BF16_UNSUPPORTED;
+        assert!(stderr.contains(why), "{stderr}");
+    }
+}

@@ -54,10 +54,19 @@ fn main() -> ExitCode {
 
 fn dispatch(cmd: Command) -> Result<ExitCode> {
     // Every command computes on the kernels that give the same bytes on any
-    // x86-64 CPU with AVX2 (`o2a_model::dnnl::cap_isa_at_avx2`), but `bench`,
-    // which measures the CPU's fastest, and `run`, which caps them itself
-    // unless its experiment asks for bf16 (whose kernels need AVX-512).
-    if !matches!(cmd, Command::Bench(_) | Command::Run(_)) {
+    // x86-64 CPU with AVX2 (`o2a_model::dnnl::cap_isa_at_avx2`), but those
+    // that need the CPU's own: `bench`, which measures its fastest; `model
+    // backends`, which says whether it has bf16 kernels (they need AVX-512:
+    // capped, it would say no on every CPU, and make would skip Table 3.6's
+    // bf16 rows); `extract --precision bf16`; and `run`, which caps them
+    // itself unless its experiment asks for bf16.
+    let own_kernels = match &cmd {
+        Command::Bench(_) | Command::Run(_) => true,
+        Command::Model(c) => matches!(c, cli::ModelCommand::Backends { .. }),
+        Command::Extract(a) => matches!(a.precision, cli::PrecisionArg::Bf16),
+        _ => false,
+    };
+    if !own_kernels {
         o2a_model::dnnl::cap_isa_at_avx2()?;
     }
     match cmd {
