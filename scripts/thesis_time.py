@@ -18,6 +18,10 @@ times the time of one update that `o2a bench ddpg` measured
 count: the least the updates could take if every core did nothing else.
 Simulating, rendering and the rewards' networks come on top of it.
 
+Then the runs under several seeds (README, "Several seeds"): per group and
+task, the seeds committed, the commits of the seeds beyond 0, and the time
+of a run.
+
 usage: scripts/thesis_time.py [results]
 """
 import csv
@@ -105,6 +109,41 @@ for g, _ in GROUPS:
     print(f"| {g} | {n} | {m:.0f} |")
 total = sum(m for m, _ in sums.values())
 print(f"| total | {sum(n for _, n in sums.values())} | {total:.0f} ({total / 60:.1f} h) |")
+def complete(path):
+    return os.path.exists(path) and json.load(open(path)).get("status") == "complete"
+
+
+# The runs under more than one seed, per group and task: which seeds are
+# committed, the commits that computed the seeds beyond 0, and how long a
+# run took (run.json; some shared the cores with a build or the tests).
+several = {}
+for name in named:
+    s = [x for x in seeds(name) if complete(os.path.join(root, name, f"seed{x}", "run.json"))]
+    if len(s) < 2:
+        continue
+    group = next(g for g, pat in GROUPS[1:] if re.search(pat, name))
+    task = re.match(r"^sim_(reach|push)_", name)
+    key = (group, task.group(1) if task else "")
+    row = several.setdefault(key, {"files": 0, "seeds": {}, "commits": [], "secs": []})
+    row["files"] += 1
+    for x in s:
+        row["seeds"][x] = row["seeds"].get(x, 0) + 1
+    for x in s:
+        meta = json.load(open(os.path.join(root, name, f"seed{x}", "run.json")))
+        if x > 0 and meta["git_commit"][:7] not in row["commits"]:
+            row["commits"].append(meta["git_commit"][:7])
+        if x > 0 and meta.get("resumed", 0) == 0:
+            row["secs"].append(minutes(meta) * 60)
+if several:
+    print("\n| runs under several seeds | task | files | seed (files) | commits of seeds 1+ | seconds a run, seeds 1+ (median) |")
+    print("|---|---|---:|---|---|---|")
+    order = [g for g, _ in GROUPS]
+    for (g, task), r in sorted(several.items(), key=lambda kv: (order.index(kv[0][0]), kv[0][1] != "reach")):
+        secs = sorted(r["secs"])
+        mid = secs[len(secs) // 2] if secs else 0
+        span = f"{secs[0]:.0f}-{secs[-1]:.0f} ({mid:.0f})" if secs else "—"
+        seeds_ = ", ".join(f"{x} ({n})" for x, n in sorted(r["seeds"].items()))
+        print(f"| {g} | {task or '—'} | {r['files']} | {seeds_} | {', '.join(r['commits'])} | {span} |")
 print("\n| machine (run.json) | committed runs |")
 print("|---|---:|")
 for kind, n in sorted(machines.items()):
