@@ -40,6 +40,11 @@ const COMPANIONS: [(&str, &str); 2] = [
 /// The C3D taps the companion runs learn with (Table 4.5's O2A rows).
 const TAPS: [&str; 2] = ["pool5", "fc6"];
 
+/// How many seeds a run's summaries are means over.
+fn seeds_of(run: &SimRun) -> usize {
+    run.per_seed.len().max(1)
+}
+
 /// One network's panel: the best run of its method and that run's episodes.
 struct Panel {
     title: String,
@@ -70,8 +75,8 @@ pub(crate) fn write_section(
     let mut any = false;
     for task in [Task::Reach, Task::Push] {
         let mut rows = String::new();
-        // (tap, shift, narrow completion, generic completion)
-        let mut pairs: Vec<(&str, Shift, f64, f64)> = Vec::new();
+        // (tap, shift, narrow completion, generic completion, their seeds)
+        let mut pairs: Vec<(&str, Shift, f64, f64, [usize; 2])> = Vec::new();
         for (shift, fig) in FIGURES {
             let base = format!("sim_{task}_{shift}");
             let canonical = find(&base);
@@ -87,11 +92,16 @@ pub(crate) fn write_section(
                 let Some(r) = run else {
                     return "not yet run".into();
                 };
+                // Means over the seeds where the run has several (Table 4.5's note).
+                let over = match seeds_of(r) {
+                    1 => String::new(),
+                    n => format!(" [{n} seeds]"),
+                };
                 match (
                     metric(&r.rows, method, "completion_mean"),
                     metric(&r.rows, method, "pearson_mean"),
                 ) {
-                    (Some(c), Some(p)) => format!("{c:.3} / {p:.3}"),
+                    (Some(c), Some(p)) => format!("{c:.3} / {p:.3}{over}"),
                     _ => "—".into(),
                 }
             };
@@ -115,7 +125,8 @@ pub(crate) fn write_section(
                     r.and_then(|r| metric(&r.rows, &format!("o2a_{tap}"), "completion_mean"))
                 };
                 if let (Some(n), Some(g)) = (completion(companions[0]), completion(companions[1])) {
-                    pairs.push((tap, shift, n, g));
+                    let seeds = [companions[0], companions[1]].map(|r| r.map_or(1, seeds_of));
+                    pairs.push((tap, shift, n, g, seeds));
                 }
             }
 
@@ -196,28 +207,36 @@ pub(crate) fn write_section(
         // §4.3.5: the generic set beats the manipulation set where the
         // latter lacks variation (viewpoint, manipulator).
         for tap in TAPS {
-            let hard: Vec<(Shift, f64, f64)> = pairs
+            let hard: Vec<(Shift, f64, f64, [usize; 2])> = pairs
                 .iter()
-                .filter(|(t, s, _, _)| *t == tap && thesis_mime_fails(*s))
-                .map(|(_, s, n, g)| (*s, *n, *g))
+                .filter(|(t, s, ..)| *t == tap && thesis_mime_fails(*s))
+                .map(|(_, s, n, g, k)| (*s, *n, *g, *k))
                 .collect();
             if hard.is_empty() {
                 continue;
             }
-            let wins = hard.iter().filter(|(_, n, g)| g > n).count();
+            let wins = hard.iter().filter(|(_, n, g, _)| g > n).count();
+            // A shift's two runs count as one where their seeds agree.
+            let seeds = crate::seeds::means_over(hard.iter().flat_map(|(s, .., [n, g])| {
+                if n == g {
+                    vec![(s.to_string(), *n)]
+                } else {
+                    vec![(format!("{s} narrow"), *n), (format!("{s} generic"), *g)]
+                }
+            }));
             claims.push((
                 format!(
                     "{task}: pre-training on a generic action set beats a manipulation set under V, Obj+V and M (§4.3.5, Figs 4.11, 4.13, 4.15), task completion with {tap}"
                 ),
                 format!(
-                    "{} (ours, the CPU-profile C3D stand-ins, generic vs narrow: {}; generic ahead under {wins} of the {} shifts run)",
+                    "{} (ours, the CPU-profile C3D stand-ins, generic vs narrow: {}; generic ahead under {wins} of the {} shifts run{seeds})",
                     if wins == hard.len() {
                         "holds"
                     } else {
                         "does not hold"
                     },
                     hard.iter()
-                        .map(|(s, n, g)| format!("{s} {g:.2} vs {n:.2}"))
+                        .map(|(s, n, g, _)| format!("{s} {g:.2} vs {n:.2}"))
                         .collect::<Vec<_>>()
                         .join(", "),
                     hard.len()

@@ -477,6 +477,43 @@ fn fake_sim_seed(root: &Path, task: &str, shift: &str, seed: u64, rho: f64, comp
 }
 
 #[test]
+fn the_pre_training_verdict_says_over_how_many_seeds_its_means_are() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    // V: both companions under seeds 0 and 1 (narrow completes 0.2 and 0.4,
+    // mean 0.3; generic 0.5 and 0.7, mean 0.6). Obj+V: narrow under three
+    // seeds (0.1, 0.2, 0.3: 0.2), generic under one (0.5). M: one seed each.
+    for (seed, n, g) in [(0, 0.2, 0.5), (1, 0.4, 0.7)] {
+        fake_sim_seed(&results, "reach", "V_narrow", seed, 0.1, n);
+        fake_sim_seed(&results, "reach", "V_generic", seed, 0.4, g);
+    }
+    for (seed, n) in [(0, 0.1), (1, 0.2), (2, 0.3)] {
+        fake_sim_seed(&results, "reach", "ObjV_narrow", seed, 0.1, n);
+    }
+    fake_sim_seed(&results, "reach", "ObjV_generic", 0, 0.4, 0.5);
+    fake_sim_seed(&results, "reach", "M_narrow", 0, 0.2, 0.4);
+    fake_sim_seed(&results, "reach", "M_generic", 0, 0.2, 0.3);
+    let out = tmp.path().join("out");
+    o2a_report::generate(&results, &out, &reference).unwrap();
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains("task completion with pool5 | does not hold (ours, the CPU-profile C3D stand-ins, generic vs narrow: V 0.60 vs 0.30, ObjV 0.50 vs 0.20, M 0.30 vs 0.40; generic ahead under 2 of the 3 shifts run; means over 2 seeds: V; over 3 seeds: ObjV narrow) |"),
+        "{readme}"
+    );
+    let md = std::fs::read_to_string(out.join("pretraining_sets.md")).unwrap();
+    assert!(
+        md.contains("| V (Fig 4.11) | not yet run | 0.300 / 0.100 [2 seeds] | — | 0.600 / 0.400 [2 seeds] | — | — | fails |"),
+        "{md}"
+    );
+    assert!(
+        md.contains(
+            "| M (Fig 4.15) | not yet run | 0.400 / 0.200 | — | 0.300 / 0.200 | — | — | fails |"
+        ),
+        "{md}"
+    );
+}
+
+#[test]
 fn several_seeds_of_a_sim_run_are_averaged_in_table_4_5_and_the_verdicts() {
     let tmp = tempfile::tempdir().unwrap();
     let results = tmp.path().join("results");
