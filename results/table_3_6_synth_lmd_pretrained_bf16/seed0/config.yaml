@@ -1,7 +1,9 @@
 name: table_3_6_synth_lmd_pretrained_bf16
 description: |
-  table_3_6_synth_lmd_pretrained computed in bf16 (oneDNN on AMX tiles,
-  activations bf16 between the convolutions; fc layers in f32) instead of
+  table_3_6_synth_lmd_pretrained computed in bf16 (oneDNN's bf16 kernels:
+  AMX tiles on a CPU with them, avx512_bf16 dot products otherwise, as
+  run.json's machine says; activations bf16 between the convolutions, fc
+  layers in f32) instead of
   f32: the effect of the fast precision on Table 3.6's ARI per tap with the
   CPU-profile C3D pre-trained by this project on SynthLMD (stand-in for LMD).
   Reproduction uses f32.

@@ -1,9 +1,11 @@
 name: table_3_6_thesis_demos_i3d_bf16
 description: |
-  table_3_6_thesis_demos_i3d computed in bf16 (oneDNN on AMX tiles,
-  activations bf16 between layers) instead of f32: the effect of the fast
-  precision on Table 3.6's ARI per tap (and Tables 3.8 / 6.3) with the
-  Kinetics-400 I3D on the real thesis demonstrations. Reproduction uses f32.
+  table_3_6_thesis_demos_i3d computed in bf16 (oneDNN's bf16 kernels: AMX
+  tiles on a CPU with them, avx512_bf16 dot products otherwise, as run.json's
+  machine says; activations bf16 between layers) instead of f32: the effect
+  of the fast precision on Table 3.6's ARI per tap (and Tables 3.8 / 6.3)
+  with the Kinetics-400 I3D on the real thesis demonstrations. Reproduction
+  uses f32.
 produces:
 - Table 3.6 (real demos, I3D Kinetics-400, bf16)
 kind: analysis
@@ -22,7 +24,7 @@ extractor:
   profile: paper
   weights:
     kind: file
-    path: /work/main/vendor/weights/i3d_kinetics400.safetensors
+    path: vendor/weights/i3d_kinetics400.safetensors
   num_classes: 400
   frames: 16
   size: 224
