@@ -78,8 +78,11 @@ def seeds(name):
 sums = {g: [0.0, 0] for g, _ in GROUPS}
 machines = {}
 resumed, absent = [], []
+# run.json of each complete run: {experiment: {seed: meta}}.
+complete = {}
 for name, seed in [(n, s) for n in named for s in seeds(n)]:
     p = os.path.join(root, name, f"seed{seed}", "run.json")
+    experiment = name
     if seed != 0:
         name = f"{name} seed{seed}"
     if not os.path.exists(p):
@@ -89,6 +92,7 @@ for name, seed in [(n, s) for n in named for s in seeds(n)]:
     if meta.get("status") != "complete":
         absent.append(f"{name} ({meta.get('status')})")
         continue
+    complete.setdefault(experiment, {})[seed] = meta
     # run.json names its machines since 2026-12-24; a run on two kinds of
     # machine is a mixture of their floating point (README, "Using it").
     kind = " then ".join(meta.get("machines", [])) or "not recorded"
@@ -109,27 +113,21 @@ for g, _ in GROUPS:
     print(f"| {g} | {n} | {m:.0f} |")
 total = sum(m for m, _ in sums.values())
 print(f"| total | {sum(n for _, n in sums.values())} | {total:.0f} ({total / 60:.1f} h) |")
-def complete(path):
-    return os.path.exists(path) and json.load(open(path)).get("status") == "complete"
-
 
 # The runs under more than one seed, per group and task: which seeds are
 # committed, the commits that computed the seeds beyond 0, and how long a
 # run took (run.json; some shared the cores with a build or the tests).
 several = {}
-for name in named:
-    s = [x for x in seeds(name) if complete(os.path.join(root, name, f"seed{x}", "run.json"))]
-    if len(s) < 2:
+for name, metas in complete.items():
+    if len(metas) < 2:
         continue
     group = next(g for g, pat in GROUPS[1:] if re.search(pat, name))
     task = re.match(r"^sim_(reach|push)_", name)
     key = (group, task.group(1) if task else "")
     row = several.setdefault(key, {"files": 0, "seeds": {}, "commits": [], "secs": []})
     row["files"] += 1
-    for x in s:
+    for x, meta in sorted(metas.items()):
         row["seeds"][x] = row["seeds"].get(x, 0) + 1
-    for x in s:
-        meta = json.load(open(os.path.join(root, name, f"seed{x}", "run.json")))
         if x > 0 and meta["git_commit"][:7] not in row["commits"]:
             row["commits"].append(meta["git_commit"][:7])
         if x > 0 and meta.get("resumed", 0) == 0:

@@ -421,7 +421,7 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
     let seeds = crate::seeds::means_over(
         runs.iter()
             .filter(|r| !r.shift.is_layout())
-            .map(|r| (r.shift.to_string(), r.per_seed.len())),
+            .map(|r| (r.shift.to_string(), r.seeds())),
     );
     if !o2a_rhos.is_empty() {
         let holds = o2a_rhos.iter().all(|(_, r)| *r > 0.5);

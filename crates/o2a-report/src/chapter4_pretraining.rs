@@ -40,11 +40,6 @@ const COMPANIONS: [(&str, &str); 2] = [
 /// The C3D taps the companion runs learn with (Table 4.5's O2A rows).
 const TAPS: [&str; 2] = ["pool5", "fc6"];
 
-/// How many seeds a run's summaries are means over.
-fn seeds_of(run: &SimRun) -> usize {
-    run.per_seed.len().max(1)
-}
-
 /// One network's panel: the best run of its method and that run's episodes.
 struct Panel {
     title: String,
@@ -93,7 +88,7 @@ pub(crate) fn write_section(
                     return "not yet run".into();
                 };
                 // Means over the seeds where the run has several (Table 4.5's note).
-                let over = match seeds_of(r) {
+                let over = match r.seeds() {
                     1 => String::new(),
                     n => format!(" [{n} seeds]"),
                 };
@@ -125,7 +120,7 @@ pub(crate) fn write_section(
                     r.and_then(|r| metric(&r.rows, &format!("o2a_{tap}"), "completion_mean"))
                 };
                 if let (Some(n), Some(g)) = (completion(companions[0]), completion(companions[1])) {
-                    let seeds = [companions[0], companions[1]].map(|r| r.map_or(1, seeds_of));
+                    let seeds = [companions[0], companions[1]].map(|r| r.map_or(1, SimRun::seeds));
                     pairs.push((tap, shift, n, g, seeds));
                 }
             }

@@ -88,6 +88,11 @@ struct SimRun {
 }
 
 impl SimRun {
+    /// How many seeds the run's figures are means over (1 for one seed).
+    fn seeds(&self) -> usize {
+        self.per_seed.len().max(1)
+    }
+
     /// `sim_<task>_<shift>_simdemo`: the canonical run's variant that learns
     /// from the simulator's demonstration instead of the real recording.
     fn simulated_demo(&self) -> bool {

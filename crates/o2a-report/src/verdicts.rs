@@ -202,7 +202,7 @@ pub(crate) fn write_verdicts(
                     m,
                     metric(&s.rows, m, "completion_mean")?,
                     metric(&s.rows, "oracle", "completion_mean")?,
-                    s.per_seed.len(),
+                    s.seeds(),
                 ))
             })
             .collect();
