@@ -16,4 +16,7 @@ pub use ari::adjusted_rand_index;
 pub use kmeans::{KMeans, KMeansError, KMeansParams, KMeansValidParams};
 pub use pca::{Keep, Pca};
 pub use similarity::class_cosine_similarity;
-pub use stats::{bootstrap_ci, mean_std, pearson, ranking_accuracy, ranks, spearman};
+pub use stats::{
+    bootstrap_ci, mean_std, pearson, ranking_accuracy, ranks, spearman, t_interval,
+    values_to_separate,
+};

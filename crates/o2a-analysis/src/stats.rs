@@ -1,4 +1,5 @@
-//! Small statistics: Pearson correlation (thesis Eq 4.9) and mean ± std.
+//! Small statistics: Pearson correlation (thesis Eq 4.9), mean ± std, rank
+//! statistics, bootstrap intervals and Student-t intervals over a few seeds.
 
 /// Pearson's r between `x` and `y`; `None` when they differ in length, have
 /// fewer than two points, or either is constant (r is undefined; scipy returns
@@ -192,6 +193,48 @@ fn percentile_interval(mut stats: Vec<f64>, resamples: usize, level: f64) -> Opt
         stats[lo] + (h - lo as f64) * (stats[hi] - stats[lo])
     };
     Some((q((1.0 - level) / 2.0), q((1.0 + level) / 2.0)))
+}
+
+/// Student's t quantile: the `p` quantile of the t distribution with `df`
+/// degrees of freedom (scipy's `stats.t.ppf(p, df)`), from statrs.
+fn t_quantile(p: f64, df: f64) -> Option<f64> {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    let q = StudentsT::new(0.0, 1.0, df).ok()?.inverse_cdf(p);
+    q.is_finite().then_some(q)
+}
+
+/// The `level` Student-t confidence interval of the mean of `v`, from its
+/// sample standard deviation (`ddof=1`): scipy's
+/// `stats.t.interval(level, len(v) - 1, loc=mean, scale=stats.sem(v))`.
+/// With a few seeds of one experiment this is the honest interval of their
+/// mean (three seeds: the half-width is 4.30 standard errors at 95%).
+/// `None` with fewer than two values, a non-finite one, or `level` outside
+/// (0, 1).
+pub fn t_interval(v: &[f64], level: f64) -> Option<(f64, f64)> {
+    if v.len() < 2 || v.iter().any(|x| !x.is_finite()) || !(level > 0.0 && level < 1.0) {
+        return None;
+    }
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let sd = (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt();
+    let half = t_quantile((1.0 + level) / 2.0, n - 1.0)? * sd / n.sqrt();
+    Some((m - half, m + half))
+}
+
+/// How many values a [`t_interval`] at `level` would need to exclude `null`
+/// if more of them kept this `mean` and sample standard deviation `sd`: the
+/// fewest n ≥ 2 with t((1 + level) / 2, n − 1) · sd / √n < |mean − null|.
+/// A planning figure (the next seeds will move both), `None` where the mean
+/// is the null, an input is not finite, or more than `cap` would be needed.
+pub fn values_to_separate(mean: f64, sd: f64, null: f64, level: f64, cap: usize) -> Option<usize> {
+    let gap = (mean - null).abs();
+    if !(gap.is_finite() && gap != 0.0 && sd.is_finite() && level > 0.0 && level < 1.0) {
+        return None;
+    }
+    (2..=cap).find(|&n| {
+        let n = n as f64;
+        t_quantile((1.0 + level) / 2.0, n - 1.0).is_some_and(|t| t * sd / n.sqrt() < gap)
+    })
 }
 
 #[cfg(test)]

@@ -8,6 +8,8 @@ use std::path::Path;
 use o2a_core::results::MetricRow;
 use o2a_experiment::task::{Shift, Task};
 
+use crate::spread::{self, Gap, Spread};
+use crate::verdicts::Claim;
 use crate::{
     METHODS, ReportError, SimRun, Written, metric, metric_at, plots, pm, read_text, write,
 };
@@ -20,7 +22,7 @@ pub(crate) fn write_chapter(
     thesis_pearson: &dyn Fn(Task, Shift, &str) -> Option<(f64, f64)>,
     readme: &mut String,
     written: &mut Written,
-) -> Result<Vec<(String, String)>, ReportError> {
+) -> Result<Vec<Claim>, ReportError> {
     // Chapter 4.
     readme.push_str("## Chapter 4: observational learning in simulation\n\n");
     let mut table45 = String::from(
@@ -29,7 +31,7 @@ pub(crate) fn write_chapter(
     let mut csv = String::from(
         "task,method,shift,pearson_mean,pearson_std,completion_mean,completion_std,thesis_pearson_mean,thesis_pearson_std,demonstration,seeds\n",
     );
-    let mut claims: Vec<(String, String)> = Vec::new();
+    let mut claims: Vec<Claim> = Vec::new();
     let canonical: Vec<&SimRun> = sims.iter().filter(|s| s.canonical).collect();
     let summary = crate::frame::sim_summary(&canonical)?;
     let simdemo_runs: Vec<&SimRun> = sims.iter().filter(|s| s.simulated_demo()).collect();
@@ -391,7 +393,7 @@ fn table45_section(md: &mut String, csv: &mut String, s: &Section) -> Vec<Vec<Op
 /// The verdicts of §4.3.3-4.3.4 over `runs` (one per shift), each run read
 /// through its O2A method (the I3D's mixed_5c where it ran, else C3D's
 /// pool5); `label` qualifies the claim (which demonstrations).
-fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)> {
+fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<Claim> {
     let mut claims = Vec::new();
     if runs.is_empty() {
         return claims;
@@ -423,9 +425,33 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
             .filter(|r| !r.shift.is_layout())
             .map(|r| (r.shift.to_string(), r.seeds())),
     );
+    // The same comparisons per seed, against the seeds' spread (crate::spread).
+    let non_layout = || runs.iter().filter(|r| !r.shift.is_layout());
+    let rho_gaps = non_layout()
+        .filter_map(|r| {
+            let m = crate::primary_o2a(&r.rows)?;
+            Some(Gap {
+                label: r.shift.to_string(),
+                seeds: spread::paired(&[spread::per_seed(r, m, "pearson_mean")], |v| v[0] - 0.5),
+            })
+        })
+        .collect();
+    let completion_gaps = non_layout()
+        .filter_map(|r| {
+            let m = crate::primary_o2a(&r.rows)?;
+            let c = |m: &str| spread::per_seed(r, m, "completion_mean");
+            Some(Gap {
+                label: r.shift.to_string(),
+                seeds: spread::paired(&[c(m), c("baseline_1"), c("baseline_2")], |v| {
+                    v[0] - v[1].max(v[2])
+                }),
+            })
+        })
+        .filter(|g| !g.seeds.is_empty())
+        .collect();
     if !o2a_rhos.is_empty() {
         let holds = o2a_rhos.iter().all(|(_, r)| *r > 0.5);
-        claims.push((
+        claims.push(Claim::with_spread(
             format!("{task}{label}: O2A rewards correlate with the oracle, ρ > 0.5 under every shift (Table 4.5)"),
             format!(
                 "{} (ours, {}: {} of {} shifts above 0.5; {}{seeds})",
@@ -439,6 +465,10 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
+            Spread {
+                quantity: "O2A's Pearson ρ with the oracle minus 0.5".into(),
+                gaps: rho_gaps,
+            },
         ));
     }
     let mut wins = 0;
@@ -456,7 +486,7 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
         }
     }
     if total > 0 {
-        claims.push((
+        claims.push(Claim::with_spread(
             format!("{task}{label}: O2A outperforms both baselines in task completion (Fig 4.7)"),
             format!(
                 "{} (ours, {}: better than both under {wins} of {total} shifts{seeds})",
@@ -467,6 +497,11 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<(String, String)
                 },
                 o2a_names.join(", ")
             ),
+            Spread {
+                quantity: "O2A's task completion minus the better of Baseline-1's and Baseline-2's"
+                    .into(),
+                gaps: completion_gaps,
+            },
         ));
     }
     claims

@@ -12,6 +12,8 @@ use std::path::Path;
 use o2a_experiment::task::{Shift, Task};
 
 use crate::chapter4::{EpisodePath, best_run_paths, episode_paths};
+use crate::spread::{self, Gap, Spread};
+use crate::verdicts::Claim;
 use crate::{ReportError, SimRun, Written, metric, plots, write};
 
 /// Figs 4.10–4.15: the figure of each domain shift.
@@ -55,7 +57,7 @@ pub(crate) fn write_section(
     sims: &[SimRun],
     readme: &mut String,
     written: &mut Written,
-) -> Result<Vec<(String, String)>, ReportError> {
+) -> Result<Vec<Claim>, ReportError> {
     let find = |name: &str| sims.iter().find(|s| s.name == name);
     let mut md = String::from(
         "# §4.3.5 and Figs 4.10–4.15 — the pre-training set of the action-vector extractor\n\n\
@@ -70,8 +72,9 @@ pub(crate) fn write_section(
     let mut any = false;
     for task in [Task::Reach, Task::Push] {
         let mut rows = String::new();
-        // (tap, shift, narrow completion, generic completion, their seeds)
-        let mut pairs: Vec<(&str, Shift, f64, f64, [usize; 2])> = Vec::new();
+        // (tap, shift, narrow completion, generic completion, their seeds,
+        // generic minus narrow per seed)
+        let mut pairs: Vec<(&str, Shift, f64, f64, [usize; 2], Vec<(u64, f64)>)> = Vec::new();
         for (shift, fig) in FIGURES {
             let base = format!("sim_{task}_{shift}");
             let canonical = find(&base);
@@ -119,9 +122,17 @@ pub(crate) fn write_section(
                 let completion = |r: Option<&SimRun>| {
                     r.and_then(|r| metric(&r.rows, &format!("o2a_{tap}"), "completion_mean"))
                 };
-                if let (Some(n), Some(g)) = (completion(companions[0]), completion(companions[1])) {
-                    let seeds = [companions[0], companions[1]].map(|r| r.map_or(1, SimRun::seeds));
-                    pairs.push((tap, shift, n, g, seeds));
+                if let (Some(n), Some(g), Some(nr), Some(gr)) = (
+                    completion(companions[0]),
+                    completion(companions[1]),
+                    companions[0],
+                    companions[1],
+                ) {
+                    let seeds = [nr.seeds(), gr.seeds()];
+                    let per =
+                        |r: &SimRun| spread::per_seed(r, &format!("o2a_{tap}"), "completion_mean");
+                    let gap = spread::paired(&[per(gr), per(nr)], |v| v[0] - v[1]);
+                    pairs.push((tap, shift, n, g, seeds, gap));
                 }
             }
 
@@ -202,24 +213,24 @@ pub(crate) fn write_section(
         // §4.3.5: the generic set beats the manipulation set where the
         // latter lacks variation (viewpoint, manipulator).
         for tap in TAPS {
-            let hard: Vec<(Shift, f64, f64, [usize; 2])> = pairs
+            let hard: Vec<(Shift, f64, f64, [usize; 2], &Vec<(u64, f64)>)> = pairs
                 .iter()
                 .filter(|(t, s, ..)| *t == tap && thesis_mime_fails(*s))
-                .map(|(_, s, n, g, k)| (*s, *n, *g, *k))
+                .map(|(_, s, n, g, k, gap)| (*s, *n, *g, *k, gap))
                 .collect();
             if hard.is_empty() {
                 continue;
             }
-            let wins = hard.iter().filter(|(_, n, g, _)| g > n).count();
+            let wins = hard.iter().filter(|(_, n, g, ..)| g > n).count();
             // A shift's two runs count as one where their seeds agree.
-            let seeds = crate::seeds::means_over(hard.iter().flat_map(|(s, .., [n, g])| {
+            let seeds = crate::seeds::means_over(hard.iter().flat_map(|(s, .., [n, g], _)| {
                 if n == g {
                     vec![(s.to_string(), *n)]
                 } else {
                     vec![(format!("{s} narrow"), *n), (format!("{s} generic"), *g)]
                 }
             }));
-            claims.push((
+            claims.push(Claim::with_spread(
                 format!(
                     "{task}: pre-training on a generic action set beats a manipulation set under V, Obj+V and M (§4.3.5, Figs 4.11, 4.13, 4.15), task completion with {tap}"
                 ),
@@ -231,11 +242,23 @@ pub(crate) fn write_section(
                         "does not hold"
                     },
                     hard.iter()
-                        .map(|(s, n, g, _)| format!("{s} {g:.2} vs {n:.2}"))
+                        .map(|(s, n, g, ..)| format!("{s} {g:.2} vs {n:.2}"))
                         .collect::<Vec<_>>()
                         .join(", "),
                     hard.len()
                 ),
+                Spread {
+                    quantity: format!(
+                        "the generic-set network's task completion minus the narrow-set one's, O2A with {tap}"
+                    ),
+                    gaps: hard
+                        .iter()
+                        .map(|(s, .., gap)| Gap {
+                            label: s.to_string(),
+                            seeds: gap.to_vec(),
+                        })
+                        .collect(),
+                },
             ));
         }
     }

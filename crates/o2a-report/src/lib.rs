@@ -15,6 +15,7 @@ pub mod frame;
 mod leaderboard;
 pub mod plots;
 mod seeds;
+mod spread;
 mod thesis_tables;
 mod verdicts;
 
@@ -514,14 +515,22 @@ pub fn generate(
         &mut readme,
         &mut written,
     )?);
-    claims.extend(chapter4_robot::write_chapter(
+    claims.extend(
+        chapter4_robot::write_chapter(out, &robots, &mut readme, &mut written)?
+            .into_iter()
+            .map(verdicts::Claim::from),
+    );
+    leaderboard::write_leaderboards(out, &leaderboards, &learning, &mut readme, &mut written)?;
+    verdicts::write_verdicts(
         out,
-        &robots,
+        &sims,
+        &analyses,
+        &graded,
+        claims,
+        anova_claims,
         &mut readme,
         &mut written,
-    )?);
-    leaderboard::write_leaderboards(out, &leaderboards, &learning, &mut readme, &mut written)?;
-    verdicts::write_verdicts(&sims, &analyses, &graded, claims, anova_claims, &mut readme)?;
+    )?;
     // Every run's metrics in one table, for notebooks (polars, pandas, R).
     let p = out.join("metrics.parquet");
     frame::write_parquet(&mut frame::runs_frame(&all_rows)?, &p)?;

@@ -452,7 +452,27 @@ fn the_layout_verdict_names_each_task_and_counts_the_failures() {
     o2a_report::generate(&results, &out, &reference).unwrap();
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
     assert!(
-        readme.contains("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | does not hold (ours: 0 of 2 fail; push LR o2a_pool5 0.600 vs oracle 0.900, reach LL o2a_pool5 0.600 vs oracle 0.900; means over 3 seeds: push LR) |"),
+        readme.contains("| Layout shifts L-L / L-R: O2A fails (§4.3.6; failing: O2A's completion below half the oracle's) | does not hold (ours: 0 of 2 fail; push LR o2a_pool5 0.600 vs oracle 0.900, reach LL o2a_pool5 0.600 vs oracle 0.900; means over 3 seeds: push LR) | not separated under push LR; one seed: reach LL |"),
+        "{readme}"
+    );
+    // Against the seeds' spread: push LR's gap, half the oracle's 0.9 minus
+    // O2A's completion, is 0.25, -0.35, -0.35 (mean -0.15, sample std
+    // sqrt(0.24 / 2) = 0.346); its 95% interval -0.15 ± 4.303 · 0.346 / √3
+    // = [-1.011, 0.711] spans zero, and scipy says 23 seeds at this mean and
+    // spread would separate it.
+    let spread = std::fs::read_to_string(out.join("seed_spread.md")).unwrap();
+    assert!(
+        spread.contains(
+            "| push LR | 0.250 | -0.350 | -0.350 | -0.150 | [-1.011, 0.711] | not separated | 23 |"
+        ),
+        "{spread}"
+    );
+    assert!(
+        spread.contains("| reach LL | -0.150 | — | — | -0.150 | — | one seed | — |"),
+        "{spread}"
+    );
+    assert!(
+        readme.contains("[seed_spread.md](seed_spread.md)"),
         "{readme}"
     );
 }
@@ -497,8 +517,19 @@ fn the_pre_training_verdict_says_over_how_many_seeds_its_means_are() {
     o2a_report::generate(&results, &out, &reference).unwrap();
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
     assert!(
-        readme.contains("task completion with pool5 | does not hold (ours, the CPU-profile C3D stand-ins, generic vs narrow: V 0.60 vs 0.30, ObjV 0.50 vs 0.20, M 0.30 vs 0.40; generic ahead under 2 of the 3 shifts run; means over 2 seeds: V; over 3 seeds: ObjV narrow) |"),
+        readme.contains("task completion with pool5 | does not hold (ours, the CPU-profile C3D stand-ins, generic vs narrow: V 0.60 vs 0.30, ObjV 0.50 vs 0.20, M 0.30 vs 0.40; generic ahead under 2 of the 3 shifts run; means over 2 seeds: V; over 3 seeds: ObjV narrow) | holds under V; one seed: ObjV, M |"),
         "{readme}"
+    );
+    // V's gap is 0.3 in both seeds: no spread, so its interval is the point
+    // 0.3 and holds; Obj+V pairs only the seed both runs have, 0 (0.5 - 0.1).
+    let spread = std::fs::read_to_string(out.join("seed_spread.md")).unwrap();
+    assert!(
+        spread.contains("| V | 0.300 | 0.300 | 0.300 | [0.300, 0.300] | holds | separated |"),
+        "{spread}"
+    );
+    assert!(
+        spread.contains("| ObjV | 0.400 | — | 0.400 | — | one seed | — |"),
+        "{spread}"
     );
     let md = std::fs::read_to_string(out.join("pretraining_sets.md")).unwrap();
     assert!(
@@ -548,8 +579,17 @@ fn several_seeds_of_a_sim_run_are_averaged_in_table_4_5_and_the_verdicts() {
         "{readme}"
     );
     assert!(
-        readme.contains("does not hold (ours, o2a_pool5: 1 of 2 shifts above 0.5; I 0.50, V 0.70; means over 3 seeds: I)"),
+        readme.contains("does not hold (ours, o2a_pool5: 1 of 2 shifts above 0.5; I 0.50, V 0.70; means over 3 seeds: I) | not separated under I; one seed: V |"),
         "{readme}"
+    );
+    // I's ρ − 0.5 per seed: 0.3, -0.3, 0: mean 0, sample std 0.3, interval
+    // ± 4.303 · 0.3 / √3 = ± 0.745; no number of seeds separates a mean of 0.
+    let spread = std::fs::read_to_string(out.join("seed_spread.md")).unwrap();
+    assert!(
+        spread.contains(
+            "| I | 0.300 | -0.300 | 0.000 | 0.000 | [-0.745, 0.745] | not separated | > 1000 |"
+        ),
+        "{spread}"
     );
     assert!(
         readme.contains("Simulation runs under several seeds: `sim_reach_I` (seeds 0, 1, 2)."),
