@@ -98,7 +98,8 @@ sim-layout: $(O2A)
 ## Fig 4.7 bars and verdicts (the layout one included) are over three seeds;
 ## both tasks learned from the simulator's demonstration, whose reach
 ## verdicts are the nearest to the thesis's; reach under V with the other
-## networks; and the two pre-training sets of §4.3.5 (generic > narrow).
+## networks; the two pre-training sets of §4.3.5 (generic > narrow); and
+## the STO runs of §4.4, whose Fig 4.24 and verdict are then over three seeds.
 sim-seeds: $(O2A)
 	$(MAKE) sim-reach SEEDS="1 2"
 	$(MAKE) sim-push SEEDS="1 2"
@@ -106,6 +107,7 @@ sim-seeds: $(O2A)
 	$(MAKE) sim-simdemo SEEDS="1 2"
 	$(MAKE) sim-networks SEEDS="1 2"
 	$(MAKE) sim-pretraining SEEDS="1 2"
+	$(MAKE) real-robot SEEDS="1 2"
 ## The same tasks, shifts and layouts learned from the simulator's scripted
 ## demonstration instead of the real one (the reports judge each claim on
 ## both); sim-simdemo-reach and sim-simdemo-push run one task's eight files.
@@ -151,7 +153,7 @@ fig-4.19: fig-4.18
 REAL_ROBOT := $(foreach s,I V Obj ObjV BG M,experiments/real_push_$(s).yaml experiments/real_hammer_$(s).yaml) \
 	$(foreach t,sweep strike,$(foreach s,I V M,experiments/real_$(t)_$(s).yaml))
 real-robot: $(O2A)
-	for f in $(REAL_ROBOT); do $(O2A) run $$f $(STO_SET) || exit 1; done
+	for s in $(SEED_ARGS); do for f in $(REAL_ROBOT); do $(O2A) run $$f $$s $(STO_SET) || exit 1; done; done
 	$(O2A) report --results results --out reports
 fig-4.23 fig-4.24: real-robot
 

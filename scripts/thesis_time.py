@@ -50,7 +50,7 @@ for line in out.splitlines():
         asked[n] |= {int(x) for x in re.findall(r'"--seed ([0-9]+)"', line)}
 
 GROUPS = [
-    ("Chapter 4, the extra seeds (sim-seeds: reach, push, the layouts, both from the simulator's demonstration, the networks, the pre-training sets)", r" seed[1-9][0-9]*$"),
+    ("The extra seeds (sim-seeds: reach, push, the layouts, both from the simulator's demonstration, the networks, the pre-training sets, STO)", r" seed[1-9][0-9]*$"),
     ("Chapter 4, learned from the simulator's demonstration (sim-simdemo)", r"^sim_.*_simdemo$"),
     ("§4.3.5, the two pre-training sets (sim-pretraining)", r"^sim_.*_(narrow|generic)$"),
     ("reach under V with other networks (sim-networks)", r"^sim_reach_V_"),

@@ -9,14 +9,27 @@ use o2a_core::results::MetricRow;
 use o2a_experiment::StoSpec;
 use o2a_experiment::task::RobotTask;
 
+use crate::spread::{self, Gap, Spread};
+use crate::verdicts::Claim;
 use crate::{ReportError, Written, metric, plots, write};
 
 /// One `kind: sto` run as the report reads it.
 pub(crate) struct RobotRun {
     pub name: String,
     pub spec: StoSpec,
+    /// Its summaries: over the seeds where it ran under several
+    /// ([`crate::seeds::across`]).
     pub rows: Vec<MetricRow>,
     pub dir: PathBuf,
+    /// Every seed's metrics where it ran under several, else empty.
+    pub per_seed: Vec<(u64, Vec<MetricRow>)>,
+}
+
+impl RobotRun {
+    /// How many seeds its figures are means over (1 for one seed).
+    fn seeds(&self) -> usize {
+        self.per_seed.len().max(1)
+    }
 }
 
 /// The O2A method of a run: its first method whose name starts with `o2a_`.
@@ -34,7 +47,7 @@ pub(crate) fn write_chapter(
     runs: &[RobotRun],
     readme: &mut String,
     written: &mut Written,
-) -> Result<Vec<(String, String)>, ReportError> {
+) -> Result<Vec<Claim>, ReportError> {
     // canonical runs: real_<task>_<shift>
     let mut runs: Vec<&RobotRun> = runs
         .iter()
@@ -68,6 +81,9 @@ pub(crate) fn write_chapter(
          optimises joint waypoints with the cost C = r² (Eq 4.10). Task completion (Table 4.1) is measured from the physics and never seen by STO. \
          The initial sequence is the scripted motion aimed off its target (the thesis's near solution path).\n\n",
     );
+    if runs.iter().any(|r| r.seeds() > 1) {
+        md.push_str("A cell marked [n seeds] is the mean ± std (population) over the seeds of each seed's mean over its runs; the initial sequence's completion is the same in every seed.\n\n");
+    }
     md.push_str("| task | shift | demonstration |");
     for m in &methods {
         md.push_str(&format!(" {m}: completion | {m}: initial |"));
@@ -79,6 +95,9 @@ pub(crate) fn write_chapter(
     let mut values: Vec<Vec<Option<(f64, f64)>>> = vec![vec![]; methods.len()];
     let (mut improved, mut beat_random, mut cells) = (0, 0, 0);
     let mut lines = Vec::new();
+    // O2A's completion minus the initial sequence's, per cell and seed, and
+    // over how many seeds each cell's figures are.
+    let (mut gaps, mut counts) = (Vec::new(), Vec::new());
     for r in &runs {
         let simulated = r.rows.iter().any(|x| x.variant == "demonstration");
         let demo = match &r.spec.demo {
@@ -97,7 +116,11 @@ pub(crate) fn write_chapter(
             let i = metric(&r.rows, m, "initial_completion_mean");
             match (c, s, i) {
                 (Some(c), Some(s), Some(i)) => {
-                    md.push_str(&format!(" {c:.3} ± {s:.3} | {i:.3} |"));
+                    let over = match r.seeds() {
+                        1 => String::new(),
+                        n => format!(" [{n} seeds]"),
+                    };
+                    md.push_str(&format!(" {c:.3} ± {s:.3}{over} | {i:.3} |"));
                     values[k].push(Some((c, s)));
                 }
                 _ => {
@@ -124,6 +147,15 @@ pub(crate) fn write_chapter(
                     b.map(|b| format!(", Baseline-R {b:.3}"))
                         .unwrap_or_default()
                 ));
+                let per = |k: &str| spread::seed_values(&r.dir, &r.rows, &r.per_seed, &o, k);
+                gaps.push(Gap {
+                    label: format!("{} {}", r.spec.task, r.spec.shift),
+                    seeds: spread::paired(
+                        &[per("completion_mean"), per("initial_completion_mean")],
+                        |v| v[0] - v[1],
+                    ),
+                });
+                counts.push((format!("{} {}", r.spec.task, r.spec.shift), r.seeds()));
             }
         }
     }
@@ -157,12 +189,17 @@ pub(crate) fn write_chapter(
     } else {
         "does not hold"
     };
-    Ok(vec![(
+    Ok(vec![Claim::with_spread(
         "§4.4: O2A's reward, optimised by STO, achieves good task completion for push, hammer, sweep and strike under the domain shifts (Fig 4.24)".to_string(),
         format!(
-            "{verdict} (simulated UR5; the real demonstrations, but the simulator's hand-held tool for hammer, sweep and strike under M: the optimal sequence completes the task better than the initial one in {improved} of {cells} task × shift cells, and better than Baseline-R's in {beat_random}; {})",
-            lines.join("; ")
+            "{verdict} (simulated UR5; the real demonstrations, but the simulator's hand-held tool for hammer, sweep and strike under M: the optimal sequence completes the task better than the initial one in {improved} of {cells} task × shift cells, and better than Baseline-R's in {beat_random}; {}{})",
+            lines.join("; "),
+            crate::seeds::means_over(counts)
         ),
+        Spread {
+            quantity: "the task completion of O2A's optimal sequence minus the initial sequence's".into(),
+            gaps,
+        },
     )])
 }
 

@@ -358,7 +358,7 @@ pub fn generate(
     let dirs = compare::run_dirs(results)?;
     let seed_groups = seeds::group(&dirs);
     // (experiment, its seeds) of each experiment with more than one.
-    let mut multi_seed: Vec<(String, Vec<u64>, bool)> = Vec::new();
+    let mut multi_seed: Vec<(String, Vec<u64>, seeds::Kind)> = Vec::new();
     for dir in dirs {
         let name = seeds::experiment_of(&dir);
         if name == "baselines" || name.starts_with("nightly") {
@@ -393,10 +393,16 @@ pub fn generate(
             multi_seed.push((
                 name.clone(),
                 siblings.iter().map(|(s, _)| *s).collect(),
-                is_sim,
+                if is_sim {
+                    seeds::Kind::Sim
+                } else if exp.sto().is_some() {
+                    seeds::Kind::Sto
+                } else {
+                    seeds::Kind::Other
+                },
             ));
         }
-        let per_seed = if is_sim {
+        let per_seed = if is_sim || exp.sto().is_some() {
             seeds::per_seed(&dir, &rows_here, siblings)?
         } else {
             vec![]
@@ -412,6 +418,7 @@ pub fn generate(
                 spec,
                 rows: rows_here,
                 dir,
+                per_seed,
             });
             continue;
         }
@@ -515,11 +522,12 @@ pub fn generate(
         &mut readme,
         &mut written,
     )?);
-    claims.extend(
-        chapter4_robot::write_chapter(out, &robots, &mut readme, &mut written)?
-            .into_iter()
-            .map(verdicts::Claim::from),
-    );
+    claims.extend(chapter4_robot::write_chapter(
+        out,
+        &robots,
+        &mut readme,
+        &mut written,
+    )?);
     leaderboard::write_leaderboards(out, &leaderboards, &learning, &mut readme, &mut written)?;
     verdicts::write_verdicts(
         out,

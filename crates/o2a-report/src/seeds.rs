@@ -9,9 +9,10 @@
 //! trajectory maps); for a simulation run, each method's summaries in
 //! Table 4.5, Fig 4.7, the verdicts and the leaderboard's cross-reference
 //! become the mean and (population) std over the seeds of each seed's mean
-//! over its top runs, and its page gets a table of every seed's figures.
-//! Other kinds of run are reported from their lowest seed only, and
-//! `reports/README.md` lists them.
+//! over its top runs, and its page gets a table of every seed's figures;
+//! for an STO run (§4.4), Fig 4.24's and the §4.4 verdict's summaries become
+//! the same over each seed's mean over its runs. Other kinds of run are
+//! reported from their lowest seed only, and `reports/README.md` lists them.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -21,8 +22,14 @@ use o2a_core::results::{MetricRow, read_metrics_csv};
 use crate::{ReportError, metric, read_text};
 
 /// The per-method summaries a simulation run writes (o2a_runner::sim), each
-/// as `<x>_mean` and `<x>_std` over its top runs.
-const SUMMARIES: [&str; 3] = ["completion", "policy_completion", "pearson"];
+/// as `<x>_mean` and `<x>_std` over its top runs, and an STO run
+/// (o2a_runner::sto) over its runs: `completion` and `initial_completion`.
+const SUMMARIES: [&str; 4] = [
+    "completion",
+    "policy_completion",
+    "pearson",
+    "initial_completion",
+];
 
 /// The metric that says over how many seeds a method's summaries are.
 pub(crate) const SEEDS: &str = "seeds";
@@ -229,9 +236,20 @@ pub(crate) fn page_section(
     t
 }
 
+/// How the report reads an experiment's seeds.
+#[derive(Clone, Copy, PartialEq)]
+pub(crate) enum Kind {
+    /// A DDPG simulation run: its summaries are averaged over the seeds.
+    Sim,
+    /// An STO run (§4.4): its summaries are averaged over the seeds.
+    Sto,
+    /// Any other run: read from its lowest seed.
+    Other,
+}
+
 /// The report's paragraph on the experiments run under several seeds
-/// (experiment, its seeds, whether it is a simulation run): see this module.
-pub(crate) fn readme_note(multi: &[(String, Vec<u64>, bool)]) -> String {
+/// (experiment, its seeds, its [`Kind`]): see this module.
+pub(crate) fn readme_note(multi: &[(String, Vec<u64>, Kind)]) -> String {
     let mut s = String::from("**Seeds.** ");
     if multi.is_empty() {
         s.push_str(
@@ -239,21 +257,27 @@ pub(crate) fn readme_note(multi: &[(String, Vec<u64>, bool)]) -> String {
         );
         return s;
     }
-    let list = |sim: bool| {
+    let list = |kind: Kind| {
         multi
             .iter()
-            .filter(|m| m.2 == sim)
+            .filter(|m| m.2 == kind)
             .map(|(n, seeds, _)| {
                 let seeds: Vec<String> = seeds.iter().map(u64::to_string).collect();
                 format!("`{n}` (seeds {})", seeds.join(", "))
             })
             .collect::<Vec<_>>()
     };
-    let (sims, others) = (list(true), list(false));
+    let (sims, stos, others) = (list(Kind::Sim), list(Kind::Sto), list(Kind::Other));
     if !sims.is_empty() {
         s.push_str(&format!(
             "Simulation runs under several seeds: {}. Their figures in Table 4.5, Fig 4.7, the verdicts and the leaderboard's cross-reference are each method's mean ± std (population) over the seeds of that seed's mean over its top runs (§4.3.2's protocol, once per seed; a cell over several seeds says how many); the run's page, reward curves and trajectory maps are its lowest seed's, and the page ends with every seed's figures. ",
             sims.join(", ")
+        ));
+    }
+    if !stos.is_empty() {
+        s.push_str(&format!(
+            "STO runs (§4.4) under several seeds: {}. Their figures in Fig 4.24, `real_robot.md` and the §4.4 verdict are each method's mean ± std (population) over the seeds of that seed's mean over its runs; Fig 4.23's snapshots are the lowest seed's. ",
+            stos.join(", ")
         ));
     }
     if !others.is_empty() {

@@ -13,6 +13,9 @@
 //! also says how many seeds the same mean and spread would need.
 
 use std::collections::BTreeSet;
+use std::path::Path;
+
+use o2a_core::results::MetricRow;
 
 use crate::SimRun;
 
@@ -168,13 +171,25 @@ impl Spread {
 /// A method's `metric` per seed of `run`: each seed's where it ran under
 /// several, else its one run's, under the seed its folder names.
 pub(crate) fn per_seed(run: &SimRun, method: &str, metric: &str) -> Vec<(u64, f64)> {
-    if run.per_seed.is_empty() {
-        let seed = crate::seeds::seed_of(&run.dir).unwrap_or(0);
-        return crate::metric(&run.rows, method, metric)
+    seed_values(&run.dir, &run.rows, &run.per_seed, method, metric)
+}
+
+/// [`per_seed`] of any run: its directory, its rows and every seed's
+/// (empty for a run of one seed).
+pub(crate) fn seed_values(
+    dir: &Path,
+    rows: &[MetricRow],
+    per_seed: &[(u64, Vec<MetricRow>)],
+    method: &str,
+    metric: &str,
+) -> Vec<(u64, f64)> {
+    if per_seed.is_empty() {
+        let seed = crate::seeds::seed_of(dir).unwrap_or(0);
+        return crate::metric(rows, method, metric)
             .map(|v| vec![(seed, v)])
             .unwrap_or_default();
     }
-    run.per_seed
+    per_seed
         .iter()
         .filter_map(|(s, rows)| Some((*s, crate::metric(rows, method, metric)?)))
         .collect()

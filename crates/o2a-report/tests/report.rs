@@ -655,3 +655,70 @@ fn image_size(p: &Path) -> (u32, u32) {
     let h = u32::from_be_bytes([b[20], b[21], b[22], b[23]]);
     (w, h)
 }
+
+/// An STO run `real_<task>_<shift>` (§4.4) under `seed<SEED>/`, as
+/// o2a_runner::sto writes its summaries: O2A's and Baseline-R's completion
+/// (mean, std over the runs) and the initial sequence's.
+fn fake_sto_seed(root: &Path, task: &str, shift: &str, seed: u64, o2a: f64, baseline_r: f64) {
+    let name = format!("real_{task}_{shift}");
+    let dir = root.join(&name).join(format!("seed{seed}"));
+    std::fs::create_dir_all(&dir).unwrap();
+    write_run_json(&dir, &name, "2026-12-25T00:00:00Z", "2026-12-25T00:01:00Z");
+    let config = resolved_config(&format!("{name}.yaml"));
+    assert!(config.contains("\nseed: 0\n"));
+    std::fs::write(
+        dir.join("config.yaml"),
+        config.replace("\nseed: 0\n", &format!("\nseed: {seed}\n")),
+    )
+    .unwrap();
+    let row =
+        |variant: &str, metric: &str, value: f64| metric_row(&name, variant, 0, metric, value);
+    let mut rows = Vec::new();
+    for (m, c) in [("o2a_mixed_5c", o2a), ("baseline_r", baseline_r)] {
+        rows.push(row(m, "completion_mean", c));
+        rows.push(row(m, "completion_std", 0.1));
+        rows.push(row(m, "initial_completion_mean", 0.5));
+    }
+    write_metrics_csv(&dir.join("metrics.csv"), &rows).unwrap();
+}
+
+#[test]
+fn sto_runs_under_several_seeds_are_averaged_and_tested_against_their_spread() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results");
+    // push I under three seeds: O2A completes 0.8, 0.7, 0.9 from an initial
+    // 0.5 (gaps 0.3, 0.2, 0.4: mean 0.3, sample std 0.1, 95% interval
+    // 0.3 ± 4.303 · 0.1 / √3 = [0.052, 0.548], clear of zero); Baseline-R
+    // 0.2, 0.4, 0.6 (mean 0.4, population std 0.163). hammer V under one.
+    for (seed, o, b) in [(0, 0.8, 0.2), (1, 0.7, 0.4), (2, 0.9, 0.6)] {
+        fake_sto_seed(&results, "push", "I", seed, o, b);
+    }
+    fake_sto_seed(&results, "hammer", "V", 0, 0.4, 0.3);
+    let out = tmp.path().join("out");
+    o2a_report::generate(&results, &out, &reference).unwrap();
+    let page = std::fs::read_to_string(out.join("real_robot.md")).unwrap();
+    assert!(
+        page.contains("| push | I | real | 0.800 ± 0.082 [3 seeds] | 0.500 | 0.400 ± 0.163 [3 seeds] | 0.500 |"),
+        "{page}"
+    );
+    assert!(
+        page.contains("| hammer | V | real | 0.400 ± 0.100 | 0.500 | 0.300 ± 0.100 | 0.500 |"),
+        "{page}"
+    );
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        readme.contains("better than the initial one in 1 of 2 task × shift cells, and better than Baseline-R's in 2; push I: o2a_mixed_5c 0.800 from 0.500, Baseline-R 0.400; hammer V: o2a_mixed_5c 0.400 from 0.500, Baseline-R 0.300; means over 3 seeds: push I) | holds under push I; one seed: hammer V |"),
+        "{readme}"
+    );
+    assert!(
+        readme.contains("STO runs (§4.4) under several seeds: `real_push_I` (seeds 0, 1, 2)."),
+        "{readme}"
+    );
+    let spread = std::fs::read_to_string(out.join("seed_spread.md")).unwrap();
+    assert!(
+        spread.contains(
+            "| push I | 0.300 | 0.200 | 0.400 | 0.300 | [0.052, 0.548] | holds | separated |"
+        ),
+        "{spread}"
+    );
+}
