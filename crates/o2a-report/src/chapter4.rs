@@ -435,6 +435,7 @@ fn o2a_claims(task: Task, runs: &[&SimRun], label: &str) -> Vec<Claim> {
                 seeds: spread::paired(&[spread::per_seed(r, m, "pearson_mean")], |v| v[0] - 0.5),
             })
         })
+        .filter(|g| !g.seeds.is_empty())
         .collect();
     let completion_gaps = non_layout()
         .filter_map(|r| {
