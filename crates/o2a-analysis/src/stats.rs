@@ -211,24 +211,37 @@ fn t_quantile(p: f64, df: f64) -> Option<f64> {
 /// `None` with fewer than two values, a non-finite one, or `level` outside
 /// (0, 1).
 pub fn t_interval(v: &[f64], level: f64) -> Option<(f64, f64)> {
+    let (m, sd) = mean_sample_std(v, level)?;
+    let n = v.len() as f64;
+    let half = t_quantile((1.0 + level) / 2.0, n - 1.0)? * sd / n.sqrt();
+    Some((m - half, m + half))
+}
+
+/// Mean and sample standard deviation (`ddof=1`) of `v`, for the t
+/// statistics: `None` with fewer than two values, a non-finite one, or
+/// `level` outside (0, 1).
+fn mean_sample_std(v: &[f64], level: f64) -> Option<(f64, f64)> {
     if v.len() < 2 || v.iter().any(|x| !x.is_finite()) || !(level > 0.0 && level < 1.0) {
         return None;
     }
     let n = v.len() as f64;
     let m = v.iter().sum::<f64>() / n;
-    let sd = (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt();
-    let half = t_quantile((1.0 + level) / 2.0, n - 1.0)? * sd / n.sqrt();
-    Some((m - half, m + half))
+    Some((
+        m,
+        (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt(),
+    ))
 }
 
 /// How many values a [`t_interval`] at `level` would need to exclude `null`
-/// if more of them kept this `mean` and sample standard deviation `sd`: the
+/// if more of them kept the mean and sample standard deviation of `v`: the
 /// fewest n ≥ 2 with t((1 + level) / 2, n − 1) · sd / √n < |mean − null|.
-/// A planning figure (the next seeds will move both), `None` where the mean
-/// is the null, an input is not finite, or more than `cap` would be needed.
-pub fn values_to_separate(mean: f64, sd: f64, null: f64, level: f64, cap: usize) -> Option<usize> {
+/// A planning figure (the next seeds will move both), `None` where
+/// [`t_interval`] is, where the mean is the null, or where more than `cap`
+/// would be needed.
+pub fn values_to_separate(v: &[f64], null: f64, level: f64, cap: usize) -> Option<usize> {
+    let (mean, sd) = mean_sample_std(v, level)?;
     let gap = (mean - null).abs();
-    if !(gap.is_finite() && gap != 0.0 && sd.is_finite() && level > 0.0 && level < 1.0) {
+    if gap == 0.0 {
         return None;
     }
     (2..=cap).find(|&n| {

@@ -36,7 +36,7 @@ fn matches_scipy() {
         );
         for (null, key) in [(0.0, "to_separate_0"), (0.5, "to_separate_0.5")] {
             let want = c[key].as_u64().map(|n| n as usize);
-            let got = values_to_separate(f("mean"), f("sd"), null, level, 1000);
+            let got = values_to_separate(&x, null, level, 1000);
             assert_eq!(got, want, "case {i}, null {null}");
         }
     }
@@ -49,8 +49,11 @@ fn undefined_cases() {
     assert_eq!(t_interval(&[1.0, 2.0], 1.0), None);
     // Two equal values: no spread, the interval is the point.
     assert_eq!(t_interval(&[0.3, 0.3], 0.95), Some((0.3, 0.3)));
-    assert_eq!(values_to_separate(0.5, 1.0, 0.5, 0.95, 1000), None);
-    // No spread separates at once; a huge one not within the cap.
-    assert_eq!(values_to_separate(0.1, 0.0, 0.0, 0.95, 1000), Some(2));
-    assert_eq!(values_to_separate(0.001, 10.0, 0.0, 0.95, 50), None);
+    // A mean at the null is never separated; one value has no spread.
+    assert_eq!(values_to_separate(&[-0.5, 1.5], 0.5, 0.95, 1000), None);
+    assert_eq!(values_to_separate(&[0.4], 0.0, 0.95, 1000), None);
+    // No spread separates at once; a huge one (mean 0.001, sd 14.1) not
+    // within the cap.
+    assert_eq!(values_to_separate(&[0.1, 0.1], 0.0, 0.95, 1000), Some(2));
+    assert_eq!(values_to_separate(&[-9.999, 10.001], 0.0, 0.95, 50), None);
 }

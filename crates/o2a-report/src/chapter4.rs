@@ -363,11 +363,7 @@ fn table45_section(md: &mut String, csv: &mut String, s: &Section) -> Vec<Vec<Op
             let comp = get("completion_mean").zip(get("completion_std"));
             let th = (s.thesis_pearson)(s.task, *sh, m);
             let seeds = get(crate::seeds::SEEDS).unwrap_or(1.0);
-            let over = if seeds > 1.0 {
-                format!(" [{seeds} seeds]")
-            } else {
-                String::new()
-            };
+            let over = crate::seeds::cell_note(seeds as usize);
             cells.push(format!("{}{over} / {}", pm(rho), pm(th)));
             bars.push(comp);
             let f = |v: Option<(f64, f64)>| {

@@ -91,10 +91,7 @@ pub(crate) fn write_section(
                     return "not yet run".into();
                 };
                 // Means over the seeds where the run has several (Table 4.5's note).
-                let over = match r.seeds() {
-                    1 => String::new(),
-                    n => format!(" [{n} seeds]"),
-                };
+                let over = crate::seeds::cell_note(r.seeds());
                 match (
                     metric(&r.rows, method, "completion_mean"),
                     metric(&r.rows, method, "pearson_mean"),

@@ -28,7 +28,7 @@ pub(crate) struct RobotRun {
 impl RobotRun {
     /// How many seeds its figures are means over (1 for one seed).
     fn seeds(&self) -> usize {
-        self.per_seed.len().max(1)
+        crate::seeds::count(&self.per_seed)
     }
 }
 
@@ -116,10 +116,7 @@ pub(crate) fn write_chapter(
             let i = metric(&r.rows, m, "initial_completion_mean");
             match (c, s, i) {
                 (Some(c), Some(s), Some(i)) => {
-                    let over = match r.seeds() {
-                        1 => String::new(),
-                        n => format!(" [{n} seeds]"),
-                    };
+                    let over = crate::seeds::cell_note(r.seeds());
                     md.push_str(&format!(" {c:.3} ± {s:.3}{over} | {i:.3} |"));
                     values[k].push(Some((c, s)));
                 }

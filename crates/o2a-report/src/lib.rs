@@ -91,7 +91,7 @@ struct SimRun {
 impl SimRun {
     /// How many seeds the run's figures are means over (1 for one seed).
     fn seeds(&self) -> usize {
-        self.per_seed.len().max(1)
+        seeds::count(&self.per_seed)
     }
 
     /// `sim_<task>_<shift>_simdemo`: the canonical run's variant that learns
@@ -389,20 +389,22 @@ pub fn generate(
             &read_text(&config_path)?,
         )?;
         let is_sim = exp.sim().is_some() && dir.join("episodes.csv").exists();
+        // Simulation and STO runs are averaged over their seeds (crate::seeds).
+        let kind = if is_sim {
+            seeds::Kind::Sim
+        } else if exp.sto().is_some() {
+            seeds::Kind::Sto
+        } else {
+            seeds::Kind::Other
+        };
         if siblings.len() > 1 {
             multi_seed.push((
                 name.clone(),
                 siblings.iter().map(|(s, _)| *s).collect(),
-                if is_sim {
-                    seeds::Kind::Sim
-                } else if exp.sto().is_some() {
-                    seeds::Kind::Sto
-                } else {
-                    seeds::Kind::Other
-                },
+                kind,
             ));
         }
-        let per_seed = if is_sim || exp.sto().is_some() {
+        let per_seed = if kind != seeds::Kind::Other {
             seeds::per_seed(&dir, &rows_here, siblings)?
         } else {
             vec![]

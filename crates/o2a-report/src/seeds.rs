@@ -34,6 +34,21 @@ const SUMMARIES: [&str; 4] = [
 /// The metric that says over how many seeds a method's summaries are.
 pub(crate) const SEEDS: &str = "seeds";
 
+/// Over how many seeds a run's figures are means: its seeds' count where it
+/// ran under several (`per_seed`), else 1.
+pub(crate) fn count(per_seed: &[(u64, Vec<MetricRow>)]) -> usize {
+    per_seed.len().max(1)
+}
+
+/// A table cell's note of the seeds its figure is a mean over, as Table 4.5
+/// writes it: " [3 seeds]", nothing for one seed.
+pub(crate) fn cell_note(seeds: usize) -> String {
+    match seeds {
+        0 | 1 => String::new(),
+        n => format!(" [{n} seeds]"),
+    }
+}
+
 /// The seed of a run directory named `seed<N>`.
 pub(crate) fn seed_of(dir: &Path) -> Option<u64> {
     dir.file_name()?

@@ -139,11 +139,8 @@ impl Spread {
             let (interval, needed) = match g.interval() {
                 None => ("—".to_string(), "—".to_string()),
                 Some((lo, hi)) => {
-                    let sd = (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>()
-                        / (v.len() - 1) as f64)
-                        .sqrt();
                     let needed = if side == Side::Open {
-                        o2a_analysis::values_to_separate(mean, sd, 0.0, LEVEL, SEEDS_CAP)
+                        o2a_analysis::values_to_separate(&v, 0.0, LEVEL, SEEDS_CAP)
                             .map_or(format!("> {SEEDS_CAP}"), |n| n.to_string())
                     } else {
                         "separated".to_string()
